@@ -1,0 +1,33 @@
+"""Physical constants, in one place (SI units).
+
+Earth model: WGS-84 as given in the thesis, Table 4.1.
+"""
+import math
+
+#: Standard gravity used in the rocket equation / mass flow (m/s**2).
+G0 = 9.80665
+
+#: Earth's equatorial radius R_e (m), WGS-84 (Table 4.1).
+R_EQUATOR = 6378137.0
+#: Earth's polar radius R_p (m), WGS-84 (Table 4.1).
+R_POLAR = 6356752.3
+#: Mean radius (2 R_e + R_p) / 3 (m) (Table 4.1).
+R_MEAN = (2.0 * R_EQUATOR + R_POLAR) / 3.0
+#: First eccentricity of the reference ellipsoid (Table 4.1).
+ECC_EARTH = 0.08181919084
+#: Earth rotation rate omega_e (rad/s) (Table 4.1).
+OMEGA_EARTH = 7.29211585e-5
+#: Geocentric gravitational constant mu (m**3/s**2), atmosphere included (Table 4.1).
+MU_EARTH = 398600.4e9
+#: Second zonal harmonic J2 (WGS-84 / EGM96 value), used only when J2 gravity is enabled.
+J2_EARTH = 1.08262668e-3
+
+#: Sea-level values of the US Standard Atmosphere 1976.
+P0_SEA_LEVEL = 101325.0  # Pa
+RHO0_SEA_LEVEL = 1.225  # kg/m**3
+T0_SEA_LEVEL = 288.15  # K
+#: Specific gas constant of air used by US76 (J/(kg K)) and ratio of specific heats.
+R_AIR = 287.05287
+GAMMA_AIR = 1.4
+
+DEG = math.pi / 180.0
