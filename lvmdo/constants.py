@@ -31,3 +31,12 @@ R_AIR = 287.05287
 GAMMA_AIR = 1.4
 
 DEG = math.pi / 180.0
+
+#: Exponential atmosphere of the Delta III example, thesis Eq. 4.41:
+#: rho = rho0 * exp(-h / H) with rho0 = RHO0_SEA_LEVEL and H = 7200 m.
+EXP_SCALE_HEIGHT = 7200.0  # m
+
+#: Numerical regularisation (m/s) of the angle of attack near v_rel = 0, where the
+#: angle between the thrust direction and the air-relative velocity is undefined
+#: (see lvmdo.ode.angle_of_attack). Affects alpha by O(eps / |v_rel|) rad.
+ALPHA_EPS_VREL = 1.0e-3  # m/s
