@@ -1,0 +1,5 @@
+import sys
+
+from lvmdo.cli import main
+
+sys.exit(main())

@@ -1,0 +1,112 @@
+"""``lvmdo`` command line: a thin command map over load → solve → report.
+
+Exit codes: 0 success, 1 optimizer did not converge, 2 bad input.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+# OpenMDAO loads MPI on import unless told not to (about 1 s); lvmdo runs serial by default.
+os.environ.setdefault("OPENMDAO_USE_MPI", "0")
+
+from lvmdo.errors import StudyError  # noqa: E402
+
+EXIT_OK, EXIT_NOT_CONVERGED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+def _add_common(p: argparse.ArgumentParser, study_optional: bool = False) -> None:
+    if study_optional:
+        p.add_argument("study", nargs="?", default=None, help="study TOML file (default: the embedded default study)")
+    else:
+        p.add_argument("study", help="study TOML file")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a study field, e.g. --set staging.payload_mass=[2,\"t\"] (repeatable)")
+
+
+def _add_run_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--json", action="store_true", help="also print summary.json on stdout")
+    p.add_argument("--out", default=None, help="reports root (default: ./reports or $LVMDO_REPORTS)")
+    p.add_argument("--quiet", action="store_true", help="no progress or tables")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="lvmdo", description="Multistage launch vehicle design and optimization.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("check", help="validate a study file without running it")
+    _add_common(p)
+    p = sub.add_parser("run", help="run a study (dispatch on [study].kind)")
+    _add_common(p, study_optional=True)
+    _add_run_options(p)
+    p = sub.add_parser("staging", help="run a staging study (thesis Ch. 3)")
+    _add_common(p)
+    _add_run_options(p)
+    p = sub.add_parser("n2", help="write the N2 diagram of a study's OpenMDAO model")
+    _add_common(p)
+    p.add_argument("--out", default=None, help="reports root")
+    return parser
+
+
+def _load(args):
+    from lvmdo.study import load_study
+
+    return load_study(args.study, args.overrides)
+
+
+def cmd_check(args) -> int:
+    study = _load(args)
+    print(f"{args.study}: ok ({study.study.kind} study '{study.study.name}')")
+    return EXIT_OK
+
+
+def cmd_run(args, required_kind: str | None = None) -> int:
+    study = _load(args)
+    if required_kind and study.study.kind != required_kind:
+        raise StudyError("study.kind", f"is '{study.study.kind}', this command runs '{required_kind}' studies",
+                         required_kind).with_file(args.study or "default study")
+    from lvmdo.pipeline import run_study
+    from lvmdo.reports import console
+    from lvmdo.reports.rundir import default_reports_root
+    from lvmdo.reports.writers import to_json
+
+    progress = None if args.quiet else console.progress_printer()
+    outcome = run_study(study, args.out or default_reports_root(), progress=progress)
+    if not args.quiet:
+        console.print_summary(outcome.result)
+    if args.json:
+        print(to_json(outcome.result.summary))
+    if not args.quiet:
+        print(f"report: {outcome.run_dir}", file=sys.stderr)
+    return outcome.exit_code
+
+
+def cmd_n2(args) -> int:
+    study = _load(args)
+    from lvmdo.reports.n2 import write_n2
+    from lvmdo.reports.rundir import default_reports_root
+
+    path = write_n2(study, args.out or default_reports_root())
+    print(f"n2: {path}")
+    return EXIT_OK
+
+
+COMMANDS = {
+    "check": cmd_check,
+    "run": cmd_run,
+    "staging": lambda a: cmd_run(a, "staging"),
+    "n2": cmd_n2,
+}
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return COMMANDS[args.command](args)
+    except StudyError as exc:
+        print(f"error: {exc.one_line()}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+if __name__ == "__main__":
+    sys.exit(main())

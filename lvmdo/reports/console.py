@@ -1,0 +1,39 @@
+"""Terminal output: per-iteration progress lines and the final summary tables (rich)."""
+from __future__ import annotations
+
+import sys
+
+from rich.console import Console
+from rich.table import Table
+
+_err = Console(stderr=True, highlight=False)
+
+
+def progress_printer():
+    """A callback for driver iterations: prints iteration, objective, infeasibility, step."""
+    state = {"header": False}
+
+    def show(info: dict) -> None:
+        if not state["header"]:
+            _err.print("[bold] iter     objective      inf_pr      inf_du    step[/bold]")
+            state["header"] = True
+        _err.print(f"{info.get('iter', 0):5d}  {info.get('objective', float('nan')):12.6g}  "
+                   f"{info.get('inf_pr', float('nan')):10.3e}  {info.get('inf_du', float('nan')):10.3e}  "
+                   f"{info.get('alpha_pr', float('nan')):6.3g}")
+
+    return show
+
+
+def print_summary(result) -> None:
+    console = Console(file=sys.stderr, highlight=False)
+    for title, columns, rows in result.data.get("tables", []):
+        table = Table(title=title, title_justify="left")
+        for c in columns:
+            table.add_column(c, justify="right")
+        for row in rows:
+            table.add_row(*[f"{v:.6g}" if isinstance(v, float) else str(v) for v in row])
+        console.print(table)
+    status = result.status
+    style = "green" if result.converged else "bold red"
+    label = status.upper().replace("_", " ")
+    console.print(f"status: [{style}]{label}[/{style}]")

@@ -1,0 +1,177 @@
+"""Cross-field checks of a validated study, before any model is built.
+
+Each failure raises :class:`StudyError` naming the dotted field and what is allowed.
+"""
+from __future__ import annotations
+
+import math
+
+from lvmdo.constants import G0, MU_EARTH, OMEGA_EARTH, R_EQUATOR
+from lvmdo.errors import StudyError
+
+
+def check_study(study) -> None:
+    kind = study.study.kind
+    if kind == "staging":
+        if study.staging is None:
+            raise StudyError("staging", "missing section for a staging study", "[staging] table")
+        check_staging(study.staging)
+    elif kind == "trajectory":
+        for name in ("vehicle", "launch", "phases", "target"):
+            if getattr(study, name) is None:
+                raise StudyError(name, f"missing section for a trajectory study", f"[{name}] table")
+        check_trajectory(study)
+
+
+# --------------------------------------------------------------------------- staging
+def max_staging_delta_v(isp, structural_ratio) -> float:
+    """Σ C_k ln(1/ε_k): the ΔV of stages with no payload (upper bound of any staging)."""
+    return sum(G0 * i * math.log(1.0 / e) for i, e in zip(isp, structural_ratio))
+
+
+def check_staging(spec) -> None:
+    n = len(spec.isp)
+    if len(spec.structural_ratio) != n:
+        raise StudyError("staging.structural_ratio", f"has {len(spec.structural_ratio)} values for {n} stages",
+                         f"{n} values, one per stage as in staging.isp")
+    if (spec.delta_v is None) == (spec.mission is None):
+        raise StudyError("staging.delta_v", "give either delta_v or a [staging.mission] budget, not both or neither",
+                         "exactly one of delta_v, mission")
+    if spec.mission is not None:
+        m = spec.mission
+        if m.inclination < abs(m.launch_latitude):
+            raise StudyError("staging.mission.inclination",
+                             f"{math.degrees(m.inclination):g} deg is below the launch latitude (Eq A.5)",
+                             f">= {math.degrees(abs(m.launch_latitude)):g} deg")
+        if m.perigee_altitude > m.apogee_altitude:
+            raise StudyError("staging.mission.perigee_altitude", "is above the apogee altitude",
+                             f"<= {m.apogee_altitude:g} m")
+        if not (m.perigee_altitude <= m.injection_altitude <= m.apogee_altitude):
+            raise StudyError("staging.mission.injection_altitude", "is outside the orbit",
+                             f"{m.perigee_altitude:g} to {m.apogee_altitude:g} m")
+    if spec.delta_v is not None:
+        dv_max = max_staging_delta_v(spec.isp, spec.structural_ratio)
+        if spec.delta_v >= dv_max:
+            raise StudyError("staging.delta_v",
+                             f"{spec.delta_v:.1f} m/s cannot be delivered by these stages, whose maximum is "
+                             f"sum C_k ln(1/eps_k) = {dv_max:.1f} m/s; increase Isp, or decrease epsilon or payload mass",
+                             f"< {dv_max:.1f} m/s")
+    if spec.sweeps is not None:
+        for fld in ("delta_v_range", "payload_range"):
+            rng = getattr(spec.sweeps, fld)
+            if rng is not None and not (len(rng) == 2 and rng[0] < rng[1]):
+                raise StudyError(f"staging.sweeps.{fld}", "must be [low, high] with low < high", "two increasing values")
+
+
+# --------------------------------------------------------------------------- trajectory
+def check_trajectory(study) -> None:
+    vehicle, phases = study.vehicle, study.phases
+    stages = {}
+    for k, s in enumerate(vehicle.stages):
+        if s.name in stages:
+            raise StudyError(f"vehicle.stages[{k}].name", f"duplicate stage name '{s.name}'", "unique names")
+        if s.thrust is None and s.burn_time is None:
+            raise StudyError(f"vehicle.stages[{k}].thrust", "neither thrust nor burn_time given",
+                             "thrust (N) or burn_time (s, then mdot = m_p/t_b, Eq 4.42)")
+        stages[s.name] = s
+    if not phases:
+        raise StudyError("phases", "no phases", "at least one [[phases]] table")
+    names = set()
+    dropped = {n: 0 for n in stages}
+    used_prop = {n: 0.0 for n in stages}
+    from lvmdo.vehicle.sequence import unit_thrust_and_mdot
+
+    for k, ph in enumerate(phases):
+        where = f"phases[{k}]"
+        if ph.name in names:
+            raise StudyError(f"{where}.name", f"duplicate phase name '{ph.name}'", "unique names")
+        names.add(ph.name)
+        if (ph.duration is None) == (ph.duration_bounds is None):
+            raise StudyError(f"{where}.duration", "give either duration or duration_bounds",
+                             "exactly one of duration, duration_bounds")
+        if ph.duration_bounds is not None:
+            lo, hi = ph.duration_bounds[0], ph.duration_bounds[-1]
+            if len(ph.duration_bounds) != 2 or not hi > lo:
+                raise StudyError(f"{where}.duration_bounds", "must be [low, high] with low < high",
+                                 "two increasing durations")
+        for table in ("burn", "jettison"):
+            for name, n in getattr(ph, table).items():
+                if name not in stages:
+                    raise StudyError(f"{where}.{table}.{name}", "is not a stage of the vehicle",
+                                     ", ".join(stages))
+                attached = stages[name].count - dropped[name]
+                if not (1 <= n <= attached):
+                    raise StudyError(f"{where}.{table}.{name}", f"{n} units but {attached} are still attached",
+                                     f"1 to {attached}")
+        duration = ph.duration if ph.duration is not None else ph.duration_bounds[-1]
+        for name, n in ph.burn.items():
+            used_prop[name] += n * unit_thrust_and_mdot(stages[name])[1] * duration
+        for name, n in ph.jettison.items():
+            dropped[name] += n
+        for name, n in ph.burn.items():
+            loaded = stages[name].count * stages[name].propellant_mass
+            if used_prop[name] > loaded * (1 + 1e-9) + 1e-6:
+                raise StudyError(f"{where}.duration",
+                                 f"stage '{name}' would burn {used_prop[name]:.1f} kg of its {loaded:.1f} kg propellant by the end of this phase",
+                                 "durations that fit the loaded propellant")
+    launch = study.launch
+    target = study.target
+    _check_target(target, launch)
+    _check_energy(study)
+
+
+def _target_radii(target):
+    """(r_p, r_a) of the target orbit if determined by the given elements, else None."""
+    if target.perigee_altitude is not None and target.apogee_altitude is not None:
+        return R_EQUATOR + target.perigee_altitude, R_EQUATOR + target.apogee_altitude
+    if target.a is not None and target.e is not None:
+        return target.a * (1 - target.e), target.a * (1 + target.e)
+    return None
+
+
+def _check_target(target, launch) -> None:
+    if target.inc is not None and target.inc + target.inc_tolerance < abs(launch.latitude) - 1e-9:
+        raise StudyError("target.inc", f"{math.degrees(target.inc):g} deg is below the launch latitude "
+                         f"{math.degrees(abs(launch.latitude)):g} deg: not reachable by a direct ascent (Eq A.5)",
+                         f">= {math.degrees(abs(launch.latitude)):g} deg")
+    if (target.perigee_altitude is None) != (target.apogee_altitude is None):
+        raise StudyError("target.apogee_altitude", "perigee and apogee altitudes go together",
+                         "both perigee_altitude and apogee_altitude, or neither")
+    if target.perigee_altitude is not None and target.perigee_altitude > target.apogee_altitude:
+        raise StudyError("target.perigee_altitude", "is above the apogee altitude", f"<= {target.apogee_altitude:g} m")
+    has_shape = _target_radii(target) is not None or target.a is not None
+    if not has_shape:
+        raise StudyError("target", "the orbit size is not fixed", "a (and e), or perigee_altitude and apogee_altitude")
+    radii = _target_radii(target)
+    if radii is not None and radii[0] <= R_EQUATOR:
+        raise StudyError("target.e" if target.e is not None else "target.perigee_altitude",
+                         f"perigee radius {radii[0]:.0f} m is inside the Earth", f"perigee radius > {R_EQUATOR:.0f} m")
+
+
+def _check_energy(study) -> None:
+    """Reject targets whose energy no trajectory of this vehicle can reach.
+
+    Bound: for a flight that stays above the launch radius r0, speed obeys v <= sqrt(2(E + mu/r0)),
+    so dE = v dv <= sqrt(2(E + mu/r0)) dv and integrating gives E_f <= (v0 + ΔV_ideal)²/2 - mu/r0,
+    with ΔV_ideal = Σ Isp g0 ln(m_start/m_end) over the phases at their longest durations.
+    """
+    from lvmdo.vehicle.sequence import flight_plan
+
+    plan = flight_plan(study.vehicle, study.phases)
+    dv_ideal = 0.0
+    for ph, (m0, m1) in zip(plan.phases, plan.mass_bounds()):
+        if m1 <= 0:
+            raise StudyError(f"phases.{ph.name}", f"the vehicle mass would reach {m1:.1f} kg", "> 0 kg")
+        if ph.mdot > 0:
+            dv_ideal += ph.isp * G0 * math.log(m0 / m1)
+    t = study.target
+    a = t.a if t.a is not None else R_EQUATOR + 0.5 * (t.perigee_altitude + t.apogee_altitude)
+    energy_target = -MU_EARTH / (2 * a)
+    r0 = R_EQUATOR + study.launch.altitude
+    v0 = OMEGA_EARTH * r0 * math.cos(study.launch.latitude)
+    energy_max = 0.5 * (v0 + dv_ideal) ** 2 - MU_EARTH / r0
+    if energy_target > energy_max:
+        need = math.sqrt(2 * (energy_target + MU_EARTH / r0)) - v0
+        raise StudyError("target.a" if t.a is not None else "target.apogee_altitude",
+                         f"orbit energy unreachable: needs at least {need:.0f} m/s ideal ΔV, the vehicle gives {dv_ideal:.0f} m/s",
+                         f"an orbit with energy <= {energy_max:.4g} J/kg")

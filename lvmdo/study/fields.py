@@ -1,0 +1,60 @@
+"""Building blocks of the study schema: quantities with units, and a strict base model.
+
+``Quantity("kg", gt=0)`` is a float field that accepts ``12.5`` (SI) or ``[12.5, "t"]`` and
+stores kilograms; ``QuantityList("s", gt=0)`` is the list form (``[[270, 305], "s"]``).
+The unit and range live in the field metadata so that errors can name them.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Annotated, Any
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+
+from lvmdo.units import to_si
+
+
+@dataclass(frozen=True)
+class SIUnit:
+    """Marker in field metadata: the SI unit the field is stored in."""
+
+    unit: str | None
+
+    def __call__(self, value):  # used as the BeforeValidator function
+        return to_si(value, self.unit)
+
+
+def _scalar_converter(unit):
+    marker = SIUnit(unit)
+
+    def convert(value):
+        out = marker(value)
+        if isinstance(out, list):
+            raise ValueError("expected a single number, got a list")
+        return out
+
+    return marker, convert
+
+
+def Quantity(unit: str | None, **constraints) -> Any:
+    """A scalar float in ``unit`` (None: dimensionless) with pydantic range ``constraints``."""
+    marker, convert = _scalar_converter(unit)
+    return Annotated[float, BeforeValidator(convert), marker, Field(**constraints)]
+
+
+def QuantityList(unit: str | None, min_length: int = 1, **item_constraints) -> Any:
+    """A list of floats in ``unit`` with per-item range constraints."""
+    marker = SIUnit(unit)
+
+    def convert(value):
+        out = marker(value)
+        return out if isinstance(out, list) else [out]
+
+    item = Annotated[float, Field(**item_constraints)]
+    return Annotated[list[item], BeforeValidator(convert), marker, Field(min_length=min_length)]
+
+
+class StrictModel(BaseModel):
+    """Base of every study-file table: unknown keys are errors, values validated on assignment."""
+
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=False)

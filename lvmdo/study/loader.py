@@ -1,0 +1,104 @@
+"""Load a study file: TOML → overrides (``--set a.b=v``) → pydantic validation → checks."""
+from __future__ import annotations
+
+import copy
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+from pydantic import ValidationError
+
+from lvmdo.errors import StudyError
+from lvmdo.study.errors import study_error_from_validation
+from lvmdo.study.schema import Study
+
+#: The study that ``lvmdo run`` solves when no file is given (shipped inside the package).
+DEFAULT_STUDY = "default.toml"
+
+
+def default_study_path() -> Path:
+    return Path(str(resources.files("lvmdo") / "data" / DEFAULT_STUDY))
+
+
+def parse_override(text: str) -> tuple[list[str], object]:
+    """``"staging.payload_mass=[2,\\"t\\"]"`` → (["staging", "payload_mass"], [2, "t"]).
+
+    The value is read as a TOML value; if that fails it is taken as a plain string.
+    """
+    if "=" not in text:
+        raise StudyError("--set", f"'{text}' is not key=value", "dotted.key=value")
+    key, raw = text.split("=", 1)
+    key = key.strip()
+    if not key or any(not part for part in key.split(".")):
+        raise StudyError("--set", f"'{text}' has an empty key", "dotted.key=value")
+    try:
+        value = tomllib.loads(f"v = {raw.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw.strip()
+    return key.split("."), value
+
+
+def apply_overrides(data: dict, overrides: list[str]) -> dict:
+    """A copy of ``data`` with each ``key=value`` override set (lists indexed as ``phases.1.name``)."""
+    data = copy.deepcopy(data)
+    for text in overrides:
+        path, value = parse_override(text)
+        node = data
+        for i, part in enumerate(path[:-1]):
+            nxt_key = int(part) if isinstance(node, list) and part.isdigit() else part
+            try:
+                node = node[nxt_key]
+            except (KeyError, IndexError, TypeError):
+                if isinstance(node, dict):
+                    node[part] = {}
+                    node = node[part]
+                else:
+                    raise StudyError(".".join(path[: i + 1]), "no such entry to override") from None
+        last = path[-1]
+        if isinstance(node, list):
+            if not last.isdigit() or int(last) >= len(node):
+                raise StudyError(".".join(path), "no such list item to override")
+            node[int(last)] = value
+        elif isinstance(node, dict):
+            node[last] = value
+        else:
+            raise StudyError(".".join(path), "cannot override inside a value")
+    return data
+
+
+def validate_study(data: dict) -> Study:
+    """Validate a study dict (already parsed); raises StudyError without file name."""
+    from lvmdo.study.checks import check_study
+
+    if not isinstance(data, dict):
+        raise StudyError("", "a study must be a TOML table")
+    try:
+        study = Study.model_validate(data)
+    except ValidationError as exc:
+        raise study_error_from_validation(exc, Study) from None
+    check_study(study)
+    return study
+
+
+def read_study_dict(path: str | Path) -> dict:
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise StudyError("", "file not found", file=str(path)) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise StudyError("", f"cannot read file ({exc.__class__.__name__})", file=str(path)) from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise StudyError("", f"invalid TOML: {exc}", file=str(path)) from None
+
+
+def load_study(path: str | Path | None = None, overrides: list[str] | None = None) -> Study:
+    """Read, override and validate a study file; every error is a one-line StudyError."""
+    path = Path(path) if path is not None else default_study_path()
+    data = read_study_dict(path)
+    try:
+        return validate_study(apply_overrides(data, overrides or []))
+    except StudyError as exc:
+        raise exc.with_file(str(path)) from None

@@ -1,0 +1,160 @@
+"""The study file schema (TOML), validated by pydantic.
+
+Every quantity is stored in SI (angles in rad); in the file a value is a bare SI number or a
+``[value, "unit"]`` pair. Unknown keys are errors. Cross-field rules (timeline, stage names,
+infeasible ΔV, ...) live in :mod:`lvmdo.study.checks`, which raises errors naming the field.
+"""
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from lvmdo.study.fields import Quantity, QuantityList, StrictModel
+
+StudyKind = Literal["staging", "trajectory"]
+
+
+class StudyMeta(StrictModel):
+    name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$", description="study name, used for reports/<name>/")
+    kind: StudyKind = Field(description="which pipeline runs the study")
+    description: str = ""
+
+
+# --------------------------------------------------------------------------- staging (Ch. 3)
+class MissionBudget(StrictModel):
+    """Inputs of the ΔV_mission budget (thesis Sec 3.1.4, App C.2)."""
+
+    injection_altitude: Quantity("m", ge=0)
+    perigee_altitude: Quantity("m", ge=0)
+    apogee_altitude: Quantity("m", ge=0)
+    inclination: Quantity("rad", ge=0, le=3.141592653589793)
+    launch_latitude: Quantity("rad", ge=-1.5707963267948966, le=1.5707963267948966)
+    thrust_to_weight: Quantity(None, gt=1.0, description="lift-off T/W for the loss fits of App C.2")
+    initial_altitude: Quantity("m", ge=0) = 0.0
+    initial_speed: Quantity("m/s", ge=0) = 0.0
+    steering_loss: Quantity("m/s", ge=0) = 100.0
+    margin: Quantity("m/s", ge=0) = 100.0
+
+
+class ParallelSpec(StrictModel):
+    """Conversion of the serial optimum to boosters + core (thesis Sec 3.1.2.2, Table 3.3)."""
+
+    booster_propellant_mass: Quantity("kg", gt=0)
+    core_propellant_mass: Quantity("kg", gt=0, description="core stage propellant burnt while boosters fire")
+    booster_isp: Quantity("s", gt=0)
+    core_isp: Quantity("s", gt=0)
+    booster_structural_ratio: Quantity(None, gt=0, lt=1)
+
+
+class SweepSpec(StrictModel):
+    """GLOM sweeps as thesis Figs 3.6–3.8."""
+
+    max_stages: int = Field(6, ge=1, le=10)
+    delta_v_range: QuantityList("m/s", min_length=2, gt=0) | None = None
+    payload_range: QuantityList("kg", min_length=2, gt=0) | None = None
+    points: int = Field(25, ge=2, le=1000)
+
+
+class StagingSpec(StrictModel):
+    payload_mass: Quantity("kg", gt=0)
+    isp: QuantityList("s", gt=0)
+    structural_ratio: QuantityList(None, gt=0, lt=1)
+    delta_v: Quantity("m/s", gt=0) | None = None
+    mission: MissionBudget | None = None
+    parallel: ParallelSpec | None = None
+    sweeps: SweepSpec | None = None
+
+
+# --------------------------------------------------------------------------- trajectory (Ch. 4)
+class StageSpec(StrictModel):
+    """A stage or a set of identical units (boosters), thesis Table 4.2."""
+
+    name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_]+$")
+    count: int = Field(1, ge=1, le=32, description="identical units (e.g. 9 strap-on boosters)")
+    propellant_mass: Quantity("kg", ge=0)
+    structural_mass: Quantity("kg", ge=0)
+    isp: Quantity("s", gt=0, description="vacuum specific impulse")
+    thrust: Quantity("N", gt=0, description="vacuum thrust of one unit") | None = None
+    burn_time: Quantity("s", gt=0, description="nominal burn time; with no thrust, mdot = m_p / t_b (Eq 4.42)") | None = None
+    exit_area: Quantity("m**2", ge=0) = 0.0
+
+
+class VehicleSpec(StrictModel):
+    payload_mass: Quantity("kg", gt=0)
+    stages: list[StageSpec] = Field(min_length=1)
+
+
+class AeroSpec(StrictModel):
+    cd: Quantity(None, ge=0, le=5) = 0.5
+    reference_area: Quantity("m**2", gt=0) | None = None
+    diameter: Quantity("m", gt=0) | None = None
+
+
+class EnvironmentSpec(StrictModel):
+    atmosphere: Literal["exponential", "us76"] = "exponential"
+    gravity: Literal["spherical", "j2"] = "spherical"
+    rho0: Quantity("kg/m**3", gt=0) = 1.225
+    scale_height: Quantity("m", gt=0) = 7200.0
+
+
+class LaunchSpec(StrictModel):
+    latitude: Quantity("rad", ge=-1.5707963267948966, le=1.5707963267948966)
+    longitude: Quantity("rad", ge=-6.283185307179586, le=6.283185307179586) = 0.0
+    altitude: Quantity("m", ge=-500, le=50000) = 0.0
+    site_definition: Literal["geocentric_sphere", "geodetic_oblate"] = "geocentric_sphere"
+
+
+class PhaseSpec(StrictModel):
+    name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_]+$")
+    burn: dict[str, int] = Field(default_factory=dict, description="stage name -> number of units burning (empty: coast)")
+    duration: Quantity("s", gt=0) | None = None
+    duration_bounds: QuantityList("s", min_length=2, ge=0) | None = None
+    jettison: dict[str, int] = Field(default_factory=dict, description="stage name -> units whose dry mass drops at phase end")
+    aero: bool = True
+    segments: int = Field(10, ge=2, le=200)
+    order: int = Field(3, ge=2, le=12)
+
+
+class TargetSpec(StrictModel):
+    """Terminal orbit: any subset of elements (Eqs 4.61–4.66); tolerances make them ranges."""
+
+    a: Quantity("m", gt=0) | None = None
+    e: Quantity(None, ge=0, lt=1) | None = None
+    inc: Quantity("rad", ge=0, le=3.141592653589793) | None = None
+    raan: Quantity("rad", ge=-6.283185307179586, le=6.283185307179586) | None = None
+    argp: Quantity("rad", ge=-6.283185307179586, le=6.283185307179586) | None = None
+    perigee_altitude: Quantity("m", gt=0) | None = None
+    apogee_altitude: Quantity("m", gt=0) | None = None
+    altitude_tolerance: Quantity("m", ge=0) = 0.0
+    inc_tolerance: Quantity("rad", ge=0) = 0.0
+
+
+class ObjectiveSpec(StrictModel):
+    kind: Literal["max_final_mass"] = "max_final_mass"
+
+
+class DriverSpec(StrictModel):
+    name: str = "ipopt"
+    tol: Quantity(None, gt=0, lt=1) = 1e-6
+    max_iter: int = Field(500, ge=1, le=100000)
+    print_level: int = Field(0, ge=0, le=12)
+    settings: dict[str, float | int | str | bool] = Field(default_factory=dict, description="extra optimizer options")
+
+
+class GuessSpec(StrictModel):
+    kind: Literal["guided_ascent", "linear", "thesis_constant"] = "guided_ascent"
+
+
+class Study(StrictModel):
+    study: StudyMeta
+    staging: StagingSpec | None = None
+    vehicle: VehicleSpec | None = None
+    aero: AeroSpec = Field(default_factory=AeroSpec)
+    environment: EnvironmentSpec = Field(default_factory=EnvironmentSpec)
+    launch: LaunchSpec | None = None
+    phases: list[PhaseSpec] | None = None
+    target: TargetSpec | None = None
+    objective: ObjectiveSpec = Field(default_factory=ObjectiveSpec)
+    driver: DriverSpec = Field(default_factory=DriverSpec)
+    guess: GuessSpec = Field(default_factory=GuessSpec)
