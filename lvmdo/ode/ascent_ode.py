@@ -1,0 +1,77 @@
+"""3-DOF point-mass ascent ODE in ECI Cartesian coordinates (thesis Sec. 4.1.1).
+
+States r, v, m with rates v (Eq. 4.1), v_dot (Eq. 4.2) and m_dot (Eq. 4.9);
+control u (thrust direction, |u| = 1 by the path constraint on u_norm, Eq. 4.36).
+"""
+import numpy as np
+import openmdao.api as om
+
+from lvmdo.aero.drag import DragComp
+from lvmdo.aero.dynamic_pressure import DynamicPressureComp
+from lvmdo.aero.flight_conditions import FlightConditionsComp
+from lvmdo.atmosphere.exponential import ExponentialAtmosphereComp
+from lvmdo.constants import EXP_SCALE_HEIGHT, OMEGA_EARTH, R_EQUATOR, RHO0_SEA_LEVEL
+from lvmdo.ode.angle_of_attack import AngleOfAttackComp
+from lvmdo.ode.axial_accel import AxialAccelComp
+from lvmdo.ode.control_norm import ControlNormComp
+from lvmdo.ode.earth_relative import EarthRelativeComp
+from lvmdo.ode.eom import EOMComp
+from lvmdo.ode.gravity import GravityComp
+from lvmdo.propulsion.thrust import PropulsionComp
+
+ATMOSPHERE_OUTPUTS = ['rho', 'p', 'T', 'sos']
+
+
+class AscentODE(om.Group):
+    """Ascent dynamics for Dymos; every variable is promoted to the group level."""
+
+    def initialize(self):
+        self.options.declare('num_nodes', types=int)
+        self.options.declare('atmosphere', default='exponential', values=('exponential', 'us76'))
+        self.options.declare('gravity', default='spherical', values=('spherical', 'j2'))
+        self.options.declare('aero', default=True, types=bool,
+                             desc='include drag; if False cd/s_ref/drag/drag_mag do not exist')
+        self.options.declare('thrust_model', default='vacuum_fixed',
+                             values=('vacuum_fixed', 'pressure_corrected'))
+        self.options.declare('earth_radius', default=R_EQUATOR, types=float, desc='m')
+        self.options.declare('omega_earth', default=OMEGA_EARTH, types=float, desc='rad/s')
+        self.options.declare('exp_rho0', default=RHO0_SEA_LEVEL, types=float, desc='kg/m**3')
+        self.options.declare('exp_scale_height', default=EXP_SCALE_HEIGHT, types=float, desc='m')
+
+    def setup(self):
+        nn = self.options['num_nodes']
+        aero = self.options['aero']
+
+        self.add_subsystem('earth_relative',
+                           EarthRelativeComp(num_nodes=nn,
+                                             earth_radius=self.options['earth_radius'],
+                                             omega_earth=self.options['omega_earth']),
+                           promotes=['*'])
+        self.add_subsystem('gravity', GravityComp(num_nodes=nn, gravity=self.options['gravity'],
+                                                  r_equator=self.options['earth_radius']),
+                           promotes=['*'])
+        self.add_subsystem('atmosphere', self._make_atmosphere(nn),
+                           promotes_inputs=['h'], promotes_outputs=ATMOSPHERE_OUTPUTS)
+        self.add_subsystem('dynamic_pressure', DynamicPressureComp(num_nodes=nn), promotes=['*'])
+        if aero:
+            self.add_subsystem('drag', DragComp(num_nodes=nn), promotes=['*'])
+        self.add_subsystem('propulsion',
+                           PropulsionComp(num_nodes=nn, thrust_model=self.options['thrust_model']),
+                           promotes=['*'])
+        self.add_subsystem('eom', EOMComp(num_nodes=nn, include_drag=aero), promotes=['*'])
+        self.add_subsystem('axial_accel', AxialAccelComp(num_nodes=nn, include_drag=aero),
+                           promotes=['*'])
+        self.add_subsystem('flight_conditions', FlightConditionsComp(num_nodes=nn), promotes=['*'])
+        self.add_subsystem('angle_of_attack', AngleOfAttackComp(num_nodes=nn), promotes=['*'])
+        self.add_subsystem('control_norm', ControlNormComp(num_nodes=nn), promotes=['*'])
+
+        self.set_input_defaults('r', val=np.tile([R_EQUATOR, 0.0, 0.0], (nn, 1)), units='m')
+        self.set_input_defaults('u', val=np.tile([1.0, 0.0, 0.0], (nn, 1)), units=None)
+        self.set_input_defaults('m', val=np.ones(nn), units='kg')
+
+    def _make_atmosphere(self, nn):
+        if self.options['atmosphere'] == 'us76':
+            from lvmdo.atmosphere.us76 import US76AtmosphereComp  # lazy: other engineer's module
+            return US76AtmosphereComp(num_nodes=nn)
+        return ExponentialAtmosphereComp(num_nodes=nn, rho0=self.options['exp_rho0'],
+                                         scale_height=self.options['exp_scale_height'])
