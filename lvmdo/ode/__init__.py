@@ -1,11 +1,24 @@
-"""Ascent ODE (3-DOF, ECI Cartesian) and its components."""
-from lvmdo.ode.angle_of_attack import AngleOfAttackComp
-from lvmdo.ode.ascent_ode import AscentODE
-from lvmdo.ode.axial_accel import AxialAccelComp
-from lvmdo.ode.control_norm import ControlNormComp
-from lvmdo.ode.earth_relative import EarthRelativeComp
-from lvmdo.ode.eom import EOMComp
-from lvmdo.ode.gravity import GravityComp
+"""Ascent ODE (3-DOF, ECI Cartesian) and its components.
 
-__all__ = ['AscentODE', 'AngleOfAttackComp', 'AxialAccelComp', 'ControlNormComp',
-           'EarthRelativeComp', 'EOMComp', 'GravityComp']
+Names are resolved lazily (PEP 562) so that lvmdo.aero / lvmdo.propulsion can import
+lvmdo.ode._sparsity without a circular import through AscentODE.
+"""
+import importlib
+
+_EXPORTS = {
+    'AscentODE': 'lvmdo.ode.ascent_ode',
+    'AngleOfAttackComp': 'lvmdo.ode.angle_of_attack',
+    'AxialAccelComp': 'lvmdo.ode.axial_accel',
+    'ControlNormComp': 'lvmdo.ode.control_norm',
+    'EarthRelativeComp': 'lvmdo.ode.earth_relative',
+    'EOMComp': 'lvmdo.ode.eom',
+    'GravityComp': 'lvmdo.ode.gravity',
+}
+
+__all__ = list(_EXPORTS)
+
+
+def __getattr__(name):
+    if name in _EXPORTS:
+        return getattr(importlib.import_module(_EXPORTS[name]), name)
+    raise AttributeError(f"module 'lvmdo.ode' has no attribute {name!r}")
