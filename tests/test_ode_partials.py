@@ -65,9 +65,9 @@ def _run(comp, nn=NN, inputs=None):
     prob.model.add_subsystem('comp', comp, promotes=['*'])
     prob.setup(force_alloc_complex=True)
     vals = _random_inputs(nn) if inputs is None else inputs
-    meta = prob.model.get_io_metadata(iotypes='input', metadata_keys=['prom_name'])
-    for info in meta.values():
-        prob.set_val(info['prom_name'], vals[info['prom_name']])
+    for path in prob.model.comp.get_io_metadata(iotypes='input'):
+        name = path.rsplit('.', 1)[-1]  # promoted with '*': variable name
+        prob.set_val(name, vals[name])
     prob.run_model()
     return prob
 
