@@ -1,0 +1,471 @@
+"""An OpenMDAO driver that solves with IPOPT through cyipopt's low-level ``cyipopt.Problem``.
+
+All vectors handed to IPOPT are in driver-scaled space (ref/ref0/scaler/adder), like
+pyOptSparseDriver. The constraint Jacobian structure is the total coloring's nonzero
+pattern (``declare_coloring`` / ``use_fixed_coloring``); linear constraints
+(``linear=True``) get their Jacobian computed once.
+"""
+import time
+
+import numpy as np
+import cyipopt
+from openmdao.core.analysis_error import AnalysisError
+from openmdao.core.driver import Driver, RecordingDebugging
+from openmdao.utils.om_warnings import issue_warning, DriverWarning
+from openmdao.vectors.optimizer_vector import OptimizerVector
+
+from lvmdo.drivers._layout import IPOPT_INF, LinearBlock, SparseTotals, ipopt_bounds, voi_size
+from lvmdo.drivers.result import (INTERRUPTED, IpoptResult, classify_status, ipopt_code_name)
+
+#: IPOPT options the driver sets unless the user overrides them (opt_settings wins).
+#: 'm-ampl' bound-multiplier initialisation only exists from Ipopt 3.14.12 on (the
+#: cyipopt-wheels build is 3.14.11, whose choices are constant/mu-based).
+DYMOS_DEFAULTS = {
+    'mu_strategy': 'adaptive',
+    'nlp_scaling_method': 'gradient-based',
+    'bound_mult_init_method': 'm-ampl' if tuple(cyipopt.IPOPT_VERSION) >= (3, 14, 12)
+                              else 'mu-based',
+}
+
+
+class IpoptDriver(Driver):
+    """Gradient-based optimization of an OpenMDAO problem with IPOPT (cyipopt).
+
+    Any IPOPT option can be given through the ``opt_settings`` dict attribute; it overrides
+    both the declared options and :data:`DYMOS_DEFAULTS`. Results are in ``self.result``
+    (an :class:`~lvmdo.drivers.result.IpoptResult`).
+    """
+
+    _inf_bound = IPOPT_INF
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        s = self.supports
+        s['optimization'] = True
+        s['inequality_constraints'] = True
+        s['equality_constraints'] = True
+        s['two_sided_constraints'] = True
+        s['linear_constraints'] = True
+        s['simultaneous_derivatives'] = True
+        s['total_jac_sparsity'] = True
+        s['gradients'] = True
+        s['multiple_objectives'] = False
+        s['integer_design_vars'] = False
+        s['distributed_design_vars'] = False
+        s['linear_only_designvars'] = False
+        s._read_only = True
+        self.opt_settings = {}
+        self.result = IpoptResult(self)
+        #: after a run: n, m, nnz, jac_rows, jac_cols (the structure given to IPOPT), g_names
+        self.nlp_info = {}
+        self._nlp = None
+
+    def _declare_options(self):
+        o = self.options
+        o.declare('tol', default=1e-6, types=float, lower=0.0,
+                  desc='IPOPT tol (scaled NLP error for convergence)')
+        o.declare('acceptable_tol', default=1e-4, types=float, lower=0.0,
+                  desc='IPOPT acceptable_tol')
+        o.declare('constr_viol_tol', default=None, types=float, allow_none=True,
+                  desc='IPOPT constr_viol_tol (None: IPOPT default 1e-4)')
+        o.declare('max_iter', default=500, types=int, lower=0, desc='IPOPT max_iter')
+        o.declare('max_wall_time', default=None, types=float, allow_none=True,
+                  desc='IPOPT max_wall_time in seconds (None: unlimited)')
+        o.declare('print_level', default=5, types=int, lower=0, upper=12,
+                  desc='IPOPT print_level; 0 silences IPOPT, >= 6 also prints its banner')
+        o.declare('hessian_approximation', default='limited-memory',
+                  values=['limited-memory'],
+                  desc='IPOPT hessian_approximation (no exact Hessians from OpenMDAO)')
+        o.declare('mu_strategy', default=DYMOS_DEFAULTS['mu_strategy'],
+                  values=['monotone', 'adaptive'], desc='IPOPT mu_strategy')
+        o.declare('nlp_scaling_method', default=DYMOS_DEFAULTS['nlp_scaling_method'],
+                  values=['none', 'user-scaling', 'gradient-based', 'equilibration-based'],
+                  desc='IPOPT nlp_scaling_method')
+        o.declare('bound_mult_init_method', default=DYMOS_DEFAULTS['bound_mult_init_method'],
+                  values=['constant', 'mu-based', 'm-ampl'],
+                  desc='IPOPT bound_mult_init_method')
+        o.declare('linear_solver', default=None, types=str, allow_none=True,
+                  desc='IPOPT linear_solver (None: the build default, MUMPS in the wheels)')
+        o.declare('output_file', default=None, types=str, allow_none=True,
+                  desc='IPOPT output_file (written at file_print_level = print_level)')
+        o.declare('iter_callback', default=None, allow_none=True,
+                  check_valid=_check_callable,
+                  desc='Called after each IPOPT iteration with a dict: iteration, objective, '
+                       'inf_pr, inf_du, mu, step (alpha_pr), alpha_du, ls_trials, '
+                       'restoration. Returning False stops the solve (status interrupted).')
+        o.declare('print_results', default=True, types=bool,
+                  desc='Print a one-line outcome after the solve')
+
+    def _get_name(self):
+        return 'IPOPT'
+
+    def _setup_driver(self, problem):
+        super()._setup_driver(problem)
+        if len(self._objs) != 1:
+            raise RuntimeError(f'{self.msginfo}: IpoptDriver needs exactly one objective, '
+                               f'got {len(self._objs)}.')
+        obj = next(iter(self._objs.values()))
+        if voi_size(obj) != 1:
+            raise RuntimeError(f'{self.msginfo}: the objective must be a scalar '
+                               f'(size {voi_size(obj)}).')
+
+    # ------------------------------------------------------------------ run
+    def run(self):
+        """Solve with IPOPT. Returns the OpenMDAO failure flag (True if not successful)."""
+        self.result.reset()
+        prob = self._problem()
+        model = prob.model
+        self.iter_count = 0
+        self._total_jac = None
+        self._total_jac_linear = None
+        self._check_for_missing_objective()
+        self._check_for_invalid_desvar_values()
+
+        with RecordingDebugging(self._get_name(), self.iter_count, self):
+            with model._relevance.nonlinear_active('iter'):
+                self._run_solve_nonlinear()
+            self.iter_count += 1
+
+        self._drop_constraints_without_dvs()
+        coloring = prob.get_total_coloring(self._coloring_info, run_model=False)
+        if coloring is None:
+            coloring = self._coloring_info.coloring
+        self._build_layout(coloring)
+
+        nlp = cyipopt.Problem(n=int(self._n), m=int(self._m), problem_obj=_Callbacks(self),
+                              lb=self._xl, ub=self._xu, cl=self._cl, cu=self._cu)
+        self._nlp = nlp
+        for key, val in self._ipopt_options().items():
+            try:
+                nlp.add_option(key, val)
+            except TypeError as exc:
+                raise ValueError(f'{self.msginfo}: IPOPT {".".join(map(str, cyipopt.IPOPT_VERSION))}'
+                                 f' rejected option {key}={val!r} (see the message IPOPT '
+                                 'printed above).') from exc
+
+        x0 = self._x0.copy()
+        t0 = time.perf_counter()
+        info = None
+        try:
+            _, info = nlp.solve(x0)
+        except KeyboardInterrupt:
+            self._interrupted = True
+        finally:
+            self._wall = time.perf_counter() - t0
+            self._nlp = None
+        return self._finish(info)
+
+    def _drop_constraints_without_dvs(self):
+        """Remove constraints no design variable influences (as pyOptSparseDriver does)."""
+        no_dv = self._problem().model._relevance._no_dv_responses
+        bad = [n for n, m in self._cons.items() if m['source'] in no_dv]
+        if not bad:
+            return
+        issue_warning(f"Constraint(s) {sorted(bad)} do not depend on any design variables and "
+                      "were not added to the optimization.", category=DriverWarning)
+        for name in bad:
+            del self._cons[name]
+            del self._responses[name]
+        # the constraint vector and the cached scaled bounds were built with the old set
+        self._vectors['constraint'] = OptimizerVector.create_from_model(
+            voi_type='constraint', driver=self, driver_scaling=False)
+        self._autoscaler._scaled_bounds['constraint'] = \
+            self._autoscaler._compute_scaled_bounds('constraint')
+
+    def _build_layout(self, coloring):
+        """x, bounds, g ordering, Jacobian structure and the linear block."""
+        dvs = self._designvars
+        dv_bounds = self._autoscaler.get_bounds_scaling('design_var')
+        con_bounds = self._autoscaler.get_bounds_scaling('constraint')
+        x0 = self.get_design_var_values()
+        self._x0 = np.concatenate([np.atleast_1d(x0[n]).ravel() for n in dvs]).astype(float)
+        self._n = self._x0.size
+        lo, hi = zip(*(ipopt_bounds(dv_bounds[n].lower, dv_bounds[n].upper, voi_size(m))
+                       for n, m in dvs.items()))
+        self._xl, self._xu = np.concatenate(lo), np.concatenate(hi)
+
+        self._obj_name = next(iter(self._objs))
+        self._nl_names = [n for n in self._get_ordered_nl_responses() if n in self._cons]
+        self._lin_names = [n for n, m in self._cons.items() if m['linear']]
+        g_names = self._nl_names + self._lin_names
+        cl, cu, self._g_slices, start = [], [], {}, 0
+        for name in g_names:
+            size = voi_size(self._cons[name])
+            b = con_bounds[name]
+            if b.equals is not None:
+                lo_, hi_ = ipopt_bounds(b.equals, b.equals, size)
+            else:
+                lo_, hi_ = ipopt_bounds(b.lower, b.upper, size)
+            cl.append(lo_)
+            cu.append(hi_)
+            self._g_slices[name] = slice(start, start + size)
+            start += size
+        self._m = start
+        self._cl = np.concatenate(cl) if cl else np.zeros(0)
+        self._cu = np.concatenate(cu) if cu else np.zeros(0)
+
+        nl_metas = [self._cons[n] for n in self._nl_names]
+        if coloring is None and sum(voi_size(m) for m in nl_metas) * self._n > 100000:
+            issue_warning(f'{self.msginfo}: no total coloring; IPOPT gets a dense constraint '
+                          'Jacobian. Call driver.declare_coloring().', category=DriverWarning)
+        self._sparse = SparseTotals(self._objs[self._obj_name], nl_metas,
+                                    list(dvs.values()), coloring, driver_scaled=False)
+        self._m_nl = self._sparse.m
+        rows, cols = [self._sparse.rows], [self._sparse.cols]
+        self._lin = None
+        if self._lin_names:
+            A = self._compute_totals(of=self._lin_names, wrt=list(dvs), return_format='array')
+            vals = self.get_constraint_values(lintype='linear')
+            self._lin = LinearBlock(A, np.concatenate([vals[n] for n in self._lin_names]),
+                                    self._x0, self._m_nl)
+            rows.append(self._lin.rows + self._m_nl)
+            cols.append(self._lin.cols)
+        self._jrows = np.concatenate(rows).astype(np.int32)
+        self._jcols = np.concatenate(cols).astype(np.int32)
+        self._jvals = np.zeros(self._jrows.size)
+        if self._lin is not None:
+            self._jvals[self._sparse.nnz:] = self._lin.vals
+        self.nlp_info = dict(n=self._n, m=self._m, nnz=int(self._jrows.size),
+                             jac_rows=self._jrows.copy(), jac_cols=self._jcols.copy(),
+                             g_names=list(g_names), g_slices=dict(self._g_slices),
+                             colored=coloring is not None)
+
+        # evaluation caches and bookkeeping
+        self._x_eval = None      # x at which the model was last run
+        self._eval_ok = False
+        self._f = 0.0
+        self._g = np.zeros(self._m)
+        self._x_lin = None       # x at which grad/jac were last computed
+        self._grad = np.zeros(self._n)
+        self._interrupted = False
+        self._user_stop = False
+        self._ipopt_iter = 0
+        self._last_x = self._x0.copy()
+        self._last_mult_g = np.zeros(self._m)
+        self._timing = {'model_s': 0.0, 'model_n': 0, 'totals_s': 0.0, 'totals_n': 0,
+                        'extract_s': 0.0, 'extract_n': 0}
+
+    def _ipopt_options(self):
+        o = self.options
+        opts = {'tol': o['tol'], 'acceptable_tol': o['acceptable_tol'],
+                'max_iter': o['max_iter'], 'print_level': o['print_level'],
+                'hessian_approximation': o['hessian_approximation'],
+                'mu_strategy': o['mu_strategy'], 'nlp_scaling_method': o['nlp_scaling_method'],
+                'bound_mult_init_method': o['bound_mult_init_method'],
+                'nlp_lower_bound_inf': -1e19, 'nlp_upper_bound_inf': 1e19,
+                'sb': 'no' if o['print_level'] >= 6 else 'yes'}
+        for key in ('constr_viol_tol', 'max_wall_time', 'linear_solver', 'output_file'):
+            if o[key] is not None:
+                opts[key] = o[key]
+        if o['output_file'] is not None:
+            opts['file_print_level'] = max(o['print_level'], 5)
+        opts.update(self.opt_settings)
+        return {k: _ipopt_value(v) for k, v in opts.items()}
+
+    # ------------------------------------------------------------ evaluation
+    def _evaluate(self, x):
+        """Run the model at driver-scaled x unless it was the last point run."""
+        if self._x_eval is not None and np.array_equal(x, self._x_eval):
+            return self._eval_ok
+        model = self._problem().model
+        t0 = time.perf_counter()
+        self._vectors['design_var'].set_data(x, driver_scaling=True)
+        self._set_design_vars(driver_scaling=True)
+        ok = True
+        with RecordingDebugging(self._get_name(), self.iter_count, self):
+            self.iter_count += 1
+            try:
+                with model._relevance.nonlinear_active('iter'):
+                    self._run_solve_nonlinear()
+            except AnalysisError:
+                model._clear_iprint()
+                ok = False
+        self._x_eval = x.copy()
+        self._x_lin = None
+        self._eval_ok = ok
+        if ok:
+            self._f = float(self.get_objective_values()[self._obj_name][0])
+            if self._nl_names:
+                cons = self.get_constraint_values(lintype='nonlinear')
+                for name in self._nl_names:
+                    self._g[self._g_slices[name]] = cons[name]
+            if self._lin is not None:
+                self._g[self._m_nl:] = self._lin.values(x)
+            ok = bool(np.isfinite(self._f) and np.all(np.isfinite(self._g)))
+            self._eval_ok = ok
+        self._timing['model_s'] += time.perf_counter() - t0
+        self._timing['model_n'] += 1
+        return ok
+
+    def _linearize(self, x):
+        """Objective gradient and constraint Jacobian values at x (cached)."""
+        if self._x_lin is not None and np.array_equal(x, self._x_lin):
+            return True
+        if not self._evaluate(x):
+            return False
+        t0 = time.perf_counter()
+        try:
+            totals = self._compute_totals(of=[self._obj_name] + self._nl_names,
+                                          wrt=list(self._designvars), return_format='array',
+                                          driver_scaling=False)
+        except AnalysisError:
+            self._problem().model._clear_iprint()
+            return False
+        t1 = time.perf_counter()
+        grad, jac = self._sparse.extract(totals)
+        self._grad[:] = grad
+        self._jvals[:self._sparse.nnz] = jac
+        t2 = time.perf_counter()
+        tm = self._timing
+        tm['totals_s'] += t1 - t0
+        tm['extract_s'] += t2 - t1
+        tm['totals_n'] += 1
+        tm['extract_n'] += 1
+        self._x_lin = x.copy()
+        return bool(np.all(np.isfinite(self._grad)) and np.all(np.isfinite(self._jvals)))
+
+    # ----------------------------------------------------------------- finish
+    def _finish(self, info):
+        """Put the final point in the model (recorded) and fill self.result."""
+        res = self.result
+        if info is not None:
+            x, code = np.asarray(info['x'], dtype=float), int(info['status'])
+            message = info['status_msg']
+            message = message.decode() if isinstance(message, bytes) else str(message)
+            mult_g = np.asarray(info['mult_g'], dtype=float)
+            if code == 5 and self._interrupted:
+                message = 'Interrupted (KeyboardInterrupt); last iterate kept. ' + message
+        else:  # KeyboardInterrupt propagated out of cyipopt
+            x, code, mult_g = self._last_x, None, self._last_mult_g
+            message = 'Interrupted (KeyboardInterrupt); last accepted iterate kept.'
+        if not (self._x_eval is not None and np.array_equal(x, self._x_eval)):
+            self._x_eval = None
+            self._evaluate(x)
+        status = INTERRUPTED if code is None else classify_status(code)
+        res.status = status
+        res.ipopt_status = code
+        res.ipopt_message = message
+        res.wall_time = self._wall
+        res.multipliers = {n: mult_g[s].copy() for n, s in self._g_slices.items()}
+        if self._eval_ok:
+            res.objective_scaled = self._f
+            res.objective = float(self.get_objective_values(driver_scaling=False)
+                                  [self._obj_name][0])
+            viol = np.maximum(np.maximum(self._cl - self._g, self._g - self._cu), 0.0)
+            res.max_constraint_violation = float(viol.max()) if viol.size else 0.0
+        tm = dict(self._timing)
+        tm['ipopt_iterations'] = self._ipopt_iter
+        res.timing = tm
+        self._ipopt_iter_final = self._ipopt_iter
+        fail = status not in ('optimal', 'acceptable')
+        if self.options['print_results'] and self._problem().comm.rank == 0:
+            print(f'IPOPT {"FAILED" if fail else "finished"}: {status} '
+                  f'({ipopt_code_name(code)}) after {self._ipopt_iter} iterations, '
+                  f'objective {res.objective:.10g}, max violation '
+                  f'{res.max_constraint_violation:.2e}, {self._wall:.3g} s')
+        return fail
+
+    def _update_result(self, result):
+        """Called by OpenMDAO after run(): the iteration count is IPOPT's, not model runs."""
+        result.iter_count = getattr(self, '_ipopt_iter_final', result.iter_count)
+
+    def get_exit_status(self):
+        """'SUCCESS' or 'FAIL' plus the IPOPT status."""
+        base = 'SUCCESS' if self.result.success else 'FAIL'
+        return f'{base} ({self.result.status})'
+
+
+class _Callbacks:
+    """The problem object cyipopt calls; forwards to the driver, handles Ctrl-C."""
+
+    def __init__(self, driver):
+        self.d = driver
+
+    def _guard(self):
+        if self.d._interrupted:
+            raise KeyboardInterrupt
+
+    def objective(self, x):
+        self._guard()
+        try:
+            ok = self.d._evaluate(x)
+        except KeyboardInterrupt:
+            self.d._interrupted = True
+            raise
+        if not ok:
+            raise cyipopt.CyIpoptEvaluationError()
+        return self.d._f
+
+    def constraints(self, x):
+        self._guard()
+        try:
+            ok = self.d._evaluate(x)
+        except KeyboardInterrupt:
+            self.d._interrupted = True
+            raise
+        if not ok:
+            raise cyipopt.CyIpoptEvaluationError()
+        return self.d._g
+
+    def gradient(self, x):
+        self._guard()
+        try:
+            ok = self.d._linearize(x)
+        except KeyboardInterrupt:
+            self.d._interrupted = True
+            raise
+        if not ok:
+            raise cyipopt.CyIpoptEvaluationError()
+        return self.d._grad
+
+    def jacobian(self, x):
+        self._guard()
+        try:
+            ok = self.d._linearize(x)
+        except KeyboardInterrupt:
+            self.d._interrupted = True
+            raise
+        if not ok:
+            raise cyipopt.CyIpoptEvaluationError()
+        return self.d._jvals
+
+    def jacobianstructure(self):
+        return self.d._jrows, self.d._jcols
+
+    def intermediate(self, alg_mod, iter_count, obj_value, inf_pr, inf_du, mu, d_norm,
+                     regularization_size, alpha_du, alpha_pr, ls_trials):
+        d = self.d
+        try:
+            d._ipopt_iter = int(iter_count)
+            it = d._nlp.get_current_iterate() if d._nlp is not None else None
+            if it is not None:
+                d._last_x = np.array(it['x'], dtype=float)
+                if d._m:
+                    d._last_mult_g = np.array(it['mult_g'], dtype=float)
+            cb = d.options['iter_callback']
+            if cb is not None:
+                ret = cb({'iteration': int(iter_count), 'objective': float(obj_value),
+                          'inf_pr': float(inf_pr), 'inf_du': float(inf_du), 'mu': float(mu),
+                          'step': float(alpha_pr), 'alpha_du': float(alpha_du),
+                          'ls_trials': int(ls_trials), 'restoration': alg_mod == 1})
+                if ret is False:
+                    d._user_stop = True
+        except KeyboardInterrupt:
+            d._interrupted = True
+        return not (d._interrupted or d._user_stop)
+
+
+def _check_callable(name, value):
+    if value is not None and not callable(value):
+        raise ValueError(f"Option '{name}' must be callable or None, got {value!r}.")
+
+
+def _ipopt_value(v):
+    """Python/numpy value -> what cyipopt's add_option accepts (str, int or float)."""
+    if isinstance(v, (bool, np.bool_)):
+        return 'yes' if v else 'no'
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    if isinstance(v, (float, np.floating)):
+        return float(v)
+    return str(v)
