@@ -47,8 +47,8 @@ class AscentODE(om.Group):
                                              earth_radius=self.options['earth_radius'],
                                              omega_earth=self.options['omega_earth']),
                            promotes=['*'])
-        self.add_subsystem('gravity', GravityComp(num_nodes=nn, gravity=self.options['gravity'],
-                                                  r_equator=self.options['earth_radius']),
+        # J2 is normalised by the WGS-84 equatorial radius whatever earth_radius is used for h
+        self.add_subsystem('gravity', GravityComp(num_nodes=nn, gravity=self.options['gravity']),
                            promotes=['*'])
         self.add_subsystem('atmosphere', self._make_atmosphere(nn),
                            promotes_inputs=['h'], promotes_outputs=ATMOSPHERE_OUTPUTS)
