@@ -1,0 +1,1 @@
+"""Orbits: classical elements (:mod:`.elements`) and the OpenMDAO OrbitElementsComp."""
