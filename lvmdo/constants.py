@@ -40,3 +40,7 @@ EXP_SCALE_HEIGHT = 7200.0  # m
 #: angle between the thrust direction and the air-relative velocity is undefined
 #: (see lvmdo.ode.angle_of_attack). Affects alpha by O(eps / |v_rel|) rad.
 ALPHA_EPS_VREL = 1.0e-3  # m/s
+
+#: Effective Earth radius r0 of the US Standard Atmosphere 1976 (m), used for its
+#: geopotential altitude H = r0 Z / (r0 + Z) and gravity g = g0 (r0 / (r0 + Z))**2.
+R0_US76 = 6356766.0
