@@ -132,6 +132,7 @@ class IpoptDriver(Driver):
             coloring = self._coloring_info.coloring
         self._build_layout(coloring)
 
+        self._nl_total_jac = None
         nlp = cyipopt.Problem(n=int(self._n), m=int(self._m), problem_obj=_Callbacks(self),
                               lb=self._xl, ub=self._xu, cl=self._cl, cu=self._cu)
         self._nlp = nlp
@@ -225,7 +226,7 @@ class IpoptDriver(Driver):
         self._jvals = np.zeros(self._jrows.size)
         if self._lin is not None:
             self._jvals[self._sparse.nnz:] = self._lin.vals
-        self.nlp_info = dict(n=self._n, m=self._m, nnz=int(self._jrows.size),
+        self.nlp_info = dict(n=int(self._n), m=int(self._m), nnz=int(self._jrows.size),
                              jac_rows=self._jrows.copy(), jac_cols=self._jcols.copy(),
                              g_names=list(g_names), g_slices=dict(self._g_slices),
                              colored=coloring is not None)
@@ -236,6 +237,7 @@ class IpoptDriver(Driver):
         self._f = 0.0
         self._g = np.zeros(self._m)
         self._x_lin = None       # x at which grad/jac were last computed
+        self._nl_total_jac = None
         self._grad = np.zeros(self._n)
         self._interrupted = False
         self._user_stop = False
@@ -304,6 +306,9 @@ class IpoptDriver(Driver):
         if not self._evaluate(x):
             return False
         t0 = time.perf_counter()
+        # our totals are unscaled (scaling is applied to the nonzeros only): keep that
+        # _TotalJacInfo private so driver._compute_totals() callers still get scaled ones
+        saved, self._total_jac = self._total_jac, self._nl_total_jac
         try:
             totals = self._compute_totals(of=[self._obj_name] + self._nl_names,
                                           wrt=list(self._designvars), return_format='array',
@@ -311,6 +316,8 @@ class IpoptDriver(Driver):
         except AnalysisError:
             self._problem().model._clear_iprint()
             return False
+        finally:
+            self._nl_total_jac, self._total_jac = self._total_jac, saved
         t1 = time.perf_counter()
         grad, jac = self._sparse.extract(totals)
         self._grad[:] = grad

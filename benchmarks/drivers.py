@@ -1,0 +1,122 @@
+"""Benchmark: Dymos brachistochrone (Radau, order 3) with lvmdo's IPOPT driver vs SLSQP.
+
+Usage: python benchmarks/drivers.py [--repeats N] [--segments 20 100] [--drivers ipopt slsqp]
+Writes benchmarks/results/drivers.json. The known optimum is t_f = 1.8016 s.
+"""
+import argparse
+import os
+import sys
+import tempfile
+import time
+
+os.environ.setdefault('OPENMDAO_REPORTS', '0')
+
+import numpy as np  # noqa: E402
+import openmdao.api as om  # noqa: E402
+import dymos as dm  # noqa: E402
+from dymos.examples.brachistochrone.brachistochrone_ode import BrachistochroneODE  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from _common import peak_rss_mb, repeat, write_results  # noqa: E402
+from lvmdo.drivers import make_driver  # noqa: E402
+
+TF_KNOWN = 1.8016  # s, Dymos brachistochrone documentation
+
+
+def brachistochrone(num_segments, driver, order=3):
+    """The Dymos documentation brachistochrone (10 m x 5 m drop), set up with initial guesses."""
+    p = om.Problem(reports=None)
+    p.driver = driver
+    tx = dm.Radau(num_segments=num_segments, order=order)
+    phase = dm.Phase(ode_class=BrachistochroneODE, transcription=tx)
+    traj = p.model.add_subsystem('traj', dm.Trajectory())
+    traj.add_phase('phase0', phase)
+    phase.set_time_options(fix_initial=True, duration_bounds=(0.5, 10.0))
+    phase.add_state('x', fix_initial=True, fix_final=True)
+    phase.add_state('y', fix_initial=True, fix_final=True)
+    phase.add_state('v', fix_initial=True, fix_final=False)
+    phase.add_control('theta', continuity=True, rate_continuity=True, units='deg',
+                      lower=0.01, upper=179.9)
+    phase.add_parameter('g', units='m/s**2', val=9.80665, opt=False)
+    phase.add_objective('time', loc='final', scaler=10)
+    p.model.linear_solver = om.DirectSolver()
+    p.setup(check=False)
+    phase.set_time_val(initial=0.0, duration=2.0)
+    phase.set_state_val('x', [0.0, 10.0])
+    phase.set_state_val('y', [10.0, 5.0])
+    phase.set_state_val('v', [0.0, 9.9])
+    phase.set_control_val('theta', [5.0, 100.5])
+    phase.set_parameter_val('g', 9.80665)
+    return p, phase
+
+
+def _driver(name):
+    if name == 'ipopt':
+        return make_driver('ipopt', print_level=0, print_results=False)
+    return make_driver('slsqp', max_iter=500, print_level=0, tol=1e-6)
+
+
+def run_case(num_segments, driver_name):
+    """Set up and solve once; returns a dict of outcome numbers (setup excluded from solve_s)."""
+    p, _ = brachistochrone(num_segments, _driver(driver_name))
+    t0 = time.perf_counter()
+    res = p.run_driver()
+    solve = time.perf_counter() - t0
+    tf = float(p.get_val('traj.phase0.timeseries.time')[-1, 0])
+    out = {'solve_s': solve, 'success': bool(res.success), 'iterations': int(res.iter_count),
+           'model_evals': int(res.model_evals), 'deriv_evals': int(res.deriv_evals),
+           't_f': tf, 't_f_error': abs(tf - TF_KNOWN)}
+    if driver_name == 'ipopt':
+        d = p.driver
+        tm = res.timing
+        out.update(n=d.nlp_info['n'], m=d.nlp_info['m'], nnz=d.nlp_info['nnz'],
+                   status=res.status, ipopt_wall_s=res.wall_time,
+                   model_s=tm['model_s'], totals_s=tm['totals_s'], extract_s=tm['extract_s'],
+                   extract_calls=tm['extract_n'],
+                   extract_fraction_of_solve=tm['extract_s'] / res.wall_time,
+                   extract_fraction_of_totals=tm['extract_s'] / (tm['totals_s'] + tm['extract_s']))
+    p.cleanup()
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument('--repeats', type=int, default=3)
+    ap.add_argument('--segments', type=int, nargs='+', default=[20, 100])
+    ap.add_argument('--drivers', nargs='+', default=['ipopt', 'slsqp'])
+    args = ap.parse_args(argv)
+    cases = []
+    with tempfile.TemporaryDirectory() as tmp:  # coloring files etc. stay out of the tree
+        cwd = os.getcwd()
+        os.chdir(tmp)
+        try:
+            for nseg in args.segments:
+                for name in args.drivers:
+                    med, times, last = repeat(lambda: run_case(nseg, name), args.repeats)
+                    solve_times = [last['solve_s']]
+                    case = {'segments': nseg, 'driver': name, 'repeats': args.repeats,
+                            'wall_s_median': med, 'wall_s_all': times,
+                            'peak_rss_mb': peak_rss_mb(), **last,
+                            'solve_s_last': solve_times[0]}
+                    cases.append(case)
+                    print(f"{nseg:4d} seg {name:6s} median {med:8.2f} s  iters "
+                          f"{last['iterations']:4d}  t_f {last['t_f']:.5f}  "
+                          f"success {last['success']}  rss {case['peak_rss_mb']:.0f} MB",
+                          flush=True)
+        finally:
+            os.chdir(cwd)
+    speedups = {}
+    for nseg in args.segments:
+        by = {c['driver']: c for c in cases if c['segments'] == nseg}
+        if 'ipopt' in by and 'slsqp' in by:
+            speedups[str(nseg)] = by['slsqp']['wall_s_median'] / by['ipopt']['wall_s_median']
+    path = write_results('drivers', {'t_f_known': TF_KNOWN, 'cases': cases,
+                                     'speedup_ipopt_over_slsqp': speedups,
+                                     'note': 'wall_s includes setup; peak_rss_mb is the '
+                                             'process peak so far (monotone over cases)'})
+    print('speedup IPOPT/SLSQP:', {k: round(v, 1) for k, v in speedups.items()})
+    print('wrote', path)
+
+
+if __name__ == '__main__':
+    main()
