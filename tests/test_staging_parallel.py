@@ -15,7 +15,10 @@ import pytest
 
 from lvmdo.staging import optimal_staging
 from lvmdo.staging.parallel import convert_serial_to_parallel, evaluate_parallel, evaluate_serial
-from test_staging import printed, truncated
+try:  # printed-digit helpers shared with tests/test_staging.py (rootdir on sys.path, or tests as a package)
+    from test_staging import printed, truncated
+except ImportError:  # pragma: no cover
+    from tests.test_staging import printed, truncated
 
 G_TABLE = 9.81  # g of the printed ΔV column of Table 3.3 (see module docstring)
 ISP = [281.0, 266.0, 295.0, 460.0]
