@@ -284,9 +284,13 @@ def test_ctrl_c_stops_cleanly_and_records_last_iterate(tmp_path, where):
     assert 'Interrupted' in res.ipopt_message
     cr = om.CaseReader(str(tmp_path / 'c.sql'))
     last = cr.get_case(cr.list_cases('driver', out_stream=None)[-1])
-    # the last recorded case is the point left in the model (the last accepted iterate)
-    assert last.get_design_vars()['x'][0] == pytest.approx(p.get_val('x')[0], abs=0.0)
-    assert np.isfinite(res.objective)
+    # the model is left at the last accepted IPOPT iterate, consistently evaluated, and that
+    # point is the last recorded case
+    x, y = p.get_val('x')[0], p.get_val('y')[0]
+    assert np.allclose([x, y], p.driver._last_x, rtol=0.0, atol=0.0)
+    assert res.objective == pytest.approx((x - 3.0) ** 2 + (y + 1.0) ** 2, rel=1e-14)
+    assert last.get_design_vars()['x'][0] == pytest.approx(x, abs=0.0)
+    assert last.get_objectives()['f'][0] == pytest.approx(res.objective, rel=1e-14)
 
 
 def test_constraint_without_design_vars_is_dropped():

@@ -113,6 +113,7 @@ class IpoptDriver(Driver):
     def run(self):
         """Solve with IPOPT. Returns the OpenMDAO failure flag (True if not successful)."""
         self.result.reset()
+        self._ipopt_iter_final = 0
         prob = self._problem()
         model = prob.model
         self.iter_count = 0
@@ -271,6 +272,7 @@ class IpoptDriver(Driver):
             return self._eval_ok
         model = self._problem().model
         t0 = time.perf_counter()
+        self._x_eval = self._x_lin = None  # an interrupted run leaves the model state unknown
         self._vectors['design_var'].set_data(x, driver_scaling=True)
         self._set_design_vars(driver_scaling=True)
         ok = True
@@ -283,7 +285,6 @@ class IpoptDriver(Driver):
                 model._clear_iprint()
                 ok = False
         self._x_eval = x.copy()
-        self._x_lin = None
         self._eval_ok = ok
         if ok:
             self._f = float(self.get_objective_values()[self._obj_name][0])
@@ -345,9 +346,7 @@ class IpoptDriver(Driver):
         else:  # KeyboardInterrupt propagated out of cyipopt
             x, code, mult_g = self._last_x, None, self._last_mult_g
             message = 'Interrupted (KeyboardInterrupt); last accepted iterate kept.'
-        if not (self._x_eval is not None and np.array_equal(x, self._x_eval)):
-            self._x_eval = None
-            self._evaluate(x)
+        self._evaluate(x)  # no-op if the model is already at x
         status = INTERRUPTED if code is None else classify_status(code)
         res.status = status
         res.ipopt_status = code
