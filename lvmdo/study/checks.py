@@ -70,9 +70,20 @@ def check_trajectory(study) -> None:
     for k, s in enumerate(vehicle.stages):
         if s.name in stages:
             raise StudyError(f"vehicle.stages[{k}].name", f"duplicate stage name '{s.name}'", "unique names")
-        if s.thrust is None and s.burn_time is None:
-            raise StudyError(f"vehicle.stages[{k}].thrust", "neither thrust nor burn_time given",
-                             "thrust (N) or burn_time (s, then mdot = m_p/t_b, Eq 4.42)")
+        given = [n for n in ("isp", "thrust", "burn_time") if getattr(s, n) is not None]
+        if len(given) < 2:
+            raise StudyError(f"vehicle.stages[{k}]", f"only {', '.join(given) or 'none'} of isp, thrust, burn_time given",
+                             "any two of isp (s), thrust (N), burn_time (s; mdot = m_p/t_b, Eq 4.42)")
+        if s.burn_time is not None and s.propellant_mass <= 0:
+            raise StudyError(f"vehicle.stages[{k}].propellant_mass", "must be > 0 with a burn_time", "> 0 kg")
+        if len(given) == 3:
+            from lvmdo.vehicle.sequence import ISP_CONSISTENCY
+
+            implied = s.thrust * s.burn_time / (s.propellant_mass * G0)
+            if abs(implied - s.isp) > ISP_CONSISTENCY * s.isp:
+                raise StudyError(f"vehicle.stages[{k}].isp",
+                                 f"{s.isp:g} s disagrees with thrust and burn_time, which imply {implied:.6g} s",
+                                 f"within {ISP_CONSISTENCY:.1%} of {implied:.6g} s, or leave one of the three out")
         stages[s.name] = s
     if not phases:
         raise StudyError("phases", "no phases", "at least one [[phases]] table")

@@ -74,9 +74,10 @@ class StageSpec(StrictModel):
     count: int = Field(1, ge=1, le=32, description="identical units (e.g. 9 strap-on boosters)")
     propellant_mass: Quantity("kg", ge=0)
     structural_mass: Quantity("kg", ge=0)
-    isp: Quantity("s", gt=0, description="vacuum specific impulse")
+    # any two of isp, thrust, burn_time define the unit (Eqs 4.42–4.43); with all three, isp must agree
+    isp: Quantity("s", gt=0, description="vacuum specific impulse") | None = None
     thrust: Quantity("N", gt=0, description="vacuum thrust of one unit") | None = None
-    burn_time: Quantity("s", gt=0, description="nominal burn time; with no thrust, mdot = m_p / t_b (Eq 4.42)") | None = None
+    burn_time: Quantity("s", gt=0, description="burn time at full thrust: mdot = m_p / t_b (Eq 4.42)") | None = None
     exit_area: Quantity("m**2", ge=0) = 0.0
 
 

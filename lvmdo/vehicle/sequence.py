@@ -11,14 +11,22 @@ from dataclasses import dataclass, field
 from lvmdo.constants import G0
 
 
+#: relative disagreement allowed between a given Isp and the one implied by thrust and burn time
+ISP_CONSISTENCY = 1e-3
+
+
 def unit_thrust_and_mdot(stage) -> tuple[float, float]:
-    """Vacuum thrust and mass flow of one unit of a stage (Eqs 4.42–4.43)."""
-    if stage.thrust is not None:
+    """Vacuum thrust and mass flow of one unit from any two of thrust, Isp, burn time.
+
+    Burn time sets ṁ = m_p / t_b (Eq 4.42); then T = Isp g0 ṁ (Eq 4.43) or, with T given,
+    the Isp follows. With thrust and Isp only, ṁ = T / (Isp g0) (Eq 4.9).
+    """
+    if stage.burn_time is not None:
+        mdot = stage.propellant_mass / stage.burn_time
+        thrust = stage.thrust if stage.thrust is not None else stage.isp * G0 * mdot
+    else:
         thrust = stage.thrust
         mdot = thrust / (stage.isp * G0)
-    else:
-        mdot = stage.propellant_mass / stage.burn_time
-        thrust = stage.isp * G0 * mdot
     return thrust, mdot
 
 

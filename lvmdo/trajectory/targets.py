@@ -1,0 +1,56 @@
+"""Terminal orbit constraints (thesis Eqs 4.61–4.66, 4.101–4.102) on the final state.
+
+An orbit given by (a, e, i, Ω, ω) is constrained through those elements (well-conditioned
+when e is far from 0, as for GTO); a near-circular target given by perigee/apogee altitudes
+through r_p, r_a and the inclination, which stay smooth at e ≈ 0.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from lvmdo.constants import R_EQUATOR
+
+#: scaling of each constrained output (ref): metres by 1e6, angles by 1 rad
+_REFS = {"a": 1.0e7, "e": 1.0, "inc": 1.0, "raan": 1.0, "argp": 1.0, "r_p": 1.0e6, "r_a": 1.0e6}
+
+
+def terminal_constraints(target) -> list[dict]:
+    """A list of ``dict(name, equals | lower/upper, ref)`` for the orbit-elements outputs."""
+    out = []
+
+    def eq(name, value, tol=0.0):
+        if tol > 0:
+            out.append(dict(name=name, lower=value - tol, upper=value + tol, ref=_REFS[name]))
+        else:
+            out.append(dict(name=name, equals=value, ref=_REFS[name]))
+
+    if target.perigee_altitude is not None:
+        eq("r_p", R_EQUATOR + target.perigee_altitude, target.altitude_tolerance)
+        eq("r_a", R_EQUATOR + target.apogee_altitude, target.altitude_tolerance)
+    else:
+        if target.a is not None:
+            eq("a", target.a)
+        if target.e is not None:
+            eq("e", target.e)
+    if target.inc is not None:
+        eq("inc", target.inc, target.inc_tolerance)
+    if target.raan is not None:
+        eq("raan", _wrap(target.raan))
+    if target.argp is not None:
+        eq("argp", _wrap(target.argp))
+    return out
+
+
+def _wrap(angle: float) -> float:
+    """Angles in [0, 2π), the convention of :func:`lvmdo.orbits.elements.rv_to_elements`."""
+    return float(np.mod(angle, 2.0 * np.pi))
+
+
+def target_elements(target):
+    """(a, e, inc, raan, argp) of the target with defaults for the free ones (for guesses)."""
+    if target.perigee_altitude is not None:
+        rp, ra = R_EQUATOR + target.perigee_altitude, R_EQUATOR + target.apogee_altitude
+        a, e = 0.5 * (rp + ra), (ra - rp) / (ra + rp)
+    else:
+        a, e = target.a, target.e if target.e is not None else 0.0
+    return a, e, target.inc, target.raan, target.argp
