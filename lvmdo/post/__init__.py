@@ -1,0 +1,1 @@
+"""Post-processing: solution extraction, derived quantities, re-simulation (no plotting here)."""
