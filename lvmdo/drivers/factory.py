@@ -88,7 +88,8 @@ def make_driver(name='ipopt', *, coloring=True, **settings):
             if common in settings:
                 extra[native] = settings.pop(common)
     if 'iter_callback' in settings and canon != 'ipopt':
-        raise DriverError(f"'iter_callback' is only supported by the 'ipopt' driver, not {name!r}.")
+        raise DriverError(f"'iter_callback' is only supported by the 'ipopt' driver, "
+                          f"not {name!r}.")
     for key, val in settings.items():
         if key in driver.options:
             driver.options[key] = val

@@ -133,7 +133,6 @@ class IpoptDriver(Driver):
             coloring = self._coloring_info.coloring
         self._build_layout(coloring)
 
-        self._nl_total_jac = None
         nlp = cyipopt.Problem(n=int(self._n), m=int(self._m), problem_obj=_Callbacks(self),
                               lb=self._xl, ub=self._xu, cl=self._cl, cu=self._cu)
         self._nlp = nlp
@@ -141,9 +140,9 @@ class IpoptDriver(Driver):
             try:
                 nlp.add_option(key, val)
             except TypeError as exc:
-                raise ValueError(f'{self.msginfo}: IPOPT {".".join(map(str, cyipopt.IPOPT_VERSION))}'
-                                 f' rejected option {key}={val!r} (see the message IPOPT '
-                                 'printed above).') from exc
+                version = '.'.join(map(str, cyipopt.IPOPT_VERSION))
+                raise ValueError(f'{self.msginfo}: IPOPT {version} rejected option '
+                                 f'{key}={val!r} (see the message IPOPT printed).') from exc
 
         x0 = self._x0.copy()
         t0 = time.perf_counter()
