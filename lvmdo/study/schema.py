@@ -38,19 +38,21 @@ class MissionBudget(StrictModel):
 
 
 class ParallelSpec(StrictModel):
-    """Conversion of the serial optimum to boosters + core (thesis Sec 3.1.2.2, Table 3.3)."""
+    """Conversion of the serial optimum to boosters + core (thesis Sec 3.1.2.2, Table 3.3).
+
+    Serial stage 1 becomes the boosters, serial stage 2 the core; the designer chooses how the
+    propellant is split. Upper stages are re-optimised for the ΔV left (same ΔV_mission).
+    """
 
     booster_propellant_mass: Quantity("kg", gt=0)
-    core_propellant_mass: Quantity("kg", gt=0, description="core stage propellant burnt while boosters fire")
-    booster_isp: Quantity("s", gt=0)
-    core_isp: Quantity("s", gt=0)
-    booster_structural_ratio: Quantity(None, gt=0, lt=1)
+    core_parallel_propellant_mass: Quantity("kg", ge=0, description="core propellant burnt while the boosters fire")
+    core_remaining_propellant_mass: Quantity("kg", gt=0, description="core propellant burnt after booster separation")
 
 
 class SweepSpec(StrictModel):
     """GLOM sweeps as thesis Figs 3.6–3.8."""
 
-    max_stages: int = Field(6, ge=1, le=10)
+    max_stages: int = Field(6, ge=1, le=10, description="Fig 3.6 sweep; stages beyond those given repeat the last one")
     delta_v_range: QuantityList("m/s", min_length=2, gt=0) | None = None
     payload_range: QuantityList("kg", min_length=2, gt=0) | None = None
     points: int = Field(25, ge=2, le=1000)

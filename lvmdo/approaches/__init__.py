@@ -1,0 +1,1 @@
+"""Design approaches: each study kind's solve step (staging, trajectory, ...)."""

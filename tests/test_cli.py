@@ -1,0 +1,70 @@
+"""The CLI end to end through subprocess: exit codes, files written, nothing written on bad input."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def lvmdo(*args, cwd=None, env_extra=None):
+    env = dict(os.environ, OPENMDAO_USE_MPI="0", **(env_extra or {}))
+    return subprocess.run([sys.executable, "-m", "lvmdo", *args], cwd=cwd or ROOT, capture_output=True,
+                          text=True, env=env, timeout=600)
+
+
+def test_staging_json_prints_table_3_2(tmp_path):
+    out = tmp_path / "reports"
+    p = lvmdo("staging", "studies/table3_2_2stage_150kg.toml", "--json", "--quiet", "--out", str(out))
+    assert p.returncode == 0, p.stderr
+    s = json.loads(p.stdout)
+    # thesis Table 3.2, first column: GLOM 11508.4 kg, Lambda 3.82; 4.44, stage masses 9993; 1365 kg
+    assert round(s["glom"], 1) == 11508.4
+    assert [round(st["mass_ratio"], 2) for st in s["stages"]] == [3.82, 4.44]
+    assert [int(st["stage_mass"]) for st in s["stages"]] == [9993, 1364]  # printed 9993 (truncated), 1365 (rounded)
+    assert round(s["stages"][1]["stage_mass"]) == 1365
+    run_dir = Path(s["run_dir"])
+    assert run_dir.parent == out / "table3_2_2stage_150kg"
+    for name in ("summary.json", "staging.csv", "report.md", "plots/glom_vs_stages.png"):
+        assert (run_dir / name).is_file(), name
+    assert json.loads((run_dir / "summary.json").read_text())["glom"] == s["glom"]
+
+
+def test_second_run_does_not_overwrite(tmp_path):
+    out = tmp_path / "r"
+    a = json.loads(lvmdo("run", "studies/table3_2_3stage_150kg.toml", "--json", "--quiet", "--out", str(out)).stdout)
+    b = json.loads(lvmdo("run", "studies/table3_2_3stage_150kg.toml", "--json", "--quiet", "--out", str(out)).stdout)
+    assert a["run_dir"] != b["run_dir"]
+    assert Path(a["run_dir"]).is_dir() and Path(b["run_dir"]).is_dir()
+
+
+@pytest.mark.parametrize("override,field", [
+    ("staging.isp=[0, 305]", "staging.isp[0]"),
+    ("staging.structural_ratio=[0.15, 1.5]", "staging.structural_ratio[1]"),
+    ("staging.payload_mass=-3", "staging.payload_mass"),
+    ("staging.delta_v=20000", "staging.delta_v"),
+    ("staging.bogus=1", "staging.bogus"),
+])
+def test_bad_input_exit_2_one_line_no_output(tmp_path, override, field):
+    out = tmp_path / "reports"
+    p = lvmdo("staging", "studies/table3_2_2stage_150kg.toml", "--set", override, "--out", str(out))
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"error: studies/table3_2_2stage_150kg.toml:{field}:"), p.stderr
+    assert not out.exists()
+
+
+def test_check_command():
+    p = lvmdo("check", "studies/table3_3_gslv.toml")
+    assert p.returncode == 0 and "ok" in p.stdout
+    p = lvmdo("check", "studies/does_not_exist.toml")
+    assert p.returncode == 2 and "file not found" in p.stderr
+
+
+def test_staging_command_rejects_other_kind(tmp_path):
+    p = lvmdo("staging", "studies/delta3_gto.toml", "--out", str(tmp_path / "x"))
+    assert p.returncode == 2 and "study.kind" in p.stderr
+    assert not (tmp_path / "x").exists()
