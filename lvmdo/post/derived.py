@@ -161,10 +161,11 @@ def derive(solution, launch_longitude: float = 0.0, launch_latitude: float | Non
     launch_longitude : geographic longitude of the launch site (rad).  The project's ECI is
         launch-aligned (inertial longitude 0 at lift-off), so the thesis adds the site longitude
         to the ECEF longitudes (Sec 4.2.3): ``lon = lon_rel + launch_longitude``.
-    launch_latitude : *geodetic* latitude (rad) of the downrange reference point.  ``None``
-        (default) uses the geodetic latitude of the lift-off position itself, i.e. the
-        modelled launch point whatever the site definition (a geocentric 28.5 deg on a
-        sphere is geodetic 28.67 deg).
+    launch_latitude : *geodetic* latitude (rad) of the downrange reference point, which is
+        then (launch_latitude, launch_longitude).  ``None`` (default) uses the sub-vehicle
+        point of the first node, i.e. the modelled launch point whatever the site definition
+        (a geocentric 28.5 deg on a sphere is geodetic 28.67 deg).  App. C.3 measures from
+        the nominal site coordinates instead (pass them to reproduce that).
     mu, r_ref : gravitational parameter and reference radius for the orbit elements and
         perigee/apogee altitudes.
 
@@ -192,8 +193,10 @@ def derive(solution, launch_longitude: float = 0.0, launch_latitude: float | Non
     lat, _, alt_gd = ecef_to_geodetic(r_ecef)
     lon = wrap_pi(lon_rel + launch_longitude)
 
-    lat0 = float(lat[0]) if launch_latitude is None else float(launch_latitude)
-    lon0 = float(wrap_pi(launch_longitude))
+    if launch_latitude is None:  # the modelled lift-off point
+        lat0, lon0 = (float(lat[0]), float(lon[0])) if len(t) else (0.0, float(launch_longitude))
+    else:
+        lat0, lon0 = float(launch_latitude), float(wrap_pi(launch_longitude))
     drange = ground_distance(lat0, lon0, lat, lon)[0] if len(t) else np.empty(0)
 
     oe = rv_to_elements(r, v, mu=mu)
@@ -236,5 +239,5 @@ def derive(solution, launch_longitude: float = 0.0, launch_latitude: float | Non
 
     units = {k: u for k, (u, _) in TIMESERIES.items()}
     units.update({k: u for k, (u, _) in DERIVED_UNITS.items()})
-    launch = {"longitude": float(launch_longitude), "latitude": lat0, "t0": t0}
+    launch = {"longitude": lon0, "latitude": lat0, "t0": t0}
     return DerivedHistory(out, names, slices, units, launch)
