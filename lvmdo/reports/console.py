@@ -17,15 +17,15 @@ def progress_printer():
         if not state["header"]:
             _err.print("[bold] iter     objective      inf_pr      inf_du    step[/bold]")
             state["header"] = True
-        _err.print(f"{info.get('iter', 0):5d}  {info.get('objective', float('nan')):12.6g}  "
-                   f"{info.get('inf_pr', float('nan')):10.3e}  {info.get('inf_du', float('nan')):10.3e}  "
-                   f"{info.get('alpha_pr', float('nan')):6.3g}")
+        nan = float("nan")
+        _err.print(f"{info.get('iteration', 0):5d}  {info.get('objective', nan):12.6g}  "
+                   f"{info.get('inf_pr', nan):10.3e}  {info.get('inf_du', nan):10.3e}  {info.get('step', nan):6.3g}")
 
     return show
 
 
 def print_summary(result) -> None:
-    console = Console(file=sys.stderr, highlight=False)
+    console = Console(file=sys.stderr, highlight=False, width=max(Console(file=sys.stderr).width, 140))
     for title, columns, rows in result.data.get("tables", []):
         table = Table(title=title, title_justify="left")
         for c in columns:

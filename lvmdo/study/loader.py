@@ -13,7 +13,7 @@ from lvmdo.study.errors import study_error_from_validation
 from lvmdo.study.schema import Study
 
 #: The study that ``lvmdo run`` solves when no file is given (shipped inside the package).
-DEFAULT_STUDY = "default.toml"
+DEFAULT_STUDY = "delta3_gto.toml"
 
 
 def default_study_path() -> Path:

@@ -149,6 +149,14 @@ class GuessSpec(StrictModel):
     kind: Literal["guided_ascent", "linear", "thesis_constant"] = "guided_ascent"
 
 
+class ReferenceSpec(StrictModel):
+    """A published value to print beside lvmdo's result (thesis table, SOCS, user's manual)."""
+
+    value: float
+    source: str = Field(min_length=1)
+    unit: str = ""
+
+
 class Study(StrictModel):
     study: StudyMeta
     staging: StagingSpec | None = None
@@ -161,3 +169,4 @@ class Study(StrictModel):
     objective: ObjectiveSpec = Field(default_factory=ObjectiveSpec)
     driver: DriverSpec = Field(default_factory=DriverSpec)
     guess: GuessSpec = Field(default_factory=GuessSpec)
+    reference: dict[str, ReferenceSpec] = Field(default_factory=dict, description="summary key -> published value")

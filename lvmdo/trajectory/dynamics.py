@@ -7,6 +7,7 @@ collocation model.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,6 +19,8 @@ OMEGA_VEC = np.array([0.0, 0.0, OMEGA_EARTH])
 
 def exponential_density(rho0: float, scale_height: float):
     def density(h):
+        if np.ndim(h) == 0:
+            return rho0 * math.exp(-h / scale_height)
         return rho0 * np.exp(-np.asarray(h) / scale_height)
 
     return density
@@ -62,21 +65,24 @@ def gravity(r: np.ndarray) -> np.ndarray:
     return -MU_EARTH * r / rn**3
 
 
+def relative_velocity(r, v):
+    """v − ω×r for a single state (Eq 4.16), written out (np.cross is slow for one vector)."""
+    return np.array([v[0] + OMEGA_EARTH * r[1], v[1] - OMEGA_EARTH * r[0], v[2]])
+
+
 def state_derivative(r, v, m, u, forces: PhaseForces, density, pressure, earth_radius=R_EQUATOR):
-    """(ṙ, v̇, ṁ) for state (r, v, m) and unit thrust direction u."""
-    h = np.linalg.norm(r) - earth_radius
+    """(ṙ, v̇, ṁ) for one state (r, v, m) and unit thrust direction u (Eqs 4.1, 4.2, 4.9)."""
+    rn = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+    h = rn - earth_radius
     thrust = forces.thrust_vac
     if forces.pressure_corrected and thrust > 0:
-        thrust = max(thrust - pressure(h) * forces.exit_area, 0.0)
-    acc = gravity(r) + thrust * u / m
+        thrust = max(thrust - float(pressure(h)) * forces.exit_area, 0.0)
+    acc = (-MU_EARTH / rn**3) * r + (thrust / m) * u
     if forces.aero and forces.cd > 0:
-        v_rel = v - np.cross(OMEGA_VEC, r)
-        acc = acc - 0.5 * density(h) * forces.cd * forces.s_ref * np.linalg.norm(v_rel) * v_rel / m
+        v_rel = relative_velocity(r, v)
+        vr = math.sqrt(v_rel[0] ** 2 + v_rel[1] ** 2 + v_rel[2] ** 2)
+        acc = acc - (0.5 * float(density(h)) * forces.cd * forces.s_ref * vr / m) * v_rel
     return v, acc, -forces.mdot
-
-
-def relative_velocity(r, v):
-    return v - np.cross(OMEGA_VEC, r)
 
 
 def isp_of(forces: PhaseForces) -> float:

@@ -21,7 +21,7 @@ from lvmdo.trajectory.targets import target_elements
 
 VERTICAL_TIME = 10.0  # s of vertical rise before the kick
 KICK_TIME = 10.0  # s over which the kick is applied
-DT = 1.0  # s, RK4 step of the guess simulation
+DT = 2.0  # s, RK4 step of the guess simulation
 
 
 @dataclass
@@ -34,8 +34,12 @@ class PhaseHistory:
 
 
 def _unit(x):
-    n = np.linalg.norm(x)
+    n = math.sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2])
     return x / n if n > 0 else x
+
+
+def _cross(a, b):
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 class TargetOrbit:
@@ -65,7 +69,7 @@ class TargetOrbit:
             self.pdir = None  # free periapsis: inject at periapsis wherever the vehicle is
 
     def downrange(self, r):
-        return _unit(np.cross(self.n, r))
+        return _unit(_cross(self.n, r))
 
     def desired(self, r):
         """Target radius and velocity at the in-plane direction of r."""
@@ -197,7 +201,7 @@ def guided_ascent(study, tp) -> list[PhaseHistory]:
     s1, h1 = score(x1)
     s2, h2 = score(x2)
     best = max([(s1, x1, h1), (s2, x2, h2)], key=lambda z: z[0])
-    for _ in range(10):
+    for _ in range(8):
         if s1 > s2:
             hi, x2, s2, h2 = x2, x1, s1, h1
             x1 = hi - g * (hi - lo)

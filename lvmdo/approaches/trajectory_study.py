@@ -1,0 +1,138 @@
+"""Trajectory study (thesis Ch. 4): build → guess → solve → extract → re-simulate → summary."""
+from __future__ import annotations
+
+import os
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+import numpy as np
+
+from lvmdo.result import Result
+
+
+@contextmanager
+def openmdao_workdir(path: Path):
+    """Everything OpenMDAO/Dymos writes (coloring, reports, recorder) goes under ``path``."""
+    old = os.environ.get("OPENMDAO_WORKDIR")
+    os.environ["OPENMDAO_WORKDIR"] = str(Path(path).resolve())
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop("OPENMDAO_WORKDIR", None)
+        else:
+            os.environ["OPENMDAO_WORKDIR"] = old
+
+
+def make_study_driver(spec, progress=None):
+    from lvmdo.drivers import make_driver
+
+    settings = dict(tol=spec.tol, max_iter=spec.max_iter, print_level=spec.print_level)
+    if spec.name.lower() in ("ipopt", "cyipopt", "lvmdo:ipopt"):
+        settings["print_results"] = False
+        if progress is not None:
+            settings["iter_callback"] = progress
+    settings.update(spec.settings)
+    return make_driver(spec.name, **settings)
+
+
+def _status(driver, failed_flag) -> tuple[str, dict]:
+    res = getattr(driver, "result", None)
+    status = getattr(res, "status", None)
+    if status in ("optimal", "acceptable", "not_converged", "failed"):
+        pass
+    elif status == "interrupted":
+        status = "not_converged"
+    else:  # drivers other than IpoptDriver: success flag only
+        status = "optimal" if getattr(res, "success", not failed_flag) else "not_converged"
+    info = {
+        "iterations": int(getattr(res, "iter_count", 0) or 0),
+        "message": str(getattr(res, "ipopt_message", getattr(res, "exit_status", ""))),
+        "max_violation": float(getattr(res, "max_constraint_violation", float("nan"))),
+    }
+    return status, info
+
+
+def _nlp_size(driver) -> tuple[int, int]:
+    info = getattr(driver, "nlp_info", None)
+    if info:
+        return int(info["n"]), int(info["m"])
+    n = sum(int(np.size(v["size"])) if "size" in v else 0 for v in driver._designvars.values())
+    m = sum(int(v["size"]) for v in driver._cons.values())
+    return n, m
+
+
+def solve(study, run_dir, progress=None) -> Result:
+    from openmdao.api import SqliteRecorder
+
+    from lvmdo.orbits.elements import rv_to_elements
+    from lvmdo.post.resimulate import resimulate
+    from lvmdo.post.solution import extract_solution
+    from lvmdo.trajectory.builder import build_trajectory_problem
+    from lvmdo.trajectory.guess import apply_guess
+
+    timing = {}
+    with openmdao_workdir(run_dir):
+        t0 = time.perf_counter()
+        driver = make_study_driver(study.driver, progress)
+        driver.add_recorder(SqliteRecorder(str(Path(run_dir) / "cases.db")))
+        tp = build_trajectory_problem(study, driver=driver)
+        prob = tp.prob
+        timing["setup"] = time.perf_counter() - t0
+        t1 = time.perf_counter()
+        apply_guess(study, tp)
+        timing["guess"] = time.perf_counter() - t1
+        t2 = time.perf_counter()
+        out = prob.run_driver()
+        timing["solve"] = time.perf_counter() - t2
+        failed = not bool(getattr(out, "success", not out)) if not isinstance(out, bool) else out
+        status, info = _status(driver, failed)
+        prob.cleanup()
+    solution = extract_solution(tp)
+    t3 = time.perf_counter()
+    resim = resimulate(study, tp, solution)
+    timing["resimulation"] = time.perf_counter() - t3
+    last = solution.phases[-1]
+    el = rv_to_elements(last["r"][-1], last["v"][-1])
+    n, m = _nlp_size(driver)
+    final_mass = float(last["m"][-1])
+    summary = {
+        "status": status,
+        "objective": final_mass,
+        "objective_kind": study.objective.kind,
+        "final_mass": final_mass,
+        "payload_mass": tp.plan.payload_mass,
+        "remaining_propellant": final_mass - tp.plan.payload_mass - tp.plan.final_dry_mass,
+        "glom": tp.plan.lift_off_mass,
+        "final_time": float(last["time"][-1]),
+        "phases": [{"name": p.name, "t0": float(p["time"][0]), "tf": float(p["time"][-1]),
+                    "m0": float(p["m"][0]), "mf": float(p["m"][-1])} for p in solution.phases],
+        "orbit": {"a": float(el.a), "e": float(el.e), "i": float(np.degrees(el.inc)),
+                  "raan": float(np.degrees(el.raan)), "argp": float(np.degrees(el.argp)),
+                  "ta": float(np.degrees(el.ta))},
+        "target": _target_summary(study.target),
+        "nlp": {"driver": study.driver.name, "iterations": info["iterations"], "n_vars": n, "n_cons": m,
+                "max_violation": info["max_violation"], "message": info["message"],
+                "wall_time": timing["solve"], "timing": timing},
+        "resimulation_error": {k: v for k, v in resim.items() if k not in ("histories", "final_state")},
+        "guess": study.guess.kind,
+    }
+    if study.reference:
+        summary["reference"] = {k: {"value": r.value, "source": r.source, "unit": r.unit}
+                                for k, r in study.reference.items()}
+    return Result("trajectory", status, summary,
+                  {"solution": solution, "resimulation": resim, "problem": tp})
+
+
+def _target_summary(target) -> dict:
+    out = {}
+    for name in ("a", "e", "perigee_altitude", "apogee_altitude"):
+        v = getattr(target, name)
+        if v is not None:
+            out[name] = v
+    for name in ("inc", "raan", "argp"):
+        v = getattr(target, name)
+        if v is not None:
+            out["i" if name == "inc" else name] = float(np.degrees(v))
+    return out

@@ -1,0 +1,89 @@
+"""Re-integrate the optimal controls explicitly, phase to phase, and measure the final-orbit error.
+
+The controls of each Radau segment are the Lagrange polynomial through the segment's nodes
+(what the collocation used); the states are integrated by scipy's DOP853 from the launch
+state through every phase, with the mass drops between phases. The difference between this
+trajectory's final orbit and the collocation's tells how well the discretised solution
+satisfies the equations of motion (Eqs 4.1, 4.2, 4.9).
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.interpolate import BarycentricInterpolator
+
+from lvmdo.orbits.elements import rv_to_elements
+from lvmdo.trajectory.dynamics import PhaseForces, density_function, pressure_function, state_derivative
+
+
+def _segment_interpolants(t, u, segment_indices):
+    out = []
+    for i0, i1 in segment_indices:
+        ts, us = t[i0:i1], u[i0:i1]
+        out.append((ts[0], ts[-1], BarycentricInterpolator(ts, us, axis=0)))
+    return out
+
+
+def _control_function(segments):
+    starts = np.array([s[0] for s in segments])
+
+    def u_of(t):
+        k = int(np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(segments) - 1))
+        u = segments[k][2](t)
+        n = np.linalg.norm(u)
+        return u / n if n > 0 else u
+
+    return u_of
+
+
+def resimulate(study, tp, solution, rtol=1e-10, atol=1e-8) -> dict:
+    """Chained explicit integration of the solved controls; returns errors and the final state."""
+    from lvmdo.trajectory.builder import reference_area
+
+    density, pressure = density_function(study.environment), pressure_function(study.environment)
+    s_ref = reference_area(study.aero)
+    y = np.concatenate([tp.r0, tp.v0, [tp.plan.lift_off_mass]])
+    histories = []
+    for name, plan, spec, ph_sol in zip(tp.phase_names, tp.plan.phases, study.phases, solution.phases):
+        forces = PhaseForces(plan.thrust_vac, plan.mdot, plan.exit_area, study.aero.cd, s_ref, spec.aero,
+                             pressure_corrected=plan.exit_area > 0)
+        t = ph_sol["time"]
+        if plan.is_coast:
+            u_of = lambda tt: np.array([1.0, 0.0, 0.0])  # noqa: E731  (no thrust: direction irrelevant)
+        else:
+            seg_idx = tp.phase(name).options["transcription"].grid_data.segment_indices
+            u_of = _control_function(_segment_interpolants(t, ph_sol["u"], seg_idx))
+
+        def rhs(tt, yy):
+            rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u_of(tt), forces, density, pressure)
+            return np.concatenate([rd, vd, [md]])
+
+        sol = solve_ivp(rhs, (t[0], t[-1]), y, method="DOP853", rtol=rtol, atol=atol, dense_output=False)
+        if not sol.success:
+            return {"success": False, "message": f"phase {name}: {sol.message}"}
+        histories.append((name, sol.t, sol.y.T))
+        y = sol.y[:, -1].copy()
+        y[6] -= plan.drop_mass
+    y[6] += tp.plan.phases[-1].drop_mass  # no drop after the last phase
+    last = solution.phases[-1]
+    r_col, v_col, m_col = last["r"][-1], last["v"][-1], last["m"][-1]
+    r_sim, v_sim, m_sim = y[:3], y[3:6], y[6]
+    el_col, el_sim = rv_to_elements(r_col, v_col), rv_to_elements(r_sim, v_sim)
+    return {
+        "success": True,
+        "method": "scipy DOP853, rtol 1e-10, chained through all phases",
+        "position_error": float(np.linalg.norm(r_sim - r_col)),
+        "velocity_error": float(np.linalg.norm(v_sim - v_col)),
+        "mass_error": float(m_sim - m_col),
+        "a_error": float(el_sim.a - el_col.a),
+        "e_error": float(el_sim.e - el_col.e),
+        "inc_error_deg": float(np.degrees(el_sim.inc - el_col.inc)),
+        "raan_error_deg": float(np.degrees(_wrap_pi(el_sim.raan - el_col.raan))),
+        "argp_error_deg": float(np.degrees(_wrap_pi(el_sim.argp - el_col.argp))),
+        "final_state": {"r": r_sim.tolist(), "v": v_sim.tolist(), "m": float(m_sim)},
+        "histories": histories,
+    }
+
+
+def _wrap_pi(x):
+    return float((x + np.pi) % (2 * np.pi) - np.pi)
