@@ -1,0 +1,133 @@
+"""Trajectory report: CSV/xlsx tables, PNG plots and report.md on a small synthetic solution."""
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lvmdo.post.derived import derive
+from lvmdo.reports.tables import history_table, write_trajectory_csv, write_trajectory_xlsx
+from lvmdo.reports.trajectory_report import orbit_rows, write_report
+from lvmdo.result import Result
+
+sys.path.insert(0, str(Path(__file__).parent))
+from test_post_derived import GTO, keplerian_solution  # noqa: E402
+
+DEG = math.pi / 180.0
+STUDY = Path(__file__).resolve().parents[1] / "studies" / "delta3_gto.toml"
+
+
+def _summary(sol, status="optimal"):
+    last = sol.phases[-1]
+    return {
+        "status": status, "objective": float(last["m"][-1]), "final_mass": float(last["m"][-1]),
+        "payload_mass": sol.payload_mass, "glom": 9000.0, "final_time": float(last["time"][-1]),
+        "phases": [{"name": p.name, "t0": float(p["time"][0]), "tf": float(p["time"][-1])} for p in sol.phases],
+        "orbit": {"a": GTO["a"], "e": GTO["e"], "i": 28.5, "raan": 269.8, "argp": 130.5, "ta": 20.0},
+        "nlp": {"driver": "ipopt", "iterations": 7, "n_vars": 100, "n_cons": 80,
+                "max_violation": 1e-10, "wall_time": 0.5},
+        "resimulation_error": {"position_error": 3.5},
+        "reference": {"final_mass": {"value": 5001.0, "source": "made-up test value", "unit": "kg"}},
+    }
+
+
+@pytest.fixture(scope="module")
+def synthetic():
+    sol, _ = keplerian_solution(n=21)
+    return sol, derive(sol, -80.6 * DEG)
+
+
+def test_csv_has_units_in_headers_and_one_row_per_node(synthetic, tmp_path):
+    sol, d = synthetic
+    path = write_trajectory_csv(d, tmp_path / "trajectory.csv")
+    with path.open() as fh:
+        rows = list(csv.reader(fh))
+    header, body = rows[0], rows[1:]
+    assert header[:3] == ["phase", "time [s]", "r_x [m]"]
+    for col in ("mass [kg]", "geodetic altitude [m]", "downrange [m]", "longitude [deg]",
+                "geodetic latitude [deg]", "inertial speed [m/s]", "relative speed [m/s]",
+                "flight path angle [deg]", "heading [deg]", "a [m]", "i [deg]", "true anomaly [deg]",
+                "perigee altitude [m]", "dynamic pressure [Pa]", "heat flux [W/m^2]"):
+        assert col in header, col
+    assert all("[" in h for h in header[1:])  # every numeric column states its unit
+    assert len(body) == len(d["time"]) == sum(len(p["time"]) for p in sol.phases)
+    assert [r[0] for r in body] == list(d.phase)
+    ti = header.index("time [s]")
+    assert np.allclose([float(r[ti]) for r in body], d["time"], rtol=1e-15)
+    ii = header.index("i [deg]")
+    assert np.allclose([float(r[ii]) for r in body], 28.5, atol=1e-7)
+
+
+def test_xlsx_sheets_per_phase_and_summary(synthetic, tmp_path):
+    openpyxl = pytest.importorskip("openpyxl")
+    sol, d = synthetic
+    path = write_trajectory_xlsx(d, tmp_path / "trajectory.xlsx", {"final_mass": 5000.0, "orbit": {"a": 1.0}})
+    wb = openpyxl.load_workbook(path, read_only=True)
+    assert wb.sheetnames == ["summary", "burn", "coast"]
+    summary = {r[0]: r[1] for r in wb["summary"].iter_rows(min_row=2, values_only=True)}
+    assert summary == {"final_mass": 5000.0, "orbit.a": 1.0}
+    coast = list(wb["coast"].iter_rows(values_only=True))
+    headers, matrix = history_table(d, "coast")
+    assert list(coast[0]) == headers and len(coast) - 1 == matrix.shape[0]
+    assert coast[1][0] == pytest.approx(d.phase_data("coast")["time"][0])
+
+
+def test_xlsx_skipped_without_openpyxl(synthetic, tmp_path, monkeypatch):
+    monkeypatch.setitem(sys.modules, "openpyxl", None)  # import raises ImportError
+    assert write_trajectory_xlsx(synthetic[1], tmp_path / "t.xlsx") is None
+    assert not (tmp_path / "t.xlsx").exists()
+
+
+def test_converged_report_writes_everything(synthetic, tmp_path):
+    from lvmdo.study import load_study
+
+    sol, _ = synthetic
+    result = Result("trajectory", "optimal", _summary(sol),
+                    {"solution": sol, "resimulation": {"success": True, "position_error": 3.5,
+                                                       "final_state": {"m": 5000.0}}})
+    files = write_report(result, load_study(STUDY), tmp_path)
+    names = {p.relative_to(tmp_path).as_posix() for p in files}
+    assert {"summary.json", "trajectory.csv", "report.md"} <= names
+    pngs = sorted(tmp_path.glob("plots/*.png"))
+    expected = {"position", "velocity", "controls", "mass", "altitude", "speeds", "flight_path_angle",
+                "heading", "acceleration", "dynamic_pressure", "heat_flux", "angle_of_attack",
+                "orbit_elements", "ground_track", "altitude_downrange"}
+    assert expected <= {p.stem for p in pngs}
+    for p in pngs:
+        assert p.stat().st_size > 1000 and p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert json.loads((tmp_path / "summary.json").read_text())["final_mass"] == 5000.0
+    md = (tmp_path / "report.md").read_text()
+    assert "NOT CONVERGED" not in md
+    assert md.startswith("# Trajectory study `delta3_gto`")
+    for text in ("### Vehicle", "booster", "Radau", "### Target orbit vs achieved", "free",
+                 "remaining propellant", "2000", "made-up test value", "position_error",
+                 "![ground track](plots/ground_track.png)"):
+        assert text in md, text
+    # remaining propellant = final mass - payload - final dry mass = 5000 - 1000 - 2000
+    assert "| remaining propellant = final − payload − dry | 2000 | kg |" in md
+    titles = [t[0] for t in result.data["tables"]]
+    assert titles == ["Trajectory result", "Target orbit (thesis Table 4.4)"]
+
+
+def test_failed_report_has_banner_first_and_no_solution_needed(tmp_path):
+    summary = {"status": "not_converged", "final_mass": 4000.0, "payload_mass": 1000.0,
+               "nlp": {"driver": "ipopt", "iterations": 500, "message": "Maximum iterations"}}
+    result = Result("trajectory", "not_converged", summary, {})
+    files = write_report(result, None, tmp_path)
+    assert [p.name for p in files] == ["summary.json", "report.md"]
+    md = (tmp_path / "report.md").read_text()
+    assert md.splitlines()[0].startswith("> **NOT CONVERGED** — status `not_converged`")
+    assert "Maximum iterations" in md and "No trajectory solution available" in md
+    assert not (tmp_path / "plots").exists()
+
+
+def test_orbit_rows_target_vs_achieved_wraps_angles():
+    summary = {"orbit": {"a": 2.0e7, "e": 0.5, "i": 28.5, "raan": 359.9, "argp": 10.0, "ta": 5.0},
+               "target": {"a": 2.0e7 + 1.0, "raan": 0.1}}
+    rows = {r[0].split()[0]: r for r in orbit_rows(summary)}
+    assert rows["semi-major"][4] == pytest.approx(-1.0)
+    assert rows["RAAN"][4] == pytest.approx(-0.2)
+    assert rows["eccentricity"][2] == "free" and rows["true"][2] == "free"
