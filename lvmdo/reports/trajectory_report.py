@@ -276,7 +276,9 @@ def _extremes_section(derived) -> list[str]:
             continue
         k = int(np.nanargmax(y))
         rows.append([label, y[k] * scale, unit, t[k], str(derived.phase[k])])
-    return ["### Path extremes", "", md_table(["quantity", "value", "unit", "time [s]", "phase"], rows), ""]
+    return ["### Path extremes", "", md_table(["quantity", "value", "unit", "time [s]", "phase"], rows), "",
+            "The angle of attack is ill-conditioned while the relative speed is small (first "
+            "seconds after lift-off); q·alpha is the meaningful load indicator there.", ""]
 
 
 def _orbit_section(result, study, derived) -> list[str]:
