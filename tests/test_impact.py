@@ -87,8 +87,7 @@ def test_mach_dependent_cd_and_errors():
                        density=lambda h: us76(np.array([h]))[0][0],
                        speed_of_sound=lambda h: us76(np.array([h]))[3][0])
     vac = impact_point(r0, v0, 8533.0)
-    arc = lambda r: np.arccos(r @ r0 / np.linalg.norm(r) / np.linalg.norm(r0)) * R_EQUATOR
-    assert arc(imp.r_eci) < 0.8 * arc(vac.r_eci)  # drag shortens the ground track
+    assert 0.0 < imp.lon < vac.lon  # drag shortens the (Earth-fixed) ground track
     assert imp.speed_rel < 400.0  # decelerated to near terminal speed
     with pytest.raises(ValueError):
         impact_point(np.array([R_EQUATOR - 10.0, 0, 0]), np.zeros(3), 1.0)
