@@ -5,11 +5,15 @@ Exit codes: 0 success, 1 optimizer did not converge, 2 bad input.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import sys
+import warnings
 
 # OpenMDAO loads MPI on import unless told not to (about 1 s); lvmdo runs serial by default.
 os.environ.setdefault("OPENMDAO_USE_MPI", "0")
+# OpenMDAO warns about its own deprecated INF_BOUND at import; not actionable for users.
+warnings.filterwarnings("ignore", message="The INF_BOUND sentinel")
 
 from lvmdo.errors import StudyError  # noqa: E402
 
@@ -71,7 +75,9 @@ def cmd_run(args, required_kind: str | None = None) -> int:
     from lvmdo.reports.writers import to_json
 
     progress = None if args.quiet else console.progress_printer()
-    outcome = run_study(study, args.out or default_reports_root(), progress=progress)
+    # stdout carries only --json; whatever OpenMDAO/Dymos print goes to stderr
+    with contextlib.redirect_stdout(sys.stderr):
+        outcome = run_study(study, args.out or default_reports_root(), progress=progress)
     if not args.quiet:
         console.print_summary(outcome.result)
     if args.json:

@@ -86,7 +86,7 @@ def solve(study, run_dir, progress=None) -> Result:
         t2 = time.perf_counter()
         out = prob.run_driver()
         timing["solve"] = time.perf_counter() - t2
-        failed = not bool(getattr(out, "success", not out)) if not isinstance(out, bool) else out
+        failed = out if isinstance(out, bool) else not out.success
         status, info = _status(driver, failed)
         prob.cleanup()
     solution = extract_solution(tp)

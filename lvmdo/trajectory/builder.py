@@ -74,6 +74,16 @@ def phase_settings(study, phase_spec, plan: FlightPlan) -> PhaseSettings:
     )
 
 
+def objective_ref(plan: FlightPlan) -> float:
+    """Scale of the final mass: the power of ten nearest the lowest possible final mass.
+
+    Measured on Delta III (IPOPT, limited-memory Hessian): ref 1e4 (final mass ~7.5 t) took 67
+    iterations, ref 1e5 (the lift-off mass scale) 179-213.
+    """
+    m_low = plan.mass_bounds()[-1][1]
+    return 10.0 ** round(math.log10(max(m_low, 1.0)))
+
+
 def _speed_bound(study) -> float:
     """Component bound on v (Eq 4.76 uses 10 km/s); widened to 1.2× the target perigee speed."""
     a, e, *_ = target_elements(study.target)
@@ -117,7 +127,7 @@ def build_trajectory_problem(study, driver=None) -> TrajectoryProblem:
         kw = {k: v for k, v in c.items() if k != "name"}
         model.add_constraint(f"orbit.{c['name']}", **kw)
     last_phase = traj.phases._get_subsystem(last)
-    last_phase.add_objective("m", loc="final", ref=-phase_settings(study, study.phases[-1], plan).mass_ref)
+    last_phase.add_objective("m", loc="final", ref=-objective_ref(plan))
     prob = om.Problem(model, name=study.study.name, reports=None)
     if driver is not None:
         prob.driver = driver

@@ -29,17 +29,17 @@ def exponential_density(rho0: float, scale_height: float):
 def density_function(environment):
     """A numpy ρ(h) for the study's atmosphere (same model the ODE uses)."""
     if environment.atmosphere == "us76":
-        from lvmdo.atmosphere.us76 import us76_density
+        from lvmdo.atmosphere.us76 import us76
 
-        return us76_density
+        return lambda h: us76(h)[0] if np.ndim(h) else float(us76(np.atleast_1d(h))[0][0])
     return exponential_density(environment.rho0, environment.scale_height)
 
 
 def pressure_function(environment):
     if environment.atmosphere == "us76":
-        from lvmdo.atmosphere.us76 import us76_pressure
+        from lvmdo.atmosphere.us76 import us76
 
-        return us76_pressure
+        return lambda h: us76(h)[1] if np.ndim(h) else float(us76(np.atleast_1d(h))[1][0])
     from lvmdo.constants import P0_SEA_LEVEL
 
     H = environment.scale_height

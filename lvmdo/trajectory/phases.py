@@ -75,13 +75,13 @@ def _add_vehicle_parameters(phase, plan, settings: PhaseSettings, aero: bool):
 
 
 def _set_time(phase, plan, first: bool):
+    refs = {} if first else {"initial_ref": 100.0}
     if plan.duration is not None:
-        phase.set_time_options(fix_initial=first, fix_duration=True, units="s",
-                               initial_ref=100.0, duration_ref=100.0)
+        phase.set_time_options(fix_initial=first, fix_duration=True, units="s", **refs)
     else:
         lo, hi = plan.duration_bounds
         phase.set_time_options(fix_initial=first, duration_bounds=(max(lo, 1e-3), hi), units="s",
-                               initial_ref=100.0, duration_ref=100.0)
+                               duration_ref=100.0, **refs)
 
 
 def burn_phase(plan, settings: PhaseSettings, first: bool, aero: bool, m_bounds) -> dm.Phase:

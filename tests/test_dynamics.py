@@ -1,0 +1,43 @@
+"""The numpy equations of motion (guess and re-simulation) agree with the OpenMDAO ODE."""
+import numpy as np
+import openmdao.api as om
+import pytest
+
+from lvmdo.constants import OMEGA_EARTH, R_EQUATOR
+from lvmdo.ode.ascent_ode import AscentODE
+from lvmdo.study.schema import EnvironmentSpec
+from lvmdo.trajectory.dynamics import PhaseForces, density_function, pressure_function, state_derivative
+
+
+@pytest.mark.parametrize("atmosphere", ["exponential", "us76"])
+@pytest.mark.parametrize("pressure_corrected", [False, True])
+def test_numpy_rhs_matches_ode(atmosphere, pressure_corrected):
+    rng = np.random.default_rng(3)
+    nn = 4
+    # states spread from 2 km to 120 km altitude with Earth-relative speeds of a few km/s
+    r = rng.normal(size=(nn, 3))
+    r = r / np.linalg.norm(r, axis=1, keepdims=True) * (R_EQUATOR + np.array([2e3, 15e3, 60e3, 120e3]))[:, None]
+    v = np.cross([0, 0, OMEGA_EARTH], r) + rng.normal(scale=1500.0, size=(nn, 3))
+    u = rng.normal(size=(nn, 3))
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    m = np.array([2e5, 1.5e5, 8e4, 3e4])
+    thrust, isp, area, cd, s_ref = 4.8e6, 290.0, 3.2, 0.5, 4 * np.pi
+    env = EnvironmentSpec(atmosphere=atmosphere)
+    p = om.Problem(reports=None)
+    p.model.add_subsystem("ode", AscentODE(num_nodes=nn, atmosphere=atmosphere,
+                                           thrust_model="pressure_corrected" if pressure_corrected else "vacuum_fixed"),
+                          promotes=["*"])
+    p.setup()
+    for name, val in dict(r=r, v=v, u=u, m=m, thrust_vac=np.full(nn, thrust), isp=np.full(nn, isp), cd=np.full(nn, cd),
+                          s_ref=np.full(nn, s_ref)).items():
+        p.set_val(name, val)
+    if pressure_corrected:
+        p.set_val("exit_area", np.full(nn, area))
+    p.run_model()
+    forces = PhaseForces(thrust, thrust / (isp * 9.80665), area, cd, s_ref, True, pressure_corrected=pressure_corrected)
+    rho_f, p_f = density_function(env), pressure_function(env)
+    for k in range(nn):
+        _, vdot, mdot = state_derivative(r[k], v[k], m[k], u[k], forces, rho_f, p_f)
+        # same equations (Eqs 4.2, 4.7, 4.15, 4.21) written twice: agree to round-off
+        np.testing.assert_allclose(vdot, p.get_val("v_dot")[k], rtol=1e-10, atol=1e-9)
+    np.testing.assert_allclose(-forces.mdot, p.get_val("m_dot"), rtol=1e-12)
