@@ -74,10 +74,12 @@ def test_run_directory_contents(delta3):
     assert nlp["n_vars"] > 0 and nlp["n_cons"] > 0 and nlp["iterations"] > 0
 
 
-def test_not_converged_exit_1(tmp_path):
+def test_not_converged_exit_1(tmp_path, delta3):
     p = _run(tmp_path, "--set", "driver.max_iter=3")
     assert p.returncode == 1
     s = json.loads(p.stdout)
     assert s["status"] == "not_converged"
+    # same model structure as the module's first run: its total coloring came from the cache
+    assert s["nlp"]["coloring_cached"] is True
     report = (Path(s["run_dir"]) / "report.md").read_text()
     assert "NOT CONVERGED" in report.splitlines()[0]

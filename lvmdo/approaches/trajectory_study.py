@@ -66,6 +66,7 @@ def _nlp_size(driver) -> tuple[int, int]:
 def solve(study, run_dir, progress=None) -> Result:
     from openmdao.api import SqliteRecorder
 
+    from lvmdo.drivers import coloring_cache
     from lvmdo.orbits.elements import rv_to_elements
     from lvmdo.post.resimulate import resimulate
     from lvmdo.post.solution import extract_solution
@@ -79,6 +80,7 @@ def solve(study, run_dir, progress=None) -> Result:
         driver.add_recorder(SqliteRecorder(str(Path(run_dir) / "cases.db")))
         tp = build_trajectory_problem(study, driver=driver)
         prob = tp.prob
+        key, coloring_hit = coloring_cache.use_cached(prob)
         timing["setup"] = time.perf_counter() - t0
         t1 = time.perf_counter()
         apply_guess(study, tp)
@@ -88,6 +90,8 @@ def solve(study, run_dir, progress=None) -> Result:
         timing["solve"] = time.perf_counter() - t2
         failed = out if isinstance(out, bool) else not out.success
         status, info = _status(driver, failed)
+        if not coloring_hit:
+            coloring_cache.store(prob, key, Path(run_dir))
         prob.cleanup()
     solution = extract_solution(tp)
     t3 = time.perf_counter()
@@ -114,7 +118,7 @@ def solve(study, run_dir, progress=None) -> Result:
         "target": _target_summary(study.target),
         "nlp": {"driver": study.driver.name, "iterations": info["iterations"], "n_vars": n, "n_cons": m,
                 "max_violation": info["max_violation"], "message": info["message"],
-                "wall_time": timing["solve"], "timing": timing},
+                "wall_time": timing["solve"], "timing": timing, "coloring_cached": coloring_hit},
         "resimulation_error": {k: v for k, v in resim.items() if k not in ("histories", "final_state")},
         "guess": study.guess.kind,
     }

@@ -1,0 +1,84 @@
+"""Reuse total-derivative colorings across runs of the same model structure.
+
+Computing the total sparsity and coloring of a Dymos problem costs seconds (Delta III: ~3 s of
+a ~12 s solve) and depends only on the model's structure, not on its numbers. The cache key
+hashes everything the sparsity can depend on: lvmdo's own source, the OpenMDAO and Dymos
+versions, every system's path and class, every variable's name and size, and the driver's
+design variables and responses. Values (masses, thrusts, targets) are not in the key, so
+what-if runs and sweeps reuse the coloring. Set ``LVMDO_NO_COLORING_CACHE=1`` to disable.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+from functools import lru_cache
+from pathlib import Path
+
+
+def cache_dir() -> Path:
+    root = os.environ.get("LVMDO_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "lvmdo")
+    return Path(root) / "coloring"
+
+
+def enabled() -> bool:
+    return os.environ.get("LVMDO_NO_COLORING_CACHE", "") in ("", "0")
+
+
+@lru_cache(maxsize=1)
+def _source_hash() -> str:
+    import lvmdo
+
+    h = hashlib.sha256()
+    base = Path(lvmdo.__file__).parent
+    for path in sorted(base.rglob("*.py")):
+        h.update(str(path.relative_to(base)).encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def structure_key(prob) -> str:
+    """Hash of the model structure; call after ``prob.final_setup()``."""
+    import dymos
+    import openmdao
+
+    h = hashlib.sha256()
+    h.update(_source_hash().encode())
+    h.update(f"openmdao {openmdao.__version__} dymos {dymos.__version__}".encode())
+    for system in prob.model.system_iter(include_self=True, recurse=True):
+        h.update(f"{system.pathname}:{type(system).__name__}".encode())
+    for io in ("input", "output"):
+        for name, meta in prob.model._var_allprocs_abs2meta[io].items():
+            h.update(f"{io}:{name}:{meta['size']}".encode())
+    driver = prob.driver
+    for name, meta in driver._designvars.items():
+        h.update(f"dv:{name}:{meta['size']}:{meta.get('indices')}".encode())
+    for name, meta in driver._responses.items():
+        h.update(f"resp:{name}:{meta['size']}:{meta.get('type')}:{meta.get('linear')}:{meta.get('indices')}".encode())
+    return h.hexdigest()[:32]
+
+
+def use_cached(prob) -> tuple[str, bool]:
+    """Point the driver at a cached coloring if one exists; returns (key, hit)."""
+    prob.final_setup()
+    key = structure_key(prob)
+    path = cache_dir() / f"{key}.pkl"
+    if enabled() and path.is_file():
+        prob.driver.use_fixed_coloring(str(path))
+        return key, True
+    return key, False
+
+
+def store(prob, key: str, search_root: Path) -> Path | None:
+    """Copy the coloring the run computed into the cache (atomic rename)."""
+    if not enabled():
+        return None
+    found = sorted(Path(search_root).rglob("total_coloring.pkl"))
+    if not found:
+        return None
+    target = cache_dir() / f"{key}.pkl"
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = target.with_suffix(f".{os.getpid()}.tmp")
+    shutil.copyfile(found[0], tmp)
+    os.replace(tmp, target)
+    return target
