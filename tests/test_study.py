@@ -118,3 +118,18 @@ def test_toml_syntax_error(tmp_path):
 def test_missing_file(tmp_path):
     with pytest.raises(StudyError, match="file not found"):
         load_study(tmp_path / "nope.toml")
+
+
+def test_base_study_merges(tmp_path):
+    # a variant names its base and overrides tables key by key; lists replace whole
+    (tmp_path / "base.toml").write_text(open("studies/table3_2_2stage_150kg.toml").read())
+    (tmp_path / "v.toml").write_text('[study]\nbase = "base.toml"\nname = "variant"\n[staging]\npayload_mass = [300, "kg"]\n')
+    s = load_study(tmp_path / "v.toml")
+    assert s.study.name == "variant" and s.study.kind == "staging"
+    assert s.staging.payload_mass == 300.0 and s.staging.isp == [270.0, 305.0]
+
+
+def test_base_cycle_is_an_error(tmp_path):
+    (tmp_path / "a.toml").write_text('[study]\nbase = "a.toml"\nname = "a"\nkind = "staging"\n')
+    with pytest.raises(StudyError, match="includes itself"):
+        load_study(tmp_path / "a.toml")

@@ -80,7 +80,34 @@ def validate_study(data: dict) -> Study:
     return study
 
 
-def read_study_dict(path: str | Path) -> dict:
+def _merge(base: dict, over: dict) -> dict:
+    """``over`` on top of ``base``: tables merge key by key, everything else (lists too) replaces."""
+    out = copy.deepcopy(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def read_study_dict(path: str | Path, _seen: tuple = ()) -> dict:
+    """Parse a study file; ``[study] base = "other.toml"`` (relative to this file) is read first
+    and this file's tables are merged over it, so a variant states only what differs."""
+    data = _read_toml(path)
+    study = data.get("study")
+    if isinstance(study, dict) and "base" in study:
+        base_name = study.pop("base")
+        if not isinstance(base_name, str):
+            raise StudyError("study.base", "must be a file name", "a path relative to this study file", file=str(path))
+        base_path = (Path(path).parent / base_name).resolve()
+        if base_path in _seen:
+            raise StudyError("study.base", f"'{base_name}' includes itself", "a chain without cycles", file=str(path))
+        data = _merge(read_study_dict(base_path, _seen + (base_path,)), data)
+    return data
+
+
+def _read_toml(path: str | Path) -> dict:
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")

@@ -137,6 +137,7 @@ def simulate_guided_ascent(study, tp, kick: float) -> tuple[list[PhaseHistory], 
     y = np.concatenate([tp.r0, tp.v0, [tp.plan.lift_off_mass]])
     t, out, reached = 0.0, [], False
     last = len(tp.plan.phases) - 1
+    r_ground = np.linalg.norm(tp.r0) - 1.0  # below the pad: crashed (the pad may sit below R_e)
     for k, (plan, fk) in enumerate(zip(tp.plan.phases, forces)):
         t_end = t + plan.max_duration
         guided = k == last
@@ -174,13 +175,13 @@ def simulate_guided_ascent(study, tp, kick: float) -> tuple[list[PhaseHistory], 
                 if energy >= target.energy:
                     reached = True
                     break
-            if np.linalg.norm(y[:3]) < R_EQUATOR - 1.0:
+            if np.linalg.norm(y[:3]) < r_ground:
                 break
         ys = np.array(ys)
         out.append(PhaseHistory(np.array(ts), ys[:, :3], ys[:, 3:6], ys[:, 6], np.array(us)))
         y = y.copy()
         y[6] -= plan.drop_mass
-        if np.linalg.norm(y[:3]) < R_EQUATOR - 1.0:
+        if np.linalg.norm(y[:3]) < r_ground:
             break
     return out, float(out[-1].m[-1]), reached and len(out) == len(tp.plan.phases)
 
