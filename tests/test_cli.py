@@ -68,3 +68,12 @@ def test_staging_command_rejects_other_kind(tmp_path):
     p = lvmdo("staging", "studies/delta3_gto.toml", "--out", str(tmp_path / "x"))
     assert p.returncode == 2 and "study.kind" in p.stderr
     assert not (tmp_path / "x").exists()
+
+
+def test_n2_written_in_run_directory(tmp_path):
+    out = tmp_path / "r"
+    p = lvmdo("n2", "studies/table3_3_gslv.toml", "--out", str(out))
+    assert p.returncode == 0, p.stderr
+    path = Path(p.stdout.strip().split("n2: ", 1)[1])
+    assert path.is_file() and path.parent.parent == out / "table3_3_gslv"
+    assert "<html" in path.read_text()[:2000].lower()

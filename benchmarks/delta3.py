@@ -1,0 +1,92 @@
+"""Delta III GTO benchmark: the whole `lvmdo run studies/delta3_gto.toml` as a user runs it.
+
+Measures, per repeat, the whole-process wall time and peak RSS of the CLI in a subprocess, with
+a cold total-coloring cache (empty cache dir) and a warm one, and reads the setup / guess /
+solve / re-simulation split and the IPOPT iteration count from the run's summary.json.
+A baseline beside it, a process that only imports openmdao and dymos (the floor of any run),
+gives a machine-independent ratio. Results: benchmarks/results/delta3.json (medians).
+
+    python benchmarks/delta3.py [--repeats 3]
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import write_results  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDY = "studies/delta3_gto.toml"
+
+
+def _timed_process(cmd, env):
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    out = proc.stdout.read()
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t0
+    return wall, usage.ru_maxrss / 1024.0, os.waitstatus_to_exitcode(status), out
+
+
+def run_once(cache_dir, reports):
+    env = dict(os.environ, OPENMDAO_USE_MPI="0", LVMDO_CACHE=str(cache_dir))
+    cmd = [sys.executable, "-m", "lvmdo", "run", STUDY, "--json", "--quiet", "--out", str(reports)]
+    wall, rss, code, out = _timed_process(cmd, env)
+    s = json.loads(out)
+    t = s["nlp"]["timing"]
+    return {"wall_s": wall, "peak_rss_mb": rss, "exit_code": code, "iterations": s["nlp"]["iterations"],
+            "final_mass": s["final_mass"], "final_time": s["final_time"], "status": s["status"],
+            "coloring_cached": s["nlp"].get("coloring_cached"), **{f"{k}_s": v for k, v in t.items()},
+            "other_s": wall - sum(t.values())}
+
+
+def baseline_once():
+    env = dict(os.environ, OPENMDAO_USE_MPI="0")
+    wall, rss, code, _ = _timed_process([sys.executable, "-c", "import openmdao.api, dymos"], env)
+    return {"wall_s": wall, "peak_rss_mb": rss, "exit_code": code}
+
+
+def _median(rows, key):
+    vals = [r[key] for r in rows if isinstance(r.get(key), (int, float))]
+    return statistics.median(vals) if vals else None
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--repeats", type=int, default=3)
+    args = ap.parse_args(argv)
+    cold, warm, base = [], [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for k in range(args.repeats):
+            base.append(baseline_once())
+            cache = Path(tmp) / f"cache{k}"
+            cold.append(run_once(cache, Path(tmp) / "reports"))
+            warm.append(run_once(cache, Path(tmp) / "reports"))
+    keys = ["wall_s", "peak_rss_mb", "iterations", "setup_s", "guess_s", "solve_s", "resimulation_s", "other_s"]
+    summary = {
+        "study": STUDY,
+        "repeats": args.repeats,
+        "baseline_import_openmdao_dymos": {k: _median(base, k) for k in ("wall_s", "peak_rss_mb")},
+        "cold_coloring_cache": {k: _median(cold, k) for k in keys},
+        "warm_coloring_cache": {k: _median(warm, k) for k in keys},
+        "final_mass": cold[-1]["final_mass"], "final_time": cold[-1]["final_time"],
+        "runs": {"cold": cold, "warm": warm, "baseline": base},
+        "reference": {"casadi_ipopt_exact_hessian_whole_process_s": 5.8, "source": "issue 4 (measured on this machine)"},
+    }
+    b = summary["baseline_import_openmdao_dymos"]["wall_s"]
+    for case in ("cold_coloring_cache", "warm_coloring_cache"):
+        summary[case]["ratio_to_baseline"] = summary[case]["wall_s"] / b
+    path = write_results("delta3", summary)
+    print(json.dumps({k: summary[k] for k in ("baseline_import_openmdao_dymos", "cold_coloring_cache",
+                                              "warm_coloring_cache", "final_mass")}, indent=2))
+    print(f"written: {path}")
+
+
+if __name__ == "__main__":
+    main()

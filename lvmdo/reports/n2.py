@@ -1,0 +1,48 @@
+"""``lvmdo n2``: the N2 diagram of a study's OpenMDAO model, written into a run directory."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from lvmdo.reports.rundir import run_directory
+
+
+def _staging_problem(study):
+    import openmdao.api as om
+
+    from lvmdo.approaches.staging_study import mission_delta_v
+    from lvmdo.staging.component import StagingComp
+
+    spec = study.staging
+    prob = om.Problem(name=study.study.name, reports=None)
+    prob.model.add_subsystem("staging", StagingComp(num_stages=len(spec.isp)), promotes=["*"])
+    prob.setup()
+    prob.set_val("delta_v", mission_delta_v(spec)[0], units="m/s")
+    prob.set_val("isp", spec.isp, units="s")
+    prob.set_val("structural_ratio", spec.structural_ratio)
+    prob.set_val("payload_mass", spec.payload_mass, units="kg")
+    return prob
+
+
+def build_model(study):
+    """The set-up (not solved) problem of a study, with the study's values in it."""
+    if study.study.kind == "staging":
+        return _staging_problem(study)
+    from lvmdo.trajectory.builder import build_trajectory_problem
+    from lvmdo.trajectory.guess import apply_guess
+
+    tp = build_trajectory_problem(study)
+    apply_guess(study, tp)
+    return tp.prob
+
+
+def write_n2(study, reports_root) -> Path:
+    import openmdao.api as om
+
+    from lvmdo.approaches.trajectory_study import openmdao_workdir
+
+    with run_directory(reports_root, study.study.name) as rd:
+        with openmdao_workdir(rd.path):
+            prob = build_model(study)
+            prob.final_setup()
+            om.n2(prob, outfile=str(rd.path / "n2.html"), show_browser=False, title=study.study.name)
+    return rd.final / "n2.html"
