@@ -17,41 +17,11 @@ os.environ.setdefault('OPENMDAO_REPORTS', '0')
 import numpy as np  # noqa: E402
 import openmdao.api as om  # noqa: E402
 import dymos as dm  # noqa: E402
-from dymos.examples.brachistochrone.brachistochrone_ode import BrachistochroneODE  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from _common import peak_rss_mb, repeat, write_results  # noqa: E402
 from lvmdo.drivers import make_driver  # noqa: E402
-
-TF_KNOWN = 1.8016  # s, Dymos brachistochrone documentation
-
-
-def brachistochrone(num_segments, driver, order=3):
-    """The Dymos documentation brachistochrone (10 m x 5 m drop), set up with initial guesses."""
-    p = om.Problem(reports=None)
-    p.driver = driver
-    tx = dm.Radau(num_segments=num_segments, order=order)
-    phase = dm.Phase(ode_class=BrachistochroneODE, transcription=tx)
-    traj = p.model.add_subsystem('traj', dm.Trajectory())
-    traj.add_phase('phase0', phase)
-    phase.set_time_options(fix_initial=True, duration_bounds=(0.5, 10.0))
-    phase.add_state('x', fix_initial=True, fix_final=True)
-    phase.add_state('y', fix_initial=True, fix_final=True)
-    phase.add_state('v', fix_initial=True, fix_final=False)
-    phase.add_control('theta', continuity=True, rate_continuity=True, units='deg',
-                      lower=0.01, upper=179.9)
-    phase.add_parameter('g', units='m/s**2', val=9.80665, opt=False)
-    phase.add_objective('time', loc='final', scaler=10)
-    p.model.linear_solver = om.DirectSolver()
-    p.setup(check=False)
-    phase.set_time_val(initial=0.0, duration=2.0)
-    phase.set_state_val('x', [0.0, 10.0])
-    phase.set_state_val('y', [10.0, 5.0])
-    phase.set_state_val('v', [0.0, 9.9])
-    phase.set_control_val('theta', [5.0, 100.5])
-    phase.set_parameter_val('g', 9.80665)
-    return p, phase
-
+from lvmdo.drivers.examples import BRACHISTOCHRONE_TF as TF_KNOWN, brachistochrone  # noqa: E402
 
 def _driver(name, coloring):
     if name == 'ipopt':

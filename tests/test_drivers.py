@@ -10,6 +10,7 @@ from openmdao.test_suite.components.sellar import SellarDerivatives  # noqa: E40
 
 from lvmdo.drivers import (DriverNotAvailable, IpoptDriver, UnknownDriver,  # noqa: E402
                            make_driver, pyoptsparse_available)
+from lvmdo.drivers.examples import brachistochrone as _brachistochrone  # noqa: E402
 from lvmdo.errors import LvmdoError  # noqa: E402
 
 
@@ -120,30 +121,7 @@ def test_scaled_design_vars_and_double_sided_constraint_match_slsqp():
 
 
 def brachistochrone(num_segments, driver):
-    """Dymos documentation brachistochrone (Radau, order 3)."""
-    import dymos as dm
-    from dymos.examples.brachistochrone.brachistochrone_ode import BrachistochroneODE
-    p = om.Problem(reports=None)
-    p.driver = driver
-    phase = dm.Phase(ode_class=BrachistochroneODE,
-                     transcription=dm.Radau(num_segments=num_segments, order=3))
-    p.model.add_subsystem('traj', dm.Trajectory()).add_phase('phase0', phase)
-    phase.set_time_options(fix_initial=True, duration_bounds=(0.5, 10.0))
-    phase.add_state('x', fix_initial=True, fix_final=True)
-    phase.add_state('y', fix_initial=True, fix_final=True)
-    phase.add_state('v', fix_initial=True, fix_final=False)
-    phase.add_control('theta', continuity=True, rate_continuity=True, units='deg',
-                      lower=0.01, upper=179.9)
-    phase.add_parameter('g', units='m/s**2', val=9.80665, opt=False)
-    phase.add_objective('time', loc='final', scaler=10)
-    p.model.linear_solver = om.DirectSolver()
-    p.setup(check=False)
-    phase.set_time_val(initial=0.0, duration=2.0)
-    phase.set_state_val('x', [0.0, 10.0])
-    phase.set_state_val('y', [10.0, 5.0])
-    phase.set_state_val('v', [0.0, 9.9])
-    phase.set_control_val('theta', [5.0, 100.5])
-    return p
+    return _brachistochrone(num_segments, driver)[0]
 
 
 def test_brachistochrone_and_sparsity_structure(tmp_path):

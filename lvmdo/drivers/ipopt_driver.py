@@ -390,49 +390,33 @@ class _Callbacks:
         if self.d._interrupted:
             raise KeyboardInterrupt
 
-    def objective(self, x):
+    def _call(self, step, x, value):
+        """Run ``step(x)`` (model evaluation or linearization) and return ``value()``.
+
+        A failed evaluation becomes an IPOPT evaluation error (IPOPT cuts the step); a Ctrl-C
+        is remembered so IPOPT is stopped cleanly at the next callback.
+        """
         self._guard()
         try:
-            ok = self.d._evaluate(x)
+            ok = step(x)
         except KeyboardInterrupt:
             self.d._interrupted = True
             raise
         if not ok:
             raise cyipopt.CyIpoptEvaluationError()
-        return self.d._f
+        return value()
+
+    def objective(self, x):
+        return self._call(self.d._evaluate, x, lambda: self.d._f)
 
     def constraints(self, x):
-        self._guard()
-        try:
-            ok = self.d._evaluate(x)
-        except KeyboardInterrupt:
-            self.d._interrupted = True
-            raise
-        if not ok:
-            raise cyipopt.CyIpoptEvaluationError()
-        return self.d._g
+        return self._call(self.d._evaluate, x, lambda: self.d._g)
 
     def gradient(self, x):
-        self._guard()
-        try:
-            ok = self.d._linearize(x)
-        except KeyboardInterrupt:
-            self.d._interrupted = True
-            raise
-        if not ok:
-            raise cyipopt.CyIpoptEvaluationError()
-        return self.d._grad
+        return self._call(self.d._linearize, x, lambda: self.d._grad)
 
     def jacobian(self, x):
-        self._guard()
-        try:
-            ok = self.d._linearize(x)
-        except KeyboardInterrupt:
-            self.d._interrupted = True
-            raise
-        if not ok:
-            raise cyipopt.CyIpoptEvaluationError()
-        return self.d._jvals
+        return self._call(self.d._linearize, x, lambda: self.d._jvals)
 
     def jacobianstructure(self):
         return self.d._jrows, self.d._jcols
