@@ -14,7 +14,6 @@ import time
 
 os.environ.setdefault('OPENMDAO_REPORTS', '0')
 
-import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from _common import peak_rss_mb, repeat, write_results  # noqa: E402

@@ -3,7 +3,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lvmdo.approaches.staging_study import STAGE_COLUMNS
 from lvmdo.reports.writers import md_table, write_csv, write_json
 
 

@@ -14,7 +14,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lvmdo.constants import G0
 from lvmdo.staging.errors import InfeasibleDeltaV, StagingInputError
 from lvmdo.staging.lagrange import optimal_staging
 
