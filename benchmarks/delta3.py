@@ -6,7 +6,7 @@ solve / re-simulation split and the IPOPT iteration count from the run's summary
 A baseline beside it, a process that only imports openmdao and dymos (the floor of any run),
 gives a machine-independent ratio. Results: benchmarks/results/delta3.json (medians).
 
-    python benchmarks/delta3.py [--repeats 3]
+    python benchmarks/delta3.py [--repeats 3] [--compare-guesses]
 """
 import argparse
 import json
@@ -34,9 +34,11 @@ def _timed_process(cmd, env):
     return wall, usage.ru_maxrss / 1024.0, os.waitstatus_to_exitcode(status), out
 
 
-def run_once(cache_dir, reports):
+def run_once(cache_dir, reports, *overrides):
     env = dict(os.environ, OPENMDAO_USE_MPI="0", LVMDO_CACHE=str(cache_dir))
     cmd = [sys.executable, "-m", "lvmdo", "run", STUDY, "--json", "--quiet", "--out", str(reports)]
+    for o in overrides:
+        cmd += ["--set", o]
     wall, rss, code, out = _timed_process(cmd, env)
     s = json.loads(out)
     t = s["nlp"]["timing"]
@@ -60,6 +62,8 @@ def _median(rows, key):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--compare-guesses", action="store_true",
+                    help="also solve once from each initial guess (guided_ascent, linear, thesis_constant)")
     args = ap.parse_args(argv)
     cold, warm, base = [], [], []
     with tempfile.TemporaryDirectory() as tmp:
@@ -79,12 +83,20 @@ def main(argv=None):
         "runs": {"cold": cold, "warm": warm, "baseline": base},
         "reference": {"casadi_ipopt_exact_hessian_whole_process_s": 5.8, "source": "issue 4 (measured on this machine)"},
     }
+    if args.compare_guesses:
+        with tempfile.TemporaryDirectory() as tmp:
+            summary["guesses"] = {
+                kind: {k: r[k] for k in ("status", "iterations", "final_mass", "wall_s")}
+                for kind in ("guided_ascent", "linear", "thesis_constant")
+                for r in [run_once(Path(tmp) / "cache", Path(tmp) / "reports", f'guess.kind="{kind}"')]
+            }
     b = summary["baseline_import_openmdao_dymos"]["wall_s"]
     for case in ("cold_coloring_cache", "warm_coloring_cache"):
         summary[case]["ratio_to_baseline"] = summary[case]["wall_s"] / b
     path = write_results("delta3", summary)
     print(json.dumps({k: summary[k] for k in ("baseline_import_openmdao_dymos", "cold_coloring_cache",
-                                              "warm_coloring_cache", "final_mass")}, indent=2))
+                                              "warm_coloring_cache", "final_mass", "guesses") if k in summary},
+                     indent=2))
     print(f"written: {path}")
 
 
