@@ -6,6 +6,8 @@ Every model is a component ``Comp(num_nodes=nn)`` with input ``h`` (nn,) in m an
 * ``'us76'``        -- :class:`lvmdo.atmosphere.us76.US76AtmosphereComp` (0-1000 km, smooth)
 * ``'exponential'`` -- ``lvmdo.atmosphere.exponential.ExponentialAtmosphereComp``
   (thesis Eq. 4.41)
+* ``'nrlmsis'``     -- :class:`lvmdo.atmosphere.nrlmsis_table.NRLMSISTableAtmosphereComp`
+  (NRLMSISE-00 corridor table, pass ``table=build_nrlmsis_table(...)``)
 
 Use :func:`make_atmosphere` to build one by name; models are imported on demand.
 """
@@ -21,11 +23,12 @@ __all__ = ["US76AtmosphereComp", "make_atmosphere", "ATMOSPHERE_MODELS"]
 ATMOSPHERE_MODELS = {
     "us76": ("lvmdo.atmosphere.us76", "US76AtmosphereComp"),
     "exponential": ("lvmdo.atmosphere.exponential", "ExponentialAtmosphereComp"),
+    "nrlmsis": ("lvmdo.atmosphere.nrlmsis_table", "NRLMSISTableAtmosphereComp"),
 }
 
 
 def make_atmosphere(name, num_nodes, **options):
-    """Instantiate the atmosphere component ``name`` ('us76' | 'exponential').
+    """Instantiate the atmosphere component ``name`` ('us76' | 'exponential' | 'nrlmsis').
 
     Extra keyword ``options`` are passed to the component (e.g. ``scale_height`` of the
     exponential model).

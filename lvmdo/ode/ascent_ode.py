@@ -2,6 +2,11 @@
 
 States r, v, m with rates v (Eq. 4.1), v_dot (Eq. 4.2) and m_dot (Eq. 4.9);
 control u (thrust direction, |u| = 1 by the path constraint on u_norm, Eq. 4.36).
+
+Options for the real missions (Sec. 4.3): ``thrust_table`` (a solid motor's T_vac(t) read at
+``t_phase`` + ``ignition_time``, scaled by ``thrust_units``; replaces the ``thrust_vac``
+input), ``cd_table`` (C_D(Mach), Mach from the speed of sound, replaces the ``cd`` input) and
+``atmosphere='nrlmsis'`` with ``atmosphere_table`` (a precomputed NRLMSISE-00 corridor table).
 """
 import numpy as np
 import openmdao.api as om
@@ -27,7 +32,14 @@ class AscentODE(om.Group):
 
     def initialize(self):
         self.options.declare('num_nodes', types=int)
-        self.options.declare('atmosphere', default='exponential', values=('exponential', 'us76'))
+        self.options.declare('atmosphere', default='exponential', values=('exponential', 'us76', 'nrlmsis'))
+        self.options.declare('atmosphere_table', default=None, allow_none=True,
+                             desc='NRLMSISTable for atmosphere="nrlmsis"')
+        self.options.declare('thrust_table', default=None, allow_none=True,
+                             desc='ThrustTable of one unit: T_vac(t_phase) replaces the thrust_vac input')
+        self.options.declare('thrust_units', default=1, types=int, desc='units burning the thrust table')
+        self.options.declare('cd_table', default=None, allow_none=True,
+                             desc='CdTable: C_D(Mach) replaces the cd input')
         self.options.declare('gravity', default='spherical', values=('spherical', 'j2'))
         self.options.declare('aero', default=True, types=bool,
                              desc='include drag; if False cd/s_ref/drag/drag_mag do not exist')
@@ -53,16 +65,38 @@ class AscentODE(om.Group):
         self.add_subsystem('atmosphere', self._make_atmosphere(nn),
                            promotes_inputs=['h'], promotes_outputs=ATMOSPHERE_OUTPUTS)
         self.add_subsystem('dynamic_pressure', DynamicPressureComp(num_nodes=nn), promotes=['*'])
+        cd_table = self.options['cd_table']
+        if cd_table is not None:  # Mach before drag (Eqs 4.17-4.18)
+            from lvmdo.aero.cd_table import CdMachComp
+            self.add_subsystem('flight_conditions', FlightConditionsComp(num_nodes=nn), promotes=['*'])
+            if aero:
+                self.add_subsystem('cd_mach', CdMachComp(num_nodes=nn, table=cd_table), promotes=['*'])
         if aero:
             self.add_subsystem('drag', DragComp(num_nodes=nn), promotes=['*'])
+        table = self.options['thrust_table']
+        if table is not None:
+            from lvmdo.propulsion.thrust_table import ThrustTableComp
+            units = self.options['thrust_units']
+            self.add_subsystem('thrust_table', ThrustTableComp(num_nodes=nn, table=table),
+                               promotes_inputs=[('time', 't_phase'), 'ignition_time'],
+                               promotes_outputs=[('thrust_vac', 'thrust_vac_unit')] if units != 1
+                               else ['thrust_vac'])
+            if units != 1:
+                self.add_subsystem('thrust_units', om.ExecComp('thrust_vac = n * thrust_vac_unit', n=float(units),
+                                                               thrust_vac={'shape': (nn,), 'units': 'N'},
+                                                               thrust_vac_unit={'shape': (nn,), 'units': 'N'},
+                                                               has_diag_partials=True), promotes=['*'])
         self.add_subsystem('propulsion',
                            PropulsionComp(num_nodes=nn, thrust_model=self.options['thrust_model']),
                            promotes=['*'])
         self.add_subsystem('eom', EOMComp(num_nodes=nn, include_drag=aero), promotes=['*'])
         self.add_subsystem('axial_accel', AxialAccelComp(num_nodes=nn, include_drag=aero),
                            promotes=['*'])
-        self.add_subsystem('flight_conditions', FlightConditionsComp(num_nodes=nn), promotes=['*'])
+        if cd_table is None:
+            self.add_subsystem('flight_conditions', FlightConditionsComp(num_nodes=nn), promotes=['*'])
         self.add_subsystem('angle_of_attack', AngleOfAttackComp(num_nodes=nn), promotes=['*'])
+        from lvmdo.trajectory.path_terms import AlphaSquaredComp  # smooth α constraints (Eqs 4.81-4.83)
+        self.add_subsystem('alpha_squared', AlphaSquaredComp(num_nodes=nn), promotes=['*'])
         self.add_subsystem('control_norm', ControlNormComp(num_nodes=nn), promotes=['*'])
 
         self.set_input_defaults('r', val=np.tile([R_EQUATOR, 0.0, 0.0], (nn, 1)), units='m')
@@ -70,6 +104,9 @@ class AscentODE(om.Group):
         self.set_input_defaults('m', val=np.ones(nn), units='kg')
 
     def _make_atmosphere(self, nn):
+        if self.options['atmosphere'] == 'nrlmsis':
+            from lvmdo.atmosphere.nrlmsis_table import NRLMSISTableAtmosphereComp
+            return NRLMSISTableAtmosphereComp(num_nodes=nn, table=self.options['atmosphere_table'])
         if self.options['atmosphere'] == 'us76':
             from lvmdo.atmosphere.us76 import US76AtmosphereComp  # lazy: other engineer's module
             return US76AtmosphereComp(num_nodes=nn)

@@ -13,7 +13,7 @@ from scipy.integrate import solve_ivp
 from scipy.interpolate import BarycentricInterpolator
 
 from lvmdo.orbits.elements import rv_to_elements
-from lvmdo.trajectory.dynamics import PhaseForces, density_function, pressure_function, state_derivative
+from lvmdo.trajectory.dynamics import density_function, phase_forces, pressure_function, state_derivative
 
 
 def _segment_interpolants(t, u, segment_indices):
@@ -38,15 +38,13 @@ def _control_function(segments):
 
 def resimulate(study, tp, solution, rtol=1e-10, atol=1e-8) -> dict:
     """Chained explicit integration of the solved controls; returns errors and the final state."""
-    from lvmdo.trajectory.builder import reference_area
-
-    density, pressure = density_function(study.environment), pressure_function(study.environment)
-    s_ref = reference_area(study.aero)
-    y = np.concatenate([tp.r0, tp.v0, [tp.plan.lift_off_mass]])
+    density = density_function(study.environment, study.launch)
+    pressure = pressure_function(study.environment, study.launch)
+    # lift-off mass of the solution (the payload may be a design variable)
+    y = np.concatenate([tp.r0, tp.v0, [float(solution.phases[0]["m"][0])]])
     histories = []
-    for name, plan, spec, ph_sol in zip(tp.phase_names, tp.plan.phases, study.phases, solution.phases):
-        forces = PhaseForces(plan.thrust_vac, plan.mdot, plan.exit_area, study.aero.cd, s_ref, spec.aero,
-                             pressure_corrected=plan.exit_area > 0)
+    all_forces = phase_forces(study, tp.plan)
+    for name, plan, forces, ph_sol in zip(tp.phase_names, tp.plan.phases, all_forces, solution.phases):
         t = ph_sol["time"]
         if plan.is_coast:
             u_of = lambda tt: np.array([1.0, 0.0, 0.0])  # noqa: E731  (no thrust: direction irrelevant)
@@ -54,8 +52,9 @@ def resimulate(study, tp, solution, rtol=1e-10, atol=1e-8) -> dict:
             seg_idx = tp.phase(name).options["transcription"].grid_data.segment_indices
             u_of = _control_function(_segment_interpolants(t, ph_sol["u"], seg_idx))
 
-        def rhs(tt, yy):
-            rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u_of(tt), forces, density, pressure)
+        def rhs(tt, yy, t0=t[0], forces=forces, u_of=u_of):
+            rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u_of(tt), forces, density, pressure,
+                                          t_phase=tt - t0)
             return np.concatenate([rd, vd, [md]])
 
         sol = solve_ivp(rhs, (t[0], t[-1]), y, method="DOP853", rtol=rtol, atol=atol, dense_output=False)

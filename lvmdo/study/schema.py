@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from lvmdo.study.fields import Quantity, QuantityList, StrictModel
 
@@ -74,18 +74,49 @@ class StageSpec(StrictModel):
 
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_]+$")
     count: int = Field(1, ge=1, le=32, description="identical units (e.g. 9 strap-on boosters)")
-    propellant_mass: Quantity("kg", ge=0)
-    structural_mass: Quantity("kg", ge=0)
+    motor: str | None = Field(None, description="motor file (components/motors/*.toml, path relative to the "
+                              "repository or a motor name): fills propellant_mass, structural_mass, isp, burn_time, "
+                              "exit_area (and thrust of a liquid engine) unless given; a solid motor's thrust table "
+                              "T_vac(t) replaces the constant thrust")
+    propellant_mass: Quantity("kg", ge=0) | None = None
+    structural_mass: Quantity("kg", ge=0) | None = None
     # any two of isp, thrust, burn_time define the unit (Eqs 4.42–4.43); with all three, isp must agree
     isp: Quantity("s", gt=0, description="vacuum specific impulse") | None = None
     thrust: Quantity("N", gt=0, description="vacuum thrust of one unit") | None = None
     burn_time: Quantity("s", gt=0, description="burn time at full thrust: mdot = m_p / t_b (Eq 4.42)") | None = None
-    exit_area: Quantity("m**2", ge=0) = 0.0
+    exit_area: Quantity("m**2", ge=0) | None = None
+
+    @model_validator(mode="after")
+    def _fill_from_motor(self):
+        if self.motor is not None:
+            from lvmdo.vehicle.motors import fill_stage_from_motor
+
+            fill_stage_from_motor(self)
+        for name in ("propellant_mass", "structural_mass"):
+            if getattr(self, name) is None:
+                raise ValueError(f"{name} missing (give it, or a motor file)")
+        if self.exit_area is None:
+            object.__setattr__(self, "exit_area", 0.0)
+        return self
+
+
+class BudgetSpec(StrictModel):
+    """Upper-stage propellant budget (thesis Sec 4.1.1.2, Eq 4.91) of the restartable last stage."""
+
+    stage: str = Field(min_length=1, description="name of the upper stage whose load is budgeted")
+    unusable_fraction: Quantity(None, ge=0, lt=1) = 0.05
+    corrections_fraction: Quantity(None, ge=0, lt=1, description="of the lower stages' ideal ΔV (Eq 4.11)") = 0.005
+    entry_altitude: Quantity("m", gt=0) = 100.0e3
+    entry_flight_path_angle: Quantity("rad", ge=-1.5707963267948966, le=0) = -0.05235987755982989
 
 
 class VehicleSpec(StrictModel):
-    payload_mass: Quantity("kg", gt=0)
+    payload_mass: Quantity("kg", gt=0, description="payload, or its estimate with objective max_payload")
     stages: list[StageSpec] = Field(min_length=1)
+    fairing_mass: Quantity("kg", ge=0) = 0.0
+    fairing_heat_flux_max: Quantity("W/m**2", gt=0, description="free-molecular heat flux at and after the "
+                                    "fairing jettison (Eq 4.80)") | None = None
+    budget: BudgetSpec | None = None
 
 
 class AeroSpec(StrictModel):
@@ -95,10 +126,16 @@ class AeroSpec(StrictModel):
 
 
 class EnvironmentSpec(StrictModel):
-    atmosphere: Literal["exponential", "us76"] = "exponential"
+    atmosphere: Literal["exponential", "us76", "nrlmsis"] = "exponential"
     gravity: Literal["spherical", "j2"] = "spherical"
     rho0: Quantity("kg/m**3", gt=0) = 1.225
     scale_height: Quantity("m", gt=0) = 7200.0
+    # NRLMSISE-00 (Sec 4.1.1.5): explicit launch date and space weather, never downloaded;
+    # defaults of F10.7, F10.7a, Ap as Matlab's atmosnrlmsise00 (150, 150, 4)
+    date: str | None = Field(None, description="UTC launch date-time, ISO 8601 (nrlmsis)")
+    f107: Quantity(None, gt=0) = 150.0
+    f107a: Quantity(None, gt=0) = 150.0
+    ap: Quantity(None, ge=0) = 4.0
 
 
 class LaunchSpec(StrictModel):
@@ -108,13 +145,37 @@ class LaunchSpec(StrictModel):
     site_definition: Literal["geocentric_sphere", "geodetic_oblate"] = "geocentric_sphere"
 
 
+class PathConstraintSpec(StrictModel):
+    """Path constraints of one phase (thesis Eqs 4.81–4.83, Sec 4.1.4.3); absent = unconstrained."""
+
+    alpha_max: Quantity("rad", gt=0, description="|alpha| (total angle of attack), Eqs 4.81/4.83") | None = None
+    q_alpha_max: Quantity("Pa*rad", gt=0, description="|q alpha| bending-moment indicator, Eq 4.82") | None = None
+    q_max: Quantity("Pa", gt=0, description="dynamic pressure") | None = None
+    axial_accel_max: Quantity("m/s**2", gt=0, description="axial acceleration") | None = None
+    heat_flux_max: Quantity("W/m**2", gt=0, description="free-molecular heat flux, Eq 4.39") | None = None
+
+
+class PhaseOrbitSpec(StrictModel):
+    """Orbit constraints at the end of an intermediate phase (transfer orbit, Eqs 4.99–4.100)."""
+
+    apogee_altitude: Quantity("m", gt=0) | None = None
+    perigee_altitude: Quantity("m", gt=0) | None = None
+    perigee_altitude_min: Quantity("m", gt=0) | None = None
+    altitude_tolerance: Quantity("m", ge=0) = 0.0
+
+
 class PhaseSpec(StrictModel):
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_]+$")
     burn: dict[str, int] = Field(default_factory=dict, description="stage name -> number of units burning (empty: coast)")
     duration: Quantity("s", gt=0) | None = None
     duration_bounds: QuantityList("s", min_length=2, ge=0) | None = None
     jettison: dict[str, int] = Field(default_factory=dict, description="stage name -> units whose dry mass drops at phase end")
+    jettison_fairing: bool = Field(False, description="the payload fairing drops at the end of this phase")
     aero: bool = True
+    cd_table: str | None = Field(None, description="C_D(Mach) file (components/aero/*.toml, relative to the "
+                                 "repository, or a table name); its diameter sets S_ref")
+    constraints: PathConstraintSpec = Field(default_factory=PathConstraintSpec)
+    orbit: PhaseOrbitSpec | None = Field(None, description="orbit constraints at the end of this (not last) phase")
     segments: int = Field(10, ge=2, le=200)
     order: int = Field(3, ge=2, le=12)
 
@@ -134,7 +195,12 @@ class TargetSpec(StrictModel):
 
 
 class ObjectiveSpec(StrictModel):
-    kind: Literal["max_final_mass"] = "max_final_mass"
+    """``max_final_mass`` (Delta III) or ``max_payload``: the payload mass is a design variable
+    ``m_pl = PLSF * vehicle.payload_mass`` with the scaling factor PLSF in ``plsf_bounds`` (Eq 4.89),
+    so the lift-off mass changes with it."""
+
+    kind: Literal["max_final_mass", "max_payload"] = "max_final_mass"
+    plsf_bounds: QuantityList(None, min_length=2, gt=0) = Field(default_factory=lambda: [0.01, 3.0])
 
 
 class DriverSpec(StrictModel):
@@ -147,6 +213,14 @@ class DriverSpec(StrictModel):
 
 class GuessSpec(StrictModel):
     kind: Literal["guided_ascent", "linear", "thesis_constant"] = "guided_ascent"
+
+
+class SolveSpec(StrictModel):
+    """How the NLP is solved: a strategy (lvmdo.trajectory.strategy) and optional mesh refinement."""
+
+    strategy: Literal["direct", "transfer_first"] = "direct"
+    refine_iterations: int = Field(0, ge=0, le=10, description="Dymos grid-refinement passes after the solve")
+    refine_tolerance: Quantity(None, gt=0) = 1.0e-3
 
 
 class ReferenceSpec(StrictModel):
@@ -169,4 +243,5 @@ class Study(StrictModel):
     objective: ObjectiveSpec = Field(default_factory=ObjectiveSpec)
     driver: DriverSpec = Field(default_factory=DriverSpec)
     guess: GuessSpec = Field(default_factory=GuessSpec)
+    solve: SolveSpec = Field(default_factory=SolveSpec)
     reference: dict[str, ReferenceSpec] = Field(default_factory=dict, description="summary key -> published value")

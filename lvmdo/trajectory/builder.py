@@ -23,7 +23,8 @@ from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.earth.frames import launch_state
 from lvmdo.orbits.components import OrbitElementsComp
 from lvmdo.trajectory.phases import PhaseSettings, make_phase
-from lvmdo.trajectory.targets import target_elements, terminal_constraints
+from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
+from lvmdo.trajectory.targets import phase_orbit_constraints, target_elements, terminal_constraints
 from lvmdo.vehicle.sequence import FlightPlan, flight_plan
 
 
@@ -47,6 +48,15 @@ class TrajectoryProblem:
     def phase(self, name: str) -> dm.Phase:
         return self.traj.phases._get_subsystem(name)
 
+    def payload_mass(self) -> float:
+        """The payload: the design variable with ``max_payload``, else the study's value."""
+        if self.settings.get("payload_free"):
+            return float(self.prob.get_val("payload.m_payload", units="kg")[0])
+        return self.plan.payload_mass
+
+    def lift_off_mass(self) -> float:
+        return self.plan.vehicle_mass + self.payload_mass()
+
 
 def reference_area(aero) -> float:
     if aero.reference_area is not None:
@@ -56,8 +66,38 @@ def reference_area(aero) -> float:
     return 1.0
 
 
+def phase_aero(study, phase_spec):
+    """(cd, s_ref, CdTable or None) of a phase: its C_D(Mach) file, else the study's [aero]."""
+    if phase_spec.cd_table is not None:
+        from lvmdo.aero.cd_table import AERO_DIR, load_cd_table
+        from lvmdo.vehicle.motors import resolve_component
+
+        table = load_cd_table(str(resolve_component(phase_spec.cd_table, AERO_DIR)))
+        return 0.0, table.s_ref, table
+    return study.aero.cd, reference_area(study.aero), None
+
+
+def atmosphere_table(study):
+    if study.environment.atmosphere != "nrlmsis":
+        return None
+    from lvmdo.trajectory.dynamics import nrlmsis_table
+
+    return nrlmsis_table(study.environment, study.launch)
+
+
+def payload_is_free(study) -> bool:
+    return study.objective.kind == "max_payload"
+
+
+def payload_bounds(study) -> tuple[float, float]:
+    """Eq 4.89: m_pl = PLSF × estimate with PLSF in ``objective.plsf_bounds``."""
+    lo, hi = study.objective.plsf_bounds[:2]
+    return lo * study.vehicle.payload_mass, hi * study.vehicle.payload_mass
+
+
 def phase_settings(study, phase_spec, plan: FlightPlan) -> PhaseSettings:
     env = study.environment
+    cd, s_ref, table = phase_aero(study, phase_spec)
     return PhaseSettings(
         segments=phase_spec.segments,
         order=phase_spec.order,
@@ -69,8 +109,12 @@ def phase_settings(study, phase_spec, plan: FlightPlan) -> PhaseSettings:
         thrust_model="pressure_corrected" if any(p.exit_area > 0 for p in plan.phases) else "vacuum_fixed",
         earth_radius=R_EQUATOR,
         mass_ref=10.0 ** math.floor(math.log10(plan.lift_off_mass)),
-        cd=study.aero.cd,
-        s_ref=reference_area(study.aero),
+        cd=cd,
+        s_ref=s_ref,
+        cd_table=table,
+        atmosphere_table=atmosphere_table(study),
+        mass_input_initial=payload_is_free(study),
+        constraints=phase_spec.constraints,
     )
 
 
@@ -91,19 +135,106 @@ def _speed_bound(study) -> float:
     return max(10.0e3, 1.2 * v_p)
 
 
-def build_trajectory_problem(study, driver=None) -> TrajectoryProblem:
-    """Build (and set up) the problem; values are set by :mod:`lvmdo.trajectory.guess`."""
+def _mass_state_bounds(study, plan: FlightPlan) -> list[tuple[float, float]]:
+    if not payload_is_free(study):
+        return [(max(m_end - 1.0, 1.0), m_start + 1.0) for m_start, m_end in plan.mass_bounds()]
+    lo, hi = payload_bounds(study)
+    low, high = plan.mass_bounds(lo), plan.mass_bounds(hi)
+    return [(max(l[1] - 1.0, 1.0), h[0] + 1.0) for l, h in zip(low, high)]
+
+
+def _add_orbit(model, traj_path_phase: str, name: str):
+    model.add_subsystem(name, OrbitElementsComp(num_nodes=1))
+    model.connect(f"traj.{traj_path_phase}.timeseries.r", f"{name}.r", src_indices=om.slicer[-1:, :])
+    model.connect(f"traj.{traj_path_phase}.timeseries.v", f"{name}.v", src_indices=om.slicer[-1:, :])
+
+
+def _add_constraints(model, comp: str, constraints):
+    for c in constraints:
+        kw = {k: v for k, v in c.items() if k != "name"}
+        model.add_constraint(f"{comp}.{c['name']}", **kw)
+
+
+def _connect_mass(model, phase: str, target: str, loc: int):
+    model.connect(f"traj.{phase}.timeseries.m", target, src_indices=[loc])
+
+
+def _add_payload(model, study, plan: FlightPlan, first: str):
+    """Payload design variable (Eq 4.89) and the lift-off mass constraint m(0) = m_pl + vehicle."""
+    lo, hi = payload_bounds(study)
+    ivc = model.add_subsystem("payload", om.IndepVarComp())
+    ivc.add_output("m_payload", val=study.vehicle.payload_mass, units="kg")
+    model.add_design_var("payload.m_payload", lower=lo, upper=hi, ref=study.vehicle.payload_mass)
+    model.add_subsystem("liftoff", om.ExecComp("c = m_init - m_payload - m_vehicle", c={"units": "kg"},
+                                               m_init={"units": "kg"}, m_payload={"units": "kg"},
+                                               m_vehicle={"units": "kg", "val": plan.vehicle_mass}))
+    model.connect("payload.m_payload", "liftoff.m_payload")
+    _connect_mass(model, first, "liftoff.m_init", 0)
+    mref = 10.0 ** math.floor(math.log10(plan.lift_off_mass))
+    model.add_constraint("liftoff.c", equals=0.0, ref=mref)
+
+
+def _add_budget(model, study, plan: FlightPlan, names: list[str], reserve: float = 0.0):
+    """Upper-stage propellant budget (Eqs 4.10–4.14, 4.91): margin ≥ 0 on the final orbit."""
+    from lvmdo.mass.budget import UpperStageBudgetComp
+
+    spec = study.vehicle.budget
+    stage = next(s for s in study.vehicle.stages if s.name == spec.stage)
+    upper = [n for n, ph in zip(names, plan.phases) if spec.stage in ph.burn]
+    first_upper = names.index(upper[0])
+    lower = [(n, ph.isp) for n, ph in zip(names[:first_upper], plan.phases[:first_upper]) if not ph.is_coast]
+    model.add_subsystem("mass_terms", PhaseMassTermsComp(upper=upper, lower=lower))
+    for n in dict.fromkeys(upper + [n for n, _ in lower]):
+        _connect_mass(model, n, f"mass_terms.m0_{n}", 0)
+        _connect_mass(model, n, f"mass_terms.mf_{n}", -1)
+    model.add_subsystem("budget", UpperStageBudgetComp(f_unusable=spec.unusable_fraction,
+                                                       f_corrections=spec.corrections_fraction,
+                                                       h_entry=spec.entry_altitude,
+                                                       gamma_entry=spec.entry_flight_path_angle))
+    model.connect("mass_terms.dv_lower", "budget.dv_lower")
+    if reserve > 0:  # propellant kept for a later burn (strategy transfer_first)
+        model.add_subsystem("ascent_total", om.ExecComp("m = m_ascent + reserve", m={"units": "kg"},
+                                                        m_ascent={"units": "kg"},
+                                                        reserve={"units": "kg", "val": reserve}))
+        model.connect("mass_terms.m_ascent", "ascent_total.m_ascent")
+        model.connect("ascent_total.m", "budget.m_ascent")
+    else:
+        model.connect("mass_terms.m_ascent", "budget.m_ascent")
+    model.connect("orbit.r_p", "budget.r_p")
+    model.connect("orbit.r_a", "budget.r_a")
+    if payload_is_free(study):
+        model.connect("payload.m_payload", "budget.m_payload")
+    else:
+        model.set_input_defaults("budget.m_payload", plan.payload_mass, units="kg")
+    model.set_input_defaults("budget.m_dry", stage.structural_mass, units="kg")
+    model.set_input_defaults("budget.m_load", stage.count * stage.propellant_mass, units="kg")
+    model.set_input_defaults("budget.isp", stage.isp, units="s")
+    model.add_constraint("budget.margin", lower=0.0, ref=10.0)
+
+
+def build_trajectory_problem(study, driver=None, reserve: float = 0.0) -> TrajectoryProblem:
+    """Build (and set up) the problem; values are set by :mod:`lvmdo.trajectory.guess`.
+
+    ``reserve`` (kg): upper-stage propellant kept out of the budget for a burn not modelled
+    (the circularisation of :mod:`lvmdo.trajectory.strategy`'s first step).
+    """
     plan = flight_plan(study.vehicle, study.phases)
     launch = study.launch
     r0, v0 = launch_state(launch.latitude, launch.longitude, launch.altitude, site_def=launch.site_definition)
     traj = dm.Trajectory()
     names = []
-    mass_bounds = plan.mass_bounds()
+    mass_bounds = _mass_state_bounds(study, plan)
+    fairing_at = next((k for k, ph in enumerate(study.phases) if ph.jettison_fairing), None)
+    q_fair = study.vehicle.fairing_heat_flux_max
     for k, (spec, ph_plan) in enumerate(zip(study.phases, plan.phases)):
-        m_start, m_end = mass_bounds[k]
         settings = phase_settings(study, spec, plan)
-        phase = make_phase(ph_plan, settings, first=(k == 0), aero=spec.aero,
-                           m_bounds=(max(m_end - 1.0, 1.0), m_start + 1.0))
+        phase = make_phase(ph_plan, settings, first=(k == 0), aero=spec.aero, m_bounds=mass_bounds[k])
+        if q_fair is not None and fairing_at is not None:
+            # Eq 4.80: heat flux ≤ limit at the jettison and through the phase after it
+            if k == fairing_at:
+                phase.add_boundary_constraint("heat_flux", loc="final", upper=q_fair, ref=1.0e3)
+            elif k == fairing_at + 1 and spec.constraints.heat_flux_max is None:
+                phase.add_path_constraint("heat_flux", upper=q_fair, ref=1.0e3)
         traj.add_phase(spec.name, phase)
         names.append(spec.name)
     vbound = _speed_bound(study)
@@ -118,19 +249,33 @@ def build_trajectory_problem(study, driver=None) -> TrajectoryProblem:
                                         equals=plan.phases[k].drop_mass, units="kg", ref=mref)
     model = om.Group()
     model.add_subsystem("traj", traj)
-    model.add_subsystem("orbit", OrbitElementsComp(num_nodes=1))
     last = names[-1]
-    model.connect(f"traj.{last}.timeseries.r", "orbit.r", src_indices=om.slicer[-1:, :])
-    model.connect(f"traj.{last}.timeseries.v", "orbit.v", src_indices=om.slicer[-1:, :])
+    _add_orbit(model, last, "orbit")
     constraints = terminal_constraints(study.target)
-    for c in constraints:
-        kw = {k: v for k, v in c.items() if k != "name"}
-        model.add_constraint(f"orbit.{c['name']}", **kw)
+    _add_constraints(model, "orbit", constraints)
+    for k, spec in enumerate(study.phases[:-1]):
+        if spec.orbit is not None:
+            _add_orbit(model, spec.name, f"orbit_{spec.name}")
+            _add_constraints(model, f"orbit_{spec.name}", phase_orbit_constraints(spec.orbit))
     last_phase = traj.phases._get_subsystem(last)
-    last_phase.add_objective("m", loc="final", ref=-objective_ref(plan))
+    if payload_is_free(study):
+        _add_payload(model, study, plan, names[0])
+        if study.vehicle.budget is None and plan.phases[-1].duration is None:
+            # propellant left ≥ 0: m_f − m_pl − dry mass still attached ≥ 0
+            model.add_subsystem("remaining", om.ExecComp("m = m_f - m_payload - m_dry", m={"units": "kg"},
+                                                         m_f={"units": "kg"}, m_payload={"units": "kg"},
+                                                         m_dry={"units": "kg", "val": plan.final_dry_mass}))
+            _connect_mass(model, last, "remaining.m_f", -1)
+            model.connect("payload.m_payload", "remaining.m_payload")
+            model.add_constraint("remaining.m", lower=0.0, ref=10.0)
+        model.add_objective("payload.m_payload", ref=-10.0 ** round(math.log10(study.vehicle.payload_mass)))
+    else:
+        last_phase.add_objective("m", loc="final", ref=-objective_ref(plan))
+    if study.vehicle.budget is not None:
+        _add_budget(model, study, plan, names, reserve)
     prob = om.Problem(model, name=study.study.name, reports=None)
     if driver is not None:
         prob.driver = driver
     prob.setup(force_alloc_complex=False)
     return TrajectoryProblem(prob, traj, plan, names, np.asarray(r0), np.asarray(v0),
-                             settings={}, constraints=constraints)
+                             settings={"payload_free": payload_is_free(study)}, constraints=constraints)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -26,8 +27,26 @@ def exponential_density(rho0: float, scale_height: float):
     return density
 
 
-def density_function(environment):
+def nrlmsis_table(environment, launch):
+    """The NRLMSISE-00 corridor table of the study (built once per parameter set)."""
+    import math as _m
+
+    return _nrlmsis_cached(environment.date, _m.degrees(launch.latitude), _m.degrees(launch.longitude),
+                           environment.f107, environment.f107a, environment.ap)
+
+
+@lru_cache(maxsize=8)
+def _nrlmsis_cached(date, lat, lon, f107, f107a, ap):
+    from lvmdo.atmosphere.nrlmsis_table import build_nrlmsis_table
+
+    return build_nrlmsis_table(date, lat, lon, f107, f107a, ap)
+
+
+def density_function(environment, launch=None):
     """A numpy ρ(h) for the study's atmosphere (same model the ODE uses)."""
+    if environment.atmosphere == "nrlmsis":
+        tab = nrlmsis_table(environment, launch)
+        return lambda h: tab.evaluate(h)[0] if np.ndim(h) else float(tab.evaluate(np.atleast_1d(h))[0][0])
     if environment.atmosphere == "us76":
         from lvmdo.atmosphere.us76 import us76
 
@@ -35,7 +54,10 @@ def density_function(environment):
     return exponential_density(environment.rho0, environment.scale_height)
 
 
-def pressure_function(environment):
+def pressure_function(environment, launch=None):
+    if environment.atmosphere == "nrlmsis":
+        tab = nrlmsis_table(environment, launch)
+        return lambda h: tab.evaluate(h)[1] if np.ndim(h) else float(tab.evaluate(np.atleast_1d(h))[1][0])
     if environment.atmosphere == "us76":
         from lvmdo.atmosphere.us76 import us76
 
@@ -44,6 +66,21 @@ def pressure_function(environment):
 
     H = environment.scale_height
     return lambda h: P0_SEA_LEVEL * np.exp(-np.asarray(h) / H)
+
+
+def sos_function(environment, launch=None):
+    """Speed of sound a(h) (m/s) of the study's atmosphere, as the ODE's atmosphere component."""
+    if environment.atmosphere == "nrlmsis":
+        tab = nrlmsis_table(environment, launch)
+        return lambda h: float(tab.evaluate(np.atleast_1d(h))[3][0])
+    if environment.atmosphere == "us76":
+        from lvmdo.atmosphere.us76 import us76
+
+        return lambda h: float(us76(np.atleast_1d(h))[3][0])
+    from lvmdo.constants import GAMMA_AIR, R_AIR, T0_SEA_LEVEL
+
+    a0 = math.sqrt(GAMMA_AIR * R_AIR * T0_SEA_LEVEL)
+    return lambda h: a0
 
 
 @dataclass(frozen=True)
@@ -57,6 +94,13 @@ class PhaseForces:
     s_ref: float
     aero: bool
     pressure_corrected: bool = False
+    #: solid-motor thrust table of one unit (T_vac(t_phase)), units burning, vacuum Isp (s)
+    table: object = None
+    table_units: int = 0
+    isp: float = 0.0
+    #: C_D(Mach) table (replaces cd) and speed of sound a(h)
+    cd_table: object = None
+    sos: object = None
 
 
 def gravity(r: np.ndarray) -> np.ndarray:
@@ -70,19 +114,39 @@ def relative_velocity(r, v):
     return np.array([v[0] + OMEGA_EARTH * r[1], v[1] - OMEGA_EARTH * r[0], v[2]])
 
 
-def state_derivative(r, v, m, u, forces: PhaseForces, density, pressure, earth_radius=R_EQUATOR):
-    """(ṙ, v̇, ṁ) for one state (r, v, m) and unit thrust direction u (Eqs 4.1, 4.2, 4.9)."""
+def state_derivative(r, v, m, u, forces: PhaseForces, density, pressure, earth_radius=R_EQUATOR, t_phase=0.0):
+    """(ṙ, v̇, ṁ) for one state (r, v, m) and unit thrust direction u (Eqs 4.1, 4.2, 4.9);
+    ``t_phase`` (s since the phase start) reads a thrust table."""
     rn = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
     h = rn - earth_radius
-    thrust = forces.thrust_vac
+    if forces.table is not None:
+        thrust = forces.table_units * float(forces.table(t_phase))
+        mdot = thrust / (forces.isp * G0)
+    else:
+        thrust, mdot = forces.thrust_vac, forces.mdot
     if forces.pressure_corrected and thrust > 0:
         thrust = max(thrust - float(pressure(h)) * forces.exit_area, 0.0)
     acc = (-MU_EARTH / rn**3) * r + (thrust / m) * u
-    if forces.aero and forces.cd > 0:
+    if forces.aero and (forces.cd > 0 or forces.cd_table is not None):
         v_rel = relative_velocity(r, v)
         vr = math.sqrt(v_rel[0] ** 2 + v_rel[1] ** 2 + v_rel[2] ** 2)
-        acc = acc - (0.5 * float(density(h)) * forces.cd * forces.s_ref * vr / m) * v_rel
-    return v, acc, -forces.mdot
+        cd = forces.cd if forces.cd_table is None else float(forces.cd_table(vr / forces.sos(h)))
+        acc = acc - (0.5 * float(density(h)) * cd * forces.s_ref * vr / m) * v_rel
+    return v, acc, -mdot
+
+
+def phase_forces(study, plan) -> list[PhaseForces]:
+    """The numpy force models of every phase of a flight plan (guess and re-simulation)."""
+    from lvmdo.trajectory.builder import phase_aero
+
+    sos = sos_function(study.environment, study.launch)
+    corrected = any(p.exit_area > 0 for p in plan.phases)
+    out = []
+    for p, spec in zip(plan.phases, study.phases):
+        cd, s_ref, table = phase_aero(study, spec)
+        out.append(PhaseForces(p.thrust_vac, p.mdot, p.exit_area, cd, s_ref, spec.aero, pressure_corrected=corrected,
+                               table=p.table, table_units=p.table_units, isp=p.isp, cd_table=table, sos=sos))
+    return out
 
 
 def isp_of(forces: PhaseForces) -> float:

@@ -15,7 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
-from lvmdo.trajectory.dynamics import (PhaseForces, density_function, pressure_function, relative_velocity,
+from lvmdo.constants import G0
+from lvmdo.trajectory.dynamics import (density_function, phase_forces, pressure_function, relative_velocity,
                                       state_derivative)
 from lvmdo.trajectory.targets import target_elements
 
@@ -112,44 +113,92 @@ def _radial_guidance(r, v, m, thrust, mdot, isp_g0, r_target, target):
     return s * up + math.sqrt(1 - s * s) * horiz
 
 
+def _limit_alpha(u, y, limits, density):
+    """Turn u toward the air-relative velocity so that α ≤ α_max and q α ≤ (q α)_max (the
+    phase's path constraints, Eqs 4.81–4.83), so the guess starts feasible in them."""
+    if limits is None or (limits.alpha_max is None and limits.q_alpha_max is None):
+        return u
+    r, v = y[:3], y[3:6]
+    v_rel = relative_velocity(r, v)
+    speed = float(np.linalg.norm(v_rel))
+    if speed < 1.0:
+        return u
+    e_v = v_rel / speed
+    alpha_lim = limits.alpha_max if limits.alpha_max is not None else math.pi
+    if limits.q_alpha_max is not None:
+        q = 0.5 * float(density(np.linalg.norm(r) - R_EQUATOR)) * speed * speed
+        if q > 0:
+            alpha_lim = min(alpha_lim, limits.q_alpha_max / q)
+    alpha_lim *= 0.9  # inside the bound
+    cos_a = float(np.clip(np.dot(u, e_v), -1.0, 1.0))
+    alpha = math.acos(cos_a)
+    if alpha <= alpha_lim:
+        return u
+    perp = u - cos_a * e_v
+    n = np.linalg.norm(perp)
+    if n < 1e-12:
+        return e_v
+    return math.cos(alpha_lim) * e_v + math.sin(alpha_lim) * perp / n
+
+
 def _rk4(f, y, dt):
-    k1 = f(y)
-    k2 = f(y + 0.5 * dt * k1)
-    k3 = f(y + 0.5 * dt * k2)
-    k4 = f(y + dt * k3)
+    """One RK4 step of y' = f(y, τ) with τ ∈ {0, dt/2, dt} the time into the step."""
+    k1 = f(y, 0.0)
+    k2 = f(y + 0.5 * dt * k1, 0.5 * dt)
+    k3 = f(y + 0.5 * dt * k2, 0.5 * dt)
+    k4 = f(y + dt * k3, dt)
     return y + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
 def _forces(study, tp):
-    from lvmdo.trajectory.builder import reference_area
+    return phase_forces(study, tp.plan)
 
-    s_ref = reference_area(study.aero)
-    return [PhaseForces(p.thrust_vac, p.mdot, p.exit_area, study.aero.cd, s_ref, spec.aero,
-                        pressure_corrected=p.exit_area > 0)
-            for p, spec in zip(tp.plan.phases, study.phases)]
+
+def _thrust_now(fk, t_phase):
+    """(T_vac, ṁ) of a phase at ``t_phase`` s after its start (tables or constant)."""
+    if fk.table is not None:
+        thrust = fk.table_units * float(fk.table(t_phase))
+        return thrust, thrust / (fk.isp * G0)
+    return fk.thrust_vac, fk.mdot
+
+
+def _ends_at_apogee(tp, k) -> bool:
+    """A free coast followed by the last (guided) burn is flown to the apogee of its arc:
+    the suborbital coast of a nonapsidal injection (Taurus) or a transfer-orbit coast."""
+    plan = tp.plan.phases[k]
+    return plan.is_coast and plan.duration is None and k == len(tp.plan.phases) - 2
 
 
 def simulate_guided_ascent(study, tp, kick: float) -> tuple[list[PhaseHistory], float, bool]:
     """Fly the guidance law with pitch kick ``kick`` (rad); return histories, final mass, reached."""
     target = TargetOrbit(study, tp.r0)
-    density, pressure = density_function(study.environment), pressure_function(study.environment)
+    density = density_function(study.environment, study.launch)
+    pressure = pressure_function(study.environment, study.launch)
     forces = _forces(study, tp)
     y = np.concatenate([tp.r0, tp.v0, [tp.plan.lift_off_mass]])
     t, out, reached = 0.0, [], False
     last = len(tp.plan.phases) - 1
     r_ground = np.linalg.norm(tp.r0) - 1.0  # below the pad: crashed (the pad may sit below R_e)
     for k, (plan, fk) in enumerate(zip(tp.plan.phases, forces)):
+        t_start = t
         t_end = t + plan.max_duration
-        guided = k == last
+        if plan.is_coast and plan.duration is None and not _ends_at_apogee(tp, k):
+            t_end = t + plan.duration_bounds[0]  # separation coasts: shortest allowed
+        # guidance in the last phase and in every exo-atmospheric burn after the first phase
+        guided = k == last or (k > 0 and not plan.is_coast and not study.phases[k].aero)
+        apogee_stop = _ends_at_apogee(tp, k)
 
         r_target = target.p / (1 + target.e)
 
-        def steer(tt, yy):
+        limits = study.phases[k].constraints
+
+        def steer_free(tt, yy, t_start=t_start, fk=fk):
             r, v = yy[:3], yy[3:6]
             up = _unit(r)
             if guided:
-                return _radial_guidance(r, v, yy[6], fk.thrust_vac, fk.mdot, fk.thrust_vac / max(fk.mdot, 1e-12),
-                                        r_target, target)
+                thrust, mdot = _thrust_now(fk, tt - t_start)
+                return _radial_guidance(r, v, yy[6], max(thrust, 1.0), max(mdot, 1e-9),
+                                        max(thrust, 1.0) / max(mdot, 1e-9), r_target, target)
             if tt < VERTICAL_TIME:
                 return up
             if tt < VERTICAL_TIME + KICK_TIME:
@@ -157,20 +206,26 @@ def simulate_guided_ascent(study, tp, kick: float) -> tuple[list[PhaseHistory], 
                 return math.cos(ang) * up + math.sin(ang) * target.downrange(r)
             return _unit(relative_velocity(r, v))
 
+        def steer(tt, yy, limits=limits, steer_free=steer_free):
+            return _limit_alpha(steer_free(tt, yy), yy, limits, density)
+
         ts, ys, us = [t], [y.copy()], [steer(t, y)]
         while t < t_end - 1e-9:
             dt = min(DT, t_end - t)
             t0 = t
 
-            def f(yy):
-                u = steer(t0, yy)
-                rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u, fk, density, pressure)
+            def f(yy, tau):
+                u = steer(t0, yy)  # steering held over the step (as before), thrust table read at t
+                rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u, fk, density, pressure,
+                                              t_phase=t0 + tau - t_start)
                 return np.concatenate([rd, vd, [md]])
 
             y = _rk4(f, y, dt)
             t += dt
             ts.append(t), ys.append(y.copy()), us.append(steer(t, y))
-            if guided and plan.duration is None:
+            if apogee_stop and t - t_start >= plan.duration_bounds[0] and np.dot(y[:3], y[3:6]) <= 0.0:
+                break
+            if k == last and plan.duration is None:
                 energy = 0.5 * np.dot(y[3:6], y[3:6]) - MU_EARTH / np.linalg.norm(y[:3])
                 if energy >= target.energy:
                     reached = True

@@ -36,14 +36,57 @@ class PhaseSettings:
     mass_ref: float
     cd: float
     s_ref: float
+    cd_table: object = None
+    atmosphere_table: object = None
+    #: the first phase's initial mass is an input (connected from payload + vehicle mass)
+    mass_input_initial: bool = False
+    #: PathConstraintSpec of the phase (None: none)
+    constraints: object = None
 
 
-def _transcription(settings: PhaseSettings):
+def segment_ends(plan, segments: int):
+    """Normalised segment ends of a fixed-duration thrust-table phase, with a segment boundary
+    at every table knot inside the phase, then the longest segments halved until ``segments``.
+
+    The table is a cubic between knots (PCHIP), so each segment's Radau quadrature of T_vac and
+    ṁ is exact; with uniform segments the 0.5 s ignition rise alone cost ~1 % of the P80 impulse
+    (the first node's zero thrust weighs a whole segment) and left ~1.1 t of unburnt propellant
+    on board at AVUM ignition in the Vega LETO study.
+    """
+    if plan.table is None or plan.duration is None:
+        return None
+    T = plan.duration
+    ends = [0.0] + [float(t) for t in plan.table.t if 1e-6 < t < T - 1e-6] + [T]
+    while len(ends) - 1 < segments:
+        k = int(np.argmax(np.diff(ends)))
+        ends.insert(k + 1, 0.5 * (ends[k] + ends[k + 1]))
+    return 2.0 * np.asarray(ends) / T - 1.0
+
+
+def _transcription(settings: PhaseSettings, plan=None):
+    ends = segment_ends(plan, settings.segments) if plan is not None else None
+    if ends is not None:
+        return dm.Radau(num_segments=len(ends) - 1, segment_ends=ends, order=settings.order, compressed=True)
     return dm.Radau(num_segments=settings.segments, order=settings.order, compressed=True)
 
 
-def _ode_kwargs(settings: PhaseSettings, aero: bool) -> dict:
+#: path-constraint scaling (ref) of each constrained ODE output, SI units
+_PATH_REFS = {"alpha": 0.1, "q_alpha": 1.0e3, "q": 1.0e4, "axial_accel": 10.0, "heat_flux": 1.0e3}
+_SQUARED = {"alpha": "alpha_sq_w", "q_alpha": "q_alpha_sq"}
+_PATH_FIELDS = {"alpha_max": "alpha", "q_alpha_max": "q_alpha", "q_max": "q",
+                "axial_accel_max": "axial_accel", "heat_flux_max": "heat_flux"}
+
+
+def _ode_kwargs(settings: PhaseSettings, aero: bool, plan=None) -> dict:
+    extra = {}
+    if plan is not None and plan.table is not None:
+        extra.update(thrust_table=plan.table, thrust_units=plan.table_units)
+    if settings.cd_table is not None:
+        extra["cd_table"] = settings.cd_table
+    if settings.atmosphere_table is not None:
+        extra["atmosphere_table"] = settings.atmosphere_table
     return dict(
+        **extra,
         atmosphere=settings.atmosphere,
         gravity=settings.gravity,
         aero=aero,
@@ -61,21 +104,26 @@ def _add_states(phase, first: bool, settings: PhaseSettings, m_bounds):
     phase.add_state("v", shape=(3,), units="m/s", rate_source="v_dot", fix_initial=first,
                     lower=-bound_v, upper=bound_v, ref=V_REF, defect_ref=V_REF)
     lo, hi = m_bounds
-    phase.add_state("m", units="kg", rate_source="m_dot", fix_initial=first,
+    fix_m = first and not settings.mass_input_initial  # free lift-off mass: constrained by the builder
+    phase.add_state("m", units="kg", rate_source="m_dot", fix_initial=fix_m,
                     lower=lo, upper=hi, ref=settings.mass_ref, defect_ref=settings.mass_ref)
 
 
 def _add_vehicle_parameters(phase, plan, settings: PhaseSettings, aero: bool):
-    phase.add_parameter("thrust_vac", val=plan.thrust_vac, units="N", opt=False, static_target=False)
+    if plan.table is None:
+        phase.add_parameter("thrust_vac", val=plan.thrust_vac, units="N", opt=False, static_target=False)
     phase.add_parameter("isp", val=plan.isp, units="s", opt=False, static_target=False)
     phase.add_parameter("exit_area", val=plan.exit_area, units="m**2", opt=False, static_target=False)
-    if aero:
+    if aero and settings.cd_table is None:
         phase.add_parameter("cd", val=settings.cd, units=None, opt=False, static_target=False)
+    if aero:
         phase.add_parameter("s_ref", val=settings.s_ref, units="m**2", opt=False, static_target=False)
 
 
 def _set_time(phase, plan, first: bool):
     refs = {} if first else {"initial_ref": 100.0}
+    if plan.table is not None:  # thrust table read at the time since ignition (= phase start)
+        refs["time_phase_targets"] = ["t_phase"]
     if plan.duration is not None:
         phase.set_time_options(fix_initial=first, fix_duration=True, units="s", **refs)
     else:
@@ -86,8 +134,8 @@ def _set_time(phase, plan, first: bool):
 
 def burn_phase(plan, settings: PhaseSettings, first: bool, aero: bool, m_bounds) -> dm.Phase:
     """A powered phase: constant thrust and mass flow, steering u optimized."""
-    phase = dm.Phase(ode_class=AscentODE, ode_init_kwargs=_ode_kwargs(settings, aero),
-                     transcription=_transcription(settings))
+    phase = dm.Phase(ode_class=AscentODE, ode_init_kwargs=_ode_kwargs(settings, aero, plan),
+                     transcription=_transcription(settings, plan))
     _set_time(phase, plan, first)
     _add_states(phase, first, settings, m_bounds)
     phase.add_control("u", shape=(3,), units=None, opt=True, lower=-1.0, upper=1.0,
@@ -95,18 +143,39 @@ def burn_phase(plan, settings: PhaseSettings, first: bool, aero: bool, m_bounds)
     phase.add_path_constraint("u_norm", equals=1.0)
     _add_vehicle_parameters(phase, plan, settings, aero)
     _add_timeseries(phase, aero)
+    _add_path_constraints(phase, settings.constraints, coast=False)
     return phase
+
+
+def _add_path_constraints(phase, spec, coast: bool):
+    """|alpha|, |q alpha|, q, axial acceleration, heat flux ≤ their maxima (Eqs 4.80–4.83).
+
+    The angle of attack is the total angle (≥ 0), so |x| ≤ max is an upper bound; in a coast the
+    thrust direction is not a control and alpha / q alpha are not constrained.
+    """
+    if spec is None:
+        return
+    for field_name, output in _PATH_FIELDS.items():
+        limit = getattr(spec, field_name)
+        if limit is None or (coast and output in ("alpha", "q_alpha")):
+            continue
+        if output in _SQUARED:  # smooth squared forms (lvmdo.trajectory.path_terms)
+            name = _SQUARED[output]
+            phase.add_path_constraint(name, upper=limit**2, ref=_PATH_REFS[output] ** 2)
+        else:
+            phase.add_path_constraint(output, upper=limit, ref=_PATH_REFS[output])
 
 
 def coast_phase(plan, settings: PhaseSettings, first: bool, aero: bool, m_bounds) -> dm.Phase:
     """An unpowered phase: no thrust, u is a fixed (irrelevant) parameter."""
-    phase = dm.Phase(ode_class=AscentODE, ode_init_kwargs=_ode_kwargs(settings, aero),
-                     transcription=_transcription(settings))
+    phase = dm.Phase(ode_class=AscentODE, ode_init_kwargs=_ode_kwargs(settings, aero, plan),
+                     transcription=_transcription(settings, plan))
     _set_time(phase, plan, first)
     _add_states(phase, first, settings, m_bounds)
     phase.add_parameter("u", val=np.array([1.0, 0.0, 0.0]), units=None, opt=False, static_target=False)
     _add_vehicle_parameters(phase, plan, settings, aero)
     _add_timeseries(phase, aero)
+    _add_path_constraints(phase, settings.constraints, coast=True)
     return phase
 
 

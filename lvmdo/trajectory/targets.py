@@ -54,3 +54,19 @@ def target_elements(target):
     else:
         a, e = target.a, target.e if target.e is not None else 0.0
     return a, e, target.inc, target.raan, target.argp
+
+
+def phase_orbit_constraints(orbit) -> list[dict]:
+    """Constraints on the orbit at the end of an intermediate phase (transfer orbit, Eqs 4.99–4.100):
+    apogee altitude (± tolerance), perigee altitude (± tolerance) or a minimum perigee altitude."""
+    out = []
+    tol = orbit.altitude_tolerance
+    for name, alt in (("r_a", orbit.apogee_altitude), ("r_p", orbit.perigee_altitude)):
+        if alt is None:
+            continue
+        r = R_EQUATOR + alt
+        out.append(dict(name=name, lower=r - tol, upper=r + tol, ref=_REFS[name]) if tol > 0
+                   else dict(name=name, equals=r, ref=_REFS[name]))
+    if orbit.perigee_altitude_min is not None:
+        out.append(dict(name="r_p", lower=R_EQUATOR + orbit.perigee_altitude_min, ref=_REFS["r_p"]))
+    return out
