@@ -72,6 +72,8 @@ def solve(study, run_dir, progress=None) -> Result:
     from lvmdo.post.solution import extract_solution
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.guess import apply_guess
+    from lvmdo.trajectory.impacts import budget_summary, stage_impacts
+    from lvmdo.trajectory.strategy import run_strategy
 
     timing = {}
     with openmdao_workdir(run_dir):
@@ -86,7 +88,7 @@ def solve(study, run_dir, progress=None) -> Result:
         apply_guess(study, tp)
         timing["guess"] = time.perf_counter() - t1
         t2 = time.perf_counter()
-        out = prob.run_driver()
+        out = run_strategy(study, tp)
         timing["solve"] = time.perf_counter() - t2
         failed = out if isinstance(out, bool) else not out.success
         status, info = _status(driver, failed)
@@ -94,6 +96,7 @@ def solve(study, run_dir, progress=None) -> Result:
             coloring_cache.store(prob, key, Path(run_dir))
         prob.cleanup()
     solution = extract_solution(tp)
+    solution.payload_mass = tp.payload_mass()  # the design variable with objective max_payload
     t3 = time.perf_counter()
     resim = resimulate(study, tp, solution)
     timing["resimulation"] = time.perf_counter() - t3
@@ -106,9 +109,9 @@ def solve(study, run_dir, progress=None) -> Result:
         "objective": final_mass,
         "objective_kind": study.objective.kind,
         "final_mass": final_mass,
-        "payload_mass": tp.plan.payload_mass,
-        "remaining_propellant": final_mass - tp.plan.payload_mass - tp.plan.final_dry_mass,
-        "glom": tp.plan.lift_off_mass,
+        "payload_mass": tp.payload_mass(),
+        "remaining_propellant": final_mass - tp.payload_mass() - tp.plan.final_dry_mass,
+        "glom": tp.lift_off_mass(),
         "final_time": float(last["time"][-1]),
         "phases": [{"name": p.name, "t0": float(p["time"][0]), "tf": float(p["time"][-1]),
                     "m0": float(p["m"][0]), "mf": float(p["m"][-1])} for p in solution.phases],
@@ -122,11 +125,28 @@ def solve(study, run_dir, progress=None) -> Result:
         "resimulation_error": {k: v for k, v in resim.items() if k not in ("histories", "final_state")},
         "guess": study.guess.kind,
     }
+    budget = budget_summary(tp)
+    if budget is not None:
+        summary["budget"] = budget
+    if any(ph.jettison for ph in study.phases):
+        summary["impact_points"] = stage_impacts(study, tp, solution)
+    summary["path_extremes"] = _path_extremes(solution)
     if study.reference:
         summary["reference"] = {k: {"value": r.value, "source": r.source, "unit": r.unit}
                                 for k, r in study.reference.items()}
     return Result("trajectory", status, summary,
                   {"solution": solution, "resimulation": resim, "problem": tp})
+
+
+def _path_extremes(solution) -> dict:
+    """Largest q, q·α (Pa·deg), heat flux after the first phase and axial acceleration (per flight)."""
+    out = {}
+    for key in ("q", "axial_accel", "heat_flux"):
+        try:
+            out[f"max_{key}"] = float(max(np.max(p[key]) for p in solution.phases))
+        except KeyError:
+            pass
+    return out
 
 
 def _target_summary(target) -> dict:

@@ -125,10 +125,63 @@ def check_trajectory(study) -> None:
                 raise StudyError(f"{where}.duration",
                                  f"stage '{name}' would burn {used_prop[name]:.1f} kg of its {loaded:.1f} kg propellant by the end of this phase",
                                  "durations that fit the loaded propellant")
+    _check_mission_structure(study, stages)
     launch = study.launch
     target = study.target
     _check_target(target, launch)
     _check_energy(study)
+
+
+def _check_mission_structure(study, stages) -> None:
+    """Thrust tables, fairing, budget, intermediate orbits, NRLMSIS inputs, C_D files."""
+    from lvmdo.vehicle.motors import stage_table
+
+    phases = study.phases
+    table_phases = {}
+    for k, ph in enumerate(phases):
+        tables = [n for n in ph.burn if stage_table(stages[n]) is not None]
+        if tables and (len(ph.burn) > 1 or ph.duration is None):
+            raise StudyError(f"phases[{k}].burn", "a solid-motor stage with a thrust table must burn alone in a "
+                             "fixed-duration phase", "one table stage per phase, with duration")
+        for n in tables:
+            if n in table_phases:
+                raise StudyError(f"phases[{k}].burn.{n}", f"stage '{n}' (thrust table) already burns in phase "
+                                 f"'{phases[table_phases[n]].name}'", "one phase per table stage")
+            table_phases[n] = k
+        if ph.orbit is not None and k == len(phases) - 1:
+            raise StudyError(f"phases[{k}].orbit", "the last phase's orbit is the [target]",
+                             "orbit constraints on an intermediate phase")
+        if ph.cd_table is not None:
+            from lvmdo.aero.cd_table import AERO_DIR
+            from lvmdo.vehicle.motors import resolve_component
+            try:
+                resolve_component(ph.cd_table, AERO_DIR)
+            except ValueError as exc:
+                raise StudyError(f"phases[{k}].cd_table", str(exc).split(" (allowed")[0],
+                                 "a file under components/aero") from None
+    fairing = [k for k, ph in enumerate(phases) if ph.jettison_fairing]
+    if len(fairing) > 1:
+        raise StudyError(f"phases[{fairing[1]}].jettison_fairing", "the fairing is already jettisoned",
+                         "one phase with jettison_fairing")
+    if fairing and study.vehicle.fairing_mass <= 0:
+        raise StudyError("vehicle.fairing_mass", "is 0 but a phase jettisons the fairing", "> 0 kg")
+    if study.vehicle.budget is not None:
+        b = study.vehicle.budget
+        if b.stage not in stages:
+            raise StudyError("vehicle.budget.stage", f"'{b.stage}' is not a stage", ", ".join(stages))
+        if not any(b.stage in ph.burn for ph in phases):
+            raise StudyError("vehicle.budget.stage", f"stage '{b.stage}' burns in no phase", "a burning stage")
+    env = study.environment
+    if env.atmosphere == "nrlmsis":
+        import numpy as np
+        try:
+            np.datetime64(env.date)
+        except (TypeError, ValueError):
+            raise StudyError("environment.date", f"{env.date!r} is not an ISO 8601 UTC date-time",
+                             'e.g. "2013-05-07T02:06:31"') from None
+        if env.date is None:
+            raise StudyError("environment.date", "required with atmosphere = 'nrlmsis'",
+                             'an ISO 8601 UTC date-time, e.g. "2013-05-07T02:06:31"')
 
 
 def _target_radii(target):

@@ -85,6 +85,8 @@ class StageSpec(StrictModel):
     thrust: Quantity("N", gt=0, description="vacuum thrust of one unit") | None = None
     burn_time: Quantity("s", gt=0, description="burn time at full thrust: mdot = m_p / t_b (Eq 4.42)") | None = None
     exit_area: Quantity("m**2", ge=0) | None = None
+    descent_cd_table: str | None = Field(None, description="C_D(Mach) file of the separated stage for its "
+                                         "impact point (components/aero/*.toml); none: vacuum descent")
 
     @model_validator(mode="after")
     def _fill_from_motor(self):
@@ -218,7 +220,8 @@ class GuessSpec(StrictModel):
 class SolveSpec(StrictModel):
     """How the NLP is solved: a strategy (lvmdo.trajectory.strategy) and optional mesh refinement."""
 
-    strategy: Literal["direct", "transfer_first"] = "direct"
+    strategy: Literal["direct"] = Field("direct", description="the two-step transfer-orbit strategy of "
+                                        "Sec 4.3.5 is not implemented yet")
     refine_iterations: int = Field(0, ge=0, le=10, description="Dymos grid-refinement passes after the solve")
     refine_tolerance: Quantity(None, gt=0) = 1.0e-3
 
