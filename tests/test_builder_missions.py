@@ -91,8 +91,10 @@ def test_builder_path_constraints_and_payload_variable():
     cons = prob.model.get_constraints()
     names = " ".join(cons)
     assert "traj.phases.castor120.path_constraints.path:alpha_sq_w" in names or "castor120.alpha_sq_w" in names
-    assert any("orion50sg" in k and "heat_flux" in k for k in cons)  # Eq 4.80 at the fairing jettison
+    # Eq 4.80: heat flux bounded through the phase after the fairing jettison (its first node is
+    # the jettison state), not duplicated by a boundary constraint on the jettison phase
     assert any("orion50" in k and "heat_flux" in k for k in cons if "orion50sg" not in k)
+    assert not any("orion50sg" in k and "heat_flux" in k for k in cons)
     assert "liftoff.c" in cons
     dvs = prob.model.get_design_vars()
     assert "payload.m_payload" in dvs

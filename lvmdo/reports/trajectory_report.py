@@ -350,6 +350,39 @@ def _resimulation_section(result) -> list[str]:
     return lines
 
 
+def _budget_section(result) -> list[str]:
+    """Upper-stage propellant budget, as thesis Tables 4.9 / 4.13 / 4.17 (Eq 4.91)."""
+    b = result.summary.get("budget")
+    if not b:
+        return []
+    rows = [["orbit insertion (burnt in the upper-stage phases)", b["m_ascent"]],
+            ["trajectory corrections (Eq 4.11)", b["m_corrections"]],
+            ["deorbiting (Eqs 4.13-4.14)", b["m_deorbit"]],
+            ["unusable", b["m_unusable"]],
+            ["remaining (Eq 4.91 margin)", b["margin"]],
+            ["total loaded", b["m_load"]]]
+    return ["### Upper-stage propellant budget (thesis Tables 4.9, 4.13, 4.17)", "",
+            md_table(["mission event", "propellant [kg]"], rows, fmt=".7g"), "",
+            f"- ideal ΔV of the lower stages behind the corrections (Eq 4.10): {b['dv_lower']:.6g} m/s", ""]
+
+
+def _impact_section(result) -> list[str]:
+    """Nominal impact points of the separated stages (thesis Tables 4.10 / 4.14 / 4.18)."""
+    pts = result.summary.get("impact_points")
+    if not pts:
+        return []
+    rows = []
+    for p in pts:
+        if p.get("impact"):
+            rows.append([p["stage"], p["t_sep"], p["mass"], p["lon"], p["lat"], p["downrange"], p["t_impact"],
+                         "C_D(Mach)" if p.get("drag") else "vacuum"])
+        else:
+            rows.append([p["stage"], p["t_sep"], p["mass"], _DASH, _DASH, _DASH, _DASH, p.get("message", "")])
+    return ["### Impact points of the separated stages (thesis Tables 4.10, 4.14, 4.18)", "",
+            md_table(["stage", "separation [s]", "mass [kg]", "longitude [deg]", "geodetic latitude [deg]",
+                      "downrange [km]", "impact [s]", "descent"], rows, fmt=".6g"), ""]
+
+
 def _reference_section(result) -> list[str]:
     ref = result.summary.get("reference")
     if not ref:
@@ -442,6 +475,8 @@ def _write_markdown(result, study, run_dir, derived, plot_paths, plot_error) -> 
     lines += _extremes_section(derived)
     lines += _nlp_section(result)
     lines += _resimulation_section(result)
+    lines += _budget_section(result)
+    lines += _impact_section(result)
     lines += _reference_section(result)
     if derived is not None:
         lines += ["## Files", "", "- `summary.json`: the result summary (SI units, angles in degrees)",

@@ -230,8 +230,11 @@ def build_trajectory_problem(study, driver=None, reserve: float = 0.0) -> Trajec
         settings = phase_settings(study, spec, plan)
         phase = make_phase(ph_plan, settings, first=(k == 0), aero=spec.aero, m_bounds=mass_bounds[k])
         if q_fair is not None and fairing_at is not None:
-            # Eq 4.80: heat flux ≤ limit at the jettison and through the phase after it
-            if k == fairing_at:
+            # Eq 4.80: heat flux ≤ limit at the jettison and through the phase after it, as a path
+            # constraint of that phase (its first node is the jettison state; a boundary constraint
+            # there as well would duplicate an active constraint and stall IPOPT's dual convergence)
+            last_at = fairing_at == len(study.phases) - 1
+            if k == fairing_at and last_at:
                 phase.add_boundary_constraint("heat_flux", loc="final", upper=q_fair, ref=1.0e3)
             elif k == fairing_at + 1 and spec.constraints.heat_flux_max is None:
                 phase.add_path_constraint("heat_flux", upper=q_fair, ref=1.0e3)
