@@ -90,7 +90,7 @@ def test_builder_path_constraints_and_payload_variable():
     prob = tp.prob
     cons = prob.model.get_constraints()
     names = " ".join(cons)
-    assert "traj.phases.castor120.path_constraints.path:alpha_sq_w" in names or "castor120.alpha_sq_w" in names
+    assert "traj.castor120.timeseries.alpha_sq_w" in names
     # Eq 4.80: heat flux bounded through the phase after the fairing jettison (its first node is
     # the jettison state), not duplicated by a boundary constraint on the jettison phase
     assert any("orion50" in k and "heat_flux" in k for k in cons if "orion50sg" not in k)
@@ -172,3 +172,22 @@ def test_phase_mass_terms_partials():
     # Eq 4.10 by hand
     assert p.get_val("dv_lower")[0] == pytest.approx(G0 * (280 * math.log(2.8) + 290 * math.log(4e4 / 1.8e4)))
     assert_check_partials(p.check_partials(method="cs", out_stream=None), atol=1e-8, rtol=1e-8)
+
+
+def test_path_constraints_skip_duplicated_segment_boundaries():
+    """Radau: a segment's end node and the next segment's first node carry the same state and,
+    by control continuity, the same control; a path constraint at both is linearly dependent on
+    the continuity rows (LICQ fails). Only the end nodes of segments 0..K-2 are dropped."""
+    import dymos as dm
+
+    from lvmdo.trajectory.phases import unique_path_nodes
+
+    idx = unique_path_nodes(dm.Radau(num_segments=3, order=3, compressed=True))
+    # nodes 0-3 | 4-7 | 8-11: segment ends 3 and 7 duplicate nodes 4 and 8; 11 is the phase end
+    assert idx.tolist() == [0, 1, 2, 4, 5, 6, 8, 9, 10, 11]
+    tp = _problem(TAURUS)
+    cons = tp.prob.model.get_constraints()
+    key = next(k for k in cons if "castor120" in k and "u_norm" in k)
+    nn = tp.phase("castor120").options["transcription"].grid_data.num_nodes
+    nseg = tp.phase("castor120").options["transcription"].grid_data.num_segments
+    assert cons[key]["size"] == nn - (nseg - 1)

@@ -22,7 +22,7 @@ import openmdao.api as om
 from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.earth.frames import launch_state
 from lvmdo.orbits.components import OrbitElementsComp
-from lvmdo.trajectory.phases import PhaseSettings, make_phase
+from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, make_phase
 from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
 from lvmdo.trajectory.targets import phase_orbit_constraints, target_elements, terminal_constraints
 from lvmdo.vehicle.sequence import FlightPlan, flight_plan
@@ -237,7 +237,7 @@ def build_trajectory_problem(study, driver=None, reserve: float = 0.0) -> Trajec
             if k == fairing_at and last_at:
                 phase.add_boundary_constraint("heat_flux", loc="final", upper=q_fair, ref=1.0e3)
             elif k == fairing_at + 1 and spec.constraints.heat_flux_max is None:
-                phase.add_path_constraint("heat_flux", upper=q_fair, ref=1.0e3)
+                add_unique_path_constraint(phase, "heat_flux", upper=q_fair, ref=1.0e3)
         traj.add_phase(spec.name, phase)
         names.append(spec.name)
     vbound = _speed_bound(study)

@@ -70,6 +70,31 @@ def _transcription(settings: PhaseSettings, plan=None):
     return dm.Radau(num_segments=settings.segments, order=settings.order, compressed=True)
 
 
+def unique_path_nodes(transcription) -> np.ndarray:
+    """Node indices of a Radau phase without the duplicated segment boundaries.
+
+    In Radau the control inputs are the collocation nodes; the control at a segment's end node
+    is its polynomial's extrapolation, tied to the next segment's first value by the control
+    continuity constraint. A path constraint g(x, u) at both nodes of an interior boundary is
+    then linearly dependent on that continuity constraint (∇g_end − ∇g_start = ∇_u g · the
+    continuity rows), so LICQ fails; on Vega LETO the |u| = 1 multipliers grew to ~6e4 and
+    IPOPT's dual infeasibility stalled. The end node of every segment but the last is dropped
+    (the same state and, by continuity, the same control as the next segment's first node).
+    """
+    transcription.init_grid()
+    grid = transcription.grid_data
+    ends = grid.subset_node_indices["segment_ends"]
+    drop = ends[1:-1:2]  # end nodes of segments 0 .. K-2
+    return np.setdiff1d(np.arange(grid.num_nodes), drop)
+
+
+def add_unique_path_constraint(phase, name: str, **bounds):
+    """A path constraint on ODE output ``name`` (scalar per node) at :func:`unique_path_nodes`."""
+    idx = unique_path_nodes(phase.options["transcription"])
+    phase.add_timeseries_output(name)
+    phase.add_constraint(f"timeseries.{name}", indices=idx, flat_indices=True, **bounds)
+
+
 #: path-constraint scaling (ref) of each constrained ODE output, SI units
 _PATH_REFS = {"alpha": 0.1, "q_alpha": 1.0e3, "q": 1.0e4, "axial_accel": 10.0, "heat_flux": 1.0e3}
 _SQUARED = {"alpha": "alpha_sq_w", "q_alpha": "q_alpha_sq"}
@@ -140,7 +165,7 @@ def burn_phase(plan, settings: PhaseSettings, first: bool, aero: bool, m_bounds)
     _add_states(phase, first, settings, m_bounds)
     phase.add_control("u", shape=(3,), units=None, opt=True, lower=-1.0, upper=1.0,
                       continuity=True, rate_continuity=False)
-    phase.add_path_constraint("u_norm", equals=1.0)
+    add_unique_path_constraint(phase, "u_norm", equals=1.0)
     _add_vehicle_parameters(phase, plan, settings, aero)
     _add_timeseries(phase, aero)
     _add_path_constraints(phase, settings.constraints, coast=False)
@@ -161,9 +186,9 @@ def _add_path_constraints(phase, spec, coast: bool):
             continue
         if output in _SQUARED:  # smooth squared forms (lvmdo.trajectory.path_terms)
             name = _SQUARED[output]
-            phase.add_path_constraint(name, upper=limit**2, ref=_PATH_REFS[output] ** 2)
+            add_unique_path_constraint(phase, name, upper=limit**2, ref=_PATH_REFS[output] ** 2)
         else:
-            phase.add_path_constraint(output, upper=limit, ref=_PATH_REFS[output])
+            add_unique_path_constraint(phase, output, upper=limit, ref=_PATH_REFS[output])
 
 
 def coast_phase(plan, settings: PhaseSettings, first: bool, aero: bool, m_bounds) -> dm.Phase:
