@@ -58,18 +58,38 @@ def test_leto_pipeline_summary_contract(tmp_path):
 
 
 @pytest.mark.validation
+def test_vega_leto_unconstrained_optimal(tmp_path):
+    """Thesis Sec 4.3.4: 2138 kg without the path constraints (±3 % goal). Here: no α / qα path
+    constraints and no fairing heat-flux limit. Measured: optimal in 148 IPOPT iterations,
+    ~33 s wall (NLP ~22 s, cold coloring), 2128.5 kg (−0.44 %). Before the path constraints
+    skipped the duplicated Radau segment-boundary nodes: acceptable after 264 iterations."""
+    from lvmdo.approaches.trajectory_study import solve
+
+    data = read_study_dict(ROOT / "studies" / "vega_leto.toml")
+    for ph in data["phases"]:
+        ph.pop("constraints", None)
+    data["vehicle"].pop("fairing_heat_flux_max")
+    s = solve(validate_study(data), tmp_path).summary
+    assert s["status"] == "optimal"
+    assert s["nlp"]["max_violation"] < 1e-6
+    assert s["payload_mass"] == pytest.approx(2138.0, rel=0.03)
+
+
+@pytest.mark.validation
 def test_vega_leto_payload(tmp_path):
     """Thesis Sec 4.3.4: 2086 kg with path constraints, AVUM 624.6 s, coast 39.6 s (±3 % goal).
 
-    Measured (lvmdo, 1000 iterations, ~3.3 min): 2055.6 kg (−1.5 %), AVUM 616.6 s (−1.3 %),
-    coast 46.6 s (+18 %: the coast ends where the heat flux reaches 1135 W/m², which depends on
-    the generic C_D tables and constructed thrust curves). IPOPT reaches primal feasibility
-    but not its dual tolerance, so the status is not_converged; asserted: feasibility and the
-    thesis payload / burn within 3 %.
+    Measured (lvmdo, 500 iterations, ~93 s): 2055.5 kg (−1.5 %), max violation 2.3e-5, AVUM
+    616.6 s (−1.3 %), coast 46.6 s (+18 %: the coast ends where the heat flux reaches
+    1135 W/m², which depends on the generic C_D tables and constructed thrust curves). IPOPT does
+    NOT converge (status not_converged): primal feasible, dual infeasibility ~1e-4 with the
+    (qα)² constraint weakly active at ~6 P80 nodes (multipliers ~1e-3); the same study without
+    the qα limit is optimal (297 iterations, 2059.0 kg), with only the heat-flux limit optimal
+    (142 iterations, 2065.5 kg). Asserted: feasibility and the thesis payload / burn within 3 %.
     """
     from lvmdo.approaches.trajectory_study import solve
 
-    st = _study("vega_leto", "driver.max_iter=1000")
+    st = _study("vega_leto", "driver.max_iter=500")
     s = solve(st, tmp_path).summary
     assert s["nlp"]["max_violation"] < 1e-3
     assert s["payload_mass"] == pytest.approx(2086.0, rel=0.03)
@@ -79,9 +99,9 @@ def test_vega_leto_payload(tmp_path):
 
 
 @pytest.mark.validation
-@pytest.mark.xfail(reason="Taurus SSO does not converge yet: IPOPT stalls with the q·alpha path "
-                   "constraint violated in the Castor 120 phase (unconstrained: 700 kg, thesis 787 kg)",
-                   strict=False)
+@pytest.mark.xfail(reason="Taurus SSO does not converge: feasible (viol ~1e-7) at 708 kg after 600 "
+                   "iterations, dual infeasibility ~1e-2..1 in the coast duration / Orion 38 phase "
+                   "(thesis 787 kg; relax_then_constrain does not help)", strict=False)
 def test_taurus_sso_payload(tmp_path):
     """Thesis Sec 4.4.3: 787 kg, suborbital coast 392 s (±3 % goal on payload)."""
     from lvmdo.approaches.trajectory_study import solve

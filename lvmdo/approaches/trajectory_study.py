@@ -125,6 +125,9 @@ def solve(study, run_dir, progress=None) -> Result:
         "resimulation_error": {k: v for k, v in resim.items() if k not in ("histories", "final_state")},
         "guess": study.guess.kind,
     }
+    if "strategy_steps" in tp.settings:  # [solve] strategy with several NLP solves
+        summary["nlp"]["strategy"] = study.solve.strategy
+        summary["nlp"]["strategy_steps"] = tp.settings["strategy_steps"]
     budget = budget_summary(tp)
     if budget is not None:
         summary["budget"] = budget

@@ -220,8 +220,10 @@ class GuessSpec(StrictModel):
 class SolveSpec(StrictModel):
     """How the NLP is solved: a strategy (lvmdo.trajectory.strategy) and optional mesh refinement."""
 
-    strategy: Literal["direct"] = Field("direct", description="the two-step transfer-orbit strategy of "
-                                        "Sec 4.3.5 is not implemented yet")
+    strategy: Literal["direct", "relax_then_constrain"] = Field(
+        "direct", description="direct: one solve; relax_then_constrain: first without the per-phase "
+        "path constraints, then with them from that solution (lvmdo.trajectory.strategy); the "
+        "two-step transfer-orbit strategy of Sec 4.3.5 is not implemented yet")
     refine_iterations: int = Field(0, ge=0, le=10, description="Dymos grid-refinement passes after the solve")
     refine_tolerance: Quantity(None, gt=0) = 1.0e-3
 
