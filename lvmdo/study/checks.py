@@ -19,7 +19,7 @@ def check_study(study) -> None:
     elif kind == "trajectory":
         for name in ("vehicle", "launch", "phases", "target"):
             if getattr(study, name) is None:
-                raise StudyError(name, f"missing section for a trajectory study", f"[{name}] table")
+                raise StudyError(name, "missing section for a trajectory study", f"[{name}] table")
         check_trajectory(study)
 
 

@@ -274,7 +274,6 @@ def linear_guess(study, tp) -> list[PhaseHistory]:
     """Straight line in r and v from the launch state to the target orbit at periapsis."""
     target = TargetOrbit(study, tp.r0)
     dr = target.downrange(tp.r0)
-    r_f = target.p / (1 + target.e) * _unit(np.cross(dr, target.n) * -1.0) if False else None
     # periapsis state: where given, otherwise 30 deg downrange of the site in the plane
     if target.pdir is not None:
         er = target.pdir
@@ -323,7 +322,6 @@ def apply_guess(study, tp, kind: str | None = None) -> list[PhaseHistory]:
     """Compute the guess of ``kind`` and write it into the problem's inputs."""
     kind = kind or study.guess.kind
     histories = GUESSES[kind](study, tp)
-    prob = tp.prob
     for name, plan, hist in zip(tp.phase_names, tp.plan.phases, histories):
         phase = tp.phase(name)
         t0, t1 = float(hist.t[0]), float(hist.t[-1])
@@ -336,16 +334,6 @@ def apply_guess(study, tp, kind: str | None = None) -> list[PhaseHistory]:
         if not plan.is_coast:
             u = hist.u / np.linalg.norm(hist.u, axis=1, keepdims=True)
             phase.set_control_val("u", u, time_vals=tt)
-    # the first phase's fixed initial state is the launch state (Eqs 4.27–4.28)
-    first = tp.phase(tp.phase_names[0])
-    prob.set_val(f"traj.{tp.phase_names[0]}.initial_states:r", tp.r0.reshape(1, 3), units="m") if _has(
-        prob, f"traj.{tp.phase_names[0]}.initial_states:r") else None
+    # every guess history starts at the launch state, so the first phase's fixed initial
+    # state is r0, v0 (Eqs 4.27–4.28)
     return histories
-
-
-def _has(prob, name) -> bool:
-    try:
-        prob.get_val(name)
-        return True
-    except Exception:
-        return False
