@@ -42,26 +42,34 @@ def _nrlmsis_cached(date, lat, lon, f107, f107a, ap):
     return build_nrlmsis_table(date, lat, lon, f107, f107a, ap)
 
 
-def density_function(environment, launch=None):
-    """A numpy ρ(h) for the study's atmosphere (same model the ODE uses)."""
+def _vector_model(environment, launch):
+    """The study's tabulated atmosphere as a vectorised h -> (rho, p, ...) function, or None."""
     if environment.atmosphere == "nrlmsis":
-        tab = nrlmsis_table(environment, launch)
-        return lambda h: tab.evaluate(h)[0] if np.ndim(h) else float(tab.evaluate(np.atleast_1d(h))[0][0])
+        return nrlmsis_table(environment, launch).evaluate
     if environment.atmosphere == "us76":
         from lvmdo.atmosphere.us76 import us76
 
-        return lambda h: us76(h)[0] if np.ndim(h) else float(us76(np.atleast_1d(h))[0][0])
+        return us76
+    return None
+
+
+def _column(model, k):
+    """Column k of ``model(h)`` for a scalar h (as float) or an array h."""
+    return lambda h: model(h)[k] if np.ndim(h) else float(model(np.atleast_1d(h))[k][0])
+
+
+def density_function(environment, launch=None):
+    """A numpy ρ(h) for the study's atmosphere (same model the ODE uses)."""
+    model = _vector_model(environment, launch)
+    if model is not None:
+        return _column(model, 0)
     return exponential_density(environment.rho0, environment.scale_height)
 
 
 def pressure_function(environment, launch=None):
-    if environment.atmosphere == "nrlmsis":
-        tab = nrlmsis_table(environment, launch)
-        return lambda h: tab.evaluate(h)[1] if np.ndim(h) else float(tab.evaluate(np.atleast_1d(h))[1][0])
-    if environment.atmosphere == "us76":
-        from lvmdo.atmosphere.us76 import us76
-
-        return lambda h: us76(h)[1] if np.ndim(h) else float(us76(np.atleast_1d(h))[1][0])
+    model = _vector_model(environment, launch)
+    if model is not None:
+        return _column(model, 1)
     from lvmdo.constants import P0_SEA_LEVEL
 
     H = environment.scale_height
@@ -70,13 +78,9 @@ def pressure_function(environment, launch=None):
 
 def sos_function(environment, launch=None):
     """Speed of sound a(h) (m/s) of the study's atmosphere, as the ODE's atmosphere component."""
-    if environment.atmosphere == "nrlmsis":
-        tab = nrlmsis_table(environment, launch)
-        return lambda h: float(tab.evaluate(np.atleast_1d(h))[3][0])
-    if environment.atmosphere == "us76":
-        from lvmdo.atmosphere.us76 import us76
-
-        return lambda h: float(us76(np.atleast_1d(h))[3][0])
+    model = _vector_model(environment, launch)
+    if model is not None:
+        return _column(model, 3)
     from lvmdo.constants import GAMMA_AIR, R_AIR, T0_SEA_LEVEL
 
     a0 = math.sqrt(GAMMA_AIR * R_AIR * T0_SEA_LEVEL)
