@@ -142,7 +142,7 @@ def solve(study, run_dir, progress=None) -> Result:
 
 
 def _path_extremes(solution) -> dict:
-    """Largest q, q·α (Pa·deg), heat flux after the first phase and axial acceleration (per flight)."""
+    """Largest dynamic pressure, axial acceleration and heat flux over the whole flight (SI)."""
     out = {}
     for key in ("q", "axial_accel", "heat_flux"):
         try:

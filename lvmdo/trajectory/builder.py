@@ -95,6 +95,11 @@ def payload_bounds(study) -> tuple[float, float]:
     return lo * study.vehicle.payload_mass, hi * study.vehicle.payload_mass
 
 
+def mass_ref(plan: FlightPlan) -> float:
+    """Scale of masses in the NLP (state m, linkage drops, lift-off): the lift-off mass's power of ten."""
+    return 10.0 ** math.floor(math.log10(plan.lift_off_mass))
+
+
 def phase_settings(study, phase_spec, plan: FlightPlan) -> PhaseSettings:
     env = study.environment
     cd, s_ref, table = phase_aero(study, phase_spec)
@@ -108,7 +113,7 @@ def phase_settings(study, phase_spec, plan: FlightPlan) -> PhaseSettings:
         scale_height=env.scale_height,
         thrust_model="pressure_corrected" if any(p.exit_area > 0 for p in plan.phases) else "vacuum_fixed",
         earth_radius=R_EQUATOR,
-        mass_ref=10.0 ** math.floor(math.log10(plan.lift_off_mass)),
+        mass_ref=mass_ref(plan),
         cd=cd,
         s_ref=s_ref,
         cd_table=table,
@@ -170,8 +175,7 @@ def _add_payload(model, study, plan: FlightPlan, first: str):
                                                m_vehicle={"units": "kg", "val": plan.vehicle_mass}))
     model.connect("payload.m_payload", "liftoff.m_payload")
     _connect_mass(model, first, "liftoff.m_init", 0)
-    mref = 10.0 ** math.floor(math.log10(plan.lift_off_mass))
-    model.add_constraint("liftoff.c", equals=0.0, ref=mref)
+    model.add_constraint("liftoff.c", equals=0.0, ref=mass_ref(plan))
 
 
 def _add_budget(model, study, plan: FlightPlan, names: list[str], reserve: float = 0.0):
@@ -246,10 +250,9 @@ def build_trajectory_problem(study, driver=None, reserve: float = 0.0) -> Trajec
         phase.state_options["v"]["lower"], phase.state_options["v"]["upper"] = -vbound, vbound
     if len(names) > 1:
         traj.link_phases(names, vars=["time", "r", "v"])
-        mref = phase_settings(study, study.phases[0], plan).mass_ref
         for k in range(len(names) - 1):
             traj.add_linkage_constraint(names[k], names[k + 1], "m", "m", loc_a="final", loc_b="initial",
-                                        equals=plan.phases[k].drop_mass, units="kg", ref=mref)
+                                        equals=plan.phases[k].drop_mass, units="kg", ref=mass_ref(plan))
     model = om.Group()
     model.add_subsystem("traj", traj)
     last = names[-1]
