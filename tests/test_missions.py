@@ -55,6 +55,8 @@ def test_leto_pipeline_summary_contract(tmp_path):
     assert b["m_corrections"] + b["m_deorbit"] + b["m_unusable"] + b["m_available"] == pytest.approx(577.0)
     assert [p["stage"] for p in s["impact_points"]] == ["P80", "Z23", "Z9"]
     assert s["glom"] == pytest.approx(s["payload_mass"] + res.data["problem"].plan.vehicle_mass)
+    # objective max_payload (Eq 4.89): the reported objective is the payload, not the final mass
+    assert s["objective_kind"] == "max_payload" and s["objective"] == s["payload_mass"]
 
 
 @pytest.mark.validation

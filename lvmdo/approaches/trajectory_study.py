@@ -106,7 +106,7 @@ def solve(study, run_dir, progress=None) -> Result:
     final_mass = float(last["m"][-1])
     summary = {
         "status": status,
-        "objective": final_mass,
+        "objective": tp.payload_mass() if study.objective.kind == "max_payload" else final_mass,
         "objective_kind": study.objective.kind,
         "final_mass": final_mass,
         "payload_mass": tp.payload_mass(),
