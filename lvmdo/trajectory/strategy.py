@@ -15,7 +15,9 @@ for the report.
 """
 from __future__ import annotations
 
+import os
 import time
+from pathlib import Path
 
 STRATEGIES = ("direct", "relax_then_constrain")
 
@@ -58,6 +60,8 @@ def _relax_then_constrain(study, tp):
     key, hit = coloring_cache.use_cached(first.prob)
     apply_guess(relaxed, first)
     first.prob.run_driver()
+    if not hit:  # before the second solve writes its own coloring file in the same run directory
+        coloring_cache.store(first.prob, key, Path(os.environ.get("OPENMDAO_WORKDIR", ".")))
     steps = [dict(_step_info(drv, time.perf_counter() - t0), name="relaxed")]
     copy_design_values(first.prob, tp.prob)
     first.prob.cleanup()
