@@ -118,16 +118,20 @@ def relative_velocity(r, v):
     return np.array([v[0] + OMEGA_EARTH * r[1], v[1] - OMEGA_EARTH * r[0], v[2]])
 
 
+def vacuum_thrust(forces: PhaseForces, t_phase: float) -> tuple[float, float]:
+    """(T_vac, ṁ) of a phase ``t_phase`` s after its start: its thrust table or constants (Eq 4.9)."""
+    if forces.table is not None:
+        thrust = forces.table_units * float(forces.table(t_phase))
+        return thrust, thrust / (forces.isp * G0)
+    return forces.thrust_vac, forces.mdot
+
+
 def state_derivative(r, v, m, u, forces: PhaseForces, density, pressure, earth_radius=R_EQUATOR, t_phase=0.0):
     """(ṙ, v̇, ṁ) for one state (r, v, m) and unit thrust direction u (Eqs 4.1, 4.2, 4.9);
     ``t_phase`` (s since the phase start) reads a thrust table."""
     rn = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
     h = rn - earth_radius
-    if forces.table is not None:
-        thrust = forces.table_units * float(forces.table(t_phase))
-        mdot = thrust / (forces.isp * G0)
-    else:
-        thrust, mdot = forces.thrust_vac, forces.mdot
+    thrust, mdot = vacuum_thrust(forces, t_phase)
     if forces.pressure_corrected and thrust > 0:
         thrust = max(thrust - float(pressure(h)) * forces.exit_area, 0.0)
     acc = (-MU_EARTH / rn**3) * r + (thrust / m) * u
@@ -152,6 +156,3 @@ def phase_forces(study, plan) -> list[PhaseForces]:
                                table=p.table, table_units=p.table_units, isp=p.isp, cd_table=table, sos=sos))
     return out
 
-
-def isp_of(forces: PhaseForces) -> float:
-    return forces.thrust_vac / (forces.mdot * G0) if forces.mdot > 0 else float("inf")

@@ -15,9 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
-from lvmdo.constants import G0
 from lvmdo.trajectory.dynamics import (density_function, phase_forces, pressure_function, relative_velocity,
-                                      state_derivative)
+                                      state_derivative, vacuum_thrust)
 from lvmdo.trajectory.targets import target_elements
 
 VERTICAL_TIME = 10.0  # s of vertical rise before the kick
@@ -150,18 +149,6 @@ def _rk4(f, y, dt):
     return y + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
-def _forces(study, tp):
-    return phase_forces(study, tp.plan)
-
-
-def _thrust_now(fk, t_phase):
-    """(T_vac, ṁ) of a phase at ``t_phase`` s after its start (tables or constant)."""
-    if fk.table is not None:
-        thrust = fk.table_units * float(fk.table(t_phase))
-        return thrust, thrust / (fk.isp * G0)
-    return fk.thrust_vac, fk.mdot
-
-
 def _ends_at_apogee(tp, k) -> bool:
     """A free coast followed by the last (guided) burn is flown to the apogee of its arc:
     the suborbital coast of a nonapsidal injection (Taurus) or a transfer-orbit coast."""
@@ -174,7 +161,7 @@ def simulate_guided_ascent(study, tp, kick: float) -> tuple[list[PhaseHistory], 
     target = TargetOrbit(study, tp.r0)
     density = density_function(study.environment, study.launch)
     pressure = pressure_function(study.environment, study.launch)
-    forces = _forces(study, tp)
+    forces = phase_forces(study, tp.plan)
     y = np.concatenate([tp.r0, tp.v0, [tp.plan.lift_off_mass]])
     t, out, reached = 0.0, [], False
     last = len(tp.plan.phases) - 1
@@ -196,7 +183,7 @@ def simulate_guided_ascent(study, tp, kick: float) -> tuple[list[PhaseHistory], 
             r, v = yy[:3], yy[3:6]
             up = _unit(r)
             if guided:
-                thrust, mdot = _thrust_now(fk, tt - t_start)
+                thrust, mdot = vacuum_thrust(fk, tt - t_start)
                 return _radial_guidance(r, v, yy[6], max(thrust, 1.0), max(mdot, 1e-9),
                                         max(thrust, 1.0) / max(mdot, 1e-9), r_target, target)
             if tt < VERTICAL_TIME:
