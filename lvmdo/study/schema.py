@@ -118,6 +118,8 @@ class VehicleSpec(StrictModel):
     fairing_mass: Quantity("kg", ge=0) = 0.0
     fairing_heat_flux_max: Quantity("W/m**2", gt=0, description="free-molecular heat flux at and after the "
                                     "fairing jettison (Eq 4.80)") | None = None
+    heat_load_max: Quantity("J/m**2", gt=0, description="total aerodynamic heating Q = ∫ q̇ dt over the "
+                            "phases with aero (Eq 4.40)") | None = None
     budget: BudgetSpec | None = None
 
 
@@ -220,10 +222,11 @@ class GuessSpec(StrictModel):
 class SolveSpec(StrictModel):
     """How the NLP is solved: a strategy (lvmdo.trajectory.strategy) and optional mesh refinement."""
 
-    strategy: Literal["direct", "relax_then_constrain"] = Field(
+    strategy: Literal["direct", "relax_then_constrain", "transfer_first"] = Field(
         "direct", description="direct: one solve; relax_then_constrain: first without the per-phase "
-        "path constraints, then with them from that solution (lvmdo.trajectory.strategy); the "
-        "two-step transfer-orbit strategy of Sec 4.3.5 is not implemented yet")
+        "path constraints, then with them from that solution; transfer_first: the thesis's two-step "
+        "strategy (Sec 4.3.5), first up to the phase with an orbit (transfer orbit), then the whole "
+        "mission from that solution (lvmdo.trajectory.strategy)")
     refine_iterations: int = Field(0, ge=0, le=10, description="Dymos grid-refinement passes after the solve")
     refine_tolerance: Quantity(None, gt=0) = 1.0e-3
 
