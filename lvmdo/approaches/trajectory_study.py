@@ -72,6 +72,7 @@ def solve(study, run_dir, progress=None) -> Result:
     from lvmdo.post.solution import extract_solution
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.guess import apply_guess
+    from lvmdo.trajectory.heat_load import heat_load_summary
     from lvmdo.trajectory.impacts import budget_summary, stage_impacts
     from lvmdo.trajectory.strategy import run_strategy
 
@@ -134,6 +135,7 @@ def solve(study, run_dir, progress=None) -> Result:
     if any(ph.jettison for ph in study.phases):
         summary["impact_points"] = stage_impacts(study, tp, solution)
     summary["path_extremes"] = _path_extremes(solution)
+    summary["heat_load"] = heat_load_summary(study, tp, solution)  # Eq 4.40, J/m^2
     if study.reference:
         summary["reference"] = {k: {"value": r.value, "source": r.source, "unit": r.unit}
                                 for k, r in study.reference.items()}

@@ -219,6 +219,11 @@ def _key_results(result) -> list[str]:
         ["lift-off mass (GLOM)", _num(s.get("glom")), "kg"],
         ["objective", _num(s.get("objective")), ""],
     ]
+    heat = s.get("heat_load") or {}
+    if _num(heat.get("Q")) is not None:  # Eq 4.40 over the aero phases
+        rows.append(["total heat load Q = ∫ q̇ dt (Eq 4.40)", _num(heat["Q"]) * 1e-6, "MJ/m^2"])
+        if _num(heat.get("limit")) is not None:
+            rows.append(["heat load limit Q_max", _num(heat["limit"]) * 1e-6, "MJ/m^2"])
     rows = [[n, _DASH if v is None else v, u] for n, v, u in rows]
     return ["### Key results", "", md_table(["quantity", "value", "unit"], rows), ""]
 

@@ -22,6 +22,7 @@ import openmdao.api as om
 from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.earth.frames import launch_state
 from lvmdo.orbits.components import OrbitElementsComp
+from lvmdo.trajectory.heat_load import add_heat_load
 from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, make_phase
 from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
 from lvmdo.trajectory.targets import phase_orbit_constraints, target_elements, terminal_constraints
@@ -279,6 +280,8 @@ def build_trajectory_problem(study, driver=None, reserve: float = 0.0) -> Trajec
         last_phase.add_objective("m", loc="final", ref=-objective_ref(plan))
     if study.vehicle.budget is not None:
         _add_budget(model, study, plan, names, reserve)
+    if study.vehicle.heat_load_max is not None:  # Eq 4.40: Q = ∫ q̇ dt over the aero phases ≤ Q_max
+        add_heat_load(model, study, traj, names)
     prob = om.Problem(model, name=study.study.name, reports=None)
     if driver is not None:
         prob.driver = driver
