@@ -93,7 +93,7 @@ def solve(study, run_dir, progress=None) -> Result:
         timing["solve"] = time.perf_counter() - t2
         failed = out if isinstance(out, bool) else not out.success
         status, info = _status(driver, failed)
-        if not coloring_hit:
+        if not coloring_hit and "refinement" not in tp.settings:  # refine stores each grid's own
             coloring_cache.store(prob, key, Path(run_dir))
         prob.cleanup()
     solution = extract_solution(tp)
@@ -129,6 +129,8 @@ def solve(study, run_dir, progress=None) -> Result:
     if "strategy_steps" in tp.settings:  # [solve] strategy with several NLP solves
         summary["nlp"]["strategy"] = study.solve.strategy
         summary["nlp"]["strategy_steps"] = tp.settings["strategy_steps"]
+    if "refinement" in tp.settings:  # [solve] refine_iterations > 0 (lvmdo.trajectory.refine)
+        summary["refinement"] = tp.settings["refinement"]
     budget = budget_summary(tp)
     if budget is not None:
         summary["budget"] = budget
