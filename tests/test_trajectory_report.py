@@ -131,3 +131,85 @@ def test_orbit_rows_target_vs_achieved_wraps_angles():
     assert rows["semi-major"][4] == pytest.approx(-1.0)
     assert rows["RAAN"][4] == pytest.approx(-0.2)
     assert rows["eccentricity"][2] == "free" and rows["true"][2] == "free"
+
+
+def _ballistic_impacts():
+    """Two real vacuum descents (lvmdo.post.impact) from sub-orbital states above the launch
+    meridian, in the summary format of lvmdo.trajectory.impacts.stage_impacts."""
+    from lvmdo.constants import R_EQUATOR
+    from lvmdo.post.impact import impact_point
+    from lvmdo.trajectory.impacts import _track
+
+    lat0, lon0 = 28.5 * DEG, -80.6 * DEG
+    out = []
+    for stage, (h, v) in {"booster": (60e3, (200.0, 1500.0, 300.0)),
+                          "stage1": (150e3, (600.0, 3500.0, 900.0))}.items():
+        r = (R_EQUATOR + h) * np.array([math.cos(lat0), 0.0, math.sin(lat0)])
+        ip = impact_point(r, np.array(v), 1000.0, t_sep=100.0, launch_lat=lat0, launch_lon=lon0,
+                          keep_history=True)
+        out.append({"stage": stage, "impact": True, "lat": math.degrees(ip.lat), "lon": math.degrees(ip.lon),
+                    "downrange": ip.downrange / 1e3, "t_impact": ip.t, "track": _track(ip, lon0)})
+    return out
+
+
+def test_ground_track_carries_impact_points_and_descents(synthetic, tmp_path):
+    """Thesis Figs 4.40 / 4.58: the separated stages' impact points on the ground track. The
+    plotted marker coordinates are the summary's lon/lat exactly, each descent track ends at its
+    impact point, and the altitude-downrange descent ends at the geodesic distance of the impact
+    from the plot's reference point (geographiclib's WGS-84 inverse, independent of lvmdo)."""
+    from geographiclib.geodesic import Geodesic
+
+    from lvmdo.reports.trajectory_plots import _altitude_downrange, _ground_track, _Plotter
+
+    sol, d = synthetic
+    pts = _ballistic_impacts()
+    p = _Plotter(d, tmp_path)
+    try:
+        _ground_track(p, pts)
+        ax = p.fig.axes[0]
+        marks = [ln for ln in ax.get_lines() if ln.get_gid() == "impact_points"]
+        assert len(marks) == 1
+        assert list(marks[0].get_xdata()) == [ip["lon"] for ip in pts]  # exact: the summary's values
+        assert list(marks[0].get_ydata()) == [ip["lat"] for ip in pts]
+        assert [t.get_text() for t in ax.texts] == ["booster", "stage1"]
+        tracks = [ln for ln in ax.get_lines() if ln.get_linestyle() == "--"]
+        assert len(tracks) == 2
+        for ln, ip in zip(tracks, pts):  # each descent ends at its impact point (same integration)
+            assert ln.get_xdata()[-1] == pytest.approx(ip["lon"], abs=1e-9)
+            assert ln.get_ydata()[-1] == pytest.approx(ip["lat"], abs=1e-9)
+        assert (tmp_path / "ground_track.png").is_file()
+
+        _altitude_downrange(p, pts)
+        ax = p.fig.axes[0]
+        descents = [ln for ln in ax.get_lines() if ln.get_linestyle() == "--"]
+        lat0, lon0 = (math.degrees(d.launch[k]) for k in ("latitude", "longitude"))
+        for ln, ip in zip(descents, pts):
+            s12 = Geodesic.WGS84.Inverse(lat0, lon0, ip["lat"], ip["lon"])["s12"]
+            assert ln.get_xdata()[-1] == pytest.approx(s12 / 1e3, rel=1e-9)
+            # the descent starts at the separation altitude (spherical, as the ascent curve)
+            assert ln.get_ydata()[0] == pytest.approx({"booster": 60.0, "stage1": 150.0}[ip["stage"]], rel=1e-9)
+    finally:
+        import matplotlib.pyplot as plt
+
+        plt.close(p.fig)
+
+
+def test_report_has_mesh_refinement_table(synthetic, tmp_path):
+    """report.md shows the refinement record (lvmdo.trajectory.refine format) as a table: the
+    numbers are those of the record (here the Delta III pass of tests/test_refine.py)."""
+    sol, _ = synthetic
+    summary = _summary(sol)
+    summary["refinement"] = [
+        {"pass": 0, "nlp": {"status": "optimal", "iterations": 23},
+         "phases": [{"phase": "burn", "segments": 3, "nodes": 12, "max_error": 2.12e-3, "tolerance": 1e-7,
+                     "tolerance_met": False}]},
+        {"pass": 2, "nlp": {"status": "optimal", "iterations": 22},
+         "phases": [{"phase": "burn", "segments": 5, "nodes": 35, "max_error": 6.48e-8, "tolerance": 1e-7,
+                     "tolerance_met": True}]}]
+    res = Result("trajectory", "optimal", summary, {"solution": sol})
+    write_report(res, None, tmp_path)
+    text = (tmp_path / "report.md").read_text()
+    assert "### Mesh refinement" in text
+    row = next(line for line in text.splitlines() if line.startswith("| burn") and "→" in line)
+    assert "3 → 5" in row and "12 → 35" in row and "0.00212" in row and "6.48e-08" in row and "yes" in row
+    assert json.loads((tmp_path / "summary.json").read_text())["refinement"][1]["phases"][0]["segments"] == 5

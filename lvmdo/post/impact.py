@@ -38,7 +38,7 @@ from lvmdo.constants import MU_EARTH, OMEGA_EARTH, R_EQUATOR
 from lvmdo.earth.frames import eci_to_ecef, launch_theta_g0
 from lvmdo.earth.geodesy import ecef_to_geodetic, geodetic_altitude, ground_distance
 
-__all__ = ["ImpactPoint", "descent_derivative", "impact_point"]
+__all__ = ["ImpactPoint", "descent_derivative", "descent_track", "impact_point"]
 
 
 @dataclass(frozen=True)
@@ -124,3 +124,27 @@ def impact_point(r_sep, v_sep, mass, cd=0.0, s_ref=0.0, density=None, speed_of_s
                        lat=float(lat), lon=float(lon), speed_rel=float(np.linalg.norm(v_e)),
                        downrange=down, t_hist=sol.t if keep_history else None,
                        y_hist=sol.y if keep_history else None)
+
+
+def descent_track(ip: ImpactPoint, launch_lon=None, max_points: int = 60, omega=OMEGA_EARTH) -> dict:
+    """The descent of an :class:`ImpactPoint` computed with ``keep_history=True`` as a ground
+    track: at most ``max_points`` of the integrator's steps (evenly spaced in step index, the
+    separation and the impact always kept), for plots (thesis Figs 4.40, 4.58, 4.59).
+
+    Returns numpy arrays: ``t`` mission time (s), ``lat`` geodetic latitude and ``lon``
+    longitude (rad; geographic with ``launch_lon``, as in :func:`impact_point`), ``h`` altitude
+    above the sphere of radius R_EQUATOR (m, the ascent ODE's altitude) and ``alt_geodetic``
+    (m, WGS-84).  The last point is the impact (``ip.lat``, ``ip.lon``, geodetic altitude 0 --
+    or |r| = R_e with ``surface='sphere'``).
+    """
+    if ip.t_hist is None or ip.y_hist is None:
+        raise ValueError("the impact point has no history: compute it with keep_history=True")
+    n = len(ip.t_hist)
+    idx = np.unique(np.round(np.linspace(0, n - 1, min(max_points, n))).astype(int))
+    t = np.asarray(ip.t_hist, dtype=float)[idx]
+    r = np.asarray(ip.y_hist, dtype=float)[:3, idx].T
+    theta_g0 = 0.0 if launch_lon is None else float(launch_theta_g0(launch_lon))
+    r_e = eci_to_ecef(r, t=t, t0=0.0, theta_g0=theta_g0, omega=omega)
+    lat, lon, alt = ecef_to_geodetic(r_e)
+    return {"t": t, "lat": np.asarray(lat, dtype=float), "lon": np.asarray(lon, dtype=float),
+            "h": np.linalg.norm(r, axis=1) - R_EQUATOR, "alt_geodetic": np.asarray(alt, dtype=float)}

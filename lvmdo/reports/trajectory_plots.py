@@ -154,12 +154,15 @@ def _break_wraps(lon_deg, lat_deg):
 
 
 def write_plots(solution, derived, out_dir, *, target: dict | None = None,
-                title_prefix: str = "") -> list[Path]:
+                title_prefix: str = "", impact_points: list | None = None) -> list[Path]:
     """Write the trajectory PNGs into ``out_dir`` and return their paths.
 
     ``derived`` is :func:`lvmdo.post.derived.derive` of ``solution``; ``target`` optionally
     gives target orbit elements drawn as dashed lines on the orbit-elements plot, in the
     units of the summary (``a`` m, ``e``, ``i``/``raan``/``argp`` degrees).
+    ``impact_points`` is ``summary["impact_points"]`` (:mod:`lvmdo.trajectory.impacts`): the
+    separated stages' impact points and descent tracks on the ground-track and the
+    altitude-downrange plots (thesis Figs 4.40, 4.58, 4.59).
     """
     out = Path(out_dir)
     os.makedirs(out, exist_ok=True)
@@ -196,8 +199,8 @@ def write_plots(solution, derived, out_dir, *, target: dict | None = None,
                     "angle of attack [deg]", legend=True)
         _density(p, get("rho"))
         _orbit_elements(p, target)
-        _ground_track(p)
-        _altitude_downrange(p)
+        _ground_track(p, impact_points)
+        _altitude_downrange(p, impact_points)
     finally:
         plt.close(p.fig)
     return p.paths
@@ -253,9 +256,26 @@ def _orbit_elements(p, target):
         plt.close(fig)
 
 
-def _ground_track(p):
+def _impacts(impact_points) -> list[dict]:
+    """The impact points that reached the ground (with lat/lon)."""
+    return [ip for ip in impact_points or () if ip.get("impact") and "lat" in ip and "lon" in ip]
+
+
+def _ground_track(p, impact_points=None):
     d = p.d
     ax = p._ax()
+    pts = _impacts(impact_points)
+    for k, ip in enumerate(pts):  # descent tracks first, under the ascent
+        tr = ip.get("track")
+        if tr and len(tr.get("lon", ())) > 1:
+            x, y = _break_wraps(tr["lon"], tr["lat"])
+            ax.plot(x, y, color="0.4", ls="--", lw=1.0, label="stage descent" if k == 0 else None)
+    if pts:
+        ax.plot([ip["lon"] for ip in pts], [ip["lat"] for ip in pts], "v", color="C3", ms=7,
+                mec="k", mew=0.6, ls="none", label="impact points", gid="impact_points")
+        for ip in pts:
+            ax.annotate(str(ip["stage"]), (ip["lon"], ip["lat"]), textcoords="offset points",
+                        xytext=(4, -10), fontsize=7, color="C3")
     lon, lat = np.asarray(d["lon"]) * _DEG, np.asarray(d["lat"]) * _DEG
     for name in d.phase_names:
         s = d.slices[name]
@@ -274,9 +294,30 @@ def _ground_track(p):
     p._save("ground_track")
 
 
-def _altitude_downrange(p):
+def _descent_downrange(p, track) -> np.ndarray:
+    """Downrange (km) of a descent track from the derived history's reference point (the
+    ascent's), so each arc starts on the ascent curve at its separation."""
+    from lvmdo.earth.geodesy import ground_distance
+
+    lat0, lon0 = p.d.launch["latitude"], p.d.launch["longitude"]
+    lat, lon = np.radians(track["lat"]), np.radians(track["lon"])
+    return np.asarray(ground_distance(lat0, lon0, lat, lon)[0], dtype=float) * 1e-3
+
+
+def _altitude_downrange(p, impact_points=None):
     d = p.d
     ax = p._ax()
+    for k, ip in enumerate(_impacts(impact_points)):
+        tr = ip.get("track")
+        if not tr or len(tr.get("h", ())) < 2:
+            continue
+        xs = _descent_downrange(p, tr)
+        ax.plot(xs, np.asarray(tr["h"]) * 1e-3, color="0.4", ls="--", lw=1.0,
+                label="stage descent (to geodetic h = 0)" if k == 0 else None)
+        ax.plot(xs[-1], tr["h"][-1] * 1e-3, "v", color="C3", ms=6, mec="k", mew=0.6,
+                label="impact points" if k == 0 else None)
+        ax.annotate(str(ip["stage"]), (xs[-1], tr["h"][-1] * 1e-3), textcoords="offset points",
+                    xytext=(3, 4), fontsize=7, color="C3")
     x, h = np.asarray(d["downrange"]) * 1e-3, np.asarray(d["h"]) * 1e-3
     for name in d.phase_names:
         s = d.slices[name]

@@ -388,6 +388,29 @@ def _impact_section(result) -> list[str]:
                       "downrange [km]", "impact [s]", "descent"], rows, fmt=".6g"), ""]
 
 
+def _refinement_section(result) -> list[str]:
+    """Mesh refinement passes (lvmdo.trajectory.refine): per phase, the grid solved first and
+    last, Dymos's error estimate on each, and whether the tolerance is met."""
+    passes = result.summary.get("refinement")
+    if not passes:
+        return []
+    first, last = passes[0], passes[-1]
+    before = {r["phase"]: r for r in first.get("phases", [])}
+    rows = []
+    for r in last.get("phases", []):
+        b = before.get(r["phase"], r)
+        rows.append([r["phase"], f"{b['segments']} → {r['segments']}", f"{b['nodes']} → {r['nodes']}",
+                     _fmt(b.get("max_error"), ".3g"), _fmt(r.get("max_error"), ".3g"), _fmt(r.get("tolerance"), ".3g"),
+                     "yes" if r.get("tolerance_met") else "**no**"])
+    steps = ", ".join(f"pass {p['pass']}: {p['nlp'].get('status')} in {p['nlp'].get('iterations')} it."
+                      for p in passes)
+    return ["### Mesh refinement", "",
+            md_table(["phase", "segments before → after", "nodes before → after", "max error before",
+                      "max error after", "tolerance", "tolerance met"], rows), "",
+            f"- {len(passes) - 1} refinement pass(es) after the first solve ({steps}); error = Dymos's "
+            "estimate, max over segments and states of |x_quadrature − x| / (1 + max |x|)", ""]
+
+
 def _reference_section(result) -> list[str]:
     ref = result.summary.get("reference")
     if not ref:
@@ -449,7 +472,8 @@ def write_report(result, study, run_dir) -> list[Path]:
             from lvmdo.reports.trajectory_plots import write_plots
 
             plot_paths = write_plots(solution, derived, run_dir / "plots",
-                                     target=_target_orbit(result.summary, study))
+                                     target=_target_orbit(result.summary, study),
+                                     impact_points=result.summary.get("impact_points"))
         except Exception as exc:  # the report must still be written; the failure is shown in it
             plot_error = f"{type(exc).__name__}: {exc}"
             warnings.warn(f"trajectory plots failed: {plot_error}", RuntimeWarning, stacklevel=2)
@@ -482,6 +506,7 @@ def _write_markdown(result, study, run_dir, derived, plot_paths, plot_error) -> 
     lines += _resimulation_section(result)
     lines += _budget_section(result)
     lines += _impact_section(result)
+    lines += _refinement_section(result)
     lines += _reference_section(result)
     if derived is not None:
         lines += ["## Files", "", "- `summary.json`: the result summary (SI units, angles in degrees)",

@@ -3,7 +3,8 @@
 Each stage jettisoned at the end of a phase descends from the phase's final state (collocated
 r, v) with the mass dropped there (structural + unburnt propellant) — ballistic with drag on a
 rotating Earth (:func:`lvmdo.post.impact.impact_point`), C_D(Mach) from the stage's
-``descent_cd_table`` (vacuum without one), the study's atmosphere.
+``descent_cd_table`` (vacuum without one), the study's atmosphere.  Each impact carries its
+downsampled descent track (``track``, :func:`lvmdo.post.impact.descent_track`) for the plots.
 """
 from __future__ import annotations
 
@@ -34,7 +35,8 @@ def stage_impacts(study, tp, solution) -> list[dict]:
             try:
                 ip = impact_point(ph["r"][-1], ph["v"][-1], mass / n, cd=cd, s_ref=s_ref,
                                   density=density if s_ref > 0 else None, speed_of_sound=sos,
-                                  t_sep=float(ph["time"][-1]), launch_lat=lat0, launch_lon=lon0)
+                                  t_sep=float(ph["time"][-1]), launch_lat=lat0, launch_lon=lon0,
+                                  keep_history=True)
             except RuntimeError as exc:  # reaches orbit or no impact within the time limit
                 out.append({"stage": name, "phase": spec.name, "t_sep": float(ph["time"][-1]), "mass": mass,
                             "impact": False, "message": str(exc)})
@@ -42,8 +44,18 @@ def stage_impacts(study, tp, solution) -> list[dict]:
             out.append({"stage": name, "phase": spec.name, "t_sep": float(ph["time"][-1]), "mass": mass,
                         "impact": True, "t_impact": ip.t, "lat": math.degrees(ip.lat),
                         "lon": math.degrees(ip.lon), "downrange": (ip.downrange or float("nan")) / 1e3,
-                        "drag": s_ref > 0})
+                        "drag": s_ref > 0, "track": _track(ip, lon0)})
     return out
+
+
+def _track(ip, launch_lon) -> dict:
+    """Downsampled descent ground track for the plots: t (s), lat / lon (deg, geodetic /
+    geographic, as the impact point), h (m above R_e, the ascent's altitude), alt_geodetic (m)."""
+    from lvmdo.post.impact import descent_track
+
+    tr = descent_track(ip, launch_lon=launch_lon)
+    scale = {"lat": 180.0 / math.pi, "lon": 180.0 / math.pi}
+    return {k: [float(x) * scale.get(k, 1.0) for x in v] for k, v in tr.items()}
 
 
 def budget_summary(tp) -> dict | None:
