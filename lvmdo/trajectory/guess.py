@@ -9,6 +9,7 @@ state; ``thesis_constant`` is the thesis's constant guess (Sec 4.2.4), kept for 
 """
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 
@@ -21,7 +22,14 @@ from lvmdo.trajectory.targets import target_elements
 
 VERTICAL_TIME = 10.0  # s of vertical rise before the kick
 KICK_TIME = 10.0  # s over which the kick is applied
-DT = 2.0  # s, RK4 step of the guess simulation
+#: s of vertical rise before a pitch-over flown at the α limit (a first phase with α / qα limits):
+#: the turn rate T sin α / (m v) is what the limit allows, so the pitch-over must start at low speed
+#: (measured on Vega PEO: 4 s falls over for kicks ≥ 15°, 7 s lofts the ascent to a 500 km Z9 cut-off)
+PITCH_OVER_TIME = 5.0
+DT = 2.0  # s, RK4 step of the guess simulation in the atmosphere
+DT_VACUUM = 8.0  # s, RK4 step outside it (no aero; steering held over the step)
+#: kg of final mass a km of perigee short of the phase target costs in the kick search's ranking
+PERIGEE_PENALTY = 10.0 / 1.0e3
 
 
 @dataclass
@@ -88,6 +96,34 @@ class TargetOrbit:
     @property
     def energy(self):
         return -MU_EARTH / (2 * self.a)
+
+    def with_radii(self, r_p: float, r_a: float) -> "TargetOrbit":
+        """The orbit of periapsis / apoapsis radii ``r_p``, ``r_a`` in the same plane, periapsis free
+        (a transfer orbit, Eqs 4.99–4.100)."""
+        out = copy.copy(self)
+        out.a, out.e = 0.5 * (r_p + r_a), (r_a - r_p) / (r_a + r_p)
+        out.p, out.pdir = out.a * (1 - out.e * out.e), None
+        return out
+
+
+def phase_targets(study, target: TargetOrbit) -> list[TargetOrbit]:
+    """The orbit each phase's guidance flies toward: the orbit of the first phase from this one on
+    that has one (``[[phases]] orbit``, a transfer orbit), else the study's target. A transfer
+    orbit with only a minimum perigee is aimed at that minimum (the thesis's first-step optimum,
+    Sec 4.3.5, has its perigee there)."""
+    out, nxt = [], target
+    for spec in reversed(study.phases):
+        if spec.orbit is not None:
+            nxt = transfer_target(spec.orbit, target)
+        out.append(nxt)
+    return list(reversed(out))
+
+
+def transfer_target(orbit, target: TargetOrbit) -> TargetOrbit:
+    r_a = R_EQUATOR + orbit.apogee_altitude if orbit.apogee_altitude is not None else target.a * (1 + target.e)
+    h_p = orbit.perigee_altitude if orbit.perigee_altitude is not None else orbit.perigee_altitude_min
+    r_p = min(R_EQUATOR + h_p, r_a) if h_p is not None else target.a * (1 - target.e)
+    return target.with_radii(r_p, r_a)
 
 
 def _radial_guidance(r, v, m, thrust, mdot, isp_g0, r_target, target):
@@ -156,52 +192,76 @@ def _ends_at_apogee(tp, k) -> bool:
     return plan.is_coast and plan.duration is None and k == len(tp.plan.phases) - 2
 
 
-def simulate_guided_ascent(study, tp, kick: float) -> tuple[list[PhaseHistory], float, bool]:
+def simulate_guided_ascent(study, tp, kick: float, pitch_over: bool = False) -> tuple[list[PhaseHistory], float, bool]:
     """Fly the guidance law with pitch kick ``kick`` (rad); return histories, final mass, reached."""
+    y = np.concatenate([tp.r0, tp.v0, [tp.plan.lift_off_mass]])
+    out, reached = fly_phases(study, tp, y, 0.0, 0, kick, pitch_over)
+    return out, float(out[-1].m[-1]), reached and len(out) == len(tp.plan.phases)
+
+
+def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
+               pitch_over: bool = False) -> tuple[list[PhaseHistory], bool]:
+    """Fly phases ``k_first``… from state ``y = (r, v, m)`` at time ``t`` (the mass before the
+    phase's start); returns the histories and whether the last phase reached the target energy.
+
+    Each guided burn aims at its phase target (:func:`phase_targets`); a burn that ends on an
+    intermediate orbit (``[[phases]] orbit``) and has a free duration stops at that orbit's
+    energy, as the last phase stops at the target's.
+    """
     target = TargetOrbit(study, tp.r0)
+    targets = phase_targets(study, target)
     density = density_function(study.environment, study.launch)
     pressure = pressure_function(study.environment, study.launch)
     forces = phase_forces(study, tp.plan)
-    y = np.concatenate([tp.r0, tp.v0, [tp.plan.lift_off_mass]])
-    t, out, reached = 0.0, [], False
+    out, reached = [], False
     last = len(tp.plan.phases) - 1
     r_ground = np.linalg.norm(tp.r0) - 1.0  # below the pad: crashed (the pad may sit below R_e)
-    for k, (plan, fk) in enumerate(zip(tp.plan.phases, forces)):
+    for k in range(k_first, last + 1):
+        plan, fk, spec, aim = tp.plan.phases[k], forces[k], study.phases[k], targets[k]
         t_start = t
         t_end = t + plan.max_duration
         if plan.is_coast and plan.duration is None and not _ends_at_apogee(tp, k):
             t_end = t + plan.duration_bounds[0]  # separation coasts: shortest allowed
         # guidance in the last phase and in every exo-atmospheric burn after the first phase
-        guided = k == last or (k > 0 and not plan.is_coast and not study.phases[k].aero)
+        guided = k == last or (k > 0 and not plan.is_coast and not spec.aero)
         apogee_stop = _ends_at_apogee(tp, k)
+        energy_stop = plan.duration is None and not plan.is_coast and (k == last or spec.orbit is not None)
+        r_target = aim.p / (1 + aim.e)
 
-        r_target = target.p / (1 + target.e)
-
-        limits = study.phases[k].constraints
-
-        def steer_free(tt, yy, t_start=t_start, fk=fk):
+        def steer_free(tt, yy, t_start=t_start, fk=fk, guided=guided, r_target=r_target, aim=aim):
             r, v = yy[:3], yy[3:6]
             up = _unit(r)
             if guided:
                 thrust, mdot = vacuum_thrust(fk, tt - t_start)
                 return _radial_guidance(r, v, yy[6], max(thrust, 1.0), max(mdot, 1e-9),
-                                        max(thrust, 1.0) / max(mdot, 1e-9), r_target, target)
-            if tt < VERTICAL_TIME:
+                                        max(thrust, 1.0) / max(mdot, 1e-9), r_target, aim)
+            if tt < (PITCH_OVER_TIME if pitch_over else VERTICAL_TIME):
                 return up
+            e_v = _unit(relative_velocity(r, v))
+            if pitch_over:
+                # fly at the α limit (_limit_alpha clips this to 0.9 α_max) until the air-relative
+                # flight path is ``kick`` from vertical, then the gravity turn (α = 0)
+                if math.acos(float(np.clip(e_v @ up, -1.0, 1.0))) < kick:
+                    return _unit(e_v + target.downrange(r))
+                return e_v
             if tt < VERTICAL_TIME + KICK_TIME:
                 ang = kick * (tt - VERTICAL_TIME) / KICK_TIME
                 return math.cos(ang) * up + math.sin(ang) * target.downrange(r)
-            return _unit(relative_velocity(r, v))
+            return e_v
 
-        def steer(tt, yy, limits=limits, steer_free=steer_free):
+        def steer(tt, yy, limits=spec.constraints, steer_free=steer_free):
             return _limit_alpha(steer_free(tt, yy), yy, limits, density)
 
         ts, ys, us = [t], [y.copy()], [steer(t, y)]
+        dt_phase = DT if spec.aero else DT_VACUUM
+        if plan.is_coast:
+            dt_phase = max(dt_phase, (t_end - t) / 200.0)
+        reached = False
         while t < t_end - 1e-9:
-            dt = min(DT, t_end - t)
+            dt = min(dt_phase, t_end - t)
             t0 = t
 
-            def f(yy, tau):
+            def f(yy, tau, t0=t0, fk=fk, steer=steer, t_start=t_start):
                 u = steer(t0, yy)  # steering held over the step (as before), thrust table read at t
                 rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u, fk, density, pressure,
                                               t_phase=t0 + tau - t_start)
@@ -212,9 +272,9 @@ def simulate_guided_ascent(study, tp, kick: float) -> tuple[list[PhaseHistory], 
             ts.append(t), ys.append(y.copy()), us.append(steer(t, y))
             if apogee_stop and t - t_start >= plan.duration_bounds[0] and np.dot(y[:3], y[3:6]) <= 0.0:
                 break
-            if k == last and plan.duration is None:
+            if energy_stop:
                 energy = 0.5 * np.dot(y[3:6], y[3:6]) - MU_EARTH / np.linalg.norm(y[:3])
-                if energy >= target.energy:
+                if energy >= aim.energy:
                     reached = True
                     break
             if np.linalg.norm(y[:3]) < r_ground:
@@ -225,26 +285,52 @@ def simulate_guided_ascent(study, tp, kick: float) -> tuple[list[PhaseHistory], 
         y[6] -= plan.drop_mass
         if np.linalg.norm(y[:3]) < r_ground:
             break
-    return out, float(out[-1].m[-1]), reached and len(out) == len(tp.plan.phases)
+    return out, reached and len(out) == last + 1 - k_first
+
+
+def has_alpha_limits(spec) -> bool:
+    c = spec.constraints
+    return c.alpha_max is not None or c.q_alpha_max is not None
 
 
 def guided_ascent(study, tp) -> list[PhaseHistory]:
-    """Pick the pitch kick by golden-section search on the simulated final mass."""
+    """Pick the pitch kick by a coarse scan, then golden-section refinement, of the simulated
+    final mass (among kicks that reach the target orbit energy, with the perigee shortfall
+    charged at PERIGEE_PENALTY); a kick that does not reach it ranks by the energy reached.
+
+    A first phase with α / qα limits (Eqs 4.81–4.82) flies its pitch-over at the limit until the
+    flight path is ``kick`` from vertical (the ramp kick inside a 4.5° limit barely turns the
+    vehicle: Vega PEO then lofts to ~700 km at Z9 cut-off and never reaches orbit).
+    """
+    pitch_over = has_alpha_limits(study.phases[0])
+    target = TargetOrbit(study, tp.r0)
+    aim = phase_targets(study, target)[-1]
+    r_p_aim = aim.a * (1 - aim.e)
+
     def score(kick):
-        hist, m_final, reached = simulate_guided_ascent(study, tp, kick)
+        hist, m_final, reached = simulate_guided_ascent(study, tp, kick, pitch_over)
         last = hist[-1]
-        energy = 0.5 * np.dot(last.v[-1], last.v[-1]) - MU_EARTH / np.linalg.norm(last.r[-1])
-        # reaching the orbit energy ranks first, then the final mass; otherwise the energy reached
-        return (1e12 + m_final if reached else energy), hist
+        r, v = last.r[-1], last.v[-1]
+        energy = 0.5 * np.dot(v, v) - MU_EARTH / np.linalg.norm(r)
+        if not reached:
+            return energy, hist
+        h = np.cross(r, v)
+        e_vec = np.cross(v, h) / MU_EARTH - r / np.linalg.norm(r)
+        r_p = np.dot(h, h) / MU_EARTH / (1 + np.linalg.norm(e_vec))
+        # reaching the orbit energy ranks first, then the final mass less the perigee shortfall
+        return 1e12 + m_final - PERIGEE_PENALTY * max(r_p_aim - r_p, 0.0), hist
 
     lo, hi = math.radians(0.5), math.radians(45.0)
+    grid = np.linspace(lo, hi, 9)
+    scored = [(*score(x), x) for x in grid]
+    i = max(range(len(grid)), key=lambda j: scored[j][0])
+    best = scored[i]
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
     g = (math.sqrt(5) - 1) / 2
-    best = None
     x1, x2 = hi - g * (hi - lo), lo + g * (hi - lo)
-    s1, h1 = score(x1)
-    s2, h2 = score(x2)
-    best = max([(s1, x1, h1), (s2, x2, h2)], key=lambda z: z[0])
-    for _ in range(8):
+    (s1, h1), (s2, h2) = score(x1), score(x2)
+    for _ in range(5):
+        best = max([best, (s1, h1, x1), (s2, h2, x2)], key=lambda z: z[0])
         if s1 > s2:
             hi, x2, s2, h2 = x2, x1, s1, h1
             x1 = hi - g * (hi - lo)
@@ -253,8 +339,8 @@ def guided_ascent(study, tp) -> list[PhaseHistory]:
             lo, x1, s1, h1 = x1, x2, s2, h2
             x2 = lo + g * (hi - lo)
             s2, h2 = score(x2)
-        best = max([best, (s1, x1, h1), (s2, x2, h2)], key=lambda z: z[0])
-    return best[2]
+    best = max([best, (s1, h1, x1), (s2, h2, x2)], key=lambda z: z[0])
+    return best[1]
 
 
 def linear_guess(study, tp) -> list[PhaseHistory]:
@@ -309,18 +395,23 @@ def apply_guess(study, tp, kind: str | None = None) -> list[PhaseHistory]:
     """Compute the guess of ``kind`` and write it into the problem's inputs."""
     kind = kind or study.guess.kind
     histories = GUESSES[kind](study, tp)
-    for name, plan, hist in zip(tp.phase_names, tp.plan.phases, histories):
-        phase = tp.phase(name)
-        t0, t1 = float(hist.t[0]), float(hist.t[-1])
-        duration = plan.duration if plan.duration is not None else float(np.clip(t1 - t0, *plan.duration_bounds))
-        phase.set_time_val(initial=t0, duration=duration, units="s")
-        tt = hist.t
-        phase.set_state_val("r", hist.r, time_vals=tt, units="m")
-        phase.set_state_val("v", hist.v, time_vals=tt, units="m/s")
-        phase.set_state_val("m", hist.m, time_vals=tt, units="kg")
-        if not plan.is_coast:
-            u = hist.u / np.linalg.norm(hist.u, axis=1, keepdims=True)
-            phase.set_control_val("u", u, time_vals=tt)
+    for k, hist in enumerate(histories):
+        set_phase_guess(tp, k, hist)
     # every guess history starts at the launch state, so the first phase's fixed initial
     # state is r0, v0 (Eqs 4.27–4.28)
     return histories
+
+
+def set_phase_guess(tp, k: int, hist: PhaseHistory) -> None:
+    """Write one phase's history (time, r, v, m, u) into phase ``k`` of the problem."""
+    plan, phase = tp.plan.phases[k], tp.phase(tp.phase_names[k])
+    t0, t1 = float(hist.t[0]), float(hist.t[-1])
+    duration = plan.duration if plan.duration is not None else float(np.clip(t1 - t0, *plan.duration_bounds))
+    phase.set_time_val(initial=t0, duration=duration, units="s")
+    tt = hist.t
+    phase.set_state_val("r", hist.r, time_vals=tt, units="m")
+    phase.set_state_val("v", hist.v, time_vals=tt, units="m/s")
+    phase.set_state_val("m", hist.m, time_vals=tt, units="kg")
+    if not plan.is_coast:
+        u = hist.u / np.linalg.norm(hist.u, axis=1, keepdims=True)
+        phase.set_control_val("u", u, time_vals=tt)
