@@ -90,6 +90,7 @@ def check_trajectory(study) -> None:
     names = set()
     dropped = {n: 0 for n in stages}
     used_prop = {n: 0.0 for n in stages}
+    budget = study.vehicle.budget
     from lvmdo.vehicle.sequence import unit_thrust_and_mdot
 
     for k, ph in enumerate(phases):
@@ -114,8 +115,13 @@ def check_trajectory(study) -> None:
                 if not (1 <= n <= attached):
                     raise StudyError(f"{where}.{table}.{name}", f"{n} units but {attached} are still attached",
                                      f"1 to {attached}")
-        duration = ph.duration if ph.duration is not None else ph.duration_bounds[-1]
+        # a free duration counts with its lower bound when the NLP bounds the rest: the stage
+        # burns in the last phase (propellant left >= 0) or is the budgeted upper stage (Eq 4.91),
+        # so a restartable stage may give each burn its full maximum (AVUM, Sec 4.3.5)
         for name, n in ph.burn.items():
+            bounded = name in phases[-1].burn or (budget is not None and budget.stage == name)
+            duration = (ph.duration if ph.duration is not None
+                        else ph.duration_bounds[0] if bounded else ph.duration_bounds[-1])
             used_prop[name] += n * unit_thrust_and_mdot(stages[name])[1] * duration
         for name, n in ph.jettison.items():
             dropped[name] += n
@@ -126,6 +132,9 @@ def check_trajectory(study) -> None:
                                  f"stage '{name}' would burn {used_prop[name]:.1f} kg of its {loaded:.1f} kg propellant by the end of this phase",
                                  "durations that fit the loaded propellant")
     _check_mission_structure(study, stages)
+    if study.solve.strategy == "transfer_first" and not any(ph.orbit is not None for ph in phases[:-1]):
+        raise StudyError("solve.strategy", "transfer_first needs a phase that ends on a transfer orbit",
+                         "an intermediate [[phases]] with orbit = {...}, or strategy direct / relax_then_constrain")
     launch = study.launch
     target = study.target
     _check_target(target, launch)
@@ -151,6 +160,9 @@ def _check_mission_structure(study, stages) -> None:
         if ph.orbit is not None and k == len(phases) - 1:
             raise StudyError(f"phases[{k}].orbit", "the last phase's orbit is the [target]",
                              "orbit constraints on an intermediate phase")
+        if ph.orbit is not None and ph.orbit.apogee_at_target and ph.orbit.apogee_altitude is not None:
+            raise StudyError(f"phases[{k}].orbit.apogee_at_target", "excludes apogee_altitude",
+                             "either apogee_altitude or apogee_at_target = true")
         if ph.cd_table is not None:
             from lvmdo.aero.cd_table import AERO_DIR
             from lvmdo.vehicle.motors import resolve_component
@@ -203,6 +215,12 @@ def _check_target(target, launch) -> None:
                          "both perigee_altitude and apogee_altitude, or neither")
     if target.perigee_altitude is not None and target.perigee_altitude > target.apogee_altitude:
         raise StudyError("target.perigee_altitude", "is above the apogee altitude", f"<= {target.apogee_altitude:g} m")
+    if target.e_max is not None and target.e is not None:
+        raise StudyError("target.e_max", "e and e_max exclude each other", "either e (fixed) or e_max (0 <= e <= e_max)")
+    for name in ("e_max", "a_tolerance"):
+        if getattr(target, name) and target.a is None:
+            raise StudyError(f"target.{name}", "constrains the semimajor axis form of the target",
+                             "give target.a with it (Eqs 4.101-4.102)")
     has_shape = _target_radii(target) is not None or target.a is not None
     if not has_shape:
         raise StudyError("target", "the orbit size is not fixed", "a (and e), or perigee_altitude and apogee_altitude")

@@ -163,6 +163,7 @@ class PhaseOrbitSpec(StrictModel):
     """Orbit constraints at the end of an intermediate phase (transfer orbit, Eqs 4.99–4.100)."""
 
     apogee_altitude: Quantity("m", gt=0) | None = None
+    apogee_at_target: bool = Field(False, description="apogee radius = the target's apoapsis radius (Eq 4.99)")
     perigee_altitude: Quantity("m", gt=0) | None = None
     perigee_altitude_min: Quantity("m", gt=0) | None = None
     altitude_tolerance: Quantity("m", ge=0) = 0.0
@@ -195,6 +196,8 @@ class TargetSpec(StrictModel):
     perigee_altitude: Quantity("m", gt=0) | None = None
     apogee_altitude: Quantity("m", gt=0) | None = None
     altitude_tolerance: Quantity("m", ge=0) = 0.0
+    a_tolerance: Quantity("m", ge=0, description="|a - a_target| <= tolerance (Eq 4.101)") = 0.0
+    e_max: Quantity(None, gt=0, lt=1, description="0 <= e <= e_max, a near-circular target (Eq 4.102)") | None = None
     inc_tolerance: Quantity("rad", ge=0) = 0.0
 
 

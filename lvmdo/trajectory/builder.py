@@ -25,7 +25,8 @@ from lvmdo.orbits.components import OrbitElementsComp
 from lvmdo.trajectory.heat_load import add_heat_load
 from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, make_phase
 from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
-from lvmdo.trajectory.targets import phase_orbit_constraints, target_elements, terminal_constraints
+from lvmdo.trajectory.targets import (phase_orbit_constraints, plane_constraints, target_elements,
+                                      terminal_constraints, transfer_apogee_radius)
 from lvmdo.vehicle.sequence import FlightPlan, flight_plan
 
 
@@ -179,8 +180,37 @@ def _add_payload(model, study, plan: FlightPlan, first: str):
     model.add_constraint("liftoff.c", equals=0.0, ref=mass_ref(plan))
 
 
-def _add_budget(model, study, plan: FlightPlan, names: list[str], reserve: float = 0.0):
-    """Upper-stage propellant budget (Eqs 4.10–4.14, 4.91): margin ≥ 0 on the final orbit."""
+def circularisation_fraction(study) -> float:
+    """Propellant fraction k of the circularisation burn at the transfer orbit's apogee, Eqs A.14–A.15:
+    ΔV_CB = √(μ/r_circ) − √(μ(2/r_a,TO − 1/a_TO)), m_p,CB = m0 (1 − exp(−ΔV_CB / (Isp g0))) = k m0.
+
+    The transfer orbit is the last phase's ``orbit`` (apogee, perigee or its minimum: the largest
+    ΔV the perigee bound allows) and r_circ the target's apoapsis radius; the Isp is the budgeted
+    upper stage's. Used by the first step of ``transfer_first`` (Sec 4.3.5), where the burn is not
+    flown and its propellant is held back from the budget instead.
+    """
+    from lvmdo.constants import G0
+
+    orbit = study.phases[-1].orbit
+    a, e, *_ = target_elements(study.target)
+    r_circ = a * (1 + e)
+    r_a = transfer_apogee_radius(orbit, study.target) or r_circ
+    h_p = orbit.perigee_altitude if orbit.perigee_altitude is not None else orbit.perigee_altitude_min
+    r_p = R_EQUATOR + h_p if h_p is not None else r_a
+    a_to = 0.5 * (r_p + r_a)
+    dv = math.sqrt(MU_EARTH / r_circ) - math.sqrt(MU_EARTH * (2.0 / r_a - 1.0 / a_to))
+    stage = next(s for s in study.vehicle.stages if s.name == study.vehicle.budget.stage)
+    return -math.expm1(-max(dv, 0.0) / (stage.isp * G0))
+
+
+def _add_budget(model, study, plan: FlightPlan, names: list[str]):
+    """Upper-stage propellant budget (Eqs 4.10–4.14, 4.91): margin ≥ 0 on the final orbit.
+
+    When the flight stops on an intermediate orbit (the last phase has an ``orbit``: the first
+    step of ``transfer_first``), the budget's deorbit is from the target orbit and the
+    circularisation propellant k m_f (Eqs A.14–A.15, :func:`circularisation_fraction`) counts
+    as burnt.
+    """
     from lvmdo.mass.budget import UpperStageBudgetComp
 
     spec = study.vehicle.budget
@@ -197,16 +227,21 @@ def _add_budget(model, study, plan: FlightPlan, names: list[str], reserve: float
                                                        h_entry=spec.entry_altitude,
                                                        gamma_entry=spec.entry_flight_path_angle))
     model.connect("mass_terms.dv_lower", "budget.dv_lower")
-    if reserve > 0:  # propellant kept for a later burn (strategy transfer_first)
-        model.add_subsystem("ascent_total", om.ExecComp("m = m_ascent + reserve", m={"units": "kg"},
-                                                        m_ascent={"units": "kg"},
-                                                        reserve={"units": "kg", "val": reserve}))
+    if study.phases[-1].orbit is not None:
+        k = circularisation_fraction(study)
+        model.add_subsystem("ascent_total", om.ExecComp("m = m_ascent + k * m_f", m={"units": "kg"},
+                                                        m_ascent={"units": "kg"}, m_f={"units": "kg"},
+                                                        k={"val": k}))
         model.connect("mass_terms.m_ascent", "ascent_total.m_ascent")
+        _connect_mass(model, names[-1], "ascent_total.m_f", -1)
         model.connect("ascent_total.m", "budget.m_ascent")
+        a, e, *_ = target_elements(study.target)
+        model.set_input_defaults("budget.r_p", a * (1 - e), units="m")
+        model.set_input_defaults("budget.r_a", a * (1 + e), units="m")
     else:
         model.connect("mass_terms.m_ascent", "budget.m_ascent")
-    model.connect("orbit.r_p", "budget.r_p")
-    model.connect("orbit.r_a", "budget.r_a")
+        model.connect("orbit.r_p", "budget.r_p")
+        model.connect("orbit.r_a", "budget.r_a")
     if payload_is_free(study):
         model.connect("payload.m_payload", "budget.m_payload")
     else:
@@ -217,11 +252,12 @@ def _add_budget(model, study, plan: FlightPlan, names: list[str], reserve: float
     model.add_constraint("budget.margin", lower=0.0, ref=10.0)
 
 
-def build_trajectory_problem(study, driver=None, reserve: float = 0.0) -> TrajectoryProblem:
+def build_trajectory_problem(study, driver=None) -> TrajectoryProblem:
     """Build (and set up) the problem; values are set by :mod:`lvmdo.trajectory.guess`.
 
-    ``reserve`` (kg): upper-stage propellant kept out of the budget for a burn not modelled
-    (the circularisation of :mod:`lvmdo.trajectory.strategy`'s first step).
+    A last phase with an ``orbit`` (only in the first step of the ``transfer_first`` strategy,
+    :mod:`lvmdo.trajectory.strategy`; study files put the orbit on an intermediate phase) ends
+    the flight on that orbit, in the target's plane (inc, Ω).
     """
     plan = flight_plan(study.vehicle, study.phases)
     launch = study.launch
@@ -258,12 +294,15 @@ def build_trajectory_problem(study, driver=None, reserve: float = 0.0) -> Trajec
     model.add_subsystem("traj", traj)
     last = names[-1]
     _add_orbit(model, last, "orbit")
-    constraints = terminal_constraints(study.target)
+    if study.phases[-1].orbit is not None:
+        constraints = plane_constraints(study.target) + phase_orbit_constraints(study.phases[-1].orbit, study.target)
+    else:
+        constraints = terminal_constraints(study.target)
     _add_constraints(model, "orbit", constraints)
     for k, spec in enumerate(study.phases[:-1]):
         if spec.orbit is not None:
             _add_orbit(model, spec.name, f"orbit_{spec.name}")
-            _add_constraints(model, f"orbit_{spec.name}", phase_orbit_constraints(spec.orbit))
+            _add_constraints(model, f"orbit_{spec.name}", phase_orbit_constraints(spec.orbit, study.target))
     last_phase = traj.phases._get_subsystem(last)
     if payload_is_free(study):
         _add_payload(model, study, plan, names[0])
@@ -279,7 +318,7 @@ def build_trajectory_problem(study, driver=None, reserve: float = 0.0) -> Trajec
     else:
         last_phase.add_objective("m", loc="final", ref=-objective_ref(plan))
     if study.vehicle.budget is not None:
-        _add_budget(model, study, plan, names, reserve)
+        _add_budget(model, study, plan, names)
     if study.vehicle.heat_load_max is not None:  # Eq 4.40: Q = ∫ q̇ dt over the aero phases ≤ Q_max
         add_heat_load(model, study, traj, names)
     prob = om.Problem(model, name=study.study.name, reports=None)

@@ -6,12 +6,17 @@
   all orbit / budget constraints stay), from the automatic guess; then the full problem from
   that solution (every design variable copied: same phases, same grids). The status reported
   is the second solve's; both steps' iterations are kept in ``tp.settings["strategy_steps"]``.
-* the thesis's two-step strategy for two-burn missions (Sec 4.3.5, solve to the transfer
-  orbit first) is not implemented yet.
+* ``transfer_first``: the thesis's two-step strategy for two-burn missions (Sec 4.3.5). Step 1
+  is the mission up to the first phase with an ``orbit`` (the transfer-orbit insertion burn):
+  that orbit in the target's plane is the end condition and the circularisation propellant of
+  Eqs A.14–A.15 is held back from the upper-stage budget (builder). Step 2 is the whole mission:
+  step 1's solution for those phases (same names and grids), and the rest (the coast along the
+  transfer orbit to its apogee, the circularisation burn) flown by the guess's guidance from
+  step 1's final state.
 
-``[solve] refine_iterations`` > 0 runs Dymos grid refinement (``dymos.run_problem`` with the
-hp method, ``refine_tolerance``) after the solve; the error estimate of every phase is kept
-for the report.
+``[solve] refine_iterations`` > 0 runs Dymos hp grid refinement (:mod:`lvmdo.trajectory.refine`,
+``refine_tolerance``) after the strategy's solve; the error estimate of every phase and pass is
+kept for the report.
 """
 from __future__ import annotations
 
@@ -19,7 +24,7 @@ import os
 import time
 from pathlib import Path
 
-STRATEGIES = ("direct", "relax_then_constrain")
+STRATEGIES = ("direct", "relax_then_constrain", "transfer_first")
 
 
 def relaxed_study(study):
@@ -31,12 +36,12 @@ def relaxed_study(study):
 
 
 def copy_design_values(src_prob, dst_prob) -> int:
-    """Copy the full value of every design variable's source from ``src_prob`` into
-    ``dst_prob`` (both set up, same variable names and shapes); returns how many were copied."""
+    """Copy the full value of every design variable of ``src_prob`` into ``dst_prob`` by its
+    promoted name (both set up; each name in ``dst_prob`` with the same shape; the automatic
+    IVC sources may be numbered differently); returns how many were copied."""
     n = 0
-    for name, meta in src_prob.driver._designvars.items():
-        src = meta.get("source", name)
-        dst_prob.set_val(src, src_prob.get_val(src))
+    for name in src_prob.driver._designvars:
+        dst_prob.set_val(name, src_prob.get_val(name))
         n += 1
     return n
 
@@ -48,40 +53,82 @@ def _step_info(driver, wall: float) -> dict:
 
 
 def _relax_then_constrain(study, tp):
+    first, info = _solve_step(relaxed_study(study), "relaxed")
+    copy_design_values(first.prob, tp.prob)
+    first.prob.cleanup()
+    t1 = time.perf_counter()
+    out = tp.prob.run_driver()
+    tp.settings["strategy_steps"] = [info, dict(_step_info(tp.prob.driver, time.perf_counter() - t1),
+                                                name="constrained")]
+    return out
+
+
+def transfer_study(study):
+    """Step 1 of ``transfer_first``: the phases up to the first with an ``orbit`` (a copy)."""
+    j = next((k for k, ph in enumerate(study.phases[:-1]) if ph.orbit is not None), None)
+    if j is None:
+        from lvmdo.errors import StudyError
+
+        raise StudyError("solve.strategy", "transfer_first needs a phase with an orbit (the transfer orbit)",
+                         "an intermediate [[phases]] with orbit = {...}, or strategy direct")
+    return study.model_copy(update={"phases": study.phases[:j + 1]}), j
+
+
+def _solve_step(study, name: str):
+    """Build, guess and solve ``study`` on its own driver; returns the problem and the step's info."""
     from lvmdo.approaches.trajectory_study import make_study_driver
     from lvmdo.drivers import coloring_cache
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.guess import apply_guess
 
-    relaxed = relaxed_study(study)
     t0 = time.perf_counter()
-    drv = make_study_driver(relaxed.driver)
-    first = build_trajectory_problem(relaxed, driver=drv)
-    key, hit = coloring_cache.use_cached(first.prob)
-    apply_guess(relaxed, first)
-    first.prob.run_driver()
-    if not hit:  # before the second solve writes its own coloring file in the same run directory
-        coloring_cache.store(first.prob, key, Path(os.environ.get("OPENMDAO_WORKDIR", ".")))
-    steps = [dict(_step_info(drv, time.perf_counter() - t0), name="relaxed")]
+    drv = make_study_driver(study.driver)
+    tp = build_trajectory_problem(study, driver=drv)
+    key, hit = coloring_cache.use_cached(tp.prob)
+    apply_guess(study, tp)
+    tp.prob.run_driver()
+    if not hit:  # before the next solve writes its own coloring file in the same run directory
+        coloring_cache.store(tp.prob, key, Path(os.environ.get("OPENMDAO_WORKDIR", ".")))
+    return tp, dict(_step_info(drv, time.perf_counter() - t0), name=name)
+
+
+def _transfer_first(study, tp):
+    import numpy as np
+
+    from lvmdo.trajectory.guess import fly_phases, set_phase_guess
+
+    first_study, j = transfer_study(study)
+    first, info = _solve_step(first_study, "transfer_orbit")
+    info["payload_mass"] = first.payload_mass()
     copy_design_values(first.prob, tp.prob)
+    name = first.phase_names[-1]
+    get = first.prob.get_val
+    y = np.concatenate([get(f"traj.{name}.timeseries.r", units="m")[-1],
+                        get(f"traj.{name}.timeseries.v", units="m/s")[-1],
+                        get(f"traj.{name}.timeseries.m", units="kg")[-1] - tp.plan.phases[j].drop_mass])
+    t_end = float(get(f"traj.{name}.timeseries.time", units="s")[-1, 0])
     first.prob.cleanup()
+    hists, _ = fly_phases(study, tp, y, t_end, j + 1)
+    for k, hist in enumerate(hists, start=j + 1):
+        set_phase_guess(tp, k, hist)
     t1 = time.perf_counter()
     out = tp.prob.run_driver()
-    steps.append(dict(_step_info(tp.prob.driver, time.perf_counter() - t1), name="constrained"))
-    tp.settings["strategy_steps"] = steps
+    tp.settings["strategy_steps"] = [info, dict(_step_info(tp.prob.driver, time.perf_counter() - t1),
+                                                name="whole_mission")]
     return out
 
 
 def run_strategy(study, tp):
-    """Run the driver as the study's strategy says; returns what ``prob.run_driver`` returns."""
-    prob = tp.prob
-    if study.solve.refine_iterations > 0:
-        import dymos as dm
-
-        for name in tp.phase_names:
-            tp.phase(name).set_refine_options(refine=True, tol=study.solve.refine_tolerance)
-        return dm.run_problem(prob, run_driver=True, simulate=False, restart=None,
-                              refine_method="hp", refine_iteration_limit=study.solve.refine_iterations)
+    """Run the driver as the study's strategy says, then the grid refinement if asked
+    (:func:`lvmdo.trajectory.refine.refine`); returns what the last ``prob.run_driver`` returns."""
     if study.solve.strategy == "relax_then_constrain":
-        return _relax_then_constrain(study, tp)
-    return prob.run_driver()
+        out = _relax_then_constrain(study, tp)
+    elif study.solve.strategy == "transfer_first":
+        out = _transfer_first(study, tp)
+    else:
+        out = None if study.solve.refine_iterations > 0 else tp.prob.run_driver()
+    if study.solve.refine_iterations > 0:
+        from lvmdo.trajectory.refine import refine
+
+        return refine(study, tp, initial=out)
+    return out

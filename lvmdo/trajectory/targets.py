@@ -29,9 +29,11 @@ def terminal_constraints(target) -> list[dict]:
         eq("r_a", R_EQUATOR + target.apogee_altitude, target.altitude_tolerance)
     else:
         if target.a is not None:
-            eq("a", target.a)
+            eq("a", target.a, target.a_tolerance)
         if target.e is not None:
             eq("e", target.e)
+        elif target.e_max is not None:  # Eq 4.102: 0 <= e <= e_max (e >= 0 always holds)
+            out.append(dict(name="e", upper=target.e_max, ref=_REFS["e"]))
     if target.inc is not None:
         eq("inc", target.inc, target.inc_tolerance)
     if target.raan is not None:
@@ -39,6 +41,11 @@ def terminal_constraints(target) -> list[dict]:
     if target.argp is not None:
         eq("argp", _wrap(target.argp))
     return out
+
+
+def plane_constraints(target) -> list[dict]:
+    """The target's orbit-plane constraints only (inclination, RAAN)."""
+    return [c for c in terminal_constraints(target) if c["name"] in ("inc", "raan")]
 
 
 def _wrap(angle: float) -> float:
@@ -56,15 +63,27 @@ def target_elements(target):
     return a, e, target.inc, target.raan, target.argp
 
 
-def phase_orbit_constraints(orbit) -> list[dict]:
+def transfer_apogee_radius(orbit, target) -> float | None:
+    """The apogee radius of an intermediate orbit: given, the target's apoapsis, or None."""
+    if orbit.apogee_altitude is not None:
+        return R_EQUATOR + orbit.apogee_altitude
+    if orbit.apogee_at_target:
+        a, e, *_ = target_elements(target)
+        return a * (1 + e)
+    return None
+
+
+def phase_orbit_constraints(orbit, target) -> list[dict]:
     """Constraints on the orbit at the end of an intermediate phase (transfer orbit, Eqs 4.99–4.100):
-    apogee altitude (± tolerance), perigee altitude (± tolerance) or a minimum perigee altitude."""
+    apogee radius (given or the target's apoapsis, ± tolerance), perigee altitude (± tolerance) or
+    a minimum perigee altitude."""
     out = []
     tol = orbit.altitude_tolerance
-    for name, alt in (("r_a", orbit.apogee_altitude), ("r_p", orbit.perigee_altitude)):
-        if alt is None:
+    r_a = transfer_apogee_radius(orbit, target)
+    r_p = R_EQUATOR + orbit.perigee_altitude if orbit.perigee_altitude is not None else None
+    for name, r in (("r_a", r_a), ("r_p", r_p)):
+        if r is None:
             continue
-        r = R_EQUATOR + alt
         out.append(dict(name=name, lower=r - tol, upper=r + tol, ref=_REFS[name]) if tol > 0
                    else dict(name=name, equals=r, ref=_REFS[name]))
     if orbit.perigee_altitude_min is not None:

@@ -1,0 +1,125 @@
+"""Two-burn injection through a transfer orbit (thesis Sec 4.3.5-4.3.6: Vega PEO / SSO) without
+NLP solves: study checks, terminal constraints (Eqs 4.99-4.102), the circularisation reserve
+(Eqs A.14-A.15), the step-1 study of ``transfer_first`` and the guess. The full solves are behind
+``-m validation`` in tests/test_missions.py."""
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lvmdo.constants import G0, MU_EARTH, R_EQUATOR
+from lvmdo.errors import StudyError
+from lvmdo.study.checks import check_study
+from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _study(name, *overrides):
+    return validate_study(apply_overrides(read_study_dict(ROOT / "studies" / f"{name}.toml"), list(overrides)))
+
+
+def test_peo_terminal_constraints_are_eqs_4_101_4_102():
+    """Target: |a - (R_e + 700 km)| <= 2 km (Eq 4.101), e <= 1e-4 (Eq 4.102), i = 90 deg."""
+    from lvmdo.trajectory.targets import terminal_constraints
+
+    cons = {c["name"]: c for c in terminal_constraints(_study("vega_peo").target)}
+    a = R_EQUATOR + 700e3
+    assert cons["a"]["lower"] == pytest.approx(a - 2e3, abs=1e-6)
+    assert cons["a"]["upper"] == pytest.approx(a + 2e3, abs=1e-6)
+    assert cons["e"]["upper"] == 1e-4 and "lower" not in cons["e"]
+    assert cons["inc"]["equals"] == pytest.approx(math.pi / 2, abs=1e-12)
+
+
+def test_transfer_orbit_constraints_eqs_4_99_4_100():
+    """avum1 ends on h_a = 700 km (the target's, Eq 4.99), h_p >= 150 km (Eq 4.100); SSO: 750 km."""
+    from lvmdo.trajectory.targets import phase_orbit_constraints
+
+    for name, h in (("vega_peo", 700e3), ("vega_sso", 750e3)):
+        st = _study(name)
+        spec = next(ph for ph in st.phases if ph.orbit is not None)
+        assert spec.name == "avum1"
+        cons = {c["name"]: c for c in phase_orbit_constraints(spec.orbit, st.target)}
+        assert cons["r_a"]["equals"] == pytest.approx(R_EQUATOR + h, abs=1e-6)
+        assert cons["r_p"]["lower"] == pytest.approx(R_EQUATOR + 150e3, abs=1e-6)
+
+
+def test_circularisation_fraction_eq_a14_a15():
+    """k = 1 - exp(-dV_CB / (Isp g0)) with dV_CB of Eq A.14 for the 150 x 700 km transfer orbit.
+
+    Hand calculation (mu = 3.986004418e14, R_e = 6378.137 km): r_a = 7078.137 km,
+    a_TO = 6803.137 km, v_circ = 7504.29 m/s, v_a = 7351.05 m/s, dV = 153.24 m/s; Isp 314.6 s (AVUM,
+    Table 4.5). Thesis Table 4.13 (TO 179 x 700 km, burn from 2411.6 kg = payload 1488 + dry 688 +
+    the 235.6 kg left): impulsive 110.5 kg against the optimised finite burn's 116.66 kg (-5 %).
+    """
+    from lvmdo.trajectory.builder import circularisation_fraction
+    from lvmdo.trajectory.strategy import transfer_study
+
+    first, j = transfer_study(_study("vega_peo"))
+    k = circularisation_fraction(first)
+    r_a, r_p = R_EQUATOR + 700e3, R_EQUATOR + 150e3
+    dv = math.sqrt(MU_EARTH / r_a) - math.sqrt(MU_EARTH * (2 / r_a - 2 / (r_a + r_p)))
+    assert dv == pytest.approx(153.24, abs=0.01)
+    assert k == pytest.approx(1 - math.exp(-dv / (314.6 * G0)), rel=1e-12)
+    # Table 4.13's orbit: 179 x 700 km, from 2411.6 kg
+    dv_t = math.sqrt(MU_EARTH / r_a) - math.sqrt(MU_EARTH * (2 / r_a - 2 / (r_a + R_EQUATOR + 179.04e3)))
+    m_cb = 2411.6 * (1 - math.exp(-dv_t / (314.6 * G0)))
+    assert m_cb == pytest.approx(116.66, rel=0.06)  # impulsive vs finite burn (Sec 4.3.5)
+
+
+def test_transfer_first_step_one_study():
+    """Step 1 (Sec 4.3.5) flies the first six phases; its last phase carries the transfer orbit."""
+    from lvmdo.trajectory.strategy import transfer_study
+
+    st = _study("vega_peo")
+    first, j = transfer_study(st)
+    assert j == 5 and [p.name for p in first.phases] == ["p80", "z23", "coast1", "z9", "coast2", "avum1"]
+    assert first.phases[-1].orbit is not None and len(st.phases) == 8
+
+
+def test_transfer_first_needs_an_orbit_phase():
+    data = read_study_dict(ROOT / "studies" / "vega_leto.toml")
+    data["solve"] = {"strategy": "transfer_first"}
+    with pytest.raises(StudyError, match="transfer orbit"):
+        check_study(validate_study(data))
+
+
+def test_target_e_max_needs_a():
+    data = read_study_dict(ROOT / "studies" / "vega_leto.toml")
+    data["target"]["e_max"] = 1e-4
+    with pytest.raises(StudyError) as err:
+        check_study(validate_study(data))
+    assert err.value.field == "target.e_max"
+
+
+def test_restartable_stage_free_burns_checked_by_lower_bounds():
+    """Two AVUM burns of up to 667 s each (1059 kg at 0.794 kg/s) pass the check: the budget
+    (Eq 4.91) bounds the propellant in the NLP; fixed durations that overfill are still rejected."""
+    check_study(_study("vega_peo"))
+    data = read_study_dict(ROOT / "studies" / "vega_peo.toml")
+    for k in (5, 7):  # 2 x 400 s x 0.794 kg/s = 635 kg > 577 kg loaded
+        data["phases"][k].pop("duration_bounds")
+        data["phases"][k]["duration"] = [400, "s"]
+    with pytest.raises(StudyError, match="would burn"):
+        check_study(validate_study(data))
+
+
+def test_peo_guess_reaches_the_transfer_orbit():
+    """The guided-ascent guess of step 1 ends on a transfer orbit near 150 x 700 km (its aim,
+    Eqs 4.99-4.100) in a near-polar plane (the NLP fixes the rest), and the α / qα limits of the
+    first two phases hold (Eqs 4.81-4.82, 10 % inside by construction, one 2 s step allowed)."""
+    from lvmdo.orbits.elements import rv_to_elements
+    from lvmdo.trajectory.builder import build_trajectory_problem
+    from lvmdo.trajectory.guess import guided_ascent
+    from lvmdo.trajectory.strategy import transfer_study
+
+    first, _ = transfer_study(_study("vega_peo"))
+    tp = build_trajectory_problem(first)
+    hist = guided_ascent(first, tp)
+    assert len(hist) == 6
+    el = rv_to_elements(hist[-1].r[-1], hist[-1].v[-1])
+    h_p, h_a = (el.a * (1 - el.e) - R_EQUATOR) / 1e3, (el.a * (1 + el.e) - R_EQUATOR) / 1e3
+    assert h_p >= 140.0 and abs(h_a - 700.0) < 30.0
+    assert abs(math.degrees(el.inc) - 90.0) < 5.0
+    assert np.all(np.diff(hist[-1].m) <= 0)
