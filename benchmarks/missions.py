@@ -1,6 +1,6 @@
 """Benchmark: the real missions of thesis Sec 4.3-4.4 through the full trajectory pipeline.
 
-Usage: python benchmarks/missions.py [--missions vega_leto taurus_sso] [--max-iter N]
+Usage: python benchmarks/missions.py [--missions vega_leto vega_peo vega_sso taurus_sso] [--max-iter N]
 Writes benchmarks/results/missions.json: per mission the status, IPOPT iterations, wall time of
 the whole solve (setup + guess + NLP + re-simulation), NLP time, payload, and the peak RSS of a
 fresh process per mission (each mission runs in its own subprocess so the RSS is its own).
@@ -50,7 +50,7 @@ def run_one(name, max_iter):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument('--missions', nargs='+', default=['vega_leto', 'taurus_sso'])
+    ap.add_argument('--missions', nargs='+', default=['vega_leto', 'vega_peo', 'vega_sso', 'taurus_sso'])
     ap.add_argument('--max-iter', type=int, default=0, help='override driver.max_iter (0: study value)')
     ap.add_argument('--child', help=argparse.SUPPRESS)
     args = ap.parse_args()

@@ -123,3 +123,55 @@ def test_peo_guess_reaches_the_transfer_orbit():
     assert h_p >= 140.0 and abs(h_a - 700.0) < 30.0
     assert abs(math.degrees(el.inc) - 90.0) < 5.0
     assert np.all(np.diff(hist[-1].m) <= 0)
+
+
+def test_stage_impacts_reports_a_separation_below_the_surface():
+    """An unconverged solution may separate a stage below the ground: the impact table says so
+    (impact False, the reason) instead of the run crashing after the solve."""
+    from types import SimpleNamespace
+
+    from lvmdo.trajectory.impacts import stage_impacts
+    from lvmdo.vehicle.sequence import flight_plan
+
+    st = _study("vega_leto")
+    tp = SimpleNamespace(plan=flight_plan(st.vehicle, st.phases))
+    r_in = np.array([R_EQUATOR - 5e3, 0.0, 0.0])  # 5 km below the equator
+    phases = [{"r": np.array([r_in]), "v": np.array([[0.0, 500.0, 0.0]]), "time": np.array([100.0])}
+              for _ in st.phases]
+    out = stage_impacts(st, tp, SimpleNamespace(phases=phases))
+    assert [p["stage"] for p in out] == ["P80", "Z23", "Z9"]
+    assert all(p["impact"] is False and "surface" in p["message"] for p in out)
+
+
+def test_transfer_step_reserve_matches_table_4_13():
+    """Step 1 keeps, besides the circularisation k m_f, the unusable 28.85 kg and the deorbit from
+    the 700 km circle 55.2907 kg of Table 4.13 (both payload-independent, Eqs 4.12-4.14), plus the
+    corrections 0.5 % of the lower stages' ideal ΔV from m0 = m_pl + 688 + 577 kg (Eq 4.11)."""
+    from lvmdo.mass.budget import corrections_propellant, lower_stage_dv
+    from lvmdo.trajectory.builder import transfer_reserve
+    from lvmdo.trajectory.strategy import transfer_study
+    from lvmdo.vehicle.sequence import flight_plan
+
+    first, _ = transfer_study(_study("vega_peo"))
+    plan = flight_plan(first.vehicle, first.phases)
+    bounds = plan.mass_bounds()
+    lower = [(ph.isp, m0 / m1) for ph, (m0, m1) in zip(plan.phases[:5], bounds[:5]) if not ph.is_coast]
+    dv = lower_stage_dv([i for i, _ in lower], [r for _, r in lower])
+    assert 8500 < dv < 9500  # Eq 4.10, P80 + Z23 + Z9 with the 1000 kg payload estimate (LETO, 2086 kg: 8455 m/s)
+    m_corr = corrections_propellant(1000.0 + 688.0 + 577.0, dv, 314.6)
+    assert transfer_reserve(first, plan) == pytest.approx(28.85 + 55.2907 + m_corr, abs=2e-3)
+
+
+def test_transfer_step_problem_has_the_reserve_not_the_budget():
+    from lvmdo.trajectory.builder import build_trajectory_problem, circularisation_fraction, transfer_reserve
+    from lvmdo.trajectory.strategy import transfer_study
+
+    first, _ = transfer_study(_study("vega_peo"))
+    tp = build_trajectory_problem(first)
+    tp.prob.final_setup()
+    cons = tp.prob.model.get_constraints()
+    assert "remaining.m" in cons and "budget.margin" not in cons
+    assert "orbit.r_a" in cons and "orbit.r_p" in cons and "orbit.inc" in cons and "orbit.a" not in cons
+    m_dry = float(tp.prob.get_val("remaining.m_dry")[0])
+    assert m_dry == pytest.approx(tp.plan.final_dry_mass + transfer_reserve(first, tp.plan), rel=1e-12)
+    assert float(tp.prob.get_val("remaining.k")[0]) == pytest.approx(circularisation_fraction(first), rel=1e-12)

@@ -187,7 +187,7 @@ def circularisation_fraction(study) -> float:
     The transfer orbit is the last phase's ``orbit`` (apogee, perigee or its minimum: the largest
     ΔV the perigee bound allows) and r_circ the target's apoapsis radius; the Isp is the budgeted
     upper stage's. Used by the first step of ``transfer_first`` (Sec 4.3.5), where the burn is not
-    flown and its propellant is held back from the budget instead.
+    flown and its propellant is held back (:func:`_add_remaining`).
     """
     from lvmdo.constants import G0
 
@@ -203,14 +203,44 @@ def circularisation_fraction(study) -> float:
     return -math.expm1(-max(dv, 0.0) / (stage.isp * G0))
 
 
-def _add_budget(model, study, plan: FlightPlan, names: list[str]):
-    """Upper-stage propellant budget (Eqs 4.10–4.14, 4.91): margin ≥ 0 on the final orbit.
+def transfer_reserve(study, plan: FlightPlan) -> float:
+    """Upper-stage propellant the first step of ``transfer_first`` keeps for after the transfer
+    orbit, besides the circularisation (kg): unusable, trajectory corrections and deorbit from
+    the target orbit (Eqs 4.10–4.14), evaluated at the payload estimate with the lower stages'
+    ideal ΔV at their longest burns (Eq 4.10)."""
+    from lvmdo.mass.budget import lower_stage_dv, upper_stage_budget
 
-    When the flight stops on an intermediate orbit (the last phase has an ``orbit``: the first
-    step of ``transfer_first``), the budget's deorbit is from the target orbit and the
-    circularisation propellant k m_f (Eqs A.14–A.15, :func:`circularisation_fraction`) counts
-    as burnt.
-    """
+    spec = study.vehicle.budget
+    stage = next(s for s in study.vehicle.stages if s.name == spec.stage)
+    first_upper = next(k for k, ph in enumerate(plan.phases) if spec.stage in ph.burn)
+    lower = [(ph.isp, m0 / m1) for ph, (m0, m1) in zip(plan.phases[:first_upper], plan.mass_bounds()[:first_upper])
+             if not ph.is_coast]
+    a, e, *_ = target_elements(study.target)
+    b = upper_stage_budget(a * (1 - e), a * (1 + e), plan.payload_mass,
+                           lower_stage_dv([i for i, _ in lower], [r for _, r in lower]),
+                           stage.structural_mass, stage.count * stage.propellant_mass, stage.isp,
+                           f_unusable=spec.unusable_fraction, f_corrections=spec.corrections_fraction,
+                           r_e=R_EQUATOR + spec.entry_altitude, gamma_e=spec.entry_flight_path_angle)
+    return float(b["m_unusable"] + b["m_corrections"] + b["m_deorbit"])
+
+
+def _add_remaining(model, plan: FlightPlan, last: str, reserve: float = 0.0, k: float = 0.0, payload_free=True):
+    """Propellant left at the end ≥ 0: (1 − k) m_f − m_pl − dry mass still attached − reserve ≥ 0,
+    with k m_f the circularisation propellant of a flight that stops on the transfer orbit."""
+    model.add_subsystem("remaining", om.ExecComp("m = (1 - k) * m_f - m_payload - m_dry", m={"units": "kg"},
+                                                 m_f={"units": "kg"}, m_payload={"units": "kg"},
+                                                 m_dry={"units": "kg", "val": plan.final_dry_mass + reserve},
+                                                 k={"val": k}))
+    _connect_mass(model, last, "remaining.m_f", -1)
+    if payload_free:
+        model.connect("payload.m_payload", "remaining.m_payload")
+    else:
+        model.set_input_defaults("remaining.m_payload", plan.payload_mass, units="kg")
+    model.add_constraint("remaining.m", lower=0.0, ref=10.0)
+
+
+def _add_budget(model, study, plan: FlightPlan, names: list[str]):
+    """Upper-stage propellant budget (Eqs 4.10–4.14, 4.91): margin ≥ 0 on the final orbit."""
     from lvmdo.mass.budget import UpperStageBudgetComp
 
     spec = study.vehicle.budget
@@ -227,21 +257,9 @@ def _add_budget(model, study, plan: FlightPlan, names: list[str]):
                                                        h_entry=spec.entry_altitude,
                                                        gamma_entry=spec.entry_flight_path_angle))
     model.connect("mass_terms.dv_lower", "budget.dv_lower")
-    if study.phases[-1].orbit is not None:
-        k = circularisation_fraction(study)
-        model.add_subsystem("ascent_total", om.ExecComp("m = m_ascent + k * m_f", m={"units": "kg"},
-                                                        m_ascent={"units": "kg"}, m_f={"units": "kg"},
-                                                        k={"val": k}))
-        model.connect("mass_terms.m_ascent", "ascent_total.m_ascent")
-        _connect_mass(model, names[-1], "ascent_total.m_f", -1)
-        model.connect("ascent_total.m", "budget.m_ascent")
-        a, e, *_ = target_elements(study.target)
-        model.set_input_defaults("budget.r_p", a * (1 - e), units="m")
-        model.set_input_defaults("budget.r_a", a * (1 + e), units="m")
-    else:
-        model.connect("mass_terms.m_ascent", "budget.m_ascent")
-        model.connect("orbit.r_p", "budget.r_p")
-        model.connect("orbit.r_a", "budget.r_a")
+    model.connect("mass_terms.m_ascent", "budget.m_ascent")
+    model.connect("orbit.r_p", "budget.r_p")
+    model.connect("orbit.r_a", "budget.r_a")
     if payload_is_free(study):
         model.connect("payload.m_payload", "budget.m_payload")
     else:
@@ -304,21 +322,25 @@ def build_trajectory_problem(study, driver=None) -> TrajectoryProblem:
             _add_orbit(model, spec.name, f"orbit_{spec.name}")
             _add_constraints(model, f"orbit_{spec.name}", phase_orbit_constraints(spec.orbit, study.target))
     last_phase = traj.phases._get_subsystem(last)
+    to_transfer = study.phases[-1].orbit is not None  # step 1 of transfer_first
     if payload_is_free(study):
         _add_payload(model, study, plan, names[0])
-        if study.vehicle.budget is None and plan.phases[-1].duration is None:
-            # propellant left ≥ 0: m_f − m_pl − dry mass still attached ≥ 0
-            model.add_subsystem("remaining", om.ExecComp("m = m_f - m_payload - m_dry", m={"units": "kg"},
-                                                         m_f={"units": "kg"}, m_payload={"units": "kg"},
-                                                         m_dry={"units": "kg", "val": plan.final_dry_mass}))
-            _connect_mass(model, last, "remaining.m_f", -1)
-            model.connect("payload.m_payload", "remaining.m_payload")
-            model.add_constraint("remaining.m", lower=0.0, ref=10.0)
         model.add_objective("payload.m_payload", ref=-10.0 ** round(math.log10(study.vehicle.payload_mass)))
     else:
         last_phase.add_objective("m", loc="final", ref=-objective_ref(plan))
-    if study.vehicle.budget is not None:
+    if to_transfer:
+        # the thesis's first step (Sec 4.3.5): the propellant after the transfer orbit is an estimate
+        # (circularisation k m_f, Eqs A.14–A.15; unusable, corrections, deorbit), not the budget
+        # component — with it, IPOPT left a feasible 1162 kg point for ever larger infeasibility
+        # (Vega PEO, 300 iterations; without it the step converges)
+        has_budget = study.vehicle.budget is not None
+        _add_remaining(model, plan, last, reserve=transfer_reserve(study, plan) if has_budget else 0.0,
+                       k=circularisation_fraction(study) if has_budget else 0.0,
+                       payload_free=payload_is_free(study))
+    elif study.vehicle.budget is not None:
         _add_budget(model, study, plan, names)
+    elif payload_is_free(study) and plan.phases[-1].duration is None:
+        _add_remaining(model, plan, last)
     if study.vehicle.heat_load_max is not None:  # Eq 4.40: Q = ∫ q̇ dt over the aero phases ≤ Q_max
         add_heat_load(model, study, traj, names)
     prob = om.Problem(model, name=study.study.name, reports=None)

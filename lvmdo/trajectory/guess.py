@@ -30,6 +30,8 @@ DT = 2.0  # s, RK4 step of the guess simulation in the atmosphere
 DT_VACUUM = 8.0  # s, RK4 step outside it (no aero; steering held over the step)
 #: kg of final mass a km of perigee short of the phase target costs in the kick search's ranking
 PERIGEE_PENALTY = 10.0 / 1.0e3
+#: kg of final mass a heat flux at the fairing jettison 100 % above its limit (Eq 4.80) costs
+HEAT_PENALTY = 1.0e3
 
 
 @dataclass
@@ -176,6 +178,12 @@ def _limit_alpha(u, y, limits, density):
     return math.cos(alpha_lim) * e_v + math.sin(alpha_lim) * perp / n
 
 
+def heat_flux(y, density) -> float:
+    """Free-molecular heat flux q v_rel = ρ v_rel³ / 2 (W/m², Eq 4.39) at state ``y``."""
+    speed = float(np.linalg.norm(relative_velocity(y[:3], y[3:6])))
+    return 0.5 * float(density(np.linalg.norm(y[:3]) - R_EQUATOR)) * speed**3
+
+
 def _rk4(f, y, dt):
     """One RK4 step of y' = f(y, τ) with τ ∈ {0, dt/2, dt} the time into the step."""
     k1 = f(y, 0.0)
@@ -225,6 +233,12 @@ def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
         # guidance in the last phase and in every exo-atmospheric burn after the first phase
         guided = k == last or (k > 0 and not plan.is_coast and not spec.aero)
         apogee_stop = _ends_at_apogee(tp, k)
+        # a free coast that ends with the fairing jettison lasts until the heat flux is down to its
+        # limit (Eq 4.80), within its bounds: the thesis's optimum ends it there (Tables 4.7, 4.11)
+        q_fair = study.vehicle.fairing_heat_flux_max
+        heat_stop = plan.is_coast and plan.duration is None and spec.jettison_fairing and q_fair is not None
+        if heat_stop:
+            t_end = t + plan.duration_bounds[1]
         energy_stop = plan.duration is None and not plan.is_coast and (k == last or spec.orbit is not None)
         r_target = aim.p / (1 + aim.e)
 
@@ -272,6 +286,8 @@ def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
             ts.append(t), ys.append(y.copy()), us.append(steer(t, y))
             if apogee_stop and t - t_start >= plan.duration_bounds[0] and np.dot(y[:3], y[3:6]) <= 0.0:
                 break
+            if heat_stop and t - t_start >= plan.duration_bounds[0] and heat_flux(y, density) <= q_fair:
+                break
             if energy_stop:
                 energy = 0.5 * np.dot(y[3:6], y[3:6]) - MU_EARTH / np.linalg.norm(y[:3])
                 if energy >= aim.energy:
@@ -306,9 +322,19 @@ def guided_ascent(study, tp) -> list[PhaseHistory]:
     target = TargetOrbit(study, tp.r0)
     aim = phase_targets(study, target)[-1]
     r_p_aim = aim.a * (1 - aim.e)
+    q_fair = study.vehicle.fairing_heat_flux_max
+    k_fair = next((k for k, ph in enumerate(study.phases) if ph.jettison_fairing), None)
+    density = density_function(study.environment, study.launch)
+
+    def heat_excess(hist):
+        if q_fair is None or k_fair is None or len(hist) <= k_fair:
+            return 0.0
+        h = hist[k_fair]
+        return max(heat_flux(np.concatenate([h.r[-1], h.v[-1]]), density) / q_fair - 1.0, 0.0)
 
     def score(kick):
         hist, m_final, reached = simulate_guided_ascent(study, tp, kick, pitch_over)
+        m_final -= HEAT_PENALTY * heat_excess(hist)
         last = hist[-1]
         r, v = last.r[-1], last.v[-1]
         energy = 0.5 * np.dot(v, v) - MU_EARTH / np.linalg.norm(r)

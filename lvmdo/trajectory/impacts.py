@@ -37,7 +37,9 @@ def stage_impacts(study, tp, solution) -> list[dict]:
                                   density=density if s_ref > 0 else None, speed_of_sound=sos,
                                   t_sep=float(ph["time"][-1]), launch_lat=lat0, launch_lon=lon0,
                                   keep_history=True)
-            except RuntimeError as exc:  # reaches orbit or no impact within the time limit
+            except (RuntimeError, ValueError) as exc:
+                # reaches orbit, no impact within the time limit, or (an unconverged solution)
+                # a separation state below the surface: reported, not raised
                 out.append({"stage": name, "phase": spec.name, "t_sep": float(ph["time"][-1]), "mass": mass,
                             "impact": False, "message": str(exc)})
                 continue

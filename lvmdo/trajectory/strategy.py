@@ -25,6 +25,11 @@ import time
 from pathlib import Path
 
 STRATEGIES = ("direct", "relax_then_constrain", "transfer_first")
+#: first step of transfer_first (a guess): IPOPT tolerance floor and iteration cap. Vega PEO's step 1
+#: reaches 1458.9 kg (thesis 1482) by ~100 iterations, then stalls at dual infeasibility ~1e-4
+#: on the weakly active qα limit like Vega LETO
+STEP1_TOL = 1.0e-4
+STEP1_MAX_ITER = 150
 
 
 def relaxed_study(study):
@@ -98,6 +103,10 @@ def _transfer_first(study, tp):
     from lvmdo.trajectory.guess import fly_phases, set_phase_guess
 
     first_study, j = transfer_study(study)
+    # step 1 only makes the guess: a looser tolerance and at most STEP1_MAX_ITER iterations
+    drv = first_study.driver
+    first_study = first_study.model_copy(update={"driver": drv.model_copy(update={
+        "tol": max(drv.tol, STEP1_TOL), "max_iter": min(drv.max_iter, STEP1_MAX_ITER)})})
     first, info = _solve_step(first_study, "transfer_orbit")
     info["payload_mass"] = first.payload_mass()
     copy_design_values(first.prob, tp.prob)
