@@ -214,6 +214,27 @@ def test_max_iter_reports_not_converged():
     assert p.driver.get_exit_status() == 'FAIL (not_converged)'
 
 
+def test_not_converged_keeps_the_best_feasible_iterate():
+    """Brachistochrone, 5 segments, 4 iterations (measured history: iterate 3 objective
+    18.04023 at inf_pr 2.1e-7, iterate 4 18.01381 at 4.5e-3): with best_feasible_tol 1e-3 the
+    run ends at iterate 3, still not_converged; with None at the last iterate."""
+    out = {}
+    for tol in (1e-3, None):
+        hist = []
+        p = brachistochrone(5, make_driver('ipopt', print_level=0, print_results=False, max_iter=4,
+                                           best_feasible_tol=tol, iter_callback=hist.append))
+        res = p.run_driver()
+        assert res.status == 'not_converged'
+        out[tol] = (res, {h['iteration']: h for h in hist})
+    res, hist = out[1e-3]
+    assert hist[4]['inf_pr'] > 1e-3 and hist[3]['inf_pr'] <= 1e-3  # the case this test is about
+    assert res.best_feasible_iteration == 3 and 'best feasible iterate (3' in res.ipopt_message
+    assert res.objective_scaled == pytest.approx(hist[3]['objective'], rel=1e-12)
+    res, hist = out[None]
+    assert res.best_feasible_iteration is None
+    assert res.objective_scaled == pytest.approx(hist[4]['objective'], rel=1e-12)
+
+
 class _Interrupting(om.ExplicitComponent):
     """f = (x-3)^2 + (y+1)^2 that raises KeyboardInterrupt on evaluation number `at`."""
 

@@ -15,7 +15,7 @@ from openmdao.utils.om_warnings import issue_warning, DriverWarning
 from openmdao.vectors.optimizer_vector import OptimizerVector
 
 from lvmdo.drivers._layout import IPOPT_INF, LinearBlock, SparseTotals, ipopt_bounds, voi_size
-from lvmdo.drivers.result import (INTERRUPTED, IpoptResult, classify_status, ipopt_code_name)
+from lvmdo.drivers.result import (INTERRUPTED, NOT_CONVERGED, IpoptResult, classify_status, ipopt_code_name)
 
 #: IPOPT options the driver sets unless the user overrides them (opt_settings wins).
 #: 'm-ampl' bound-multiplier initialisation only exists from Ipopt 3.14.12 on (the
@@ -95,6 +95,11 @@ class IpoptDriver(Driver):
                        'restoration. Returning False stops the solve (status interrupted).')
         o.declare('print_results', default=True, types=bool,
                   desc='Print a one-line outcome after the solve')
+        o.declare('best_feasible_tol', default=1e-6, allow_none=True, types=float,
+                  desc='A solve that does not converge ends at the best (lowest objective) '
+                       'iterate whose IPOPT primal infeasibility inf_pr was <= this, if the '
+                       'last iterate is worse or less feasible; the status stays not_converged '
+                       'and the message says which iterate it is. None: the last iterate.')
 
     def _get_name(self):
         return 'IPOPT'
@@ -244,6 +249,8 @@ class IpoptDriver(Driver):
         self._ipopt_iter = 0
         self._last_x = self._x0.copy()
         self._last_mult_g = np.zeros(self._m)
+        self._best = None  # (objective, iteration, x, mult_g) of the best feasible iterate
+        self._last_info = None  # (objective, inf_pr) of the last iterate
         self._timing = {'model_s': 0.0, 'model_n': 0, 'totals_s': 0.0, 'totals_n': 0,
                         'extract_s': 0.0, 'extract_n': 0}
 
@@ -345,8 +352,15 @@ class IpoptDriver(Driver):
         else:  # KeyboardInterrupt propagated out of cyipopt
             x, code, mult_g = self._last_x, None, self._last_mult_g
             message = 'Interrupted (KeyboardInterrupt); last accepted iterate kept.'
-        self._evaluate(x)  # no-op if the model is already at x
         status = INTERRUPTED if code is None else classify_status(code)
+        best, last = self._best, self._last_info
+        if (status == NOT_CONVERGED and best is not None and last is not None
+                and (last[1] > self.options['best_feasible_tol'] or last[0] > best[0])):
+            x, mult_g = best[2], best[3]
+            message += (f' The best feasible iterate ({best[1]}, objective {best[0]:.10g}) is kept: '
+                        f'the last had objective {last[0]:.10g}, inf_pr {last[1]:.2e}.')
+            res.best_feasible_iteration = best[1]
+        self._evaluate(x)  # no-op if the model is already at x
         res.status = status
         res.ipopt_status = code
         res.ipopt_message = message
@@ -431,6 +445,11 @@ class _Callbacks:
                 d._last_x = np.array(it['x'], dtype=float)
                 if d._m:
                     d._last_mult_g = np.array(it['mult_g'], dtype=float)
+                d._last_info = (float(obj_value), float(inf_pr)) if alg_mod == 0 else (float(obj_value), np.inf)
+                tol = d.options['best_feasible_tol']
+                if (tol is not None and alg_mod == 0 and inf_pr <= tol
+                        and (d._best is None or obj_value < d._best[0])):
+                    d._best = (float(obj_value), int(iter_count), d._last_x.copy(), d._last_mult_g.copy())
             cb = d.options['iter_callback']
             if cb is not None:
                 ret = cb({'iteration': int(iter_count), 'objective': float(obj_value),

@@ -63,6 +63,9 @@ class IpoptResult(DriverResult):
         Seconds spent inside IPOPT's solve (callbacks included).
     timing : dict
         Seconds and call counts: 'model', 'totals', 'extract', 'ipopt_iterations'.
+    best_feasible_iteration : int or None
+        With status not_converged: the iteration whose point was kept instead of the last one
+        (option ``best_feasible_tol``), else None.
     """
 
     def __init__(self, driver):
@@ -78,6 +81,7 @@ class IpoptResult(DriverResult):
         self.max_constraint_violation = float('nan')
         self.multipliers = {}
         self.wall_time = 0.0
+        self.best_feasible_iteration = None
         self.timing = {}
 
     def reset(self):
