@@ -97,7 +97,7 @@ class IpoptDriver(Driver):
                   desc='Print a one-line outcome after the solve')
         o.declare('best_feasible_tol', default=1e-6, allow_none=True, types=float,
                   desc='A solve that does not converge ends at the best (lowest objective) '
-                       'iterate whose IPOPT primal infeasibility inf_pr was <= this, if the '
+                       'iterate whose scaled constraint violation was <= this, if the '
                        'last iterate is worse or less feasible; the status stays not_converged '
                        'and the message says which iterate it is. None: the last iterate.')
 
@@ -358,7 +358,7 @@ class IpoptDriver(Driver):
                 and (last[1] > self.options['best_feasible_tol'] or last[0] > best[0])):
             x, mult_g = best[2], best[3]
             message += (f' The best feasible iterate ({best[1]}, objective {best[0]:.10g}) is kept: '
-                        f'the last had objective {last[0]:.10g}, inf_pr {last[1]:.2e}.')
+                        f'the last had objective {last[0]:.10g}, violation {last[1]:.2e}.')
             res.best_feasible_iteration = best[1]
         self._evaluate(x)  # no-op if the model is already at x
         res.status = status
@@ -445,9 +445,15 @@ class _Callbacks:
                 d._last_x = np.array(it['x'], dtype=float)
                 if d._m:
                     d._last_mult_g = np.array(it['mult_g'], dtype=float)
-                d._last_info = (float(obj_value), float(inf_pr)) if alg_mod == 0 else (float(obj_value), np.inf)
                 tol = d.options['best_feasible_tol']
-                if (tol is not None and alg_mod == 0 and inf_pr <= tol
+                # the primal infeasibility of IPOPT's scaled NLP (what its iteration table prints:
+                # the callback's inf_pr is unscaled in this IPOPT)
+                viol = np.inf
+                if tol is not None and alg_mod == 0:
+                    g_viol = d._nlp.get_current_violations(scaled=True)['g_violation']
+                    viol = float(np.max(np.abs(g_viol))) if np.size(g_viol) else 0.0
+                d._last_info = (float(obj_value), viol)
+                if (tol is not None and viol <= tol
                         and (d._best is None or obj_value < d._best[0])):
                     d._best = (float(obj_value), int(iter_count), d._last_x.copy(), d._last_mult_g.copy())
             cb = d.options['iter_callback']
