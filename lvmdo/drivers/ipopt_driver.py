@@ -446,12 +446,14 @@ class _Callbacks:
                 if d._m:
                     d._last_mult_g = np.array(it['mult_g'], dtype=float)
                 tol = d.options['best_feasible_tol']
-                # the primal infeasibility of IPOPT's scaled NLP (what its iteration table prints:
-                # the callback's inf_pr is unscaled in this IPOPT)
+                # the largest driver-scaled bound violation at the iterate, as the result reports
+                # it (IPOPT's inf_pr measures c(x) and d(x) - s against its slacks, in its own
+                # scaling, and the callback's inf_pr is unscaled): the model is usually already
+                # at the accepted trial point, so this is a cache hit
                 viol = np.inf
-                if tol is not None and alg_mod == 0:
-                    g_viol = d._nlp.get_current_violations(scaled=True)['g_violation']
-                    viol = float(np.max(np.abs(g_viol))) if np.size(g_viol) else 0.0
+                if tol is not None and alg_mod == 0 and d._evaluate(d._last_x):
+                    v = np.maximum(np.maximum(d._cl - d._g, d._g - d._cu), 0.0)
+                    viol = float(v.max()) if v.size else 0.0
                 d._last_info = (float(obj_value), viol)
                 if (tol is not None and viol <= tol
                         and (d._best is None or obj_value < d._best[0])):
