@@ -1,5 +1,6 @@
-"""Real missions (thesis Sec 4.3-4.4): the automatic guess and the pipeline in the default run,
-full solves behind ``-m validation`` (run: pytest -m validation tests/test_missions.py)."""
+"""Real missions (thesis Sec 4.3-4.4): the automatic guess, the pipeline and one full solve (Vega
+LETO on a coarse mesh) in the default run; full solves on the studies' meshes behind
+``-m validation`` (run: pytest -m validation tests/test_missions.py)."""
 import math
 from pathlib import Path
 
@@ -59,12 +60,73 @@ def test_leto_pipeline_summary_contract(tmp_path):
     assert s["objective_kind"] == "max_payload" and s["objective"] == s["payload_mass"]
 
 
+#: a coarse Vega LETO mesh (segments per phase p80, z23, coast1, z9, coast2, avum; the study's
+#: mesh is 12, 8, 3, 6, 2, 10) for the default test run
+LETO_COARSE = tuple(f"phases.{k}.segments={n}" for k, n in enumerate((6, 4, 2, 3, 2, 5)))
+
+
+def _leto_path_values(study, solution):
+    """α, the blended α² w (w = V²/(V² + 10²), lvmdo.trajectory.path_terms), qα and the heat flux
+    ½ρV³ recomputed at every node from the timeseries r, v, u with the numpy models of
+    lvmdo.trajectory.dynamics (not the OpenMDAO components the NLP used)."""
+    from lvmdo.trajectory.dynamics import density_function, relative_velocity
+
+    density = density_function(study.environment, study.launch)
+    out = {}
+    for p in solution.phases:
+        r, v, u = np.asarray(p["r"]), np.asarray(p["v"]), np.asarray(p["u"])
+        vr = np.array([relative_velocity(ri, vi) for ri, vi in zip(r, v)])
+        speed = np.linalg.norm(vr, axis=1)
+        rho = np.array([density(np.linalg.norm(ri) - R_EQUATOR) for ri in r])
+        q = 0.5 * rho * speed**2
+        with np.errstate(invalid="ignore", divide="ignore"):
+            cos_a = np.einsum("ij,ij->i", u, vr) / (np.linalg.norm(u, axis=1) * speed)
+        alpha = np.arccos(np.clip(np.nan_to_num(cos_a, nan=1.0), -1.0, 1.0))
+        w = speed**2 / (speed**2 + 10.0**2)
+        out[p.name] = dict(speed=speed, alpha=alpha, alpha_sq_w=alpha**2 * w, q_alpha=q * alpha,
+                           heat_flux=q * speed)
+    return out
+
+
+def test_vega_leto_coarse_mesh_solve(tmp_path):
+    """Vega LETO with all its path constraints (Eqs 4.80-4.83) solved on a coarse mesh, in the
+    default run. Measured (2 cores shared with other jobs): optimal in 123 IPOPT iterations, NLP
+    ~15 s, ~30 s in all with a cold coloring (175 iterations without the study's objective
+    scaling, 186 with 7 AVUM segments); 2040.5 kg, −2.2 % of the thesis's 2086 kg (the
+    study's mesh reaches 2055.5 kg, so ~15 kg of the gap is this mesh, whose re-simulation misses
+    the final state by ~8 km / 15 m/s — not asserted here). Asserted: converged, payload within
+    the thesis goal of 3 %, and α, α²w, qα and the fairing heat flux re-checked at every node
+    from the timeseries r, v, u with the numpy models (1e-4 relative allowance)."""
+    from lvmdo.approaches.trajectory_study import solve
+
+    st = _study("vega_leto", *LETO_COARSE)
+    res = solve(st, tmp_path)
+    s = res.summary
+    assert s["status"] in ("optimal", "acceptable"), s["nlp"]["message"]
+    assert s["nlp"]["max_violation"] < 1e-6
+    assert s["payload_mass"] == pytest.approx(2086.0, rel=0.03)
+    assert s["budget"]["margin"] > -1e-3
+    vals = _leto_path_values(st, res.data["solution"])
+    a5, qa60 = math.radians(5.0), 60e3 * math.pi / 180.0
+    for name in ("p80", "z23"):  # Eqs 4.81-4.82
+        v = vals[name]
+        assert np.all(v["alpha_sq_w"] <= a5**2 * (1 + 1e-4)), name
+        fast = v["speed"] > 50.0  # w > 0.96: the plain angle is held too
+        assert np.all(v["alpha"][fast] <= a5 / math.sqrt(0.96)), name
+        assert np.all(v["q_alpha"] <= qa60 * (1 + 1e-4)), name
+    for name in ("z9", "avum"):  # Eq 4.83
+        assert np.all(vals[name]["alpha_sq_w"] <= math.radians(15.0) ** 2 * (1 + 1e-4)), name
+    assert np.all(vals["z9"]["heat_flux"] <= 1135.0 * (1 + 1e-4))  # Eq 4.80, after the jettison
+
+
 @pytest.mark.validation
 def test_vega_leto_unconstrained_optimal(tmp_path):
     """Thesis Sec 4.3.4: 2138 kg without the path constraints (±3 % goal). Here: no α / qα path
-    constraints and no fairing heat-flux limit. Measured: optimal in 148 IPOPT iterations,
-    ~33 s wall (NLP ~22 s, cold coloring), 2128.5 kg (−0.44 %). Before the path constraints
-    skipped the duplicated Radau segment-boundary nodes: acceptable after 264 iterations."""
+    constraints and no fairing heat-flux limit (the study's objective scaling 0.1 is kept).
+    Measured: optimal in 134 IPOPT iterations, NLP ~21 s, ~34 s in all, 2128.5 kg (−0.44 %).
+    Without the objective scaling: acceptable (not optimal) in 129 iterations with the guess of
+    commit 4f23bdf, optimal in 148 with the one before. Before the path constraints skipped the
+    duplicated Radau segment-boundary nodes: acceptable after 264 iterations."""
     from lvmdo.approaches.trajectory_study import solve
 
     data = read_study_dict(ROOT / "studies" / "vega_leto.toml")
@@ -81,19 +143,30 @@ def test_vega_leto_unconstrained_optimal(tmp_path):
 def test_vega_leto_payload(tmp_path):
     """Thesis Sec 4.3.4: 2086 kg with path constraints, AVUM 624.6 s, coast 39.6 s (±3 % goal).
 
-    Measured (lvmdo, 500 iterations, ~93 s): 2055.5 kg (−1.5 %), max violation 2.3e-5, AVUM
-    616.6 s (−1.3 %), coast 46.6 s (+18 %: the coast ends where the heat flux reaches
-    1135 W/m², which depends on the generic C_D tables and constructed thrust curves). IPOPT does
-    NOT converge (status not_converged): primal feasible, dual infeasibility ~1e-4 with the
-    (qα)² constraint weakly active at ~6 P80 nodes (multipliers ~1e-3); the same study without
-    the qα limit is optimal (297 iterations, 2059.0 kg), with only the heat-flux limit optimal
-    (142 iterations, 2065.5 kg). Asserted: feasibility and the thesis payload / burn within 3 %.
+    Measured (2 shared cores), with the study's IPOPT obj_scaling_factor = 0.1: optimal in 151
+    iterations, NLP ~23 s, ~37 s in all; 2055.5 kg (−1.5 %), max violation 3.5e-9, AVUM 616.6 s
+    (−1.3 %), coast 46.6 s (+18 %: the coast ends where the heat flux reaches 1135 W/m², which
+    depends on the generic C_D tables and constructed thrust curves), max q 100.7 kPa (thesis
+    ~55 kPa), re-simulation 0.34 km / 0.6 m/s off. Other P80 meshes: 8 segments optimal in 425
+    iterations (2054.75 kg), 10 in 222 (2055.4 kg), 14 in 224 (2055.5 kg).
+
+    Without the objective scaling: NOT converged after 500 iterations (~85-115 s), 2055.5 kg,
+    feasible, dual infeasibility stalled at 1e-5..1e-4 in the P80 states over the max-q arc
+    (multipliers of the P80 position defects ~470; (qα)² touches its bound at segment-boundary
+    nodes with multipliers ~1e-5..2e-3). Tried there, all still not_converged at 500
+    iterations / 2055.5 kg: sin²α instead of acos²α, qα and α unsquared, (qα)² ref 1e8, r
+    scaled by 100 km in the atmospheric phases, IPOPT limited_memory_max_history 20,
+    mu_strategy monotone, recalc_y; P80 at 5 / 8 / 10 / 14 segments or order 5 (6 and 7
+    segments: optimal, 2048.9 kg); control rate continuity in the atmospheric phases and
+    log(1 + (qα/K)²) ≤ log 2 diverged. The same study without the qα limit was optimal in 297
+    iterations (2059.0 kg), with only the heat-flux limit in 142 (2065.5 kg).
     """
     from lvmdo.approaches.trajectory_study import solve
 
     st = _study("vega_leto", "driver.max_iter=500")
     s = solve(st, tmp_path).summary
-    assert s["nlp"]["max_violation"] < 1e-3
+    assert s["status"] == "optimal", s["nlp"]["message"]
+    assert s["nlp"]["max_violation"] < 1e-6
     assert s["payload_mass"] == pytest.approx(2086.0, rel=0.03)
     avum = s["phases"][-1]
     assert avum["tf"] - avum["t0"] == pytest.approx(624.6, rel=0.03)
