@@ -91,8 +91,8 @@ def _leto_path_values(study, solution):
 def test_vega_leto_coarse_mesh_solve(tmp_path):
     """Vega LETO with all its path constraints (Eqs 4.80-4.83) solved on a coarse mesh, in the
     default run. Measured (2 cores shared with other jobs): optimal in 123 IPOPT iterations, NLP
-    ~15 s, ~30 s in all with a cold coloring (175 iterations without the study's objective
-    scaling, 186 with 7 AVUM segments); 2040.5 kg, −2.2 % of the thesis's 2086 kg (the
+    ~15 s, ~30 s in all with a cold coloring (175 iterations at the objective scale 1e3 kg
+    instead of 1e4, 186 with 7 AVUM segments); 2040.5 kg, −2.2 % of the thesis's 2086 kg (the
     study's mesh reaches 2055.5 kg, so ~15 kg of the gap is this mesh, whose re-simulation misses
     the final state by ~8 km / 15 m/s — not asserted here). Asserted: converged, payload within
     the thesis goal of 3 %, and α, α²w, qα and the fairing heat flux re-checked at every node
@@ -122,9 +122,9 @@ def test_vega_leto_coarse_mesh_solve(tmp_path):
 @pytest.mark.validation
 def test_vega_leto_unconstrained_optimal(tmp_path):
     """Thesis Sec 4.3.4: 2138 kg without the path constraints (±3 % goal). Here: no α / qα path
-    constraints and no fairing heat-flux limit (the study's objective scaling 0.1 is kept).
+    constraints and no fairing heat-flux limit (payload objective scale 1e4 kg, as the study).
     Measured: optimal in 134 IPOPT iterations, NLP ~21 s, ~34 s in all, 2128.5 kg (−0.44 %).
-    Without the objective scaling: acceptable (not optimal) in 129 iterations with the guess of
+    With the scale 1e3 kg: acceptable (not optimal) in 129 iterations with the guess of
     commit 4f23bdf, optimal in 148 with the one before. Before the path constraints skipped the
     duplicated Radau segment-boundary nodes: acceptable after 264 iterations."""
     from lvmdo.approaches.trajectory_study import solve
@@ -143,14 +143,15 @@ def test_vega_leto_unconstrained_optimal(tmp_path):
 def test_vega_leto_payload(tmp_path):
     """Thesis Sec 4.3.4: 2086 kg with path constraints, AVUM 624.6 s, coast 39.6 s (±3 % goal).
 
-    Measured (2 shared cores), with the study's IPOPT obj_scaling_factor = 0.1: optimal in 151
+    Measured (2 shared cores), with the payload objective scale 1e4 kg (builder.payload_objective_ref;
+    measured as IPOPT obj_scaling_factor = 0.1 on the scale 1e3 kg): optimal in 151
     iterations, NLP ~23 s, ~37 s in all; 2055.5 kg (−1.5 %), max violation 3.5e-9, AVUM 616.6 s
     (−1.3 %), coast 46.6 s (+18 %: the coast ends where the heat flux reaches 1135 W/m², which
     depends on the generic C_D tables and constructed thrust curves), max q 100.7 kPa (thesis
     ~55 kPa), re-simulation 0.34 km / 0.6 m/s off. Other P80 meshes: 8 segments optimal in 425
     iterations (2054.75 kg), 10 in 222 (2055.4 kg), 14 in 224 (2055.5 kg).
 
-    Without the objective scaling: NOT converged after 500 iterations (~85-115 s), 2055.5 kg,
+    With the scale 1e3 kg: NOT converged after 500 iterations (~85-115 s), 2055.5 kg,
     feasible, dual infeasibility stalled at 1e-5..1e-4 in the P80 states over the max-q arc
     (multipliers of the P80 position defects ~470; (qα)² touches its bound at segment-boundary
     nodes with multipliers ~1e-5..2e-3). Tried there, all still not_converged at 500

@@ -135,6 +135,17 @@ def objective_ref(plan: FlightPlan) -> float:
     return 10.0 ** round(math.log10(max(m_low, 1.0)))
 
 
+def payload_objective_ref(study) -> float:
+    """Scale of the payload objective: ten times the estimate's power of ten (1e4 kg for Vega).
+
+    Measured on Vega LETO with all path constraints: at 1e3 kg the multipliers of the P80 position
+    defects reach ~470 and IPOPT's dual infeasibility stalls at 1e-5..1e-4 (500 iterations, not
+    converged); at 1e4 kg they are ~47 and the solve is optimal in 151 iterations (2055.5 kg), on
+    P80 meshes of 8-14 segments too (scales 5e3-2e4 all converge).
+    """
+    return 10.0 ** (round(math.log10(study.vehicle.payload_mass)) + 1)
+
+
 def _speed_bound(study) -> float:
     """Component bound on v (Eq 4.76 uses 10 km/s); widened to 1.2× the target perigee speed."""
     a, e, *_ = target_elements(study.target)
@@ -325,7 +336,7 @@ def build_trajectory_problem(study, driver=None) -> TrajectoryProblem:
     to_transfer = study.phases[-1].orbit is not None  # step 1 of transfer_first
     if payload_is_free(study):
         _add_payload(model, study, plan, names[0])
-        model.add_objective("payload.m_payload", ref=-10.0 ** round(math.log10(study.vehicle.payload_mass)))
+        model.add_objective("payload.m_payload", ref=-payload_objective_ref(study))
     else:
         last_phase.add_objective("m", loc="final", ref=-objective_ref(plan))
     if to_transfer:
