@@ -230,3 +230,27 @@ def test_component_mu_option():
     prob.set_val("v", np.array([[4.901327, 5.533756, -1.976341]]) * 1e3)
     prob.run_model()
     assert prob.get_val("a")[0] / 1e3 == pytest.approx(36127.343, rel=1e-6)
+
+
+def test_eccentricity_squared_comp():
+    """e² = |e_vec|² (Eq 4.102's smooth form) equals OrbitElementsComp's e² for a near-circular
+    and two elliptical states, with exact partials (complex-step check)."""
+    from lvmdo.orbits.components import EccentricitySquaredComp
+
+    nn = 3
+    prob = om.Problem(reports=None)
+    prob.model.add_subsystem("el", OrbitElementsComp(num_nodes=nn))
+    prob.model.add_subsystem("sq", EccentricitySquaredComp(num_nodes=nn))
+    prob.model.connect("el.e_vec", "sq.e_vec")
+    prob.setup(force_alloc_complex=True)
+    r = np.array([[7078.137e3, 0.0, 0.0], [6578.137e3, 1.0e5, 2.0e5], [7.0e6, 1.0e6, -2.0e5]])
+    v_circ = np.sqrt(MU_EARTH / 7078.137e3)
+    v = np.array([[0.0, v_circ * (1 + 5e-5), 0.0], [100.0, 8.5e3, 1.0e3], [-500.0, 7.2e3, 3.0e2]])
+    prob.set_val("el.r", r)
+    prob.set_val("el.v", v)
+    prob.run_model()
+    assert np.allclose(prob.get_val("sq.e_sq"), prob.get_val("el.e") ** 2, rtol=1e-12, atol=1e-20)
+    # near-circular: v = v_circ (1 + eps) at r gives e = (1 + eps)^2 - 1 (perigee there)
+    assert prob.get_val("sq.e_sq")[0] == pytest.approx(((1 + 5e-5) ** 2 - 1) ** 2, rel=1e-6)
+    data = prob.check_partials(method="cs", out_stream=None, includes=["sq"])
+    assert_check_partials(data, atol=1e-12, rtol=1e-10)

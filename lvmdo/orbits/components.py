@@ -223,3 +223,24 @@ class OrbitElementsComp(om.ExplicitComponent):
             g_ct = 2.0 * hm[:, None] * g_hm - mu * g_rm[wrt]
             partials["ta", wrt] = _sdiv(
                 c_t[:, None] * g_st - s_t[:, None] * g_ct, s_t**2 + c_t**2).ravel()
+
+
+class EccentricitySquaredComp(om.ExplicitComponent):
+    """e² = e_vec · e_vec: a near-circular target's shape limit e ≤ e_max (Eq 4.102) as
+    e² ≤ e_max², smooth at e = 0 where e = |e_vec| has no derivative (the thesis's "numerical
+    difficulties" of zero eccentricity, Sec 4.3.5)."""
+
+    def initialize(self):
+        self.options.declare("num_nodes", types=int, default=1, desc="number of nodes")
+
+    def setup(self):
+        nn = self.options["num_nodes"]
+        self.add_input("e_vec", shape=(nn, 3), units=None, desc="eccentricity vector")
+        self.add_output("e_sq", shape=(nn,), units=None, desc="squared eccentricity")
+        self.declare_partials("e_sq", "e_vec", rows=np.repeat(np.arange(nn), 3), cols=np.arange(3 * nn))
+
+    def compute(self, inputs, outputs):
+        outputs["e_sq"] = np.einsum("ni,ni->n", inputs["e_vec"], inputs["e_vec"])
+
+    def compute_partials(self, inputs, partials):
+        partials["e_sq", "e_vec"] = 2.0 * inputs["e_vec"].ravel()

@@ -21,7 +21,7 @@ import openmdao.api as om
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.earth.frames import launch_state
-from lvmdo.orbits.components import OrbitElementsComp
+from lvmdo.orbits.components import EccentricitySquaredComp, OrbitElementsComp
 from lvmdo.trajectory.heat_load import add_heat_load
 from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, make_phase
 from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
@@ -327,7 +327,11 @@ def build_trajectory_problem(study, driver=None) -> TrajectoryProblem:
         constraints = plane_constraints(study.target) + phase_orbit_constraints(study.phases[-1].orbit, study.target)
     else:
         constraints = terminal_constraints(study.target)
-    _add_constraints(model, "orbit", constraints)
+    if any(c["name"] == "e_sq" for c in constraints):  # Eq 4.102 in its smooth squared form
+        model.add_subsystem("orbit_shape", EccentricitySquaredComp(num_nodes=1))
+        model.connect("orbit.e_vec", "orbit_shape.e_vec")
+    _add_constraints(model, "orbit", [c for c in constraints if c["name"] != "e_sq"])
+    _add_constraints(model, "orbit_shape", [c for c in constraints if c["name"] == "e_sq"])
     for k, spec in enumerate(study.phases[:-1]):
         if spec.orbit is not None:
             _add_orbit(model, spec.name, f"orbit_{spec.name}")

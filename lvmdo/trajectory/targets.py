@@ -32,8 +32,8 @@ def terminal_constraints(target) -> list[dict]:
             eq("a", target.a, target.a_tolerance)
         if target.e is not None:
             eq("e", target.e)
-        elif target.e_max is not None:  # Eq 4.102: 0 <= e <= e_max (e >= 0 always holds)
-            out.append(dict(name="e", upper=target.e_max, ref=_REFS["e"]))
+        elif target.e_max is not None:  # Eq 4.102: 0 <= e <= e_max as e² <= e_max², smooth at e = 0
+            out.append(dict(name="e_sq", upper=target.e_max**2, ref=target.e_max**2))
     if target.inc is not None:
         eq("inc", target.inc, target.inc_tolerance)
     if target.raan is not None:
