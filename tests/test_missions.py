@@ -143,8 +143,11 @@ def test_vega_leto_unconstrained_optimal(tmp_path):
 def test_vega_leto_payload(tmp_path):
     """Thesis Sec 4.3.4: 2086 kg with path constraints, AVUM 624.6 s, coast 39.6 s (±3 % goal).
 
-    Measured (2 shared cores), with the payload objective scale 1e4 kg (builder.payload_objective_ref;
-    measured as IPOPT obj_scaling_factor = 0.1 on the scale 1e3 kg): optimal in 151
+    Measured (benchmarks/missions.py, cold coloring, after the guess's fairing coast was ended
+    at the heat-flux limit): optimal in 247 iterations, 57 s wall, 2055.5 kg.
+    Measured before that change (2 shared cores), with the payload objective scale 1e4 kg
+    (builder.payload_objective_ref; measured as IPOPT obj_scaling_factor = 0.1 on the scale
+    1e3 kg): optimal in 151
     iterations, NLP ~23 s, ~37 s in all; 2055.5 kg (−1.5 %), max violation 3.5e-9, AVUM 616.6 s
     (−1.3 %), coast 46.6 s (+18 %: the coast ends where the heat flux reaches 1135 W/m², which
     depends on the generic C_D tables and constructed thrust curves), max q 100.7 kPa (thesis

@@ -8,8 +8,9 @@
   is the second solve's; both steps' iterations are kept in ``tp.settings["strategy_steps"]``.
 * ``transfer_first``: the thesis's two-step strategy for two-burn missions (Sec 4.3.5). Step 1
   is the mission up to the first phase with an ``orbit`` (the transfer-orbit insertion burn):
-  that orbit in the target's plane is the end condition and the circularisation propellant of
-  Eqs A.14–A.15 is held back from the upper-stage budget (builder). Step 2 is the whole mission:
+  that orbit in the target's plane is the end condition, and the propellant still needed after
+  it (circularisation, Eqs A.14–A.15, and a fixed estimate of the rest of the budget,
+  ``builder.transfer_reserve``) must be left at its end. Step 2 is the whole mission:
   step 1's solution for those phases (same names and grids), and the rest (the coast along the
   transfer orbit to its apogee, the circularisation burn) flown by the guess's guidance from
   step 1's final state.
