@@ -38,7 +38,12 @@ def relaxed_study(study):
     from lvmdo.study.schema import PathConstraintSpec
 
     phases = [ph.model_copy(update={"constraints": PathConstraintSpec()}) for ph in study.phases]
-    return study.model_copy(update={"phases": phases})
+    return study.model_copy(update={"phases": phases, "study": _renamed(study, "relaxed")})
+
+
+def _renamed(study, suffix: str):
+    """The study's [study] table with the name of a strategy step (one OpenMDAO problem name each)."""
+    return study.study.model_copy(update={"name": f"{study.study.name}_{suffix}"})
 
 
 def copy_design_values(src_prob, dst_prob) -> int:
@@ -77,7 +82,7 @@ def transfer_study(study):
 
         raise StudyError("solve.strategy", "transfer_first needs a phase with an orbit (the transfer orbit)",
                          "an intermediate [[phases]] with orbit = {...}, or strategy direct")
-    return study.model_copy(update={"phases": study.phases[:j + 1]}), j
+    return study.model_copy(update={"phases": study.phases[:j + 1], "study": _renamed(study, "transfer")}), j
 
 
 def _solve_step(study, name: str):
