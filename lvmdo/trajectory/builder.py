@@ -26,7 +26,7 @@ from lvmdo.trajectory.heat_load import add_heat_load
 from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, make_phase
 from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
 from lvmdo.trajectory.targets import (phase_orbit_constraints, plane_constraints, target_elements,
-                                      terminal_constraints, transfer_apogee_radius)
+                                      terminal_constraints, transfer_radii)
 from lvmdo.vehicle.sequence import FlightPlan, flight_plan
 
 
@@ -202,16 +202,17 @@ def circularisation_fraction(study) -> float:
     """
     from lvmdo.constants import G0
 
-    orbit = study.phases[-1].orbit
     a, e, *_ = target_elements(study.target)
     r_circ = a * (1 + e)
-    r_a = transfer_apogee_radius(orbit, study.target) or r_circ
-    h_p = orbit.perigee_altitude if orbit.perigee_altitude is not None else orbit.perigee_altitude_min
-    r_p = R_EQUATOR + h_p if h_p is not None else r_a
+    r_p, r_a = transfer_radii(study.phases[-1].orbit, study.target)
     a_to = 0.5 * (r_p + r_a)
     dv = math.sqrt(MU_EARTH / r_circ) - math.sqrt(MU_EARTH * (2.0 / r_a - 1.0 / a_to))
-    stage = next(s for s in study.vehicle.stages if s.name == study.vehicle.budget.stage)
-    return -math.expm1(-max(dv, 0.0) / (stage.isp * G0))
+    return -math.expm1(-max(dv, 0.0) / (budget_stage(study).isp * G0))
+
+
+def budget_stage(study):
+    """The stage spec of the budgeted upper stage (``[vehicle.budget] stage``)."""
+    return next(s for s in study.vehicle.stages if s.name == study.vehicle.budget.stage)
 
 
 def transfer_reserve(study, plan: FlightPlan) -> float:
@@ -222,7 +223,7 @@ def transfer_reserve(study, plan: FlightPlan) -> float:
     from lvmdo.mass.budget import lower_stage_dv, upper_stage_budget
 
     spec = study.vehicle.budget
-    stage = next(s for s in study.vehicle.stages if s.name == spec.stage)
+    stage = budget_stage(study)
     first_upper = next(k for k, ph in enumerate(plan.phases) if spec.stage in ph.burn)
     lower = [(ph.isp, m0 / m1) for ph, (m0, m1) in zip(plan.phases[:first_upper], plan.mass_bounds()[:first_upper])
              if not ph.is_coast]
@@ -255,7 +256,7 @@ def _add_budget(model, study, plan: FlightPlan, names: list[str]):
     from lvmdo.mass.budget import UpperStageBudgetComp
 
     spec = study.vehicle.budget
-    stage = next(s for s in study.vehicle.stages if s.name == spec.stage)
+    stage = budget_stage(study)
     upper = [n for n, ph in zip(names, plan.phases) if spec.stage in ph.burn]
     first_upper = names.index(upper[0])
     lower = [(n, ph.isp) for n, ph in zip(names[:first_upper], plan.phases[:first_upper]) if not ph.is_coast]
@@ -323,7 +324,8 @@ def build_trajectory_problem(study, driver=None) -> TrajectoryProblem:
     model.add_subsystem("traj", traj)
     last = names[-1]
     _add_orbit(model, last, "orbit")
-    if study.phases[-1].orbit is not None:
+    to_transfer = study.phases[-1].orbit is not None  # step 1 of transfer_first
+    if to_transfer:
         constraints = plane_constraints(study.target) + phase_orbit_constraints(study.phases[-1].orbit, study.target)
     else:
         constraints = terminal_constraints(study.target)
@@ -337,7 +339,6 @@ def build_trajectory_problem(study, driver=None) -> TrajectoryProblem:
             _add_orbit(model, spec.name, f"orbit_{spec.name}")
             _add_constraints(model, f"orbit_{spec.name}", phase_orbit_constraints(spec.orbit, study.target))
     last_phase = traj.phases._get_subsystem(last)
-    to_transfer = study.phases[-1].orbit is not None  # step 1 of transfer_first
     if payload_is_free(study):
         _add_payload(model, study, plan, names[0])
         model.add_objective("payload.m_payload", ref=-payload_objective_ref(study))

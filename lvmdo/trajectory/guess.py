@@ -16,9 +16,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
+from lvmdo.orbits.elements import rv_to_elements
 from lvmdo.trajectory.dynamics import (density_function, phase_forces, pressure_function, relative_velocity,
                                       state_derivative, vacuum_thrust)
-from lvmdo.trajectory.targets import target_elements
+from lvmdo.trajectory.targets import target_elements, transfer_radii
 
 VERTICAL_TIME = 10.0  # s of vertical rise before the kick
 KICK_TIME = 10.0  # s over which the kick is applied
@@ -116,16 +117,9 @@ def phase_targets(study, target: TargetOrbit) -> list[TargetOrbit]:
     out, nxt = [], target
     for spec in reversed(study.phases):
         if spec.orbit is not None:
-            nxt = transfer_target(spec.orbit, target)
+            nxt = target.with_radii(*transfer_radii(spec.orbit, study.target))
         out.append(nxt)
     return list(reversed(out))
-
-
-def transfer_target(orbit, target: TargetOrbit) -> TargetOrbit:
-    r_a = R_EQUATOR + orbit.apogee_altitude if orbit.apogee_altitude is not None else target.a * (1 + target.e)
-    h_p = orbit.perigee_altitude if orbit.perigee_altitude is not None else orbit.perigee_altitude_min
-    r_p = min(R_EQUATOR + h_p, r_a) if h_p is not None else target.a * (1 - target.e)
-    return target.with_radii(r_p, r_a)
 
 
 def _radial_guidance(r, v, m, thrust, mdot, isp_g0, r_target, target):
@@ -340,9 +334,8 @@ def guided_ascent(study, tp) -> list[PhaseHistory]:
         energy = 0.5 * np.dot(v, v) - MU_EARTH / np.linalg.norm(r)
         if not reached:
             return energy, hist
-        h = np.cross(r, v)
-        e_vec = np.cross(v, h) / MU_EARTH - r / np.linalg.norm(r)
-        r_p = np.dot(h, h) / MU_EARTH / (1 + np.linalg.norm(e_vec))
+        el = rv_to_elements(r, v)
+        r_p = el.a * (1 - el.e)
         # reaching the orbit energy ranks first, then the final mass less the perigee shortfall
         return 1e12 + m_final - PERIGEE_PENALTY * max(r_p_aim - r_p, 0.0), hist
 

@@ -73,6 +73,17 @@ def transfer_apogee_radius(orbit, target) -> float | None:
     return None
 
 
+def transfer_radii(orbit, target) -> tuple[float, float]:
+    """(r_p, r_a) of an intermediate orbit for guidance and estimates: the apogee radius of
+    :func:`transfer_apogee_radius` or the target's apoapsis; the perigee given, else its minimum,
+    else the target's periapsis — never above the apogee."""
+    a, e, *_ = target_elements(target)
+    r_a = transfer_apogee_radius(orbit, target) or a * (1 + e)
+    h_p = orbit.perigee_altitude if orbit.perigee_altitude is not None else orbit.perigee_altitude_min
+    r_p = R_EQUATOR + h_p if h_p is not None else a * (1 - e)
+    return min(r_p, r_a), r_a
+
+
 def phase_orbit_constraints(orbit, target) -> list[dict]:
     """Constraints on the orbit at the end of an intermediate phase (transfer orbit, Eqs 4.99–4.100):
     apogee radius (given or the target's apoapsis, ± tolerance), perigee altitude (± tolerance) or
