@@ -232,25 +232,37 @@ def test_component_mu_option():
     assert prob.get_val("a")[0] / 1e3 == pytest.approx(36127.343, rel=1e-6)
 
 
-def test_eccentricity_squared_comp():
-    """e² = |e_vec|² (Eq 4.102's smooth form) equals OrbitElementsComp's e² for a near-circular
-    and two elliptical states, with exact partials (complex-step check)."""
-    from lvmdo.orbits.components import EccentricitySquaredComp
+def test_eccentricity_polygon_comp():
+    """EccentricityPolygonComp: projections of (e cos θ*, e sin θ*) on 0, 45, 90, 135 deg, against
+    e and θ* of the independent lvmdo.orbits.elements.rv_to_elements, for a near-circular and two
+    elliptical states; ApsisPolygonComp brackets r_a and r_p (its over/under-estimates are within
+    a e (1/cos(π/8) - 1) of them); exact partials of both (complex-step check)."""
+    from lvmdo.orbits.components import ApsisPolygonComp, EccentricityPolygonComp
+    from lvmdo.orbits.elements import rv_to_elements
 
     nn = 3
     prob = om.Problem(reports=None)
-    prob.model.add_subsystem("el", OrbitElementsComp(num_nodes=nn))
-    prob.model.add_subsystem("sq", EccentricitySquaredComp(num_nodes=nn))
-    prob.model.connect("el.e_vec", "sq.e_vec")
+    prob.model.add_subsystem("el", OrbitElementsComp(num_nodes=nn), promotes=["*"])
+    prob.model.add_subsystem("pg", EccentricityPolygonComp(num_nodes=nn), promotes=["*"])
+    prob.model.add_subsystem("ap", ApsisPolygonComp(num_nodes=nn), promotes=["*"])
     prob.setup(force_alloc_complex=True)
     r = np.array([[7078.137e3, 0.0, 0.0], [6578.137e3, 1.0e5, 2.0e5], [7.0e6, 1.0e6, -2.0e5]])
     v_circ = np.sqrt(MU_EARTH / 7078.137e3)
-    v = np.array([[0.0, v_circ * (1 + 5e-5), 0.0], [100.0, 8.5e3, 1.0e3], [-500.0, 7.2e3, 3.0e2]])
-    prob.set_val("el.r", r)
-    prob.set_val("el.v", v)
+    v = np.array([[3.0, v_circ * (1 + 5e-5), 1.0], [100.0, 8.5e3, 1.0e3], [-500.0, 7.2e3, 3.0e2]])
+    prob.set_val("r", r)
+    prob.set_val("v", v)
     prob.run_model()
-    assert np.allclose(prob.get_val("sq.e_sq"), prob.get_val("el.e") ** 2, rtol=1e-12, atol=1e-20)
-    # near-circular: v = v_circ (1 + eps) at r gives e = (1 + eps)^2 - 1 (perigee there)
-    assert prob.get_val("sq.e_sq")[0] == pytest.approx(((1 + 5e-5) ** 2 - 1) ** 2, rel=1e-6)
-    data = prob.check_partials(method="cs", out_stream=None, includes=["sq"])
-    assert_check_partials(data, atol=1e-12, rtol=1e-10)
+    phi = np.radians([0.0, 45.0, 90.0, 135.0])
+    c8 = np.cos(np.pi / 8)
+    for k in range(nn):
+        el = rv_to_elements(r[k], v[k])
+        ec, es = el.e * np.cos(el.ta), el.e * np.sin(el.ta)
+        assert prob.get_val("e_proj")[k] == pytest.approx(ec * np.cos(phi) + es * np.sin(phi), rel=1e-9, abs=1e-12)
+        # the inscribed octagon: max |projection| is between e cos(π/8) and e
+        assert el.e * c8 * (1 - 1e-12) <= np.max(np.abs(prob.get_val("e_proj")[k])) <= el.e * (1 + 1e-12)
+        rp = prob.get_val("r_poly")[k]
+        r_a, r_p = el.a * (1 + el.e), el.a * (1 - el.e)
+        assert r_a <= rp.max() * (1 + 1e-14) and rp.max() - r_a <= el.a * el.e * (1 / c8 - 1) + 1e-6
+        assert r_p >= rp.min() * (1 - 1e-14) and r_p - rp.min() <= el.a * el.e * (1 / c8 - 1) + 1e-6
+    data = prob.check_partials(method="cs", out_stream=None, includes=["pg", "ap"])
+    assert_check_partials(data, atol=1e-9, rtol=1e-9)

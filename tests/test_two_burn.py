@@ -28,8 +28,10 @@ def test_peo_terminal_constraints_are_eqs_4_101_4_102():
     a = R_EQUATOR + 700e3
     assert cons["a"]["lower"] == pytest.approx(a - 2e3, abs=1e-6)
     assert cons["a"]["upper"] == pytest.approx(a + 2e3, abs=1e-6)
-    # e <= 1e-4 as e^2 <= 1e-8 (smooth at e = 0, lvmdo.orbits.components.EccentricitySquaredComp)
-    assert cons["e_sq"]["upper"] == pytest.approx(1e-8, rel=1e-12) and "lower" not in cons["e_sq"]
+    # e <= 1e-4 as the inscribed octagon |e_proj| <= 1e-4 cos(pi/8) (lvmdo.orbits.components.
+    # EccentricityPolygonComp), which implies e <= 1e-4
+    b = 1e-4 * math.cos(math.pi / 8)
+    assert (cons["e_proj"]["lower"], cons["e_proj"]["upper"]) == pytest.approx((-b, b), rel=1e-12)
     assert cons["inc"]["equals"] == pytest.approx(math.pi / 2, abs=1e-12)
 
 

@@ -21,8 +21,8 @@ Conditioning (where gradients blow up or are discontinuous)
 * ``a``: smooth except near parabolic orbits (energy -> 0), |da| ~ 1/energy^2.
 * ``e``, ``r_p``, ``r_a``: bounded gradients everywhere, but |e_vec| has a cone point at
   e = 0, so their gradient *direction* is undefined at an exactly circular orbit.  For
-  near-circular targets constrain ``r_p``/``r_a`` (or energy and ``e_vec``/e^2); never
-  ``argp``/``ta``.
+  near-circular targets use :class:`EccentricityPolygonComp` / :class:`ApsisPolygonComp`
+  (below); never ``argp``/``ta``.
 * ``inc``: gradient ~ 1/sin i, singular at i = 0 and pi (use ``hz_over_h`` there).
 * ``raan``: gradient ~ 1/sin i, undefined at i = 0, pi.
 * ``argp``: gradient ~ 1/(e sin i) roughly; singular at e = 0 or i = 0, pi.
@@ -40,7 +40,7 @@ from openmdao.utils import cs_safe
 
 from lvmdo.constants import MU_EARTH
 
-__all__ = ["OrbitElementsComp"]
+__all__ = ["ApsisPolygonComp", "EccentricityPolygonComp", "OrbitElementsComp"]
 
 _SCALARS = {
     "a": "m",
@@ -225,22 +225,116 @@ class OrbitElementsComp(om.ExplicitComponent):
                 c_t[:, None] * g_st - s_t[:, None] * g_ct, s_t**2 + c_t**2).ravel()
 
 
-class EccentricitySquaredComp(om.ExplicitComponent):
-    """e² = e_vec · e_vec: a near-circular target's shape limit e ≤ e_max (Eq 4.102) as
-    e² ≤ e_max², smooth at e = 0 where e = |e_vec| has no derivative (the thesis's "numerical
-    difficulties" of zero eccentricity, Sec 4.3.5)."""
+class EccentricityPolygonComp(om.ExplicitComponent):
+    """A near-circular target's shape limit e ≤ e_max (Eq 4.102) as an inscribed regular polygon.
+
+    In the orbit plane the eccentricity vector has, in the local frame of the state, the exact
+    components e cos θ* = h²/(μ r) − 1 and e sin θ* = (r·v) h / (μ r) (θ* the true anomaly).
+    Both are smooth functions of the state whose curvature is O(1): a 1 m/s change of velocity
+    moves them by ~3e-4 almost linearly.  The disc e ≤ e_max is replaced by the regular
+    ``sides``-gon inscribed in it: the projections ``e_proj[k]`` of (e cos θ*, e sin θ*) on the
+    directions kπ/(sides/2), k = 0 … sides/2 − 1, bounded by ± e_max cos(π/sides), which imply
+    e ≤ e_max (the octagon keeps 92 % of the disc's radius).
+
+    Why not e² ≤ e_max² (the form used until Dec 2026): e² changes by its own size for a
+    ~0.4 m/s velocity change at e ≈ 1e-4, a relative curvature of 1/e that a limited-memory
+    quasi-Newton Hessian cannot follow; on Vega PEO IPOPT's primal infeasibility jumped by 1e2
+    every few tens of iterations and never converged.  ``e`` itself has a cone point at 0.
+    """
 
     def initialize(self):
         self.options.declare("num_nodes", types=int, default=1, desc="number of nodes")
+        self.options.declare("sides", types=int, default=8, lower=4,
+                             check_valid=_check_even, desc="sides of the inscribed polygon (even)")
+        self.options.declare("mu", types=float, default=MU_EARTH,
+                             desc="gravitational parameter (m**3/s**2)")
+
+    @staticmethod
+    def bound(e_max: float, sides: int = 8) -> float:
+        """The bound on |e_proj[k]| for a polygon inscribed in the disc e ≤ e_max."""
+        return e_max * float(np.cos(np.pi / sides))
 
     def setup(self):
-        nn = self.options["num_nodes"]
-        self.add_input("e_vec", shape=(nn, 3), units=None, desc="eccentricity vector")
-        self.add_output("e_sq", shape=(nn,), units=None, desc="squared eccentricity")
-        self.declare_partials("e_sq", "e_vec", rows=np.repeat(np.arange(nn), 3), cols=np.arange(3 * nn))
+        nn, k = self.options["num_nodes"], self.options["sides"] // 2
+        phi = np.pi * np.arange(k) / k
+        self._dirs = np.stack([np.cos(phi), np.sin(phi)], axis=1)  # (k, 2)
+        self.add_input("r", val=np.tile([7.0e6, 0.0, 0.0], (nn, 1)), shape=(nn, 3), units="m",
+                       desc="ECI position")
+        self.add_input("v", val=np.tile([0.0, 7.5e3, 0.0], (nn, 1)), shape=(nn, 3), units="m/s",
+                       desc="ECI inertial velocity")
+        self.add_output("e_proj", shape=(nn, k), units=None,
+                        desc="projections of (e cos ta, e sin ta) on the polygon's directions")
+        rows = np.repeat(np.arange(nn * k), 3)
+        cols = (3 * np.repeat(np.arange(nn), k)[:, None] + np.arange(3)[None, :]).ravel()
+        for wrt in ("r", "v"):
+            self.declare_partials("e_proj", wrt, rows=rows, cols=cols)
+
+    def _parts(self, r, v):
+        mu = self.options["mu"]
+        rm = _norm(r)
+        hv = np.cross(r, v)
+        hm = _norm(hv)
+        sig = np.einsum("ni,ni->n", r, v)
+        ec = hm**2 / (mu * rm) - 1.0
+        es = sig * hm / (mu * rm)
+        return mu, rm, hv, hm, sig, ec, es
 
     def compute(self, inputs, outputs):
-        outputs["e_sq"] = np.einsum("ni,ni->n", inputs["e_vec"], inputs["e_vec"])
+        *_, ec, es = self._parts(inputs["r"], inputs["v"])
+        outputs["e_proj"] = np.stack([ec, es], axis=1) @ self._dirs.T
 
     def compute_partials(self, inputs, partials):
-        partials["e_sq", "e_vec"] = 2.0 * inputs["e_vec"].ravel()
+        r, v = inputs["r"], inputs["v"]
+        mu, rm, hv, hm, sig, ec, es = self._parts(r, v)
+        rhat = r / rm[:, None]
+        dh = {"r": np.cross(v, hv) / hm[:, None], "v": np.cross(hv, r) / hm[:, None]}
+        dsig = {"r": v, "v": r}
+        drm = {"r": rhat, "v": np.zeros_like(r)}
+        c = 1.0 / (mu * rm)
+        for wrt in ("r", "v"):
+            d_ec = (2.0 * hm * c)[:, None] * dh[wrt] - (hm**2 * c / rm)[:, None] * drm[wrt]
+            d_es = (c[:, None] * (dsig[wrt] * hm[:, None] + sig[:, None] * dh[wrt])
+                    - (sig * hm * c / rm)[:, None] * drm[wrt])
+            d = np.stack([d_ec, d_es], axis=1)  # (nn, 2, 3)
+            partials["e_proj", wrt] = np.einsum("kc,ncj->nkj", self._dirs, d).ravel()
+
+
+class ApsisPolygonComp(om.ExplicitComponent):
+    """Perigee and apogee radii of a near-circular orbit through :class:`EccentricityPolygonComp`:
+    ``r_poly`` = a (1 + e_proj[k]/c) for every k, then a (1 − e_proj[k]/c), c = cos(π/sides).
+
+    With all of them in [R − tol, R + tol], r_a = a (1 + e) ≤ R + tol and r_p = a (1 − e) ≥ R − tol
+    (the polygon's circumscribed radius max|e_proj|/c bounds e), which for a circular target
+    r_p = r_a = R ± tol is the whole constraint set; smooth where r_p, r_a have e's cone at e = 0.
+    """
+
+    def initialize(self):
+        self.options.declare("num_nodes", types=int, default=1, desc="number of nodes")
+        self.options.declare("sides", types=int, default=8, lower=4, check_valid=_check_even,
+                             desc="sides of the polygon of the EccentricityPolygonComp it follows")
+
+    def setup(self):
+        nn, k = self.options["num_nodes"], self.options["sides"] // 2
+        self._c = float(np.cos(np.pi / self.options["sides"]))
+        self.add_input("a", val=7.0e6, shape=(nn,), units="m", desc="semi-major axis")
+        self.add_input("e_proj", shape=(nn, k), units=None, desc="EccentricityPolygonComp projections")
+        self.add_output("r_poly", shape=(nn, 2 * k), units="m",
+                        desc="polygon over-estimates of r_a, then under-estimates of r_p")
+        self.declare_partials("r_poly", "a", rows=np.arange(2 * k * nn), cols=np.repeat(np.arange(nn), 2 * k))
+        node, j = np.divmod(np.arange(2 * k * nn), 2 * k)
+        self.declare_partials("r_poly", "e_proj", rows=np.arange(2 * k * nn), cols=node * k + j % k)
+
+    def compute(self, inputs, outputs):
+        a, p = inputs["a"][:, None], inputs["e_proj"] / self._c
+        outputs["r_poly"] = np.concatenate([a * (1.0 + p), a * (1.0 - p)], axis=1)
+
+    def compute_partials(self, inputs, partials):
+        a, p = inputs["a"][:, None], inputs["e_proj"] / self._c
+        partials["r_poly", "a"] = np.concatenate([1.0 + p, 1.0 - p], axis=1).ravel()
+        one = np.ones_like(p)
+        partials["r_poly", "e_proj"] = np.concatenate([a * one, -a * one], axis=1).ravel() / self._c
+
+
+def _check_even(name, value):
+    if value % 2:
+        raise ValueError(f"{name} must be even, got {value}")

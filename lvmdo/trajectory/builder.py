@@ -21,7 +21,7 @@ import openmdao.api as om
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.earth.frames import launch_state
-from lvmdo.orbits.components import EccentricitySquaredComp, OrbitElementsComp
+from lvmdo.orbits.components import ApsisPolygonComp, EccentricityPolygonComp, OrbitElementsComp
 from lvmdo.trajectory.heat_load import add_heat_load
 from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, make_phase
 from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
@@ -165,6 +165,26 @@ def _add_orbit(model, traj_path_phase: str, name: str):
     model.add_subsystem(name, OrbitElementsComp(num_nodes=1))
     model.connect(f"traj.{traj_path_phase}.timeseries.r", f"{name}.r", src_indices=om.slicer[-1:, :])
     model.connect(f"traj.{traj_path_phase}.timeseries.v", f"{name}.v", src_indices=om.slicer[-1:, :])
+
+
+#: which component of the terminal-orbit group carries each constrained output
+_CONSTRAINT_COMPS = {"orbit": ("a", "e", "inc", "raan", "argp", "r_p", "r_a"),
+                     "orbit_shape": ("e_proj",), "orbit_apsides": ("r_poly",)}
+
+
+def _add_polygon_shape(model, last: str, constraints):
+    """A near-circular target's e ≤ e_max (Eq 4.102) or r_p, r_a ± tol through the inscribed
+    polygon of :class:`~lvmdo.orbits.components.EccentricityPolygonComp` (smooth at e = 0)."""
+    names = {c["name"] for c in constraints}
+    if not names & {"e_proj", "r_poly"}:
+        return
+    model.add_subsystem("orbit_shape", EccentricityPolygonComp(num_nodes=1))
+    for x in ("r", "v"):
+        model.connect(f"traj.{last}.timeseries.{x}", f"orbit_shape.{x}", src_indices=om.slicer[-1:, :])
+    if "r_poly" in names:
+        model.add_subsystem("orbit_apsides", ApsisPolygonComp(num_nodes=1))
+        model.connect("orbit.a", "orbit_apsides.a")
+        model.connect("orbit_shape.e_proj", "orbit_apsides.e_proj")
 
 
 def _add_constraints(model, comp: str, constraints):
@@ -329,11 +349,9 @@ def build_trajectory_problem(study, driver=None) -> TrajectoryProblem:
         constraints = plane_constraints(study.target) + phase_orbit_constraints(study.phases[-1].orbit, study.target)
     else:
         constraints = terminal_constraints(study.target)
-    if any(c["name"] == "e_sq" for c in constraints):  # Eq 4.102 in its smooth squared form
-        model.add_subsystem("orbit_shape", EccentricitySquaredComp(num_nodes=1))
-        model.connect("orbit.e_vec", "orbit_shape.e_vec")
-    _add_constraints(model, "orbit", [c for c in constraints if c["name"] != "e_sq"])
-    _add_constraints(model, "orbit_shape", [c for c in constraints if c["name"] == "e_sq"])
+    _add_polygon_shape(model, last, constraints)
+    for comp, outputs in _CONSTRAINT_COMPS.items():
+        _add_constraints(model, comp, [c for c in constraints if c["name"] in outputs])
     for k, spec in enumerate(study.phases[:-1]):
         if spec.orbit is not None:
             _add_orbit(model, spec.name, f"orbit_{spec.name}")

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from lvmdo.constants import R_EQUATOR
+from lvmdo.orbits.components import EccentricityPolygonComp
 
 #: scaling of each constrained output (ref): metres by 1e6, angles by 1 rad
 _REFS = {"a": 1.0e7, "e": 1.0, "inc": 1.0, "raan": 1.0, "argp": 1.0, "r_p": 1.0e6, "r_a": 1.0e6}
@@ -24,7 +25,11 @@ def terminal_constraints(target) -> list[dict]:
         else:
             out.append(dict(name=name, equals=value, ref=_REFS[name]))
 
-    if target.perigee_altitude is not None:
+    if target.perigee_altitude is not None and target.perigee_altitude == target.apogee_altitude \
+            and target.altitude_tolerance > 0:  # circular ± tol: r_p, r_a through the polygon
+        r, tol = R_EQUATOR + target.perigee_altitude, target.altitude_tolerance
+        out.append(dict(name="r_poly", lower=r - tol, upper=r + tol, ref=_REFS["r_p"]))
+    elif target.perigee_altitude is not None:
         eq("r_p", R_EQUATOR + target.perigee_altitude, target.altitude_tolerance)
         eq("r_a", R_EQUATOR + target.apogee_altitude, target.altitude_tolerance)
     else:
@@ -32,8 +37,9 @@ def terminal_constraints(target) -> list[dict]:
             eq("a", target.a, target.a_tolerance)
         if target.e is not None:
             eq("e", target.e)
-        elif target.e_max is not None:  # Eq 4.102: 0 <= e <= e_max as e² <= e_max², smooth at e = 0
-            out.append(dict(name="e_sq", upper=target.e_max**2, ref=target.e_max**2))
+        elif target.e_max is not None:  # Eq 4.102 as the inscribed octagon, EccentricityPolygonComp
+            b = EccentricityPolygonComp.bound(target.e_max)
+            out.append(dict(name="e_proj", lower=-b, upper=b, ref=target.e_max))
     if target.inc is not None:
         eq("inc", target.inc, target.inc_tolerance)
     if target.raan is not None:
