@@ -11,7 +11,7 @@ from lvmdo.constants import G0, P0_SEA_LEVEL
 from lvmdo.errors import StudyError
 from lvmdo.propulsion.motors import load_motor
 from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
-from lvmdo.trajectory.path_terms import AlphaSquaredComp, acos_sq
+from lvmdo.trajectory.path_terms import AlphaPolygonComp
 from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
 from lvmdo.trajectory.phases import segment_ends
 from lvmdo.vehicle.sequence import flight_plan
@@ -90,7 +90,7 @@ def test_builder_path_constraints_and_payload_variable():
     prob = tp.prob
     cons = prob.model.get_constraints()
     names = " ".join(cons)
-    assert "traj.castor120.timeseries.alpha_sq_w" in names
+    assert "traj.castor120.timeseries.alpha_proj" in names
     # Eq 4.80: heat flux bounded through the phase after the fairing jettison (its first node is
     # the jettison state), not duplicated by a boundary constraint on the jettison phase
     assert any("orion50" in k and "heat_flux" in k for k in cons if "orion50sg" not in k)
@@ -102,9 +102,15 @@ def test_builder_path_constraints_and_payload_variable():
     # Eq 4.89 PLSF 0.01..3 of the 1000 kg estimate (the design variable's ref is the estimate)
     assert (lo, hi) == pytest.approx((10.0, 3000.0))
     assert dvs["payload.m_payload"]["ref"] == 1000.0
-    # q alpha <= 60 kPa deg, squared
-    key = next(k for k in cons if "castor120" in k and "q_alpha_sq" in k)
-    assert cons[key]["upper"] == pytest.approx((60e3 * math.pi / 180) ** 2, rel=1e-12)
+    # q alpha <= 60 kPa deg (Eq 4.82) and alpha <= 5 deg (Eq 4.81) as inscribed octagons
+    c8 = math.cos(math.pi / 8)
+    key = next(k for k in cons if "castor120" in k and "q_alpha_proj" in k)
+    assert cons[key]["upper"] == pytest.approx(60e3 * math.pi / 180 * c8, rel=1e-12)
+    assert cons[key]["lower"] == pytest.approx(-60e3 * math.pi / 180 * c8, rel=1e-12)
+    key = next(k for k in cons if "castor120" in k and ".alpha_proj" in k)
+    assert cons[key]["upper"] == pytest.approx(math.sin(math.radians(5.0)) * c8, rel=1e-12)
+    # four projections at each unique node (lvmdo.trajectory.phases.unique_path_nodes)
+    assert cons[key]["size"] % 4 == 0
 
 
 def test_budget_and_orbit_groups_present():
@@ -131,32 +137,43 @@ def test_bad_mission_inputs_name_the_field():
         _study(LETO, 'phases.5.orbit={apogee_altitude=[700,"km"]}')
 
 
-def test_acos_sq_series_matches_exact():
-    c = np.array([1.0 - 1e-5, 1.0 - 9e-5, 1.0 - 2e-4, 0.5, -0.3])
-    f, d = acos_sq(c)
-    assert f == pytest.approx(np.arccos(c) ** 2, rel=1e-10)
-    assert d == pytest.approx(-2 * np.arccos(c) / np.sqrt(1 - c**2), rel=1e-8)
-    assert acos_sq(np.array([1.0]))[1][0] == -2.0  # the analytic limit at alpha = 0
-
-
-def test_alpha_squared_partials():
+def test_alpha_polygon_values_and_partials():
+    """AlphaPolygonComp against hand-built geometry: r = R x̂, v = V ŷ (orbit normal ẑ) and v_rel ∥ ŷ
+    give the pitch axis e1 = x̂ and the yaw axis e2 = ẑ, so u = (sin a, cos a, 0) has projections
+    sin a cos φ_k and u = (0, cos b, sin b) has sin b sin φ_k (φ_k = 0, 45, 90, 135 deg), times
+    the fade w = V²/(V² + 10²) for alpha_proj and q for q_alpha_proj; then exact partials at random
+    ascent-like states (complex step), including one below the 10 m/s blend speed."""
+    nn = 4
     p = om.Problem(reports=None)
-    p.model.add_subsystem("c", AlphaSquaredComp(num_nodes=4), promotes=["*"])
-    p.setup()
-    rng = np.random.default_rng(0)
-    u = rng.normal(size=(4, 3))
-    v = rng.normal(size=(4, 3)) * 50.0
-    v[1] *= 0.05  # below the 10 m/s blend speed
-    p.set_val("u", u)
-    p.set_val("v_rel", v)
-    p.set_val("q", rng.uniform(1e3, 5e4, 4))
+    p.model.add_subsystem("c", AlphaPolygonComp(num_nodes=nn), promotes=["*"])
+    p.setup(force_alloc_complex=True)
+    a, b, vrel = math.radians(3.0), math.radians(7.0), 300.0
+    r = np.tile([6.5e6, 0.0, 0.0], (nn, 1))
+    v = np.tile([0.0, 7.0e3, 0.0], (nn, 1))
+    vr = np.tile([0.0, vrel, 0.0], (nn, 1))
+    u = np.array([[math.sin(a), math.cos(a), 0.0], [0.0, math.cos(b), math.sin(b)],
+                  [-math.sin(a), math.cos(a), 0.0], [0.0, 1.0, 0.0]])
+    q = np.array([2.0e4, 3.0e4, 4.0e4, 5.0e4])
+    for name, val in dict(r=r, v=v, v_rel=vr, u=u, q=q).items():
+        p.set_val(name, val)
     p.run_model()
-    # alpha^2 at node 0 against the plain angle
-    c0 = u[0] @ v[0] / np.linalg.norm(u[0]) / np.linalg.norm(v[0])
-    w0 = (v[0] @ v[0]) / (v[0] @ v[0] + 100.0)
-    assert p.get_val("alpha_sq_w")[0] == pytest.approx(np.arccos(c0) ** 2 * w0, rel=1e-9)
-    data = p.check_partials(method="fd", form="central", step=1e-6, out_stream=None)
-    assert_check_partials(data, atol=1e-3, rtol=1e-4)
+    phi = np.radians([0.0, 45.0, 90.0, 135.0])
+    w = vrel**2 / (vrel**2 + 100.0)
+    expect = np.array([math.sin(a) * np.cos(phi), math.sin(b) * np.sin(phi), -math.sin(a) * np.cos(phi),
+                       np.zeros(4)])
+    assert p.get_val("alpha_proj") == pytest.approx(w * expect, abs=1e-12)
+    assert p.get_val("q_alpha_proj", units="Pa") == pytest.approx(q[:, None] * expect, abs=1e-7)
+    rng = np.random.default_rng(1)
+    r = np.tile([6.4e6, 1e5, 2e5], (nn, 1)) + rng.normal(size=(nn, 3)) * 1e4
+    v = np.tile([100.0, 400.0, 50.0], (nn, 1)) + rng.normal(size=(nn, 3)) * 50
+    vr = v - np.array([0.0, 465.0, 0.0]) + rng.normal(size=(nn, 3)) * 20
+    vr[:, 0] += 300.0
+    vr[1] *= 0.01  # below the blend speed
+    u = vr / np.linalg.norm(vr, axis=1)[:, None] + rng.normal(size=(nn, 3)) * 0.05
+    for name, val in dict(r=r, v=v, v_rel=vr, u=u).items():
+        p.set_val(name, val)
+    p.run_model()
+    assert_check_partials(p.check_partials(method="cs", out_stream=None), atol=1e-8, rtol=1e-8)
 
 
 def test_phase_mass_terms_partials():

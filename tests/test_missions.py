@@ -66,7 +66,8 @@ LETO_COARSE = tuple(f"phases.{k}.segments={n}" for k, n in enumerate((6, 4, 2, 3
 
 
 def _leto_path_values(study, solution):
-    """α, the blended α² w (w = V²/(V² + 10²), lvmdo.trajectory.path_terms), qα and the heat flux
+    """α, w sin α (w = V²/(V² + 10²), lvmdo.trajectory.path_terms.AlphaPolygonComp), qα, q sin α and
+    the heat flux
     ½ρV³ recomputed at every node from the timeseries r, v, u with the numpy models of
     lvmdo.trajectory.dynamics (not the OpenMDAO components the NLP used)."""
     from lvmdo.trajectory.dynamics import density_function, relative_velocity
@@ -83,8 +84,8 @@ def _leto_path_values(study, solution):
             cos_a = np.einsum("ij,ij->i", u, vr) / (np.linalg.norm(u, axis=1) * speed)
         alpha = np.arccos(np.clip(np.nan_to_num(cos_a, nan=1.0), -1.0, 1.0))
         w = speed**2 / (speed**2 + 10.0**2)
-        out[p.name] = dict(speed=speed, alpha=alpha, alpha_sq_w=alpha**2 * w, q_alpha=q * alpha,
-                           heat_flux=q * speed)
+        out[p.name] = dict(speed=speed, alpha=alpha, sin_alpha_w=np.sin(alpha) * w, q_alpha=q * alpha,
+                           q_sin_alpha=q * np.sin(alpha), heat_flux=q * speed)
     return out
 
 
@@ -110,12 +111,15 @@ def test_vega_leto_coarse_mesh_solve(tmp_path):
     a5, qa60 = math.radians(5.0), 60e3 * math.pi / 180.0
     for name in ("p80", "z23"):  # Eqs 4.81-4.82
         v = vals[name]
-        assert np.all(v["alpha_sq_w"] <= a5**2 * (1 + 1e-4)), name
+        # the octagons imply w sin α ≤ sin α_max and q sin α ≤ (qα)_max (AlphaPolygonComp)
+        assert np.all(v["sin_alpha_w"] <= math.sin(a5) * (1 + 1e-4)), name
         fast = v["speed"] > 50.0  # w > 0.96: the plain angle is held too
-        assert np.all(v["alpha"][fast] <= a5 / math.sqrt(0.96)), name
-        assert np.all(v["q_alpha"] <= qa60 * (1 + 1e-4)), name
+        assert np.all(v["alpha"][fast] <= math.asin(math.sin(a5) / 0.96)), name
+        assert np.all(v["q_sin_alpha"] <= qa60 * (1 + 1e-4)), name
+        # q α itself exceeds q sin α by α²/6 at most (α ≤ 5.2° here: 0.14 %)
+        assert np.all(v["q_alpha"] <= qa60 * (1 + 1.5e-3)), name
     for name in ("z9", "avum"):  # Eq 4.83
-        assert np.all(vals[name]["alpha_sq_w"] <= math.radians(15.0) ** 2 * (1 + 1e-4)), name
+        assert np.all(vals[name]["sin_alpha_w"] <= math.sin(math.radians(15.0)) * (1 + 1e-4)), name
     assert np.all(vals["z9"]["heat_flux"] <= 1135.0 * (1 + 1e-4))  # Eq 4.80, after the jettison
 
 

@@ -47,7 +47,7 @@ def test_copy_design_values_hands_the_solution_over():
     for name in ("traj.phases.p80.states:r", "traj.phases.avum.controls:u", "traj.phases.avum.t_duration"):
         assert np.array_equal(a.prob.get_val(name), b.prob.get_val(name))
     cons = " ".join(b.prob.model.get_constraints())
-    assert "alpha_sq_w" in cons and "alpha_sq_w" not in " ".join(a.prob.model.get_constraints())
+    assert "alpha_proj" in cons and "alpha_proj" not in " ".join(a.prob.model.get_constraints())
 
 
 def test_unknown_strategy_rejected():

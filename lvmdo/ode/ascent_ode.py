@@ -95,8 +95,8 @@ class AscentODE(om.Group):
         if cd_table is None:
             self.add_subsystem('flight_conditions', FlightConditionsComp(num_nodes=nn), promotes=['*'])
         self.add_subsystem('angle_of_attack', AngleOfAttackComp(num_nodes=nn), promotes=['*'])
-        from lvmdo.trajectory.path_terms import AlphaSquaredComp  # smooth α constraints (Eqs 4.81-4.83)
-        self.add_subsystem('alpha_squared', AlphaSquaredComp(num_nodes=nn), promotes=['*'])
+        from lvmdo.trajectory.path_terms import AlphaPolygonComp  # α limits (Eqs 4.81-4.83)
+        self.add_subsystem('alpha_polygon', AlphaPolygonComp(num_nodes=nn), promotes=['*'])
         self.add_subsystem('control_norm', ControlNormComp(num_nodes=nn), promotes=['*'])
 
         self.set_input_defaults('r', val=np.tile([R_EQUATOR, 0.0, 0.0], (nn, 1)), units='m')

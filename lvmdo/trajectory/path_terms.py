@@ -1,93 +1,137 @@
-"""Smooth forms of the angle-of-attack path constraints (thesis Eqs 4.81–4.83).
+"""Angle-of-attack path limits (thesis Eqs 4.81–4.83) in a form a quasi-Newton NLP can follow.
 
 The total angle α = ∠(u, v_rel) has a kink at α = 0 (|u × v_rel| is not differentiable there),
-which is exactly where a gravity turn flies; IPOPT with a quasi-Newton Hessian did not converge
-on Vega LETO with ``alpha ≤ 5°`` / ``q α ≤ 60 kPa·deg`` written on α itself. The squares are
-smooth: with c = cos α = u·v_rel / (|u| |v_rel|),
+which is exactly where a gravity turn flies: IPOPT did not converge on Vega LETO with
+``alpha ≤ 5°`` / ``q α ≤ 60 kPa·deg`` written on α itself.  The squares α², (q α)² (the form
+used until Dec 2026) are smooth but their gradient vanishes at α = 0, so the linearisation
+sees no limit until it is overshot: on Vega PEO (q α)² was the worst violation at every jump
+of IPOPT's primal infeasibility and the solve never converged; LETO needed 247 iterations.
 
-    α² = acos(c)² = 2x + x²/3 + 8x³/45 + …,  x = 1 − c   (analytic at c = 1),
-
-so this component outputs
-
-* ``alpha_sq_w`` = α² · V² / (V² + V_c²) — α² faded out below V_c (default 10 m/s) where the
-  air-relative velocity, hence α, is undefined (the first second after lift-off); constrain
-  ``alpha_sq_w ≤ α_max²`` (Eqs 4.81, 4.83);
-* ``q_alpha_sq`` = (q α)² — constrain ≤ (q α)_max² (Eq 4.82); it vanishes as V⁴ at low speed.
+:class:`AlphaPolygonComp` writes the limits as an inscribed polygon on the thrust direction's
+components normal to v_rel, which are linear in the control u: LETO then converges in 69
+iterations and PEO/SSO converge at all.
 """
 from __future__ import annotations
 
 import numpy as np
 import openmdao.api as om
 
-#: below this |1 - cos α| the series of acos² is used (its first neglected term is ~1e-17)
-_SERIES_X = 1.0e-4
 #: regularisation of |v_rel| (m/s) at v_rel = 0
 _EPS_V = 1.0e-3
 
 
-def acos_sq(c):
-    """(acos(c)², d/dc) for c in [-1, 1], accurate through c = 1."""
-    c = np.clip(c, -1.0, 1.0)
-    x = 1.0 - c
-    small = x < _SERIES_X
-    xs = np.where(small, x, 0.0)
-    f_s = 2.0 * xs + xs**2 / 3.0 + 8.0 * xs**3 / 45.0
-    d_s = -(2.0 + 2.0 * xs / 3.0 + 8.0 * xs**2 / 15.0)
-    cl = np.where(small, 0.0, c)
-    th = np.arccos(cl)
-    sn = np.sqrt(np.maximum(1.0 - cl * cl, 1e-300))
-    f = np.where(small, f_s, th * th)
-    d = np.where(small, d_s, -2.0 * th / sn)
-    return f, d
+def _skew(x):
+    """(n, 3) vectors → (n, 3, 3) matrices [x]ₓ with [x]ₓ y = x × y."""
+    z = np.zeros(len(x))
+    return np.stack([np.stack([z, -x[:, 2], x[:, 1]], 1),
+                     np.stack([x[:, 2], z, -x[:, 0]], 1),
+                     np.stack([-x[:, 1], x[:, 0], z], 1)], 1)
 
 
-class AlphaSquaredComp(om.ExplicitComponent):
-    """Inputs u (nn,3), v_rel (nn,3) m/s, q (nn,) Pa; outputs alpha_sq_w (rad²), q_alpha_sq (Pa²·rad²)."""
+def _unit(x):
+    """(x/|x|, d(x/|x|)/dx) for (n, 3) vectors."""
+    n = np.sqrt(np.sum(x * x, axis=1))
+    y = x / n[:, None]
+    return y, (np.eye(3)[None] - np.einsum("ni,nj->nij", y, y)) / n[:, None, None]
+
+
+class AlphaPolygonComp(om.ExplicitComponent):
+    """The angle-of-attack limits α ≤ α_max and q α ≤ (q α)_max (Eqs 4.81–4.83) as polygons.
+
+    In the plane normal to v̂ = v_rel/|v_rel| take e2, the unit projection of the orbit normal
+    r × v, and e1 = v̂ × e2 (in the trajectory plane).  The thrust direction's components
+    a1 = u·e1 (pitch) and a2 = u·e2 (yaw) satisfy a1² + a2² = sin² α for |u| = 1, and they are
+    *linear* in u.  The disc sin α ≤ sin α_max is replaced by the inscribed regular
+    ``sides``-gon: its projections P_k = a1 cos φ_k + a2 sin φ_k, φ_k = kπ/(sides/2), bounded by
+    ± sin α_max cos(π/sides), imply α ≤ α_max (u·v̂ > 0: the thrust never points backwards).
+
+    Outputs
+        ``alpha_proj`` = w P (w = V²/(V² + V_c²) fades the limit out at lift-off, where v_rel
+        and α are undefined), ``q_alpha_proj`` = q P (Pa): with |q_alpha_proj| ≤
+        (q α)_max cos(π/sides), q sin α ≤ (q α)_max — q α itself to within α²/6 (0.05 % at 3°).
+
+    Why not α²: its gradient vanishes at α = 0, where a gravity turn
+    flies, so a quasi-Newton step of 1° in u overshoots q α ≤ 60 kPa·deg at 60 kPa with no
+    warning from the linearisation; on Vega PEO (q α)² was the worst violation at every jump of
+    IPOPT's primal infeasibility (to 15–40× the limit²).  r × v is never parallel to v_rel on an
+    ascent from a rotating Earth (away from the poles), so e2 is defined at every node.
+    """
 
     def initialize(self):
         self.options.declare("num_nodes", types=int)
+        self.options.declare("sides", types=int, default=8, lower=4, desc="polygon sides (even)")
         self.options.declare("blend_speed", default=10.0, types=float,
-                             desc="V_c (m/s): alpha_sq_w fades out below it")
+                             desc="V_c (m/s): alpha_proj fades out below it")
+
+    @staticmethod
+    def bound(limit: float, sides: int = 8) -> float:
+        """The bound on |P_k| for a limit on sin α (or on q α)."""
+        return limit * float(np.cos(np.pi / sides))
 
     def setup(self):
-        nn = self.options["num_nodes"]
+        nn, k = self.options["num_nodes"], self.options["sides"] // 2
+        phi = np.pi * np.arange(k) / k
+        self._dirs = np.stack([np.cos(phi), np.sin(phi)], axis=1)  # (k, 2)
         self.add_input("u", val=np.tile([1.0, 0.0, 0.0], (nn, 1)), units=None)
         self.add_input("v_rel", shape=(nn, 3), units="m/s")
+        self.add_input("r", shape=(nn, 3), units="m")
+        self.add_input("v", shape=(nn, 3), units="m/s")
         self.add_input("q", shape=(nn,), units="Pa")
-        self.add_output("alpha_sq_w", shape=(nn,), units="rad**2")
-        self.add_output("q_alpha_sq", shape=(nn,), units="Pa**2*rad**2")
-        rows = np.repeat(np.arange(nn), 3)
-        cols = np.arange(3 * nn)
-        for out in ("alpha_sq_w", "q_alpha_sq"):
-            self.declare_partials(out, ["u", "v_rel"], rows=rows, cols=cols)
-        ar = np.arange(nn)
-        self.declare_partials("q_alpha_sq", "q", rows=ar, cols=ar)
+        self.add_output("alpha_proj", shape=(nn, k), units=None, desc="w × projections of (a1, a2)")
+        self.add_output("q_alpha_proj", shape=(nn, k), units="Pa", desc="q × projections of (a1, a2)")
+        rows = np.repeat(np.arange(nn * k), 3)
+        cols = (3 * np.repeat(np.arange(nn), k)[:, None] + np.arange(3)[None, :]).ravel()
+        for out in ("alpha_proj", "q_alpha_proj"):
+            self.declare_partials(out, ["u", "v_rel", "r", "v"], rows=rows, cols=cols)
+        self.declare_partials("q_alpha_proj", "q", rows=np.arange(nn * k), cols=np.repeat(np.arange(nn), k))
 
-    def _terms(self, inputs):
-        u, v = inputs["u"], inputs["v_rel"]
-        nu = np.sqrt(np.sum(u * u, axis=1))
-        v2 = np.sum(v * v, axis=1)
+    def _basis(self, inputs):
+        vr = inputs["v_rel"]
+        v2 = np.sum(vr * vr, axis=1)
         nv = np.sqrt(v2 + _EPS_V**2)
-        c = np.sum(u * v, axis=1) / (nu * nv)
-        vc2 = self.options["blend_speed"] ** 2
-        w = v2 / (v2 + vc2)
-        return u, v, nu, nv, v2, c, w, vc2
+        vh = vr / nv[:, None]
+        J_vh = np.eye(3)[None] / nv[:, None, None] - np.einsum("ni,nj->nij", vr, vr) / nv[:, None, None] ** 3
+        n = np.cross(inputs["r"], inputs["v"])
+        s = np.sum(n * vh, axis=1)
+        e2, D2 = _unit(n - s[:, None] * vh)
+        e1 = np.cross(vh, e2)
+        return vr, v2, vh, J_vh, n, s, e1, e2, D2
 
     def compute(self, inputs, outputs):
-        _, _, _, _, _, c, w, _ = self._terms(inputs)
-        h, _ = acos_sq(c)
-        outputs["alpha_sq_w"] = h * w
-        outputs["q_alpha_sq"] = inputs["q"] ** 2 * h
+        _, v2, _, _, _, _, e1, e2, _ = self._basis(inputs)
+        u = inputs["u"]
+        a = np.stack([np.sum(u * e1, 1), np.sum(u * e2, 1)], axis=1)
+        p = a @ self._dirs.T
+        vc2 = self.options["blend_speed"] ** 2
+        outputs["alpha_proj"] = (v2 / (v2 + vc2))[:, None] * p
+        outputs["q_alpha_proj"] = inputs["q"][:, None] * p
 
     def compute_partials(self, inputs, partials):
-        u, v, nu, nv, v2, c, w, vc2 = self._terms(inputs)
-        h, dh = acos_sq(c)
-        dc_du = v / (nu * nv)[:, None] - (c / nu**2)[:, None] * u
-        dc_dv = u / (nu * nv)[:, None] - (c / nv**2)[:, None] * v
-        dw_dv = (2.0 * vc2 / (v2 + vc2) ** 2)[:, None] * v
-        q = inputs["q"]
-        partials["alpha_sq_w", "u"] = ((dh * w)[:, None] * dc_du).ravel()
-        partials["alpha_sq_w", "v_rel"] = ((dh * w)[:, None] * dc_dv + h[:, None] * dw_dv).ravel()
-        partials["q_alpha_sq", "u"] = ((q**2 * dh)[:, None] * dc_du).ravel()
-        partials["q_alpha_sq", "v_rel"] = ((q**2 * dh)[:, None] * dc_dv).ravel()
-        partials["q_alpha_sq", "q"] = 2.0 * q * h
+        vr, v2, vh, J_vh, n, s, e1, e2, D2 = self._basis(inputs)
+        u, q = inputs["u"], inputs["q"]
+        eye = np.eye(3)[None]
+        # n_p = n - (n·v̂) v̂:  ∂/∂n = I - v̂v̂ᵀ,  ∂/∂v̂ = -(v̂ nᵀ + s I)
+        de2_dn = D2 @ (eye - np.einsum("ni,nj->nij", vh, vh))
+        de2_dvh = -D2 @ (np.einsum("ni,nj->nij", vh, n) + s[:, None, None] * eye)
+        de1_dvh = -_skew(e2) + _skew(vh) @ de2_dvh
+        de1_dn = _skew(vh) @ de2_dn
+        # a = (u·e1, u·e2) → (nn, 2, 3) Jacobians
+        da_dvh = np.stack([np.einsum("ni,nij->nj", u, de1_dvh), np.einsum("ni,nij->nj", u, de2_dvh)], 1)
+        da_dn = np.stack([np.einsum("ni,nij->nj", u, de1_dn), np.einsum("ni,nij->nj", u, de2_dn)], 1)
+        jac = {"u": np.stack([e1, e2], 1),
+               "v_rel": da_dvh @ J_vh,
+               "r": da_dn @ -_skew(inputs["v"]),  # n = r × v: ∂n/∂r = -[v]ₓ, ∂n/∂v = [r]ₓ
+               "v": da_dn @ _skew(inputs["r"])}
+        a = np.stack([np.sum(u * e1, 1), np.sum(u * e2, 1)], axis=1)
+        p = a @ self._dirs.T
+        vc2 = self.options["blend_speed"] ** 2
+        w = v2 / (v2 + vc2)
+        dw_dv = (2.0 * vc2 / (v2 + vc2) ** 2)[:, None] * vr
+        for wrt, J in jac.items():
+            dp = np.einsum("kc,ncj->nkj", self._dirs, J)
+            alpha = w[:, None, None] * dp
+            if wrt == "v_rel":
+                alpha = alpha + p[:, :, None] * dw_dv[:, None, :]
+            partials["alpha_proj", wrt] = alpha.ravel()
+            partials["q_alpha_proj", wrt] = (q[:, None, None] * dp).ravel()
+        partials["q_alpha_proj", "q"] = p.ravel()

@@ -14,6 +14,7 @@ import numpy as np
 
 from lvmdo.constants import R_EQUATOR
 from lvmdo.ode.ascent_ode import AscentODE
+from lvmdo.trajectory.path_terms import AlphaPolygonComp
 
 #: State scaling (ref = defect_ref): a unit of r is an Earth radius, of v a km/s.
 R_REF = R_EQUATOR
@@ -88,16 +89,18 @@ def unique_path_nodes(transcription) -> np.ndarray:
     return np.setdiff1d(np.arange(grid.num_nodes), drop)
 
 
-def add_unique_path_constraint(phase, name: str, **bounds):
-    """A path constraint on ODE output ``name`` (scalar per node) at :func:`unique_path_nodes`."""
-    idx = unique_path_nodes(phase.options["transcription"])
+def add_unique_path_constraint(phase, name: str, width: int = 1, **bounds):
+    """A path constraint on ODE output ``name`` (``width`` values per node) at
+    :func:`unique_path_nodes`."""
+    nodes = unique_path_nodes(phase.options["transcription"])
+    idx = (width * nodes[:, None] + np.arange(width)[None, :]).ravel()  # (node, value) row-major
     phase.add_timeseries_output(name)
     phase.add_constraint(f"timeseries.{name}", indices=idx, flat_indices=True, **bounds)
 
 
 #: path-constraint scaling (ref) of each constrained ODE output, SI units
 _PATH_REFS = {"alpha": 0.1, "q_alpha": 1.0e3, "q": 1.0e4, "axial_accel": 10.0, "heat_flux": 1.0e3}
-_SQUARED = {"alpha": "alpha_sq_w", "q_alpha": "q_alpha_sq"}
+_POLYGON = {"alpha": "alpha_proj", "q_alpha": "q_alpha_proj"}
 _PATH_FIELDS = {"alpha_max": "alpha", "q_alpha_max": "q_alpha", "q_max": "q",
                 "axial_accel_max": "axial_accel", "heat_flux_max": "heat_flux"}
 
@@ -184,9 +187,10 @@ def _add_path_constraints(phase, spec, coast: bool):
         limit = getattr(spec, field_name)
         if limit is None or (coast and output in ("alpha", "q_alpha")):
             continue
-        if output in _SQUARED:  # smooth squared forms (lvmdo.trajectory.path_terms)
-            name = _SQUARED[output]
-            add_unique_path_constraint(phase, name, upper=limit**2, ref=_PATH_REFS[output] ** 2)
+        if output in _POLYGON:  # inscribed polygons, linear in u (lvmdo.trajectory.path_terms)
+            name = _POLYGON[output]
+            b = AlphaPolygonComp.bound(np.sin(limit) if output == "alpha" else limit)
+            add_unique_path_constraint(phase, name, width=4, lower=-b, upper=b, ref=_PATH_REFS[output])
         else:
             add_unique_path_constraint(phase, output, upper=limit, ref=_PATH_REFS[output])
 

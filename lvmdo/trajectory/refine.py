@@ -168,14 +168,20 @@ def _reindex_unique_path_constraints(phase, old_grid):
         if not name.startswith("timeseries.") or meta.get("indices") is None or meta["type"] != "con":
             continue
         idx = np.asarray(meta["indices"].as_array()).ravel()
-        if not np.array_equal(idx, old_unique):
+        width = max(len(idx) // len(old_unique), 1)  # values per node (a polygon's projections)
+        if not np.array_equal(idx, _node_values(old_unique, width)):
             raise RuntimeError(f"{phase.pathname}: constraint {name} has node indices that are not the "
                                "unique nodes of its grid; cannot re-index it for grid refinement")
         del phase._static_responses[name]
         phase._responses.pop(name, None)  # the previous setup's copy; rebuilt from the static ones
         kw = {k: meta[k] for k in ("lower", "upper", "equals", "ref", "ref0", "adder", "scaler",
                                    "linear", "units") if meta.get(k) is not None}
-        phase.add_constraint(name, indices=new_unique, flat_indices=True, **kw)
+        phase.add_constraint(name, indices=_node_values(new_unique, width), flat_indices=True, **kw)
+
+
+def _node_values(nodes, width: int):
+    """Flat indices of ``width`` values at each of ``nodes`` in a (num_nodes, width) output."""
+    return (width * np.asarray(nodes)[:, None] + np.arange(width)[None, :]).ravel()
 
 
 def _reset_src_indices(model):
