@@ -94,3 +94,30 @@ def test_refined_grid_post_processing(refined):
     e0, e1 = refined["resim0"]["position_error"], refined["resim1"]["position_error"]
     assert e1 < e0 / 10, (e0, e1)  # measured 54 m -> 0.049 m
     assert tp.prob.get_val("orbit.a")[0] == pytest.approx(24361140.0, rel=1e-6)  # target a (Eq 4.61)
+
+
+def test_refinement_with_coasts_and_polygon_path_constraints(tmp_path):
+    """Taurus SSO (thesis Sec 4.4): one hp pass on a mission with a coast phase (its thrust
+    direction is a fixed control; as a (3,) parameter Dymos's error estimate could not set it)
+    and α / qα octagons (4 values per unique node, re-indexed for the new grid). Measured: pass 0
+    optimal in 52 iterations, 804.07 kg; after the pass optimal, 804.92 kg (+0.1 %), ~35 s."""
+    from lvmdo.approaches.trajectory_study import solve
+    from lvmdo.trajectory.phases import unique_path_nodes
+
+    study = validate_study(apply_overrides(read_study_dict(ROOT / "studies" / "taurus_sso.toml"),
+                                           ["solve.refine_iterations=1"]))
+    res = solve(study, tmp_path)
+    s = res.summary
+    assert s["status"] == "optimal", s["nlp"]["message"]
+    passes = s["refinement"]
+    assert passes[0]["nlp"]["status"] == "optimal"
+    errs = {p["phase"]: p["max_error"] for p in passes[0]["phases"]}
+    assert set(errs) == {"castor120", "orion50sg", "orion50", "coast", "orion38"}
+    assert all(np.isfinite(e) and e > 0 for e in errs.values())
+    # refining changes the optimum little (the coarse grid's 804.07 kg, measured)
+    assert s["payload_mass"] == pytest.approx(passes[0]["nlp"]["objective"], rel=5e-3)
+    tp = res.data["problem"]
+    phase = tp.traj.phases._get_subsystem("castor120")
+    cons = tp.prob.model.get_constraints()
+    key = next(k for k in cons if "castor120" in k and ".alpha_proj" in k)
+    assert cons[key]["size"] == 4 * len(unique_path_nodes(phase.options["transcription"]))

@@ -201,7 +201,9 @@ def coast_phase(plan, settings: PhaseSettings, first: bool, aero: bool, m_bounds
                      transcription=_transcription(settings, plan))
     _set_time(phase, plan, first)
     _add_states(phase, first, settings, m_bounds)
-    phase.add_parameter("u", val=np.array([1.0, 0.0, 0.0]), units=None, opt=False, static_target=False)
+    # u is a fixed control, not a (3,) parameter: Dymos's grid-refinement error estimate
+    # (error_estimation.eval_ode_on_grid) cannot set a vector parameter with static_target=False
+    phase.add_control("u", shape=(3,), units=None, opt=False, val=np.array([1.0, 0.0, 0.0]))
     _add_vehicle_parameters(phase, plan, settings, aero)
     _add_timeseries(phase, aero)
     _add_path_constraints(phase, settings.constraints, coast=True)
