@@ -190,20 +190,20 @@ def test_vega_two_burn_payload(tmp_path, name, payload, avum1, avum2):
     within the ±3 % goal, the target circle within Eqs 4.101-4.102, the transfer orbit's perigee
     >= 150 km (Eq 4.100), the AVUM budget closed (Eq 4.91), the burns near the thesis's.
 
-    Measured (2 cores, ~170-180 s each: step 1 150 iterations, step 2 500): NOT converged — IPOPT
-    keeps oscillating around a feasible point (dual infeasibility 1e-3..1e-1), so the best feasible
-    iterate is kept (violation < 1e-6). PEO 1451.0 kg (−2.5 %), AVUM 427.2 s + 145.1 s (thesis 430
-    + 147), coast 2601 s (thesis 2219: our injection is nearer the perigee). SSO 1339.4 kg
-    (−1.1 %), AVUM 421.3 s + 149.9 s (thesis 436 + 141.8, −3.4 % / +5.7 %), coast 2611 s (2157.6).
-    Still not converged with: the payload objective scale 1e3 or 1e4 kg, e <= e_max as e or e^2,
-    coast3 at 12 segments of order 5 (1451.1 kg), without the path and heat-flux limits (step 1
-    optimal in 67 iterations, 1522 kg; step 2 not converged, 1512 kg)."""
+    Measured (2 shared cores, Dec 2026): PEO optimal, step 1 42 + step 2 173 iterations, ~66 s
+    in all, 1451.04 kg (−2.5 %), AVUM 427.2 s + 145.1 s (thesis 430 + 147), coast 2609 s (thesis
+    2219: our injection is nearer the transfer orbit's perigee); SSO optimal, 67 + 192
+    iterations, ~54 s, 1339.19 kg (−1.1 %), AVUM 421.3 s + 149.9 s (thesis 436 + 141.8, −3.4 % /
+    +5.7 %), coast 2618 s (2157.6). Before the polygon forms of e <= e_max and of the α / qα limits
+    (lvmdo.orbits.components.EccentricityPolygonComp, lvmdo.trajectory.path_terms) neither
+    converged in 500 iterations (the same payloads, best feasible iterate)."""
     from lvmdo.approaches.trajectory_study import solve
     from lvmdo.orbits.elements import rv_to_elements
 
     res = solve(_study(name), tmp_path)
     s = res.summary
-    assert s["nlp"]["max_violation"] < 1e-3
+    assert s["status"] == "optimal", s["nlp"]["message"]
+    assert s["nlp"]["max_violation"] < 1e-6
     assert s["payload_mass"] == pytest.approx(payload, rel=0.03)
     ph = {p["name"]: p for p in s["phases"]}
     assert ph["avum1"]["tf"] - ph["avum1"]["t0"] == pytest.approx(avum1, rel=0.05)
