@@ -2,52 +2,17 @@
 
 Every number below is from the thesis (Tables 4.5, 4.6, 4.19, 4.20) or from
 /work/shared/data/public-data.md (public shape data); the construction is
-lvmdo.propulsion.motors.construct_solid_curve (see its module docstring) for Vega and
-construct_trimmed_curve below for Taurus (tail-off ending at the thesis phase end).
+lvmdo.propulsion.motors.construct_solid_curve (see its module docstring; the tail-off ends at
+the thesis phase end).
 """
 from pathlib import Path
 
-import numpy as np
-from scipy.optimize import brentq
 
 from lvmdo.constants import G0
-from lvmdo.propulsion.motors import T_MAX_FRAC, T_RISE, T_TAIL_FRAC, construct_solid_curve
+from lvmdo.propulsion.motors import T_MAX_FRAC, T_RISE, T_TAIL_FRAC, TAIL_RESIDUAL, construct_solid_curve
 from lvmdo.propulsion.thrust_table import ThrustTable
 
 HERE = Path(__file__).resolve().parent
-
-#: Taurus only: thrust left at the trim time as a fraction of the tail-off start level L.
-#: ASSUMPTION (no number published): thesis Sec 4.3.2 says the table points removed after the
-#: phase end are "very low thrust values [that] do not contribute to the ascent performance at
-#: all". Payload sensitivity (studies/taurus_sso.toml): 0.02 -> 807.5 kg, 0.05 -> 804.1 kg,
-#: 0.10 -> 798.3 kg.
-TAIL_RESIDUAL = 0.05
-
-
-def construct_trimmed_curve(propellant_mass, isp, burn_time, trim_time, f_start=None, f_max=None):
-    """Taurus variant of construct_solid_curve: the tail-off ends at the thesis trim time.
-
-    Knots t = [0, T_RISE, (T_MAX_FRAC t_b), trim - (1 - T_TAIL_FRAC) t_b, trim, t_b] with values
-    [0, F_start, (F_max), L, TAIL_RESIDUAL L, 0]: the same tail-off duration (1 - T_TAIL_FRAC) t_b
-    as construct_solid_curve, but ending at the phase end (Table 4.20) instead of at t_b
-    (Table 4.19), so that the trimmed part is the "very low thrust" of thesis Sec 4.3.2; L is
-    solved (Brent) so that the exact PCHIP integral equals I = Isp g0 m_p.
-    """
-    impulse = isp * G0 * propellant_mass
-    t = [0.0, T_RISE] + ([T_MAX_FRAC * burn_time] if f_max is not None else [])
-    t = np.array(t + [trim_time - (1.0 - T_TAIL_FRAC) * burn_time, trim_time, burn_time])
-    if np.any(np.diff(t) <= 0):
-        raise ValueError("knots not increasing")
-
-    def values(level):
-        v = [0.0, level if f_start is None else f_start] + ([f_max] if f_max is not None else [])
-        return np.array(v + [level, TAIL_RESIDUAL * level, 0.0])
-
-    def residual(level):
-        return ThrustTable(t, values(level)).total_impulse() - impulse
-
-    level = brentq(residual, 0.0, 10.0 * impulse / burn_time, xtol=1e-9, rtol=1e-15)
-    return t, values(level)
 
 # name, vehicle/stage, thesis (m_p, Isp, t_b, exit dia, stage dia, structural, trim, table refs),
 # public shape (start, max, avg in N, or None), motor inert (public), notes
@@ -67,23 +32,23 @@ SOLIDS = [
          start=None, fmax=None, avg=314e3, inert=906.0,
          public="German Wikipedia 'Zefiro (Triebwerk)': avg 314 kN only (the '225 kN max' of one "
                 "source is inconsistent and not used); motor inert 906 kg"),
-    dict(name="Castor120", tail_at_trim=True, vehicle="Taurus 2210 stage 1 (stage 0)", m_p=49005.2, isp=278.98,
+    dict(name="Castor120", vehicle="Taurus 2210 stage 1 (stage 0)", m_p=49005.2, isp=278.98,
          t_b=84.6, d_e=1.52, d=2.36, m_s=4922.7, trim=79.5, thesis="Tables 4.19 and 4.20",
          start=None, fmax=1900e3, avg=None, inert=None,
          public="French Wikipedia 'Castor (rocket stage)': max ~1,900 kN (absolute value used); "
                 "no start/avg thrust and no motor inert mass published"),
-    dict(name="Orion50SG", tail_at_trim=True, vehicle="Taurus 2210 stage 2", m_p=12156.7, isp=286.44, t_b=77.9,
+    dict(name="Orion50SG", vehicle="Taurus 2210 stage 2", m_p=12156.7, isp=286.44, t_b=77.9,
          d_e=1.21, d=1.27, m_s=2029.7, trim=75.0, thesis="Tables 4.19 and 4.20",
          start=None, fmax=None, avg=470e3, inert=13400.0 - 12200.0,
          public="Orion 50S used as PROXY for the 50SG (no 50SG data found): French Wikipedia "
                 "'Orion (etage)' (ATK catalog): avg 470 kN, 75.3 s; inert = gross 13.4 t - "
                 "propellant 12.2 t = 1,200 kg (of the 50S)"),
-    dict(name="Orion50", tail_at_trim=True, vehicle="Taurus 2210 stage 3", m_p=3025.0, isp=292.25, t_b=75.8,
+    dict(name="Orion50", vehicle="Taurus 2210 stage 3", m_p=3025.0, isp=292.25, t_b=75.8,
          d_e=0.86, d=1.27, m_s=470.8, trim=75.6, thesis="Tables 4.19 and 4.20",
          start=None, fmax=None, avg=115e3, inert=3369.0 - 3025.0,
          public="French Wikipedia 'Orion (etage)' (ATK catalog): avg 115 kN, 75.6 s; inert = "
                 "gross 3,369 - propellant 3,025 = 344 kg"),
-    dict(name="Orion38", tail_at_trim=True, vehicle="Taurus 2210 stage 4", m_p=770.7, isp=288.99, t_b=68.6,
+    dict(name="Orion38", vehicle="Taurus 2210 stage 4", m_p=770.7, isp=288.99, t_b=68.6,
          d_e=0.53, d=1.665, m_s=356.5, trim=67.7, thesis="Tables 4.19 and 4.20",
          start=None, fmax=None, avg=32.2e3, inert=892.0 - 771.0,
          public="French Wikipedia 'Orion (etage)' (ATK catalog): avg 32.2 kN, 67.7 s; inert = "
@@ -104,42 +69,25 @@ def write_solid(m):
     else:
         f_start, f_max = m["start"], m["fmax"]
         how = "published absolute values"
-    at_trim = m.get("tail_at_trim", False)
-    if at_trim:
-        t, f = construct_trimmed_curve(m["m_p"], m["isp"], m["t_b"], m["trim"], f_start, f_max)
-    else:
-        t, f = construct_solid_curve(m["m_p"], m["isp"], m["t_b"], f_start, f_max)
+    t, f = construct_solid_curve(m["m_p"], m["isp"], m["t_b"], m["trim"], f_start, f_max)
     tab = ThrustTable(t, f)
     f_trim = float(tab(m["trim"]))
     burned = tab.total_impulse(m["trim"]) / (m["isp"] * G0)
-    if at_trim:
-        knots = [
-            f"# {m['name']} -- {m['vehicle']}: vacuum thrust vs time since ignition.",
-            "# CONSTRUCTED curve (the thesis gives the curve only as a figure, Fig 4.77). Built by",
-            "# construct_trimmed_curve in components/motors/generate.py (Taurus): the tail-off ends",
-            "# at the thesis phase end trim_time (Table 4.20), not at the burn time t_b (Table 4.19):",
-            f"#   knots t = [0, {T_RISE} s, ({T_MAX_FRAC} t_b if a max is published), trim - {1 - T_TAIL_FRAC:.2f} t_b, trim, t_b],",
-            f"#   values [0, F_start, (F_max), L, {TAIL_RESIDUAL} L, 0]; the curve is the PCHIP (monotone C1",
-            "#   cubic) through the knots; F_start / F_max from " + how + ";",
-            "#   F_start = L when no start thrust is published; the tail-off level L is solved so that",
-            "#   the exact integral of the curve equals I = Isp g0 m_p (thesis Isp and propellant).",
-            "# Why: thesis Sec 4.3.2 trims only the 'very low thrust values' after the phase end, which",
-            "#   'do not contribute to the ascent performance at all'. The tail-off placed at t_b",
-            "#   (construct_solid_curve) left 1027.9 kg (Castor 120) and 154.5 kg (Orion 50SG) unburnt",
-            "#   at T_vac(trim) = 1023 / 304 kN, i.e. -65 / -29 kg of payload (708.2 kg in all).",
-            f"#   {TAIL_RESIDUAL} L at the trim time is an ASSUMPTION (generate.py TAIL_RESIDUAL).",
-        ]
-    else:
-        knots = [
-            f"# {m['name']} -- {m['vehicle']}: vacuum thrust vs time since ignition.",
-            "# CONSTRUCTED curve (the thesis gives the curve only as a figure). Built by",
-            "# lvmdo.propulsion.motors.construct_solid_curve (components/motors/generate.py):",
-            f"#   knots t = [0, {T_RISE} s, ({T_MAX_FRAC} t_b if a max is published), {T_TAIL_FRAC} t_b, t_b],",
-            "#   values [0, F_start, (F_max), L, 0]; the curve is the PCHIP (monotone C1 cubic) through",
-            "#   the knots; F_start / F_max from " + how + ";",
-            "#   F_start = L when no start thrust is published; the tail-off level L is solved so that",
-            "#   the exact integral of the curve equals I = Isp g0 m_p (thesis Isp and propellant).",
-        ]
+    knots = [
+        f"# {m['name']} -- {m['vehicle']}: vacuum thrust vs time since ignition.",
+        "# CONSTRUCTED curve (the thesis gives the curve only as a figure, Figs 4.18 / 4.77). Built by",
+        "# lvmdo.propulsion.motors.construct_solid_curve (components/motors/generate.py): the tail-off",
+        "# ends at the thesis phase end trim_time, not at the burn time t_b:",
+        f"#   knots t = [0, {T_RISE} s, ({T_MAX_FRAC} t_b if a max is published), trim - {1 - T_TAIL_FRAC:.2f} t_b, trim, t_b],",
+        f"#   values [0, F_start, (F_max), L, {TAIL_RESIDUAL} L, 0]; the curve is the PCHIP (monotone C1",
+        "#   cubic) through the knots; F_start / F_max from " + how + ";",
+        "#   F_start = L when no start thrust is published; the tail-off level L is solved so that",
+        "#   the exact integral of the curve equals I = Isp g0 m_p (thesis Isp and propellant).",
+        "# Why: thesis Sec 4.3.2 trims only the 'very low thrust values' after the phase end, which",
+        "#   'do not contribute to the ascent performance at all'; a tail-off ending at t_b left e.g.",
+        "#   1027.9 kg of the Castor 120 unburnt at 1023 kN (lvmdo.propulsion.motors docstring).",
+        f"#   {TAIL_RESIDUAL} L at the trim time is an ASSUMPTION (motors.TAIL_RESIDUAL).",
+    ]
     lines = knots + [
         f"# Thesis average I/t_b = {avg_thesis/1e3:.1f} kN"
         + ("" if m["avg"] is None else f" (published average {m['avg']/1e3:.1f} kN, used for shape only)") + ".",

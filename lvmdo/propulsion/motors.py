@@ -5,10 +5,17 @@ The thesis gives the Vega and Taurus solid-motor thrust curves only as figures (
 :func:`construct_solid_curve`, which honours the thesis's tabulated data exactly and uses
 public data (``public-data.md``) only for the shape:
 
-* knots ``t = [0, t_rise, t_max, t_tail, t_b]`` with values ``[0, F_start, F_max, L, 0]``
-  (``t_max``/``F_max`` omitted when no maximum is published, ``F_start = L`` when no start
-  thrust is published); ``t_b`` is the thesis burn time, ``t_rise = 0.5 s`` (ignition
-  transient), ``t_max = 0.3 t_b``, ``t_tail = 0.93 t_b`` (start of the tail-off);
+* knots ``t = [0, t_rise, t_max, t_tail, t_trim, t_b]`` with values
+  ``[0, F_start, F_max, L, r L, 0]`` (``t_max``/``F_max`` omitted when no maximum is published,
+  ``F_start = L`` when no start thrust is published); ``t_b`` is the thesis burn time,
+  ``t_trim`` the thesis phase end (below), ``t_rise = 0.5 s`` (ignition transient),
+  ``t_max = 0.3 t_b``, ``t_tail = t_trim − 0.07 t_b`` (a tail-off lasting 7 % of the burn)
+  and ``r = TAIL_RESIDUAL = 0.05``: the tail-off ends at the phase end, so that what the
+  trimming removes is the "very low thrust" of thesis Sec. 4.3.2, which "does not contribute
+  to the ascent performance at all". (Until Dec 2026 the tail-off ended at ``t_b``; at the
+  thesis phase ends the Castor 120 still gave 1023 kN and 1028 kg of its propellant was
+  jettisoned unburnt — Taurus 708 kg instead of 804 kg, Vega LETO 2055 instead of 2112 kg.
+  ``r`` is an assumption: Taurus payload 807.5 / 804.1 / 798.3 kg for r = 0.02 / 0.05 / 0.10.);
 * the curve is the PCHIP interpolant through the knots (what :class:`ThrustTable` evaluates);
 * ``F_start``, ``F_max`` are the published ratios start/avg and max/avg times the thesis's
   average vacuum thrust ``I / t_b`` when the source publishes an average (it is then used
@@ -39,7 +46,7 @@ from lvmdo.constants import G0
 from lvmdo.propulsion.thrust_table import ThrustTable
 
 __all__ = ["Motor", "load_motor", "list_motors", "construct_solid_curve", "MOTOR_DIR",
-           "T_RISE", "T_MAX_FRAC", "T_TAIL_FRAC"]
+           "T_RISE", "T_MAX_FRAC", "T_TAIL_FRAC", "TAIL_RESIDUAL"]
 
 #: Directory of the motor files (top-level ``components/motors`` of the repository).
 MOTOR_DIR = Path(__file__).resolve().parents[2] / "components" / "motors"
@@ -47,11 +54,15 @@ MOTOR_DIR = Path(__file__).resolve().parents[2] / "components" / "motors"
 #: Shape parameters of :func:`construct_solid_curve` (assumptions, see module docstring).
 T_RISE = 0.5  # s, ignition transient to the start thrust
 T_MAX_FRAC = 0.3  # time of the maximum thrust as a fraction of the burn time
-T_TAIL_FRAC = 0.93  # start of the tail-off as a fraction of the burn time
+T_TAIL_FRAC = 0.93  # 1 - T_TAIL_FRAC: duration of the tail-off as a fraction of the burn time
+#: thrust left at the thesis phase end as a fraction of the tail-off level (ASSUMPTION: thesis
+#: Sec 4.3.2 only says the trimmed points are "very low thrust values")
+TAIL_RESIDUAL = 0.05
 
 
-def construct_solid_curve(propellant_mass, isp, burn_time, f_start=None, f_max=None):
-    """Knots ``(t, thrust_vac)`` of a solid-motor curve with impulse ``isp g0 m_p``.
+def construct_solid_curve(propellant_mass, isp, burn_time, trim_time, f_start=None, f_max=None):
+    """Knots ``(t, thrust_vac)`` of a solid-motor curve with impulse ``isp g0 m_p`` whose
+    tail-off ends at ``trim_time`` (the thesis phase end) with TAIL_RESIDUAL of its level.
 
     ``f_start``, ``f_max`` (N) are the shape values (None = not published).  Returns the
     knot arrays; the curve is the PCHIP through them.  Raises if no non-negative tail
@@ -61,14 +72,16 @@ def construct_solid_curve(propellant_mass, isp, burn_time, f_start=None, f_max=N
     t = [0.0, T_RISE]
     if f_max is not None:
         t.append(T_MAX_FRAC * burn_time)
-    t += [T_TAIL_FRAC * burn_time, burn_time]
+    t += [trim_time - (1.0 - T_TAIL_FRAC) * burn_time, trim_time, burn_time]
     t = np.array(t)
+    if np.any(np.diff(t) <= 0):
+        raise ValueError("curve knots not increasing (trim time too early or too late)")
 
     def values(level):
         v = [0.0, level if f_start is None else f_start]
         if f_max is not None:
             v.append(f_max)
-        return np.array(v + [level, 0.0])
+        return np.array(v + [level, TAIL_RESIDUAL * level, 0.0])
 
     def residual(level):
         return ThrustTable(t, values(level)).total_impulse() - impulse
