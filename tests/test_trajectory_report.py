@@ -131,6 +131,11 @@ def test_orbit_rows_target_vs_achieved_wraps_angles():
     assert rows["semi-major"][4] == pytest.approx(-1.0)
     assert rows["RAAN"][4] == pytest.approx(-0.2)
     assert rows["eccentricity"][2] == "free" and rows["true"][2] == "free"
+    # a near-circular target with the tolerances of Eqs 4.101-4.102 (Vega PEO)
+    summary["target"] = {"a": 7078137.0, "a_tolerance": 2000.0, "e_max": 1e-4}
+    rows = {r[0].split()[0]: r for r in orbit_rows(summary)}
+    assert rows["semi-major"][2] == "7078137 ± 2000" and rows["eccentricity"][2] == "≤ 0.0001"
+    assert rows["semi-major"][4] == pytest.approx(2.0e7 - 7078137.0)
 
 
 def _ballistic_impacts():

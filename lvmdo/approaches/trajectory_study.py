@@ -158,7 +158,8 @@ def _path_extremes(solution) -> dict:
 
 def _target_summary(target) -> dict:
     out = {}
-    for name in ("a", "e", "perigee_altitude", "apogee_altitude"):
+    for name in ("a", "e", "perigee_altitude", "apogee_altitude",  # tolerances: Eqs 4.101-4.102
+                 "a_tolerance", "e_max", "altitude_tolerance"):
         v = getattr(target, name)
         if v is not None:
             out[name] = v

@@ -90,9 +90,18 @@ def orbit_rows(summary: dict, study=None) -> list[list]:
         diff = got - want if (got is not None and want is not None) else None
         if diff is not None and unit == "deg":
             diff = (diff + 180.0) % 360.0 - 180.0
-        rows.append([label, unit, want if want is not None else "free",
+        rows.append([label, unit, _target_cell(key, want, tgt),
                      got if got is not None else _DASH, diff if diff is not None else _DASH])
     return rows
+
+
+def _target_cell(key: str, want, tgt: dict):
+    """The target of one element with its tolerance (Eqs 4.101-4.102): a ± tol, e ≤ e_max."""
+    if key == "a" and want is not None and _num(tgt.get("a_tolerance")):
+        return f"{want:.10g} ± {tgt['a_tolerance']:.6g}"
+    if key == "e" and want is None and _num(tgt.get("e_max")) is not None:
+        return f"≤ {tgt['e_max']:.6g}"
+    return want if want is not None else "free"
 
 
 def _final_dry_mass(result):
