@@ -91,13 +91,13 @@ def _leto_path_values(study, solution):
 
 def test_vega_leto_coarse_mesh_solve(tmp_path):
     """Vega LETO with all its path constraints (Eqs 4.80-4.83) solved on a coarse mesh, in the
-    default run. Measured (2 cores shared with other jobs, α / qα as octagons): optimal in 104
-    IPOPT iterations, NLP 15 s, ~34 s in all with a cold coloring; 2040.0 kg, −2.2 % of the
-    thesis's 2086 kg (the study's mesh reaches 2055.15 kg, so ~15 kg of the gap is this mesh,
-    whose re-simulation misses the final state by ~7.6 km / 14 m/s — not asserted here). With the
-    squared forms α², (qα)²: 123 iterations, 2040.5 kg. Asserted: converged, payload within the
-    thesis goal of 3 %, and w sin α, q sin α, qα and the fairing heat flux re-checked at every
-    node from the timeseries r, v, u with the numpy models (1e-4 relative allowance)."""
+    default run. Measured (2 cores shared with other jobs; α / qα as octagons; motor tail-offs
+    ending at the phase ends): optimal in 225 IPOPT iterations, NLP ~31 s; 2093.9 kg, +0.4 % of
+    the thesis's 2086 kg (the study's mesh gives 2112.3 kg), separation coast 38.8 s (thesis 39.6);
+    the re-simulation misses the coarse mesh's final state by ~2.8 km / 5 m/s (not asserted).
+    Asserted: converged, payload within the thesis goal of 3 %, and w sin α, q sin α, qα and the
+    fairing heat flux re-checked at every node from the timeseries r, v, u with the numpy models
+    (1e-4 relative allowance)."""
     from lvmdo.approaches.trajectory_study import solve
 
     st = _study("vega_leto", *LETO_COARSE)
@@ -127,10 +127,10 @@ def test_vega_leto_coarse_mesh_solve(tmp_path):
 def test_vega_leto_unconstrained_optimal(tmp_path):
     """Thesis Sec 4.3.4: 2138 kg without the path constraints (±3 % goal). Here: no α / qα path
     constraints and no fairing heat-flux limit (payload objective scale 1e4 kg, as the study).
-    Measured: optimal in 134 IPOPT iterations, NLP ~21 s, ~34 s in all, 2128.5 kg (−0.44 %).
-    With the scale 1e3 kg: acceptable (not optimal) in 129 iterations with the guess of
-    commit 4f23bdf, optimal in 148 with the one before. Before the path constraints skipped the
-    duplicated Radau segment-boundary nodes: acceptable after 264 iterations."""
+    Measured (Dec 2026, motor tail-offs ending at the phase ends): optimal in 214 iterations,
+    ~29 s NLP, 2185.1 kg (+2.2 %), separation coast at its 15 s lower bound. With the earlier
+    motor tables (tail-off at t_b, 200 kg of propellant jettisoned unburnt): 134 iterations,
+    2128.5 kg (−0.44 %)."""
     from lvmdo.approaches.trajectory_study import solve
 
     data = read_study_dict(ROOT / "studies" / "vega_leto.toml")
@@ -147,29 +147,16 @@ def test_vega_leto_unconstrained_optimal(tmp_path):
 def test_vega_leto_payload(tmp_path):
     """Thesis Sec 4.3.4: 2086 kg with path constraints, AVUM 624.6 s, coast 39.6 s (±3 % goal).
 
-    Measured (2 shared cores, Dec 2026, α / qα limits as octagons, lvmdo.trajectory.path_terms):
-    optimal in 69 iterations, NLP 13 s, 27 s wall, 2055.15 kg (−1.5 %), AVUM 616.6 s, coast
-    46.5 s. With the squared forms α², (qα)² (below): optimal in 247 iterations, 57 s wall,
-    2055.5 kg.
-    Measured before that change (2 shared cores), with the payload objective scale 1e4 kg
-    (builder.payload_objective_ref; measured as IPOPT obj_scaling_factor = 0.1 on the scale
-    1e3 kg): optimal in 151
-    iterations, NLP ~23 s, ~37 s in all; 2055.5 kg (−1.5 %), max violation 3.5e-9, AVUM 616.6 s
-    (−1.3 %), coast 46.6 s (+18 %: the coast ends where the heat flux reaches 1135 W/m², which
-    depends on the generic C_D tables and constructed thrust curves), max q 100.7 kPa (thesis
-    ~55 kPa), re-simulation 0.34 km / 0.6 m/s off. Other P80 meshes: 8 segments optimal in 425
-    iterations (2054.75 kg), 10 in 222 (2055.4 kg), 14 in 224 (2055.5 kg).
-
-    With the scale 1e3 kg: NOT converged after 500 iterations (~85-115 s), 2055.5 kg,
-    feasible, dual infeasibility stalled at 1e-5..1e-4 in the P80 states over the max-q arc
-    (multipliers of the P80 position defects ~470; (qα)² touches its bound at segment-boundary
-    nodes with multipliers ~1e-5..2e-3). Tried there, all still not_converged at 500
-    iterations / 2055.5 kg: sin²α instead of acos²α, qα and α unsquared, (qα)² ref 1e8, r
-    scaled by 100 km in the atmospheric phases, IPOPT limited_memory_max_history 20,
-    mu_strategy monotone, recalc_y; P80 at 5 / 8 / 10 / 14 segments or order 5 (6 and 7
-    segments: optimal, 2048.9 kg); control rate continuity in the atmospheric phases and
-    log(1 + (qα/K)²) ≤ log 2 diverged. The same study without the qα limit was optimal in 297
-    iterations (2059.0 kg), with only the heat-flux limit in 142 (2065.5 kg).
+    Measured (2 shared cores, Dec 2026; α / qα limits as octagons, lvmdo.trajectory.path_terms;
+    motor tail-offs ending at the thesis phase ends, lvmdo.propulsion.motors): optimal in 89
+    iterations, NLP ~21 s; 2112.3 kg (+1.3 %), AVUM 615.5 s (−1.5 %), coast 46.7 s (+18 %: it ends
+    where the heat flux reaches 1135 W/m², which depends on the generic C_D tables and the
+    constructed thrust curves), max q 100.8 kPa (thesis ~55 kPa).
+    History: with the earlier motor tables (200 kg of propellant jettisoned unburnt) 2055.15 kg in
+    69 iterations; with α², (qα)² instead of the octagons 247 iterations (2055.5 kg), and at the
+    payload objective scale 1e3 kg instead of 1e4 not converged after 500 iterations (P80
+    position-defect multipliers ~470; P80 mesh, sin²α, unsquared α, scalings, L-BFGS history,
+    mu strategy and control-rate continuity did not help) — see git history of this docstring.
     """
     from lvmdo.approaches.trajectory_study import solve
 
