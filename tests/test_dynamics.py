@@ -41,3 +41,19 @@ def test_numpy_rhs_matches_ode(atmosphere, pressure_corrected):
         # same equations (Eqs 4.2, 4.7, 4.15, 4.21) written twice: agree to round-off
         np.testing.assert_allclose(vdot, p.get_val("v_dot")[k], rtol=1e-10, atol=1e-9)
     np.testing.assert_allclose(-forces.mdot, p.get_val("m_dot"), rtol=1e-12)
+
+
+def test_scalar_atmosphere_calls_share_one_evaluation():
+    """ρ(h), p(h), a(h) for a scalar h share one evaluation of the US76 model (dynamics'
+    last-call cache, used by the guess and the re-simulation): every scalar value equals the
+    model's vectorised value at that h, also when h alternates (the cache must not go stale)."""
+    from lvmdo.atmosphere.us76 import us76
+    from lvmdo.trajectory.dynamics import sos_function
+
+    env = EnvironmentSpec(atmosphere="us76")
+    rho, p, a = density_function(env), pressure_function(env), sos_function(env)
+    hs = np.array([0.0, 11.0e3, 11.0e3, 47.5e3, 0.0, 86.0e3])
+    ref = us76(hs)
+    got = np.array([[rho(float(h)), p(float(h)), a(float(h))] for h in hs])
+    assert got == pytest.approx(np.stack([ref[0], ref[1], ref[3]], axis=1), rel=1e-15)
+    assert rho(hs) == pytest.approx(ref[0], rel=1e-15)  # arrays bypass the cache

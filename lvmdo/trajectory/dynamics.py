@@ -45,17 +45,44 @@ def _nrlmsis_cached(date, lat, lon, f107, f107a, ap):
 def _vector_model(environment, launch):
     """The study's tabulated atmosphere as a vectorised h -> (rho, p, ...) function, or None."""
     if environment.atmosphere == "nrlmsis":
-        return nrlmsis_table(environment, launch).evaluate
+        return _shared_cached(nrlmsis_table(environment, launch).evaluate)
     if environment.atmosphere == "us76":
         from lvmdo.atmosphere.us76 import us76
 
-        return us76
+        return _shared_cached(us76)
     return None
+
+
+_CACHED = {}
+
+
+def _shared_cached(model):
+    """One :func:`_last_scalar_cached` wrapper per model function, shared by ρ(h), p(h), a(h)."""
+    key = (getattr(model, "__self__", None) and id(model.__self__), getattr(model, "__func__", model))
+    if key not in _CACHED:
+        _CACHED[key] = (model, _last_scalar_cached(model))  # holds model: the id stays unique
+    return _CACHED[key][1]
+
+
+def _last_scalar_cached(model):
+    """``model`` that remembers its last scalar call: one right-hand side of the equations of
+    motion asks for ρ, p and the speed of sound at the same h (three calls, one evaluation)."""
+    last = {}
+
+    def evaluate(h):
+        if np.ndim(h):
+            return model(h)
+        key = float(h)
+        if last.get("h") != key:
+            last["h"], last["out"] = key, model(np.atleast_1d(key))
+        return last["out"]
+
+    return evaluate
 
 
 def _column(model, k):
     """Column k of ``model(h)`` for a scalar h (as float) or an array h."""
-    return lambda h: model(h)[k] if np.ndim(h) else float(model(np.atleast_1d(h))[k][0])
+    return lambda h: model(h)[k] if np.ndim(h) else float(model(h)[k][0])
 
 
 def density_function(environment, launch=None):
