@@ -39,6 +39,8 @@ import openmdao.api as om
 from openmdao.utils import cs_safe
 
 from lvmdo.constants import MU_EARTH
+from lvmdo.ode._geometry import (POLYGON_SIDES, blocks_of_3, declare_sides, inscribed_factor,
+                                  polygon_directions, skew)
 
 __all__ = ["ApsisPolygonComp", "EccentricityPolygonComp", "OrbitElementsComp"]
 
@@ -74,19 +76,6 @@ def _sdiv(num, den):
     den = den[:, None]
     ok = den != 0.0
     return np.where(ok, num / np.where(ok, den, 1.0), 0.0)
-
-
-def _skew(x):
-    """Cross-product matrices [x]_x, shape (n, 3, 3), with [x]_x y = x cross y."""
-    z = np.zeros_like(x[:, 0])
-    return np.stack(
-        [
-            np.stack([z, -x[:, 2], x[:, 1]], -1),
-            np.stack([x[:, 2], z, -x[:, 0]], -1),
-            np.stack([-x[:, 1], x[:, 0], z], -1),
-        ],
-        -2,
-    )
 
 
 class OrbitElementsComp(om.ExplicitComponent):
@@ -167,7 +156,7 @@ class OrbitElementsComp(om.ExplicitComponent):
         eye = np.broadcast_to(np.eye(3), (n, 3, 3))
 
         # Jacobians of the vector quantities, (n, 3, 3): d(out_i)/d(in_j)
-        dh = {"r": -_skew(v), "v": _skew(r)}
+        dh = {"r": -skew(v), "v": skew(r)}
         rhat = r / rm[:, None]
         de = {
             "r": ((q["v2"] - mu / rm)[:, None, None] * eye
@@ -244,28 +233,25 @@ class EccentricityPolygonComp(om.ExplicitComponent):
 
     def initialize(self):
         self.options.declare("num_nodes", types=int, default=1, desc="number of nodes")
-        self.options.declare("sides", types=int, default=8, lower=4,
-                             check_valid=_check_even, desc="sides of the inscribed polygon (even)")
+        declare_sides(self.options)
         self.options.declare("mu", types=float, default=MU_EARTH,
                              desc="gravitational parameter (m**3/s**2)")
 
     @staticmethod
-    def bound(e_max: float, sides: int = 8) -> float:
+    def bound(e_max: float, sides: int = POLYGON_SIDES) -> float:
         """The bound on |e_proj[k]| for a polygon inscribed in the disc e ≤ e_max."""
-        return e_max * float(np.cos(np.pi / sides))
+        return e_max * inscribed_factor(sides)
 
     def setup(self):
         nn, k = self.options["num_nodes"], self.options["sides"] // 2
-        phi = np.pi * np.arange(k) / k
-        self._dirs = np.stack([np.cos(phi), np.sin(phi)], axis=1)  # (k, 2)
+        self._dirs = polygon_directions(self.options["sides"])  # (k, 2)
         self.add_input("r", val=np.tile([7.0e6, 0.0, 0.0], (nn, 1)), shape=(nn, 3), units="m",
                        desc="ECI position")
         self.add_input("v", val=np.tile([0.0, 7.5e3, 0.0], (nn, 1)), shape=(nn, 3), units="m/s",
                        desc="ECI inertial velocity")
         self.add_output("e_proj", shape=(nn, k), units=None,
                         desc="projections of (e cos ta, e sin ta) on the polygon's directions")
-        rows = np.repeat(np.arange(nn * k), 3)
-        cols = (3 * np.repeat(np.arange(nn), k)[:, None] + np.arange(3)[None, :]).ravel()
+        rows, cols = blocks_of_3(nn, k)
         for wrt in ("r", "v"):
             self.declare_partials("e_proj", wrt, rows=rows, cols=cols)
 
@@ -310,12 +296,11 @@ class ApsisPolygonComp(om.ExplicitComponent):
 
     def initialize(self):
         self.options.declare("num_nodes", types=int, default=1, desc="number of nodes")
-        self.options.declare("sides", types=int, default=8, lower=4, check_valid=_check_even,
-                             desc="sides of the polygon of the EccentricityPolygonComp it follows")
+        declare_sides(self.options, desc="sides of the polygon of the EccentricityPolygonComp it follows")
 
     def setup(self):
         nn, k = self.options["num_nodes"], self.options["sides"] // 2
-        self._c = float(np.cos(np.pi / self.options["sides"]))
+        self._c = inscribed_factor(self.options["sides"])
         self.add_input("a", val=7.0e6, shape=(nn,), units="m", desc="semi-major axis")
         self.add_input("e_proj", shape=(nn, k), units=None, desc="EccentricityPolygonComp projections")
         self.add_output("r_poly", shape=(nn, 2 * k), units="m",
@@ -333,8 +318,3 @@ class ApsisPolygonComp(om.ExplicitComponent):
         partials["r_poly", "a"] = np.concatenate([1.0 + p, 1.0 - p], axis=1).ravel()
         one = np.ones_like(p)
         partials["r_poly", "e_proj"] = np.concatenate([a * one, -a * one], axis=1).ravel() / self._c
-
-
-def _check_even(name, value):
-    if value % 2:
-        raise ValueError(f"{name} must be even, got {value}")

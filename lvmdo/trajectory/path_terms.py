@@ -16,16 +16,11 @@ from __future__ import annotations
 import numpy as np
 import openmdao.api as om
 
+from lvmdo.ode._geometry import (POLYGON_SIDES, blocks_of_3, declare_sides, inscribed_factor,
+                                  polygon_directions, skew)
+
 #: regularisation of |v_rel| (m/s) at v_rel = 0
 _EPS_V = 1.0e-3
-
-
-def _skew(x):
-    """(n, 3) vectors → (n, 3, 3) matrices [x]ₓ with [x]ₓ y = x × y."""
-    z = np.zeros(len(x))
-    return np.stack([np.stack([z, -x[:, 2], x[:, 1]], 1),
-                     np.stack([x[:, 2], z, -x[:, 0]], 1),
-                     np.stack([-x[:, 1], x[:, 0], z], 1)], 1)
 
 
 def _unit(x):
@@ -59,19 +54,18 @@ class AlphaPolygonComp(om.ExplicitComponent):
 
     def initialize(self):
         self.options.declare("num_nodes", types=int)
-        self.options.declare("sides", types=int, default=8, lower=4, desc="polygon sides (even)")
+        declare_sides(self.options)
         self.options.declare("blend_speed", default=10.0, types=float,
                              desc="V_c (m/s): alpha_proj fades out below it")
 
     @staticmethod
-    def bound(limit: float, sides: int = 8) -> float:
+    def bound(limit: float, sides: int = POLYGON_SIDES) -> float:
         """The bound on |P_k| for a limit on sin α (or on q α)."""
-        return limit * float(np.cos(np.pi / sides))
+        return limit * inscribed_factor(sides)
 
     def setup(self):
         nn, k = self.options["num_nodes"], self.options["sides"] // 2
-        phi = np.pi * np.arange(k) / k
-        self._dirs = np.stack([np.cos(phi), np.sin(phi)], axis=1)  # (k, 2)
+        self._dirs = polygon_directions(self.options["sides"])  # (k, 2)
         self.add_input("u", val=np.tile([1.0, 0.0, 0.0], (nn, 1)), units=None)
         self.add_input("v_rel", shape=(nn, 3), units="m/s")
         self.add_input("r", shape=(nn, 3), units="m")
@@ -79,8 +73,7 @@ class AlphaPolygonComp(om.ExplicitComponent):
         self.add_input("q", shape=(nn,), units="Pa")
         self.add_output("alpha_proj", shape=(nn, k), units=None, desc="w × projections of (a1, a2)")
         self.add_output("q_alpha_proj", shape=(nn, k), units="Pa", desc="q × projections of (a1, a2)")
-        rows = np.repeat(np.arange(nn * k), 3)
-        cols = (3 * np.repeat(np.arange(nn), k)[:, None] + np.arange(3)[None, :]).ravel()
+        rows, cols = blocks_of_3(nn, k)
         for out in ("alpha_proj", "q_alpha_proj"):
             self.declare_partials(out, ["u", "v_rel", "r", "v"], rows=rows, cols=cols)
         self.declare_partials("q_alpha_proj", "q", rows=np.arange(nn * k), cols=np.repeat(np.arange(nn), k))
@@ -113,15 +106,15 @@ class AlphaPolygonComp(om.ExplicitComponent):
         # n_p = n - (n·v̂) v̂:  ∂/∂n = I - v̂v̂ᵀ,  ∂/∂v̂ = -(v̂ nᵀ + s I)
         de2_dn = D2 @ (eye - np.einsum("ni,nj->nij", vh, vh))
         de2_dvh = -D2 @ (np.einsum("ni,nj->nij", vh, n) + s[:, None, None] * eye)
-        de1_dvh = -_skew(e2) + _skew(vh) @ de2_dvh
-        de1_dn = _skew(vh) @ de2_dn
+        de1_dvh = -skew(e2) + skew(vh) @ de2_dvh
+        de1_dn = skew(vh) @ de2_dn
         # a = (u·e1, u·e2) → (nn, 2, 3) Jacobians
         da_dvh = np.stack([np.einsum("ni,nij->nj", u, de1_dvh), np.einsum("ni,nij->nj", u, de2_dvh)], 1)
         da_dn = np.stack([np.einsum("ni,nij->nj", u, de1_dn), np.einsum("ni,nij->nj", u, de2_dn)], 1)
         jac = {"u": np.stack([e1, e2], 1),
                "v_rel": da_dvh @ J_vh,
-               "r": da_dn @ -_skew(inputs["v"]),  # n = r × v: ∂n/∂r = -[v]ₓ, ∂n/∂v = [r]ₓ
-               "v": da_dn @ _skew(inputs["r"])}
+               "r": da_dn @ -skew(inputs["v"]),  # n = r × v: ∂n/∂r = -[v]ₓ, ∂n/∂v = [r]ₓ
+               "v": da_dn @ skew(inputs["r"])}
         a = np.stack([np.sum(u * e1, 1), np.sum(u * e2, 1)], axis=1)
         p = a @ self._dirs.T
         vc2 = self.options["blend_speed"] ** 2

@@ -13,6 +13,7 @@ import dymos as dm
 import numpy as np
 
 from lvmdo.constants import R_EQUATOR
+from lvmdo.ode._geometry import POLYGON_SIDES
 from lvmdo.ode.ascent_ode import AscentODE
 from lvmdo.trajectory.path_terms import AlphaPolygonComp
 
@@ -92,10 +93,14 @@ def unique_path_nodes(transcription) -> np.ndarray:
 def add_unique_path_constraint(phase, name: str, width: int = 1, **bounds):
     """A path constraint on ODE output ``name`` (``width`` values per node) at
     :func:`unique_path_nodes`."""
-    nodes = unique_path_nodes(phase.options["transcription"])
-    idx = (width * nodes[:, None] + np.arange(width)[None, :]).ravel()  # (node, value) row-major
+    idx = node_value_indices(unique_path_nodes(phase.options["transcription"]), width)
     phase.add_timeseries_output(name)
     phase.add_constraint(f"timeseries.{name}", indices=idx, flat_indices=True, **bounds)
+
+
+def node_value_indices(nodes, width: int) -> np.ndarray:
+    """Flat indices of ``width`` values at each of ``nodes`` in a (num_nodes, width) output."""
+    return (width * np.asarray(nodes)[:, None] + np.arange(width)[None, :]).ravel()
 
 
 #: path-constraint scaling (ref) of each constrained ODE output, SI units
@@ -123,6 +128,7 @@ def _ode_kwargs(settings: PhaseSettings, aero: bool, plan=None) -> dict:
         exp_rho0=settings.rho0,
         exp_scale_height=settings.scale_height,
     )
+
 
 
 def _add_states(phase, first: bool, settings: PhaseSettings, m_bounds):
@@ -190,7 +196,8 @@ def _add_path_constraints(phase, spec, coast: bool):
         if output in _POLYGON:  # inscribed polygons, linear in u (lvmdo.trajectory.path_terms)
             name = _POLYGON[output]
             b = AlphaPolygonComp.bound(np.sin(limit) if output == "alpha" else limit)
-            add_unique_path_constraint(phase, name, width=4, lower=-b, upper=b, ref=_PATH_REFS[output])
+            add_unique_path_constraint(phase, name, width=POLYGON_SIDES // 2, lower=-b, upper=b,
+                                       ref=_PATH_REFS[output])
         else:
             add_unique_path_constraint(phase, output, upper=limit, ref=_PATH_REFS[output])
 

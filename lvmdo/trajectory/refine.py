@@ -158,7 +158,7 @@ def _reindex_unique_path_constraints(phase, old_grid):
     """Re-index the phase's unique-node path constraints (``timeseries.*`` with node indices)
     for the phase's new grid; an indexed timeseries constraint that is not a unique-node one
     is an error (its meaning on the new grid is unknown)."""
-    from lvmdo.trajectory.phases import unique_path_nodes
+    from lvmdo.trajectory.phases import node_value_indices, unique_path_nodes
 
     tx = phase.options["transcription"]
     ends_old = old_grid.subset_node_indices["segment_ends"]
@@ -169,19 +169,15 @@ def _reindex_unique_path_constraints(phase, old_grid):
             continue
         idx = np.asarray(meta["indices"].as_array()).ravel()
         width = max(len(idx) // len(old_unique), 1)  # values per node (a polygon's projections)
-        if not np.array_equal(idx, _node_values(old_unique, width)):
+        if not np.array_equal(idx, node_value_indices(old_unique, width)):
             raise RuntimeError(f"{phase.pathname}: constraint {name} has node indices that are not the "
                                "unique nodes of its grid; cannot re-index it for grid refinement")
         del phase._static_responses[name]
         phase._responses.pop(name, None)  # the previous setup's copy; rebuilt from the static ones
         kw = {k: meta[k] for k in ("lower", "upper", "equals", "ref", "ref0", "adder", "scaler",
                                    "linear", "units") if meta.get(k) is not None}
-        phase.add_constraint(name, indices=_node_values(new_unique, width), flat_indices=True, **kw)
+        phase.add_constraint(name, indices=node_value_indices(new_unique, width), flat_indices=True, **kw)
 
-
-def _node_values(nodes, width: int):
-    """Flat indices of ``width`` values at each of ``nodes`` in a (num_nodes, width) output."""
-    return (width * np.asarray(nodes)[:, None] + np.arange(width)[None, :]).ravel()
 
 
 def _reset_src_indices(model):
