@@ -49,6 +49,8 @@ class AscentODE(om.Group):
         self.options.declare('omega_earth', default=OMEGA_EARTH, types=float, desc='rad/s')
         self.options.declare('exp_rho0', default=RHO0_SEA_LEVEL, types=float, desc='kg/m**3')
         self.options.declare('exp_scale_height', default=EXP_SCALE_HEIGHT, types=float, desc='m')
+        self.options.declare('alpha_limits', default=True, types=bool,
+                             desc='compute the α / qα polygon terms (only phases that constrain them)')
 
     def setup(self):
         nn = self.options['num_nodes']
@@ -95,8 +97,9 @@ class AscentODE(om.Group):
         if cd_table is None:
             self.add_subsystem('flight_conditions', FlightConditionsComp(num_nodes=nn), promotes=['*'])
         self.add_subsystem('angle_of_attack', AngleOfAttackComp(num_nodes=nn), promotes=['*'])
-        from lvmdo.trajectory.path_terms import AlphaPolygonComp  # α limits (Eqs 4.81-4.83)
-        self.add_subsystem('alpha_polygon', AlphaPolygonComp(num_nodes=nn), promotes=['*'])
+        if self.options['alpha_limits']:
+            from lvmdo.trajectory.path_terms import AlphaPolygonComp  # α limits (Eqs 4.81-4.83)
+            self.add_subsystem('alpha_polygon', AlphaPolygonComp(num_nodes=nn), promotes=['*'])
         self.add_subsystem('control_norm', ControlNormComp(num_nodes=nn), promotes=['*'])
 
         self.set_input_defaults('r', val=np.tile([R_EQUATOR, 0.0, 0.0], (nn, 1)), units='m')

@@ -127,8 +127,14 @@ def _ode_kwargs(settings: PhaseSettings, aero: bool, plan=None) -> dict:
         earth_radius=settings.earth_radius,
         exp_rho0=settings.rho0,
         exp_scale_height=settings.scale_height,
+        alpha_limits=_has_alpha_limits(settings.constraints, coast=plan is not None and plan.is_coast),
     )
 
+
+def _has_alpha_limits(spec, coast: bool) -> bool:
+    """Whether the phase constrains α or q α (its ODE then computes the polygon terms)."""
+    return (not coast and spec is not None
+            and any(getattr(spec, f) is not None for f, out in _PATH_FIELDS.items() if out in _POLYGON))
 
 
 def _add_states(phase, first: bool, settings: PhaseSettings, m_bounds):
