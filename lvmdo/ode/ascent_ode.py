@@ -5,8 +5,10 @@ control u (thrust direction, |u| = 1 by the path constraint on u_norm, Eq. 4.36)
 
 Options for the real missions (Sec. 4.3): ``thrust_table`` (a solid motor's T_vac(t) read at
 ``t_phase`` + ``ignition_time``, scaled by ``thrust_units``; replaces the ``thrust_vac``
-input), ``cd_table`` (C_D(Mach), Mach from the speed of sound, replaces the ``cd`` input) and
-``atmosphere='nrlmsis'`` with ``atmosphere_table`` (a precomputed NRLMSISE-00 corridor table).
+input), ``thrust_knots`` (n: a designed solid stage's piecewise-linear T_vac from the static
+input ``thrust_knots`` (n+1,) at τ = ``t_phase`` / ``t_duration``, Sec. 5.2.1), ``cd_table``
+(C_D(Mach), Mach from the speed of sound, replaces the ``cd`` input) and ``atmosphere='nrlmsis'``
+with ``atmosphere_table`` (a precomputed NRLMSISE-00 corridor table).
 """
 import numpy as np
 import openmdao.api as om
@@ -38,6 +40,9 @@ class AscentODE(om.Group):
         self.options.declare('thrust_table', default=None, allow_none=True,
                              desc='ThrustTable of one unit: T_vac(t_phase) replaces the thrust_vac input')
         self.options.declare('thrust_units', default=1, types=int, desc='units burning the thrust table')
+        self.options.declare('thrust_knots', default=None, types=int, allow_none=True,
+                             desc='n: piecewise-linear T_vac from inputs thrust_knots (n+1,) at '
+                                  't_phase / t_duration (replaces the thrust_vac input)')
         self.options.declare('cd_table', default=None, allow_none=True,
                              desc='CdTable: C_D(Mach) replaces the cd input')
         self.options.declare('gravity', default='spherical', values=('spherical', 'j2'))
@@ -76,6 +81,13 @@ class AscentODE(om.Group):
         if aero:
             self.add_subsystem('drag', DragComp(num_nodes=nn), promotes=['*'])
         table = self.options['thrust_table']
+        knots = self.options['thrust_knots']
+        if knots is not None:
+            if table is not None:
+                raise ValueError('AscentODE: thrust_table and thrust_knots are exclusive')
+            from lvmdo.propulsion.thrust_shape import PiecewiseLinearThrustComp
+            self.add_subsystem('thrust_shape', PiecewiseLinearThrustComp(num_nodes=nn, segments=knots),
+                               promotes=['*'])
         if table is not None:
             from lvmdo.propulsion.thrust_table import ThrustTableComp
             units = self.options['thrust_units']

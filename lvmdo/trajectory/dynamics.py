@@ -132,6 +132,8 @@ class PhaseForces:
     #: C_D(Mach) table (replaces cd) and speed of sound a(h)
     cd_table: object = None
     sos: object = None
+    #: piecewise-linear T_vac(t_phase) of a designed solid stage (total), replaces thrust_vac
+    thrust_shape: object = None
 
 
 def gravity(r: np.ndarray) -> np.ndarray:
@@ -146,9 +148,13 @@ def relative_velocity(r, v):
 
 
 def vacuum_thrust(forces: PhaseForces, t_phase: float) -> tuple[float, float]:
-    """(T_vac, ṁ) of a phase ``t_phase`` s after its start: its thrust table or constants (Eq 4.9)."""
+    """(T_vac, ṁ) of a phase ``t_phase`` s after its start: its thrust table, its piecewise-linear
+    thrust (Sec 5.2.1) or constants (Eq 4.9)."""
     if forces.table is not None:
         thrust = forces.table_units * float(forces.table(t_phase))
+        return thrust, thrust / (forces.isp * G0)
+    if forces.thrust_shape is not None:
+        thrust = float(forces.thrust_shape(t_phase))
         return thrust, thrust / (forces.isp * G0)
     return forces.thrust_vac, forces.mdot
 
@@ -180,6 +186,7 @@ def phase_forces(study, plan) -> list[PhaseForces]:
     for p, spec in zip(plan.phases, study.phases):
         cd, s_ref, table = phase_aero(study, spec)
         out.append(PhaseForces(p.thrust_vac, p.mdot, p.exit_area, cd, s_ref, spec.aero, pressure_corrected=corrected,
-                               table=p.table, table_units=p.table_units, isp=p.isp, cd_table=table, sos=sos))
+                               table=p.table, table_units=p.table_units, isp=p.isp, cd_table=table, sos=sos,
+                               thrust_shape=getattr(p, "thrust_shape", None)))
     return out
 

@@ -47,18 +47,25 @@ class PhaseSettings:
 
 
 def segment_ends(plan, segments: int):
-    """Normalised segment ends of a fixed-duration thrust-table phase, with a segment boundary
-    at every table knot inside the phase, then the longest segments halved until ``segments``.
+    """Normalised segment ends of a thrust-table phase of fixed duration, or of a
+    piecewise-linear thrust phase, with a segment boundary at every knot inside the phase, then
+    the longest segments halved until ``segments``.
 
     The table is a cubic between knots (PCHIP), so each segment's Radau quadrature of T_vac and
     ṁ is exact; with uniform segments the 0.5 s ignition rise alone cost ~1 % of the P80 impulse
     (the first node's zero thrust weighs a whole segment) and left ~1.1 t of unburnt propellant
-    on board at AVUM ignition in the Vega LETO study.
+    on board at AVUM ignition in the Vega LETO study. The piecewise-linear thrust (thesis
+    Sec 5.2.1) has its knots at fixed fractions k/n of the phase, whatever its duration.
     """
-    if plan.table is None or plan.duration is None:
+    shape = getattr(plan, "thrust_shape", None)
+    if shape is not None:
+        T = 1.0
+        ends = list(np.arange(shape.segments + 1) / shape.segments)
+    elif plan.table is None or plan.duration is None:
         return None
-    T = plan.duration
-    ends = [0.0] + [float(t) for t in plan.table.t if 1e-6 < t < T - 1e-6] + [T]
+    else:
+        T = plan.duration
+        ends = [0.0] + [float(t) for t in plan.table.t if 1e-6 < t < T - 1e-6] + [T]
     while len(ends) - 1 < segments:
         k = int(np.argmax(np.diff(ends)))
         ends.insert(k + 1, 0.5 * (ends[k] + ends[k + 1]))
@@ -114,6 +121,8 @@ def _ode_kwargs(settings: PhaseSettings, aero: bool, plan=None) -> dict:
     extra = {}
     if plan is not None and plan.table is not None:
         extra.update(thrust_table=plan.table, thrust_units=plan.table_units)
+    if plan is not None and getattr(plan, "thrust_shape", None) is not None:
+        extra["thrust_knots"] = plan.thrust_shape.segments
     if settings.cd_table is not None:
         extra["cd_table"] = settings.cd_table
     if settings.atmosphere_table is not None:
@@ -150,7 +159,11 @@ def _add_states(phase, first: bool, settings: PhaseSettings, m_bounds):
 
 
 def _add_vehicle_parameters(phase, plan, settings: PhaseSettings, aero: bool):
-    if plan.table is None:
+    shape = getattr(plan, "thrust_shape", None)
+    if shape is not None:  # designed solid stage: T_vac knots (Sec 5.2.1), a design input of the phase
+        phase.add_parameter("thrust_knots", val=shape.knots, shape=(shape.segments + 1,), units="N",
+                            opt=False, static_target=True)
+    elif plan.table is None:
         phase.add_parameter("thrust_vac", val=plan.thrust_vac, units="N", opt=False, static_target=False)
     phase.add_parameter("isp", val=plan.isp, units="s", opt=False, static_target=False)
     phase.add_parameter("exit_area", val=plan.exit_area, units="m**2", opt=False, static_target=False)
@@ -164,6 +177,8 @@ def _set_time(phase, plan, first: bool):
     refs = {} if first else {"initial_ref": 100.0}
     if plan.table is not None:  # thrust table read at the time since ignition (= phase start)
         refs["time_phase_targets"] = ["t_phase"]
+    if getattr(plan, "thrust_shape", None) is not None:  # knots at t_phase / t_duration = k/n
+        refs.update(time_phase_targets=["t_phase"], t_duration_targets=["t_duration"])
     if plan.duration is not None:
         phase.set_time_options(fix_initial=first, fix_duration=True, units="s", **refs)
     else:

@@ -63,10 +63,14 @@ class PhasePlan:
     burned_max: float = 0.0
     #: s from ignition to lift-off (first phase on a thrust table), already removed from ``table``
     liftoff_delay: float = 0.0
+    #: piecewise-linear vacuum thrust of a designed solid stage (total over the burning units),
+    #: a :class:`lvmdo.propulsion.thrust_shape.PiecewiseLinearThrust` over the phase (duration =
+    #: its burn time), or None; exclusive with ``table``
+    thrust_shape: object = None
 
     @property
     def is_coast(self) -> bool:
-        return self.thrust_vac == 0.0 and self.table is None
+        return self.thrust_vac == 0.0 and self.table is None and self.thrust_shape is None
 
     @property
     def max_duration(self) -> float:
