@@ -64,38 +64,57 @@ def _nlp_size(driver) -> tuple[int, int]:
 
 
 def solve(study, run_dir, progress=None) -> Result:
+    from lvmdo.trajectory.builder import build_trajectory_problem
+    from lvmdo.trajectory.strategy import run_strategy
+
+    run = solve_nlp(study, run_dir, lambda driver: build_trajectory_problem(study, driver=driver),
+                    run_strategy, progress)
+    return summarize(study, run)
+
+
+def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True) -> dict:
+    """Driver → ``build(driver)`` (a TrajectoryProblem) → cached coloring → guess → ``strategy(study, tp)``
+    inside the run directory; returns what :func:`summarize` needs."""
     from openmdao.api import SqliteRecorder
 
     from lvmdo.drivers import coloring_cache
-    from lvmdo.orbits.elements import rv_to_elements
-    from lvmdo.post.resimulate import resimulate
-    from lvmdo.post.solution import extract_solution
-    from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.guess import apply_guess
-    from lvmdo.trajectory.heat_load import heat_load_summary
-    from lvmdo.trajectory.impacts import budget_summary, stage_impacts
-    from lvmdo.trajectory.strategy import run_strategy
 
     timing = {}
     with openmdao_workdir(run_dir):
         t0 = time.perf_counter()
         driver = make_study_driver(study.driver, progress)
         driver.add_recorder(SqliteRecorder(str(Path(run_dir) / "cases.db")))
-        tp = build_trajectory_problem(study, driver=driver)
+        tp = build(driver)
         prob = tp.prob
         key, coloring_hit = coloring_cache.use_cached(prob)
         timing["setup"] = time.perf_counter() - t0
         t1 = time.perf_counter()
-        apply_guess(study, tp)
+        if guess:
+            apply_guess(study, tp)
         timing["guess"] = time.perf_counter() - t1
         t2 = time.perf_counter()
-        out = run_strategy(study, tp)
+        out = strategy(study, tp)
         timing["solve"] = time.perf_counter() - t2
         failed = out if isinstance(out, bool) else not out.success
         status, info = _status(driver, failed)
         if not coloring_hit and "refinement" not in tp.settings:  # refine stores each grid's own
             coloring_cache.store(prob, key, Path(run_dir))
         prob.cleanup()
+    return {"tp": tp, "driver": driver, "status": status, "info": info, "timing": timing,
+            "coloring_hit": coloring_hit}
+
+
+def summarize(study, run: dict) -> Result:
+    """Post-process a solved trajectory: solution, re-simulation, orbit, budget, impacts, summary."""
+    from lvmdo.orbits.elements import rv_to_elements
+    from lvmdo.post.resimulate import resimulate
+    from lvmdo.post.solution import extract_solution
+    from lvmdo.trajectory.heat_load import heat_load_summary
+    from lvmdo.trajectory.impacts import budget_summary, stage_impacts
+
+    tp, driver, status, info, timing = run["tp"], run["driver"], run["status"], run["info"], run["timing"]
+    coloring_hit = run["coloring_hit"]
     solution = extract_solution(tp)
     solution.payload_mass = tp.payload_mass()  # the design variable with objective max_payload
     t3 = time.perf_counter()

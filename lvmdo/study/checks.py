@@ -21,6 +21,15 @@ def check_study(study) -> None:
             if getattr(study, name) is None:
                 raise StudyError(name, "missing section for a trajectory study", f"[{name}] table")
         check_trajectory(study)
+    elif kind == "design":
+        for name in ("vehicle", "launch", "phases", "target", "design"):
+            if getattr(study, name) is None:
+                raise StudyError(name, "missing section for a design study", f"[{name}] table")
+        from lvmdo.design.vehicle import check_design, designed_stages, reference_design, trajectory_study
+
+        stages = designed_stages(study)
+        check_trajectory(trajectory_study(study, stages, reference_design(study, stages)), final_orbit=True)
+        check_design(study)
 
 
 # --------------------------------------------------------------------------- staging
@@ -64,7 +73,9 @@ def check_staging(spec) -> None:
 
 
 # --------------------------------------------------------------------------- trajectory
-def check_trajectory(study) -> None:
+def check_trajectory(study, final_orbit: bool = False) -> None:
+    """``final_orbit``: the last phase may end on an ``orbit`` (a design study flown to its transfer
+    orbit, Sec 5.1.3 item 7)."""
     vehicle, phases = study.vehicle, study.phases
     stages = {}
     for k, s in enumerate(vehicle.stages):
@@ -131,7 +142,7 @@ def check_trajectory(study) -> None:
                 raise StudyError(f"{where}.duration",
                                  f"stage '{name}' would burn {used_prop[name]:.1f} kg of its {loaded:.1f} kg propellant by the end of this phase",
                                  "durations that fit the loaded propellant")
-    _check_mission_structure(study, stages)
+    _check_mission_structure(study, stages, final_orbit)
     if study.solve.strategy == "transfer_first" and not any(ph.orbit is not None for ph in phases[:-1]):
         raise StudyError("solve.strategy", "transfer_first needs a phase that ends on a transfer orbit",
                          "an intermediate [[phases]] with orbit = {...}, or strategy direct / relax_then_constrain")
@@ -141,7 +152,7 @@ def check_trajectory(study) -> None:
     _check_energy(study)
 
 
-def _check_mission_structure(study, stages) -> None:
+def _check_mission_structure(study, stages, final_orbit: bool = False) -> None:
     """Thrust tables, fairing, budget, intermediate orbits, NRLMSIS inputs, C_D files."""
     from lvmdo.vehicle.motors import stage_table
 
@@ -157,7 +168,7 @@ def _check_mission_structure(study, stages) -> None:
                 raise StudyError(f"phases[{k}].burn.{n}", f"stage '{n}' (thrust table) already burns in phase "
                                  f"'{phases[table_phases[n]].name}'", "one phase per table stage")
             table_phases[n] = k
-        if ph.orbit is not None and k == len(phases) - 1:
+        if ph.orbit is not None and k == len(phases) - 1 and not final_orbit:
             raise StudyError(f"phases[{k}].orbit", "the last phase's orbit is the [target]",
                              "orbit constraints on an intermediate phase")
         if ph.orbit is not None and ph.orbit.apogee_at_target and ph.orbit.apogee_altitude is not None:

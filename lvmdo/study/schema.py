@@ -10,9 +10,10 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
+from lvmdo.study.design_spec import DesignSpec
 from lvmdo.study.fields import Quantity, QuantityList, StrictModel
 
-StudyKind = Literal["staging", "trajectory"]
+StudyKind = Literal["staging", "trajectory", "design"]
 
 
 class StudyMeta(StrictModel):
@@ -225,11 +226,13 @@ class GuessSpec(StrictModel):
 class SolveSpec(StrictModel):
     """How the NLP is solved: a strategy (lvmdo.trajectory.strategy) and optional mesh refinement."""
 
-    strategy: Literal["direct", "relax_then_constrain", "transfer_first"] = Field(
+    strategy: Literal["direct", "relax_then_constrain", "transfer_first", "constant_first"] = Field(
         "direct", description="direct: one solve; relax_then_constrain: first without the per-phase "
         "path constraints, then with them from that solution; transfer_first: the thesis's two-step "
         "strategy (Sec 4.3.5), first up to the phase with an orbit (transfer orbit), then the whole "
-        "mission from that solution (lvmdo.trajectory.strategy)")
+        "mission from that solution (lvmdo.trajectory.strategy); constant_first (design studies): the thesis's "
+        "initialization (Fig 5.12, Sec 5.2.2.2), constant thrust and fixed burn times without path "
+        "constraints, re-staging with the ΔV each stage achieved, then the full design problem")
     refine_iterations: int = Field(0, ge=0, le=10, description="Dymos grid-refinement passes after the solve")
     refine_tolerance: Quantity(None, gt=0) = 1.0e-3
 
@@ -255,4 +258,5 @@ class Study(StrictModel):
     driver: DriverSpec = Field(default_factory=DriverSpec)
     guess: GuessSpec = Field(default_factory=GuessSpec)
     solve: SolveSpec = Field(default_factory=SolveSpec)
+    design: DesignSpec | None = None
     reference: dict[str, ReferenceSpec] = Field(default_factory=dict, description="summary key -> published value")

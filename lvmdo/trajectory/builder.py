@@ -13,7 +13,7 @@ objective: max final mass (Eq 4.73)
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import dymos as dm
 import numpy as np
@@ -302,24 +302,40 @@ def _add_budget(model, study, plan: FlightPlan, names: list[str]):
     model.add_constraint("budget.margin", lower=0.0, ref=10.0)
 
 
-def build_trajectory_problem(study, driver=None) -> TrajectoryProblem:
+def build_trajectory_problem(study, driver=None, extension=None) -> TrajectoryProblem:
     """Build (and set up) the problem; values are set by :mod:`lvmdo.trajectory.guess`.
 
-    A last phase with an ``orbit`` (only in the first step of the ``transfer_first`` strategy,
-    :mod:`lvmdo.trajectory.strategy`; study files put the orbit on an intermediate phase) ends
-    the flight on that orbit, in the target's plane (inc, Ω).
+    A last phase with an ``orbit`` (the first step of the ``transfer_first`` strategy,
+    :mod:`lvmdo.trajectory.strategy`, or a design flown to its transfer orbit) ends the flight on
+    that orbit, in the target's plane (inc, Ω).
+
+    ``extension`` (vehicle design, :class:`lvmdo.design.coupling.DesignCoupling`) turns the
+    flight plan's constants into OpenMDAO connections: it may free the first phase's initial mass
+    (``first_mass_free``), replace phase plans (``adjust_plan(plan)``: a designed stage's thrust
+    knots), widen the mass-state bounds (``mass_bounds(plan)``), re-time phases
+    (``configure_phase(k, phase)``), take over the mass drop at some separations
+    (``designed_drop(k)``), and add its own subsystems before (``add_pre(model)``) and after
+    (``add_post(model, names, plan)``) the trajectory, including the objective.
     """
     plan = flight_plan(study.vehicle, study.phases)
+    if extension is not None:
+        plan = extension.adjust_plan(plan)
     launch = study.launch
     r0, v0 = launch_state(launch.latitude, launch.longitude, launch.altitude, site_def=launch.site_definition)
     traj = dm.Trajectory()
     names = []
     mass_bounds = _mass_state_bounds(study, plan)
+    if extension is not None:
+        mass_bounds = extension.mass_bounds(plan) or mass_bounds
     fairing_at = next((k for k, ph in enumerate(study.phases) if ph.jettison_fairing), None)
     q_fair = study.vehicle.fairing_heat_flux_max
     for k, (spec, ph_plan) in enumerate(zip(study.phases, plan.phases)):
         settings = phase_settings(study, spec, plan)
+        if extension is not None and extension.first_mass_free:
+            settings = replace(settings, mass_input_initial=True)
         phase = make_phase(ph_plan, settings, first=(k == 0), aero=spec.aero, m_bounds=mass_bounds[k])
+        if extension is not None:
+            extension.configure_phase(k, phase)
         if q_fair is not None and fairing_at is not None:
             # Eq 4.80: heat flux ≤ limit at the jettison and through the phase after it, as a path
             # constraint of that phase (its first node is the jettison state; a boundary constraint
@@ -338,9 +354,13 @@ def build_trajectory_problem(study, driver=None) -> TrajectoryProblem:
     if len(names) > 1:
         traj.link_phases(names, vars=["time", "r", "v"])
         for k in range(len(names) - 1):
+            if extension is not None and extension.designed_drop(k):
+                continue  # m_f − m_0 = the designed dry mass: the extension's constraint
             traj.add_linkage_constraint(names[k], names[k + 1], "m", "m", loc_a="final", loc_b="initial",
                                         equals=plan.phases[k].drop_mass, units="kg", ref=mass_ref(plan))
     model = om.Group()
+    if extension is not None:
+        extension.add_pre(model)
     model.add_subsystem("traj", traj)
     last = names[-1]
     _add_orbit(model, last, "orbit")
@@ -357,7 +377,9 @@ def build_trajectory_problem(study, driver=None) -> TrajectoryProblem:
             _add_orbit(model, spec.name, f"orbit_{spec.name}")
             _add_constraints(model, f"orbit_{spec.name}", phase_orbit_constraints(spec.orbit, study.target))
     last_phase = traj.phases._get_subsystem(last)
-    if payload_is_free(study):
+    if extension is not None:
+        extension.add_post(model, names, plan)
+    elif payload_is_free(study):
         _add_payload(model, study, plan, names[0])
         model.add_objective("payload.m_payload", ref=-payload_objective_ref(study))
     else:

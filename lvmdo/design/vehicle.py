@@ -1,0 +1,263 @@
+"""The designed vehicle of a ``kind = "design"`` study: which stages are designed, their
+technology (Isp, ε), bounds, the reference vehicle from optimal staging, and the trajectory study
+of a given design (thesis Ch. 5).
+
+The trajectory machinery (flight plan, guess, builder, post-processing, report) works on ordinary
+trajectory studies; :func:`trajectory_study` turns a design study plus one set of design values
+(propellant mass, thrust, burn time per designed stage) into such a study: each designed stage
+becomes a constant-thrust stage (T = Isp g0 m_p / t_b, Eqs 5.1–5.2) without its motor's thrust
+table, and the phase that burns it lasts its burn time.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from lvmdo.constants import G0, P0_SEA_LEVEL
+from lvmdo.errors import StudyError
+
+
+@dataclass(frozen=True)
+class DesignedStage:
+    """A designed stage resolved against the vehicle and the phases (SI units)."""
+
+    name: str
+    index: int  # position in vehicle.stages
+    spec_index: int  # position in design.stages
+    phase: int  # the phase that burns it (alone, its whole propellant)
+    drop_phase: int  # the phase at whose end its dry mass drops (len(phases) if never)
+    isp: float
+    eps: float  # structural ratio used by staging and, without an MER, by the sizing
+    thrust_model: str
+    segments: int  # linear pieces (shaped) — 0 for constant thrust
+    t_b: float  # initial / fixed burn time
+    t_b_bounds: tuple[float, float] | None  # None: fixed burn time
+    thrust_bounds: tuple[float, float]
+    thrust_max: float | None
+    thrust_ratio_max: float | None
+    slope_bounds: tuple[float, float]
+    model: object = None  # lvmdo.design.sizing.StructuralMassModel: ε (Eq 3.12) or an MER
+    exit_area: float = 0.0
+
+    @property
+    def free_burn_time(self) -> bool:
+        return self.t_b_bounds is not None
+
+    def structural_mass(self, m_p: float) -> float:
+        return float(self.model.mass(m_p)[0])
+
+
+@dataclass
+class DesignValues:
+    """One design: per designed stage the propellant, the burn time and the thrust knots (N).
+
+    A constant-thrust stage has one knot; a shaped one ``segments + 1`` evenly spaced over t_b."""
+
+    m_p: dict[str, float]
+    t_b: dict[str, float]
+    knots: dict[str, list[float]] = field(default_factory=dict)
+
+    def average_thrust(self, name: str) -> float:
+        k = self.knots[name]
+        if len(k) == 1:
+            return float(k[0])
+        n = len(k) - 1  # trapezoid over evenly spaced knots
+        return float((0.5 * k[0] + sum(k[1:-1]) + 0.5 * k[-1]) / n)
+
+
+DEFAULT_BURN_TIME = 90.0  # s, Sec 5.1.3 item 9: "an average value of similar SRMs (Figure D.1)"
+
+
+def designed_stages(study) -> list[DesignedStage]:
+    """Resolve ``[design] stages`` against ``vehicle.stages`` and ``phases``; raises StudyError."""
+    spec = study.design
+    vstages = {s.name: (k, s) for k, s in enumerate(study.vehicle.stages)}
+    out = []
+    seen = set()
+    for j, ds in enumerate(spec.stages):
+        where = f"design.stages[{j}]"
+        if ds.name not in vstages:
+            raise StudyError(f"{where}.name", f"'{ds.name}' is not a stage of the vehicle", ", ".join(vstages))
+        if ds.name in seen:
+            raise StudyError(f"{where}.name", f"stage '{ds.name}' designed twice", "each stage once")
+        seen.add(ds.name)
+        k, st = vstages[ds.name]
+        if st.count != 1:
+            raise StudyError(f"{where}.name", f"stage '{ds.name}' has {st.count} units", "a single-unit stage")
+        burns = [i for i, ph in enumerate(study.phases) if ds.name in ph.burn]
+        if not burns:
+            raise StudyError(f"{where}.name", f"no phase burns stage '{ds.name}'",
+                             "a stage that one [[phases]] entry burns")
+        if len(burns) > 1 or len(study.phases[burns[0]].burn) > 1:
+            raise StudyError(f"{where}.name", f"stage '{ds.name}' must burn alone in exactly one phase "
+                             f"(burns in {[study.phases[i].name for i in burns]})",
+                             "one phase per designed stage, burning only it")
+        drop = next((i for i, ph in enumerate(study.phases) if ds.name in ph.jettison), len(study.phases))
+        if ds.burn_time is not None and ds.burn_time_bounds is not None:
+            raise StudyError(f"{where}.burn_time", "give burn_time (fixed) or burn_time_bounds (free), not both",
+                             "one of burn_time, burn_time_bounds")
+        bounds = None
+        if ds.burn_time_bounds is not None:
+            bounds = _pair(ds.burn_time_bounds, f"{where}.burn_time_bounds", "s")
+        t_b = ds.burn_time if ds.burn_time is not None else (
+            min(max(DEFAULT_BURN_TIME, bounds[0]), bounds[1]) if bounds else DEFAULT_BURN_TIME)
+        eps = ds.structural_ratio
+        if eps is None:
+            eps = st.structural_mass / (st.structural_mass + st.propellant_mass)
+        isp = ds.isp if ds.isp is not None else st.isp
+        shaped = ds.thrust_model == "shaped"
+        if shaped and ds.thrust_max is None:
+            raise StudyError(f"{where}.thrust_max", "a shaped thrust needs T_max (Eqs 5.5, 5.8)", "> 0 N")
+        if ds.thrust_bounds is not None:
+            tb = _pair(ds.thrust_bounds, f"{where}.thrust_bounds", "N")
+        elif shaped:
+            tr = ds.thrust_ratio_max or 2.0
+            tb = (ds.thrust_max / (2.0 * tr), ds.thrust_max)
+        else:
+            raise StudyError(f"{where}.thrust_bounds", "a constant thrust needs bounds set by the designer "
+                             "(Sec 5.2.1)", "[low, high] vacuum thrust")
+        if ds.thrust_max is not None and tb[1] > ds.thrust_max * (1 + 1e-12):
+            raise StudyError(f"{where}.thrust_bounds", f"upper bound {tb[1]:g} N exceeds thrust_max",
+                             f"<= {ds.thrust_max:g} N")
+        slopes = _pair(ds.slope_bounds, f"{where}.slope_bounds", "1/s", strict=False)
+        if not slopes[0] <= 0.0 <= slopes[1]:
+            raise StudyError(f"{where}.slope_bounds", "must contain 0 (a constant thrust is always allowed)",
+                             "[low <= 0, high >= 0] per second")
+        from lvmdo.design.sizing import PowerLawMER, StructuralRatio
+
+        mer = ds.structural_mer
+        model = StructuralRatio(eps) if mer is None else PowerLawMER(mer.a, mer.b, mer.c, source="study file")
+        out.append(DesignedStage(ds.name, k, j, burns[0], drop, isp, eps, ds.thrust_model,
+                                 ds.segments if shaped else 0, t_b, bounds, tb, ds.thrust_max,
+                                 ds.thrust_ratio_max, slopes, model, st.exit_area))
+    out.sort(key=lambda d: d.phase)
+    _check_equal_groups(spec.equal_burn_times, {d.name: d for d in out})
+    return out
+
+
+def _pair(values, where: str, unit: str, strict: bool = True) -> tuple[float, float]:
+    if len(values) != 2 or not (values[0] < values[1] if strict else values[0] <= values[1]):
+        raise StudyError(where, f"must be [low, high] with low < high, got {list(values)}", f"two increasing values ({unit})")
+    return float(values[0]), float(values[1])
+
+
+def _check_equal_groups(groups, by_name):
+    for g, names in enumerate(groups):
+        where = f"design.equal_burn_times[{g}]"
+        if len(names) < 2:
+            raise StudyError(where, "a group needs at least two stages", "two or more designed stage names")
+        for n in names:
+            if n not in by_name:
+                raise StudyError(where, f"'{n}' is not a designed stage", ", ".join(by_name))
+            if not by_name[n].free_burn_time:
+                raise StudyError(where, f"stage '{n}' has a fixed burn time", "stages with burn_time_bounds")
+
+
+def fixed_items(study, stages: list[DesignedStage]) -> dict[str, float]:
+    """The fixed masses of the GLOM (kg): each undesigned stage (loaded, e.g. AVUM 1265 kg), the
+    fairing and the payload — the bookkeeping of Table 5.12 with the fairing split out of m2."""
+    designed = {d.name for d in stages}
+    items = {s.name: s.count * (s.propellant_mass + s.structural_mass) for s in study.vehicle.stages
+             if s.name not in designed}
+    items["fairing"] = study.vehicle.fairing_mass
+    items["payload"] = study.design.payload_mass
+    return items
+
+
+def fixed_upper_mass(study, stages: list[DesignedStage]) -> float:
+    """Everything but the designed stages at lift-off: undesigned stages (loaded), fairing, payload (kg)."""
+    return sum(fixed_items(study, stages).values())
+
+
+def base_delta_v(study, stages: list[DesignedStage]) -> float:
+    """Ideal ΔV of the base vehicle's designed stages with the desired payload (rocket equation,
+    Table 5.9's 'Δv' of Vega: 8865.4 m/s), the default reference ΔV of the staging."""
+    from lvmdo.staging.parallel import evaluate_serial
+
+    vs = {s.name: s for s in study.vehicle.stages}
+    ev = evaluate_serial([d.isp for d in stages], [vs[d.name].structural_mass for d in stages],
+                         [vs[d.name].propellant_mass for d in stages], fixed_upper_mass(study, stages))
+    return float(ev.delta_v)
+
+
+def reference_design(study, stages: list[DesignedStage], delta_v: float | None = None) -> DesignValues:
+    """The reference vehicle (Fig 5.12): minimum-GLOM staging of the designed stages for the
+    reference ΔV (Eq 3.39), with constant thrust T = Isp g0 m_p / t_b at the initial burn times
+    (Eqs 5.1–5.2), clipped to the thrust bounds."""
+    from lvmdo.staging import optimal_staging
+
+    dv = delta_v if delta_v is not None else (study.design.reference_delta_v or base_delta_v(study, stages))
+    res = optimal_staging([d.isp for d in stages], [d.eps for d in stages], fixed_upper_mass(study, stages), dv)
+    m_p, t_b, knots = {}, {}, {}
+    for d, mp in zip(stages, res.propellant_mass):
+        t_b[d.name] = d.t_b
+        thrust = min(max(d.isp * G0 * mp / d.t_b, d.thrust_bounds[0]), d.thrust_bounds[1])
+        knots[d.name] = [thrust] * (d.segments + 1 if d.segments else 1)
+        m_p[d.name] = thrust * d.t_b / (d.isp * G0)  # consistent with the clipped thrust
+    return DesignValues(m_p, t_b, knots)
+
+
+def achieved_delta_v(study, stages: list[DesignedStage], values: DesignValues) -> float:
+    """Σ ideal ΔV of the designed stages of a design (rocket equation), for the re-staging of the
+    thesis's initialization (Sec 5.2.2.2: 'staging optimization again considering the amount of
+    velocity change attained by the vehicle')."""
+    from lvmdo.staging.parallel import evaluate_serial
+
+    ev = evaluate_serial([d.isp for d in stages], [d.structural_mass(values.m_p[d.name]) for d in stages],
+                         [values.m_p[d.name] for d in stages], fixed_upper_mass(study, stages))
+    return float(ev.delta_v)
+
+
+def glom(study, stages: list[DesignedStage], values: DesignValues) -> float:
+    return fixed_upper_mass(study, stages) + sum(values.m_p[d.name] + d.structural_mass(values.m_p[d.name])
+                                                 for d in stages)
+
+
+def trajectory_study(study, stages: list[DesignedStage], values: DesignValues, *, name_suffix: str = ""):
+    """The trajectory study of one design: designed stages as constant-thrust stages of their
+    design's propellant, average thrust and burn time, the phase burning each lasting t_b; the
+    payload is the desired one (objective kind kept from the study)."""
+    from lvmdo.study.schema import StageSpec
+
+    by_name = {d.name: d for d in stages}
+    new_stages = []
+    for s in study.vehicle.stages:
+        d = by_name.get(s.name)
+        if d is None:
+            new_stages.append(s)
+            continue
+        mp = values.m_p[d.name]
+        new_stages.append(StageSpec(name=s.name, count=1, propellant_mass=mp, structural_mass=d.structural_mass(mp),
+                                    isp=d.isp, thrust=values.average_thrust(d.name), exit_area=d.exit_area,
+                                    descent_cd_table=s.descent_cd_table))
+    phases = list(study.phases)
+    for d in stages:
+        phases[d.phase] = phases[d.phase].model_copy(update={"duration": values.t_b[d.name], "duration_bounds": None})
+    vehicle = study.vehicle.model_copy(update={"stages": new_stages, "payload_mass": study.design.payload_mass})
+    meta = study.study.model_copy(update={"name": study.study.name + name_suffix, "kind": "trajectory"})
+    return study.model_copy(update={"vehicle": vehicle, "phases": phases, "study": meta})
+
+
+def check_design(study) -> None:
+    """Cross-field checks of a design study (after the trajectory checks of its reference vehicle)."""
+    stages = designed_stages(study)
+    first = study.phases[0]
+    designed = {d.name: d for d in stages}
+    # T/W at lift-off with the largest allowed thrust of the stages burning at lift-off
+    thrust = 0.0
+    for name, n in first.burn.items():
+        if name in designed:
+            thrust += designed[name].thrust_bounds[1] - P0_SEA_LEVEL * designed[name].exit_area
+        else:
+            from lvmdo.vehicle.sequence import unit_thrust_and_mdot
+
+            st = next(s for s in study.vehicle.stages if s.name == name)
+            thrust += n * unit_thrust_and_mdot(st)[0]
+    ref = reference_design(study, stages)
+    m0 = glom(study, stages, ref)
+    if thrust < m0 * G0:
+        raise StudyError("design.stages", f"lift-off T/W = {thrust / (m0 * G0):.3f} < 1 with the largest allowed "
+                         f"thrust ({thrust:.4g} N) and the reference GLOM {m0:.1f} kg",
+                         "thrust_bounds whose upper value lifts the vehicle off (T/W > 1)")
+    if not math.isfinite(m0):
+        raise StudyError("design.reference_delta_v", "the reference staging failed", "a feasible ΔV")

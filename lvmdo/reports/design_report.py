@@ -1,0 +1,67 @@
+"""Design-study report: the trajectory report of the optimal vehicle plus the design tables
+(thesis Tables 5.3–5.7, 5.12 columns): per designed stage m_p, m_s, T_avg, t_b, the thrust knots,
+and the GLOM split into stages and fixed items."""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+
+def write_report(result, study, run_dir) -> list[Path]:
+    from lvmdo.reports import trajectory_report
+
+    run_dir = Path(run_dir)
+    flown = result.data.get("study") or study
+    files = trajectory_report.write_report(result, flown, run_dir)
+    result.data["tables"] = [design_table(result.summary["design"])] + result.data.get("tables", [])
+    files.append(_write_design_csv(result.summary["design"], run_dir / "design.csv"))
+    md = run_dir / "report.md"
+    if md.exists():
+        text = md.read_text(encoding="utf-8")
+        head, sep, rest = text.partition("## Results")
+        md.write_text(head + "\n".join(design_section(result.summary)) + "\n" + sep + rest, encoding="utf-8")
+    return files
+
+
+def _write_design_csv(design: dict, path: Path) -> Path:
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        w = csv.writer(f)
+        w.writerow(["stage", "m_p [kg]", "m_s [kg]", "m_stage [kg]", "T_avg [kN]", "T_max [kN]", "T_min [kN]",
+                    "t_b [s]", "segments", "knots [kN]"])
+        for s in design["stages"]:
+            w.writerow([s["name"], f"{s['m_p']:.1f}", f"{s['m_s']:.1f}", f"{s['m_stage']:.1f}",
+                        f"{s['T_avg'] / 1e3:.2f}", f"{s['T_max'] / 1e3:.2f}", f"{s['T_min'] / 1e3:.2f}",
+                        f"{s['t_b']:.2f}", s["segments"], " ".join(f"{k / 1e3:.1f}" for k in s["knots"])])
+        for name, value in design["fixed_items"].items():
+            w.writerow([name, "", "", f"{value:.1f}"])
+        w.writerow(["GLOM", "", "", f"{design['glom']:.1f}"])
+    return path
+
+
+def design_section(summary: dict) -> list[str]:
+    d = summary["design"]
+    lines = [f"## Designed vehicle ({d['approach']})", "",
+             f"GLOM **{d['glom']:.1f} kg** for the desired payload {d['payload_mass']:.1f} kg.", "",
+             "| stage | m_p (kg) | m_s (kg) | stage (kg) | T_avg (kN) | T_max (kN) | T_min (kN) | t_b (s) | thrust |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for s in d["stages"]:
+        model = "constant" if not s["segments"] else f"{s['segments']} linear pieces"
+        lines.append(f"| {s['name']} | {s['m_p']:.1f} | {s['m_s']:.1f} | {s['m_stage']:.1f} | {s['T_avg'] / 1e3:.2f} | "
+                     f"{s['T_max'] / 1e3:.2f} | {s['T_min'] / 1e3:.2f} | {s['t_b']:.2f} | {model} |")
+    for name, value in d["fixed_items"].items():
+        lines.append(f"| {name} (fixed) | | | {value:.1f} | | | | | |")
+    lines += [f"| **GLOM** | | | **{d['glom']:.1f}** | | | | | |", ""]
+    for step in d.get("strategy_steps", []):
+        lines.append(f"- step `{step['name']}`: {step['status']}, {step['iterations']} iterations, "
+                     f"{step['wall_time']:.1f} s, GLOM {step['glom']:.1f} kg")
+    if d.get("strategy_steps"):
+        lines.append("")
+    return lines
+
+
+def design_table(d: dict):
+    """(title, columns, rows) of the designed vehicle for the terminal."""
+    rows = [(s["name"], s["m_p"], s["m_s"], s["T_avg"] / 1e3, s["t_b"]) for s in d["stages"]]
+    rows += [(name + " (fixed)", "", "", "", "") for name in d["fixed_items"]]
+    rows.append(("GLOM", d["glom"], "", "", ""))
+    return (f"Designed vehicle ({d['approach']})", ["stage", "m_p [kg]", "m_s [kg]", "T_avg [kN]", "t_b [s]"], rows)

@@ -1,0 +1,73 @@
+"""The ``[design]`` table of a vehicle-design study (thesis Ch. 5).
+
+A design study is a trajectory study (vehicle, launch, phases, target, path constraints, written
+as in ``kind = "trajectory"`` and usually taken from an existing vehicle study by ``[study] base``)
+plus this table, which names the stages to design and how:
+
+* ``approach = "coupled"`` (Sec 5.2): one NLP, minimum GLOM, stage propellant masses, thrust levels
+  or piecewise-linear thrust shapes and burn times optimized together with the trajectory;
+* ``approach = "decoupled"`` (Sec 5.1, Fig 5.1): a loop on ΔV_mission — optimal staging (Ch. 3)
+  → constant thrust from the burn times (Eqs 5.1–5.2) → maximum-payload trajectory (Ch. 4) — closed
+  by a 1-D solver on max payload − desired payload.
+
+Stage values not given here (Isp, structural ratio) come from the vehicle stage of the same name
+(its motor file): "ε and Isp from Vega" (Sec 5.1.3 item 4).
+"""
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from lvmdo.study.fields import Quantity, QuantityList, StrictModel
+
+
+class StructuralMERSpec(StrictModel):
+    """A mass-estimating relation m_s = a · m_p^b + c (kg), instead of the structural ratio."""
+
+    a: Quantity(None, gt=0)
+    b: Quantity(None, gt=0, le=2) = 1.0
+    c: Quantity("kg") = 0.0
+
+
+class DesignStageSpec(StrictModel):
+    """One designed stage (a solid motor, Sec 5.2.1): sizing, thrust model and burn time."""
+
+    name: str = Field(min_length=1, description="the [[vehicle.stages]] entry this designs")
+    isp: Quantity("s", gt=0, description="vacuum Isp (default: the vehicle stage's)") | None = None
+    structural_ratio: Quantity(None, gt=0, lt=1, description="ε = m_s/(m_s + m_p), Eq 3.12 "
+                                "(default: the vehicle stage's)") | None = None
+    structural_mer: StructuralMERSpec | None = None
+    thrust_model: Literal["constant", "shaped"] = "constant"
+    segments: int = Field(1, ge=1, le=40, description="shaped: linear pieces on evenly spaced intervals "
+                          "of the burn time (Fig 5.13)")
+    burn_time: Quantity("s", gt=0, description="fixed burn time (constant thrust: Sec 5.2.2.1)") | None = None
+    burn_time_bounds: QuantityList("s", min_length=2, gt=0) | None = Field(
+        None, description="free burn time within [low, high] (Sec 5.2.2.2 item 3)")
+    thrust_bounds: QuantityList("N", min_length=2, gt=0) | None = Field(
+        None, description="vacuum thrust (constant) or every knot (shaped) within [low, high]")
+    thrust_max: Quantity("N", gt=0, description="T_max of the thrust shape (Eqs 5.5, 5.8)") | None = None
+    thrust_ratio_max: Quantity(None, ge=1, description="T_max/T_min ≤ TR (Eq 5.3)") | None = None
+    slope_bounds: QuantityList("1/s", min_length=2) = Field(
+        default_factory=lambda: [-0.02, 0.005],
+        description="dT/dt within [low, high] × T_max per second (Eqs 5.4, 5.7: -2 %/s ... +0.5 %/s)")
+
+
+class DecoupledSpec(StrictModel):
+    """The decoupled loop (Sec 5.1): ΔV_mission of the designed stages solved for payload = desired."""
+
+    delta_v_bracket: QuantityList("m/s", min_length=2, gt=0) | None = Field(
+        None, description="ΔV interval the root is searched in (default ±15 % of the reference)")
+    payload_tolerance: Quantity("kg", gt=0) = 1.0
+    max_iter: int = Field(12, ge=1, le=50)
+
+
+class DesignSpec(StrictModel):
+    approach: Literal["coupled", "decoupled"] = "coupled"
+    payload_mass: Quantity("kg", gt=0, description="desired payload (fixed)")
+    stages: list[DesignStageSpec] = Field(min_length=1)
+    equal_burn_times: list[list[str]] = Field(default_factory=list,
+                                              description="groups of stage names with t_b equal (Sec 5.2.3 item 5)")
+    reference_delta_v: Quantity("m/s", gt=0, description="ΔV of the designed stages for the reference "
+                                "staging (default: the ideal ΔV of the base vehicle's stages)") | None = None
+    decoupled: DecoupledSpec = Field(default_factory=DecoupledSpec)
