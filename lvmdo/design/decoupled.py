@@ -1,0 +1,269 @@
+"""The decoupled design approach (thesis Sec 5.1, Fig 5.1) as an OpenMDAO model and solver.
+
+Outer model (N2: ``n2_outer.html``)::
+
+    balance.delta_v ──► staging (StagingComp: ΔV_mission → m_p of the designed stages, Eq 3.39)
+          ▲                 │
+          │                 ▼
+          │            inner (InnerTrajectoryComp: the vehicle with constant thrust
+          │                   T = Isp g0 m_p / t_b, Eqs 5.1–5.2 → maximum payload, Ch. 4)
+          │                 │
+          └── balance: residual = max payload − desired payload
+
+closed by :class:`BracketedSecantSolver`, a 1-D Illinois (regula falsi) solver on the balance's
+state inside a bracket. Each residual evaluation is one inner trajectory optimization, and the
+derivative of the inner optimum is the secant of the last two evaluations: Newton with a
+finite-difference derivative would cost one more inner optimization per iteration (the
+design's 3 stage masses move together with ΔV, so d(payload)/d(ΔV) needs its own re-solve), and a
+post-optimality derivative from the multipliers is not needed for a 1-D root. The inner
+problem's N2 is written as ``n2_inner.html``. An inner optimization that does not converge stops
+the loop with its status (an :class:`InnerSolveFailed`), never silently used.
+"""
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import openmdao.api as om
+
+from lvmdo.constants import G0
+from lvmdo.errors import StudyError
+
+
+class InnerSolveFailed(om.AnalysisError):
+    """An inner trajectory optimization that did not converge (status, iteration, ΔV)."""
+
+
+class InnerTrajectoryComp(om.ExplicitComponent):
+    """Maximum payload of the vehicle whose designed stages carry ``propellant_mass``.
+
+    Options: ``study`` (the design study), ``stages`` (DesignedStage list), ``run_dir``.
+    Input ``propellant_mass`` (n,) kg; output ``payload_max`` kg. Every evaluation is one
+    maximum-payload trajectory optimization (warm-started from the previous one); ``history``
+    keeps each evaluation. No partials: the outer solver is derivative-free (module docstring).
+    """
+
+    def initialize(self):
+        self.options.declare("study")
+        self.options.declare("stages", types=list)
+        self.options.declare("run_dir", types=(str, Path))
+        self.options.declare("progress", default=None, allow_none=True)
+        self.history: list[dict] = []
+        self._last = None
+
+    def setup(self):
+        n = len(self.options["stages"])
+        self.add_input("propellant_mass", val=np.full(n, 1.0e4), units="kg", desc="designed stages' propellant")
+        self.add_output("payload_max", val=1.0e3, units="kg", desc="maximum payload of that vehicle")
+
+    def inner_study(self, m_p):
+        """The maximum-payload trajectory study of the vehicle with propellant masses ``m_p``."""
+        from lvmdo.design.vehicle import DesignValues, trajectory_study
+
+        study, stages = self.options["study"], self.options["stages"]
+        values = DesignValues({d.name: float(m) for d, m in zip(stages, m_p)},
+                              {d.name: d.t_b for d in stages},
+                              {d.name: [d.isp * G0 * float(m) / d.t_b] for d, m in zip(stages, m_p)})
+        tstudy = trajectory_study(study, stages, values, name_suffix=f"_inner{len(self.history)}")
+        return tstudy.model_copy(update={"objective": tstudy.objective.model_copy(update={"kind": "max_payload"})})
+
+    def compute(self, inputs, outputs):
+        from lvmdo.approaches.trajectory_study import solve_nlp
+        from lvmdo.trajectory.builder import build_trajectory_problem
+        from lvmdo.trajectory.strategy import copy_design_values
+
+        m_p = np.array(inputs["propellant_mass"], dtype=float)
+        tstudy = self.inner_study(m_p)
+        k = len(self.history)
+        run_dir = Path(self.options["run_dir"]) / f"inner_{k:02d}"
+        run_dir.mkdir(parents=True, exist_ok=True)
+        last = self._last
+        t0 = time.perf_counter()
+
+        def warm(study, tp):
+            if last is not None:  # same phases and grids: start from the previous optimum
+                copy_design_values(last.prob, tp.prob)
+            return tp.prob.run_driver()
+
+        run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv), warm,
+                        self.options["progress"], guess=last is None)
+        if last is not None and run["status"] not in ("optimal", "acceptable"):  # warm start failed
+            run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
+                            lambda s, tp: tp.prob.run_driver(), self.options["progress"])
+        tp = run["tp"]
+        payload = tp.payload_mass()
+        entry = {"evaluation": k, "propellant_mass": m_p.tolist(), "payload_max": payload,
+                 "status": run["status"], "iterations": run["info"]["iterations"],
+                 "max_violation": run["info"]["max_violation"], "wall_time": time.perf_counter() - t0,
+                 "warm_start": last is not None}
+        self.history.append(entry)
+        if run["status"] not in ("optimal", "acceptable"):
+            raise InnerSolveFailed(f"inner trajectory optimization {k} ended '{run['status']}' "
+                                   f"(max violation {run['info']['max_violation']:.3g})")
+        self._last, self._run, self._study, self._m_p = tp, run, tstudy, m_p
+        outputs["payload_max"] = payload
+
+
+class BracketedSecantSolver(om.NonlinearSolver):
+    """Illinois regula falsi on one state of the group (``options['state']``) within a bracket.
+
+    The residual of that state is evaluated by running the group's subsystems once in order
+    (Gauss–Seidel pass) and applying the balance; the bracket ``[lower, upper]`` must contain the
+    root (checked at its ends first). Stops when |residual| ≤ ``atol`` or after ``maxiter``.
+    """
+
+    SOLVER = "NL: BSECANT"
+
+    def _declare_options(self):
+        self.options.declare("state", types=str, desc="the implicit output solved for (relative name)")
+        self.options.declare("lower", types=float)
+        self.options.declare("upper", types=float)
+        self.options.declare("reraise_child_analysiserror", types=bool, default=True)
+        self.options["atol"] = 1.0
+        self.options["maxiter"] = 12
+        self.history: list[tuple[float, float]] = []
+
+    def _evaluate(self, x: float) -> float:
+        system = self._system()
+        name = self.options["state"]
+        system._outputs[name] = x
+        self._gs_iter()
+        system._outputs[name] = x
+        self._run_apply()
+        r = float(system._residuals[name][0])
+        self.history.append((x, r))
+        return r
+
+    def _solve(self):
+        atol, maxiter = self.options["atol"], self.options["maxiter"]
+        a, b = self.options["lower"], self.options["upper"]
+        fa = self._evaluate(a)
+        if abs(fa) <= atol:
+            return
+        fb = self._evaluate(b)
+        if abs(fb) <= atol:
+            return
+        if fa * fb > 0:
+            raise BracketError(a, b, fa, fb)
+        side = 0
+        self._iter_count = 0
+        while self._iter_count < maxiter:
+            self._iter_count += 1
+            c = (a * fb - b * fa) / (fb - fa)
+            fc = self._evaluate(c)
+            if abs(fc) <= atol:
+                return
+            if fc * fb > 0:
+                b, fb = c, fc
+                if side == -1:
+                    fa *= 0.5
+                side = -1
+            else:
+                a, fa = c, fc
+                if side == 1:
+                    fb *= 0.5
+                side = 1
+        raise om.AnalysisError(f"decoupled loop: |max payload - desired| = {abs(fc):.3g} kg after {maxiter} "
+                               f"iterations (tolerance {atol:g} kg)")
+
+
+class BracketError(om.AnalysisError):
+    def __init__(self, a, b, fa, fb):
+        self.bracket = (a, b)
+        self.residuals = (fa, fb)
+        super().__init__(f"max payload - desired is {fa:+.1f} kg at dV {a:.1f} m/s and {fb:+.1f} kg at {b:.1f} m/s")
+
+
+def build_outer_problem(study, stages, run_dir, progress=None, bracket=None):
+    """The outer OpenMDAO problem of the decoupled loop (set up, not run)."""
+    from lvmdo.design.vehicle import base_delta_v, fixed_upper_mass
+    from lvmdo.staging import max_delta_v
+    from lvmdo.staging.component import StagingComp
+
+    n = len(stages)
+    spec = study.design.decoupled
+    dv_ref = study.design.reference_delta_v or base_delta_v(study, stages)
+    dv_cap = 0.995 * max_delta_v([d.isp for d in stages], [d.eps for d in stages])
+    lo, hi = bracket or spec.delta_v_bracket or (0.85 * dv_ref, 1.15 * dv_ref)
+    hi = min(hi, dv_cap)
+    model = om.Group()
+    model.add_subsystem("staging", StagingComp(num_stages=n))
+    model.add_subsystem("inner", InnerTrajectoryComp(study=study, stages=list(stages), run_dir=str(run_dir),
+                                                     progress=progress))
+    bal = model.add_subsystem("balance", om.BalanceComp())
+    bal.add_balance("delta_v", units="m/s", val=dv_ref, lhs_name="payload_max", rhs_name="payload_desired",
+                    eq_units="kg", lower=lo, upper=hi)
+    model.connect("balance.delta_v", "staging.delta_v")
+    model.connect("staging.propellant_mass", "inner.propellant_mass")
+    model.connect("inner.payload_max", "balance.payload_max")
+    model.set_input_defaults("balance.payload_desired", study.design.payload_mass, units="kg")
+    model.set_input_defaults("staging.isp", np.array([d.isp for d in stages]), units="s")
+    model.set_input_defaults("staging.structural_ratio", np.array([d.eps for d in stages]))
+    model.set_input_defaults("staging.payload_mass", fixed_upper_mass(study, stages), units="kg")
+    model.nonlinear_solver = BracketedSecantSolver(state="balance.delta_v", lower=float(lo), upper=float(hi),
+                                                   atol=spec.payload_tolerance, maxiter=spec.max_iter)
+    model.linear_solver = om.LinearRunOnce()
+    prob = om.Problem(model, name=f"{study.study.name}_outer", reports=None)
+    prob.setup()
+    return prob
+
+
+def solve_decoupled(study, run_dir, progress=None):
+    """Run the decoupled loop; the result is the design of the last inner optimization (its
+    vehicle, its trajectory) with the loop's history."""
+    from lvmdo.approaches.design_study import design_result
+    from lvmdo.approaches.trajectory_study import openmdao_workdir
+    from lvmdo.design.vehicle import DesignValues, designed_stages
+
+    t0 = time.perf_counter()
+    stages = designed_stages(study)
+    run_dir = Path(run_dir)
+    prob = build_outer_problem(study, stages, run_dir, progress)
+    inner = prob.model.inner
+    solver = prob.model.nonlinear_solver
+    failure = None
+    with openmdao_workdir(run_dir):
+        try:
+            prob.run_model()
+        except BracketError as err:
+            best = max((h["payload_max"] for h in inner.history), default=float("nan"))
+            raise StudyError("design.payload_mass",
+                             f"{study.design.payload_mass:.1f} kg is outside what the decoupled loop reaches in the "
+                             f"delta-V bracket [{err.bracket[0]:.1f}, {err.bracket[1]:.1f}] m/s "
+                             f"(max payload - desired {err.residuals[0]:+.1f} / {err.residuals[1]:+.1f} kg; "
+                             f"largest payload found {best:.1f} kg)",
+                             "a payload inside the bracket, or a wider design.decoupled.delta_v_bracket") from None
+        except om.AnalysisError as err:
+            failure = str(err)
+        _write_n2(prob, run_dir / "n2_outer.html")
+        if inner._last is not None:
+            _write_n2(inner._last.prob, run_dir / "n2_inner.html")
+    if inner._last is None:
+        raise om.AnalysisError(failure or "decoupled loop: no inner optimization converged")
+    m_p = inner._m_p  # the last converged inner optimization's vehicle
+    run = inner._run
+    values = DesignValues({d.name: float(m) for d, m in zip(stages, m_p)}, {d.name: d.t_b for d in stages},
+                          {d.name: [d.isp * G0 * float(m) / d.t_b] for d, m in zip(stages, m_p)})
+    run["study"] = inner._study
+    if failure is not None:
+        run["status"] = "not_converged"
+        run["info"]["message"] = failure
+    loop = [{"iteration": i, "delta_v": x, "residual": r} for i, (x, r) in enumerate(solver.history)]
+    for entry, h in zip(loop, inner.history):
+        entry.update({k: h[k] for k in ("payload_max", "status", "iterations", "wall_time", "warm_start",
+                                        "propellant_mass")})
+    res = design_result(study, stages, run, values, [], time.perf_counter() - t0)
+    res.summary["design"]["loop"] = loop
+    res.summary["design"]["delta_v"] = float(prob.get_val("balance.delta_v", units="m/s")[0])
+    res.summary["design"]["payload_max"] = inner.history[-1]["payload_max"]
+    res.summary["design"]["n2"] = ["n2_outer.html", "n2_inner.html"]
+    return res
+
+
+def _write_n2(prob, path: Path) -> None:
+    try:
+        om.n2(prob, outfile=str(path), display_in_browser=False)
+    except Exception as exc:  # the N2 is a report, not the result
+        path.with_suffix(".error.txt").write_text(f"{type(exc).__name__}: {exc}\n")
