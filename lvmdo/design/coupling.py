@@ -121,14 +121,14 @@ class DesignCoupling:
             model.connect(f"{src}.dv.burn_time", f"traj.{phase}.t_duration")
             if d.free_burn_time:
                 model.add_design_var(f"{src}.dv.burn_time", lower=d.t_b_bounds[0], upper=d.t_b_bounds[1], ref=100.0)
-        for group in self.study.design.equal_burn_times:
-            first = group[0]
-            for other in group[1:]:
-                name = f"equal_tb_{first}_{other}"
-                model.add_subsystem(name, _EqualComp())
-                model.connect(f"design.{first}.dv.burn_time", f"{name}.a")
-                model.connect(f"design.{other}.dv.burn_time", f"{name}.b")
-                model.add_constraint(f"{name}.c", equals=0.0, ref=10.0)
+        for g, group in enumerate(self.study.design.equal_burn_times):  # Sec 5.2.3 item 5
+            from lvmdo.design.thrust_shape import EqualBurnTimeComp
+
+            name = f"equal_burn_times_{g}"
+            model.add_subsystem(name, EqualBurnTimeComp(stages=list(group)))
+            for st in group:
+                model.connect(f"design.{st}.dv.burn_time", f"{name}.burn_time_{st}")
+            model.add_constraint(f"{name}.burn_time_difference", equals=0.0, ref=10.0)
         seps = [(names[k], plan.phases[k].drop_mass - sum(
             self.stages_by_name[s].structural_mass(self.values.m_p[s]) for s in dropped), dropped)
             for k, dropped in sorted(self.drops.items())]
@@ -152,20 +152,6 @@ class DesignCoupling:
         from lvmdo.trajectory.builder import mass_ref
 
         return mass_ref(plan)
-
-
-class _EqualComp(om.ExplicitComponent):
-    """c = a − b (s): equal burn times of two designed stages (Sec 5.2.3 item 5)."""
-
-    def setup(self):
-        self.add_input("a", val=90.0, units="s")
-        self.add_input("b", val=90.0, units="s")
-        self.add_output("c", val=0.0, units="s")
-        self.declare_partials("c", "a", val=1.0)
-        self.declare_partials("c", "b", val=-1.0)
-
-    def compute(self, inputs, outputs):
-        outputs["c"] = inputs["a"] - inputs["b"]
 
 
 def design_plan(plan, stages, values: DesignValues):

@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
+from openmdao.solvers.solver import NonlinearSolver
 
 from lvmdo.constants import G0
 from lvmdo.errors import StudyError
@@ -41,7 +42,7 @@ class InnerTrajectoryComp(om.ExplicitComponent):
 
     Options: ``study`` (the design study), ``stages`` (DesignedStage list), ``run_dir``.
     Input ``propellant_mass`` (n,) kg; output ``payload_max`` kg. Every evaluation is one
-    maximum-payload trajectory optimization (warm-started from the previous one); ``history``
+    maximum-payload trajectory optimization from its own automatic guess; ``history``
     keeps each evaluation. No partials: the outer solver is derivative-free (module docstring).
     """
 
@@ -72,32 +73,22 @@ class InnerTrajectoryComp(om.ExplicitComponent):
     def compute(self, inputs, outputs):
         from lvmdo.approaches.trajectory_study import solve_nlp
         from lvmdo.trajectory.builder import build_trajectory_problem
-        from lvmdo.trajectory.strategy import copy_design_values
-
         m_p = np.array(inputs["propellant_mass"], dtype=float)
         tstudy = self.inner_study(m_p)
         k = len(self.history)
         run_dir = Path(self.options["run_dir"]) / f"inner_{k:02d}"
         run_dir.mkdir(parents=True, exist_ok=True)
-        last = self._last
         t0 = time.perf_counter()
-
-        def warm(study, tp):
-            if last is not None:  # same phases and grids: start from the previous optimum
-                copy_design_values(last.prob, tp.prob)
-            return tp.prob.run_driver()
-
-        run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv), warm,
-                        self.options["progress"], guess=last is None)
-        if last is not None and run["status"] not in ("optimal", "acceptable"):  # warm start failed
-            run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
-                            lambda s, tp: tp.prob.run_driver(), self.options["progress"])
+        # every inner optimization starts from the automatic guess of its own vehicle: copying the
+        # previous optimum (same grids) started Vega's second evaluation at inf_pr 89 (the mass
+        # states of a 2 % lighter vehicle) and IPOPT did not recover in 500 iterations
+        run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
+                        lambda s, tp: tp.prob.run_driver(), self.options["progress"])
         tp = run["tp"]
         payload = tp.payload_mass()
         entry = {"evaluation": k, "propellant_mass": m_p.tolist(), "payload_max": payload,
                  "status": run["status"], "iterations": run["info"]["iterations"],
-                 "max_violation": run["info"]["max_violation"], "wall_time": time.perf_counter() - t0,
-                 "warm_start": last is not None}
+                 "max_violation": run["info"]["max_violation"], "wall_time": time.perf_counter() - t0}
         self.history.append(entry)
         if run["status"] not in ("optimal", "acceptable"):
             raise InnerSolveFailed(f"inner trajectory optimization {k} ended '{run['status']}' "
@@ -106,24 +97,33 @@ class InnerTrajectoryComp(om.ExplicitComponent):
         outputs["payload_max"] = payload
 
 
-class BracketedSecantSolver(om.NonlinearSolver):
-    """Illinois regula falsi on one state of the group (``options['state']``) within a bracket.
+class BracketedSecantSolver(NonlinearSolver):
+    """A bracketed 1-D root finder on one state of the group (``options['state']``).
 
     The residual of that state is evaluated by running the group's subsystems once in order
-    (Gauss–Seidel pass) and applying the balance; the bracket ``[lower, upper]`` must contain the
-    root (checked at its ends first). Stops when |residual| ≤ ``atol`` or after ``maxiter``.
+    (Gauss–Seidel pass) and applying the balance. From ``x0`` it takes secant steps no longer than
+    ``max_step`` (relative) until the residual changes sign — every evaluation stays near a
+    feasible design, where the inner optimization converges — then Illinois regula falsi inside
+    the bracket found. Stops when |residual| ≤ ``atol``; ``maxiter`` counts evaluations.
     """
 
     SOLVER = "NL: BSECANT"
 
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.history: list[tuple[float, float]] = []
+
     def _declare_options(self):
+        super()._declare_options()
         self.options.declare("state", types=str, desc="the implicit output solved for (relative name)")
-        self.options.declare("lower", types=float)
-        self.options.declare("upper", types=float)
+        self.options.declare("x0", types=float, desc="first value of the state")
+        self.options.declare("lower", types=float, desc="hard lower limit of the state")
+        self.options.declare("upper", types=float, desc="hard upper limit of the state")
+        self.options.declare("first_step", default=0.02, types=float, desc="relative size of the first step")
+        self.options.declare("max_step", default=0.05, types=float, desc="largest relative secant step")
         self.options.declare("reraise_child_analysiserror", types=bool, default=True)
         self.options["atol"] = 1.0
         self.options["maxiter"] = 12
-        self.history: list[tuple[float, float]] = []
 
     def _evaluate(self, x: float) -> float:
         system = self._system()
@@ -137,19 +137,30 @@ class BracketedSecantSolver(om.NonlinearSolver):
         return r
 
     def _solve(self):
+        """Secant steps (at most ``max_step`` × x each) from ``x0`` until the residual changes sign,
+        then Illinois inside that bracket; ``lower``/``upper`` are hard limits."""
         atol, maxiter = self.options["atol"], self.options["maxiter"]
-        a, b = self.options["lower"], self.options["upper"]
+        lo, hi, frac = self.options["lower"], self.options["upper"], self.options["max_step"]
+        a = float(np.clip(self.options["x0"], lo, hi))
         fa = self._evaluate(a)
         if abs(fa) <= atol:
             return
+        b = float(np.clip(a * (1.0 - self.options["first_step"] * np.sign(fa)), lo, hi))
         fb = self._evaluate(b)
+        self._iter_count = 2
+        while fa * fb > 0:  # no sign change yet: extrapolate, limited steps
+            if abs(fb) <= atol:
+                return
+            if self._iter_count >= maxiter or b in (lo, hi):
+                raise BracketError(a, b, fa, fb)
+            c = b - fb * (b - a) / (fb - fa) if fb != fa else b * (1.0 - frac * np.sign(fb))
+            c = float(np.clip(c, max(b * (1.0 - frac), lo), min(b * (1.0 + frac), hi)))
+            a, fa, b, fb = b, fb, c, self._evaluate(c)
+            self._iter_count += 1
         if abs(fb) <= atol:
             return
-        if fa * fb > 0:
-            raise BracketError(a, b, fa, fb)
         side = 0
-        self._iter_count = 0
-        while self._iter_count < maxiter:
+        while self._iter_count < maxiter:  # Illinois inside [a, b]
             self._iter_count += 1
             c = (a * fb - b * fa) / (fb - fa)
             fc = self._evaluate(c)
@@ -166,7 +177,7 @@ class BracketedSecantSolver(om.NonlinearSolver):
                     fb *= 0.5
                 side = 1
         raise om.AnalysisError(f"decoupled loop: |max payload - desired| = {abs(fc):.3g} kg after {maxiter} "
-                               f"iterations (tolerance {atol:g} kg)")
+                               f"evaluations (tolerance {atol:g} kg)")
 
 
 class BracketError(om.AnalysisError):
@@ -186,7 +197,7 @@ def build_outer_problem(study, stages, run_dir, progress=None, bracket=None):
     spec = study.design.decoupled
     dv_ref = study.design.reference_delta_v or base_delta_v(study, stages)
     dv_cap = 0.995 * max_delta_v([d.isp for d in stages], [d.eps for d in stages])
-    lo, hi = bracket or spec.delta_v_bracket or (0.85 * dv_ref, 1.15 * dv_ref)
+    lo, hi = bracket or spec.delta_v_bracket or (0.7 * dv_ref, 1.3 * dv_ref)
     hi = min(hi, dv_cap)
     model = om.Group()
     model.add_subsystem("staging", StagingComp(num_stages=n))
@@ -194,6 +205,7 @@ def build_outer_problem(study, stages, run_dir, progress=None, bracket=None):
                                                      progress=progress))
     bal = model.add_subsystem("balance", om.BalanceComp())
     bal.add_balance("delta_v", units="m/s", val=dv_ref, lhs_name="payload_max", rhs_name="payload_desired",
+                    normalize=False,
                     eq_units="kg", lower=lo, upper=hi)
     model.connect("balance.delta_v", "staging.delta_v")
     model.connect("staging.propellant_mass", "inner.propellant_mass")
@@ -202,7 +214,8 @@ def build_outer_problem(study, stages, run_dir, progress=None, bracket=None):
     model.set_input_defaults("staging.isp", np.array([d.isp for d in stages]), units="s")
     model.set_input_defaults("staging.structural_ratio", np.array([d.eps for d in stages]))
     model.set_input_defaults("staging.payload_mass", fixed_upper_mass(study, stages), units="kg")
-    model.nonlinear_solver = BracketedSecantSolver(state="balance.delta_v", lower=float(lo), upper=float(hi),
+    model.nonlinear_solver = BracketedSecantSolver(state="balance.delta_v", x0=float(min(dv_ref, hi)),
+                                                   lower=float(lo), upper=float(hi),
                                                    atol=spec.payload_tolerance, maxiter=spec.max_iter)
     model.linear_solver = om.LinearRunOnce()
     prob = om.Problem(model, name=f"{study.study.name}_outer", reports=None)
@@ -252,8 +265,7 @@ def solve_decoupled(study, run_dir, progress=None):
         run["info"]["message"] = failure
     loop = [{"iteration": i, "delta_v": x, "residual": r} for i, (x, r) in enumerate(solver.history)]
     for entry, h in zip(loop, inner.history):
-        entry.update({k: h[k] for k in ("payload_max", "status", "iterations", "wall_time", "warm_start",
-                                        "propellant_mass")})
+        entry.update({k: h[k] for k in ("payload_max", "status", "iterations", "wall_time", "propellant_mass")})
     res = design_result(study, stages, run, values, [], time.perf_counter() - t0)
     res.summary["design"]["loop"] = loop
     res.summary["design"]["delta_v"] = float(prob.get_val("balance.delta_v", units="m/s")[0])
@@ -264,6 +276,6 @@ def solve_decoupled(study, run_dir, progress=None):
 
 def _write_n2(prob, path: Path) -> None:
     try:
-        om.n2(prob, outfile=str(path), display_in_browser=False)
+        om.n2(prob, outfile=str(path), show_browser=False)
     except Exception as exc:  # the N2 is a report, not the result
         path.with_suffix(".error.txt").write_text(f"{type(exc).__name__}: {exc}\n")

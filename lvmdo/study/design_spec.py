@@ -57,7 +57,7 @@ class DecoupledSpec(StrictModel):
     """The decoupled loop (Sec 5.1): ΔV_mission of the designed stages solved for payload = desired."""
 
     delta_v_bracket: QuantityList("m/s", min_length=2, gt=0) | None = Field(
-        None, description="ΔV interval the root is searched in (default ±15 % of the reference)")
+        None, description="hard limits of the ΔV searched (default ±30 % of the reference ΔV)")
     payload_tolerance: Quantity("kg", gt=0) = 1.0
     max_iter: int = Field(12, ge=1, le=50)
 

@@ -342,6 +342,13 @@ def guided_ascent(study, tp) -> list[PhaseHistory]:
     lo, hi = math.radians(0.5), math.radians(45.0)
     grid = np.linspace(lo, hi, 9)
     scored = [(*score(x), x) for x in grid]
+    if max(s[0] for s in scored) < 1e12:
+        # no kick up to 45° reaches the orbit energy: a high-T/W vehicle with short burns and no
+        # coasts (the designed Vega of thesis Sec 5.1.3 lofts to ~500 km at 45°) needs a flatter
+        # ascent; scan on up to 80°
+        extra = np.linspace(math.radians(50.0), math.radians(80.0), 7)
+        grid = np.concatenate([grid, extra])
+        scored += [(*score(x), x) for x in extra]
     i = max(range(len(grid)), key=lambda j: scored[j][0])
     best = scored[i]
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
