@@ -1,0 +1,111 @@
+"""Stage sizing and GLOM (Eq 3.12; thesis Tables 5.3-5.8, 5.12-5.14)."""
+import numpy as np
+import openmdao.api as om
+import pytest
+from openmdao.utils.assert_utils import assert_check_partials
+
+from lvmdo.design.sizing import (PUBLIC_SRM_INERT, VEGA_STRUCTURAL_RATIOS, GlomComp, PowerLawMER, StageMassComp,
+                                 StructuralRatio, public_srm_mer)
+
+AVUM = 577.0 + 688.0  # kg loaded, Table 4.5 (components/motors/AVUM.toml); Table 5.8 "4th stage" 1265 kg
+PAYLOAD = 1488.0  # kg, desired payload (Sec 5.1.3)
+
+
+def _vehicle(models, mp, items):
+    prob = om.Problem()
+    prob.model.add_subsystem("mass", StageMassComp(models=models), promotes=["*"])
+    prob.model.add_subsystem("glom", GlomComp(num_stages=len(models), items=list(items)), promotes=["*"])
+    prob.setup(force_alloc_complex=True)
+    prob.set_val("propellant_mass", mp, units="kg")
+    for name, val in items.items():
+        prob.set_val(f"mass_{name}", val, units="kg")
+    prob.run_model()
+    return prob
+
+
+VEGA = [StructuralRatio(e) for e in VEGA_STRUCTURAL_RATIOS]
+
+
+@pytest.mark.parametrize("table, mp, stage_mass, glom, printed_sum_error", [
+    # Table 5.5 m_p; Table 5.4 / 5.12 stage masses (coupled constant thrust)
+    ("5.5", [90409.0, 16974.0, 5375.7], [99205.0, 19181.0, 6105.0], 127245.0, 1.0),
+    # Table 5.3 m_p; Table 5.4 / 5.12 (decoupled)
+    ("5.3", [87765.0, 19579.0, 6016.0], [96304.0, 22124.0, 6832.0], 128013.0, 1.0),
+    # Table 5.6 m_p; Table 5.12 (coupled shaped, constrained; Table 5.8 lists m2 - 540 = 25178)
+    ("5.6", [82428.0, 22759.0, 6488.0], [90447.0, 25718.0, 7367.0], 126285.0, 1.0),
+    # Table 5.7 m_p; Table 5.12 (coupled shaped, unconstrained)
+    ("5.7", [79705.0, 20275.0, 5928.0], [87459.0, 22911.0, 6732.0], 119860.0, 5.0),
+])
+def test_vega_design_tables(table, mp, stage_mass, glom, printed_sum_error):
+    """m_k = m_p,k/(1 - ε_k) with Vega's ε (ε2 counting the 540 kg fairing, see lvmdo.design.sizing)
+    and GLOM = m1 + m2 + m3 + 1265 + 1488 (Table 5.12 bookkeeping). Tolerance: the printed m_p
+    (5 significant digits: ±0.5 kg, ±0.05 kg for 5375.7) propagate ×1/(1-ε) ≤ 1.14 into m_k, plus
+    the 0.5 kg rounding of the printed m_k; GLOM within the sum of those (≤ 3.3 kg, 0.003 %) of the
+    column sum. The printed GLOM equals its column sum to 1 kg except Table 5.7 / 5.12 unconstrained:
+    87459 + 22911 + 6732 + 1265 + 1488 = 119855, printed 119860 (5 kg, a thesis inconsistency)."""
+    prob = _vehicle(VEGA, mp, {"avum": AVUM, "payload": PAYLOAD})
+    m = prob.get_val("stage_mass", units="kg")
+    half_digit = np.array([0.5 if float(x).is_integer() else 0.05 for x in mp])
+    tol = 1.14 * half_digit + 0.5
+    assert np.all(np.abs(m - stage_mass) <= tol), (table, m - np.array(stage_mass))
+    column_sum = sum(stage_mass) + AVUM + PAYLOAD
+    assert abs(prob.get_val("glom", units="kg")[0] - column_sum) <= tol.sum()
+    assert abs(column_sum - glom) <= printed_sum_error
+    assert abs(prob.get_val("glom", units="kg")[0] - glom) <= tol.sum() + printed_sum_error
+
+
+def test_vega_reference_stage_ratios():
+    """ε of Table 4.5 stages: m_s/(m_s + m_p); with the *actual* Vega stages the Table 5.8 column
+    96243 / 26300 / 12000 follows, stage 2 there without the fairing."""
+    mp = np.array([87710.0, 23814.0, 10567.0])
+    ms = np.array([8533.0, 2486.0, 1433.0])
+    eps = ms / (ms + mp)
+    assert eps[0] == pytest.approx(VEGA_STRUCTURAL_RATIOS[0], rel=1e-15)
+    assert eps[2] == pytest.approx(VEGA_STRUCTURAL_RATIOS[2], rel=1e-15)
+    assert (ms[1] + 540.0) / (ms[1] + mp[1]) == pytest.approx(VEGA_STRUCTURAL_RATIOS[1], rel=1e-15)
+    prob = _vehicle([StructuralRatio(e) for e in eps], mp, {"avum": AVUM, "fairing": 540.0, "payload": 1430.0})
+    np.testing.assert_allclose(prob.get_val("stage_mass"), [96243.0, 26300.0, 12000.0], rtol=1e-12)
+    assert prob.get_val("glom")[0] == pytest.approx(137778.0, abs=1e-6)  # Table 5.8 Vega column
+
+
+def test_taurus_table_5_14():
+    """Taurus (Tables 5.13/5.14): GLOM = Σ stages + 300 kg fairing + 787 kg payload = 71728 kg.
+    Stages 1 and 3 follow from Table 4.19's ε (Castor 120, Orion 50) to 1 kg; stages 2 and 4 do
+    not (Table 4.19 ε give +39 kg and +56 kg): the thesis's implied ε2 = 0.1404 (not 0.1431) and
+    ε4 = 0.2851 (not 0.3163) are recorded here as measured, the cause is not stated in the thesis."""
+    mp = [48133.0, 10572.0, 3580.0, 885.0]
+    eps_419 = [4922.7 / 53927.9, 2029.7 / 14186.4, 470.8 / 3495.8, 356.5 / 1127.2]
+    prob = _vehicle([StructuralRatio(e) for e in eps_419], mp, {"fairing": 300.0, "payload": 787.0})
+    m = prob.get_val("stage_mass", units="kg")
+    assert abs(m[0] - 52968.0) <= 1.1 and abs(m[2] - 4137.0) <= 1.1
+    assert m[1] - 12298.0 == pytest.approx(39.0, abs=2.0)
+    assert m[3] - 1238.0 == pytest.approx(56.0, abs=2.0)
+    implied = [(s - p) / s for s, p in zip([52968.0, 12298.0, 4137.0, 1238.0], mp)]
+    prob2 = _vehicle([StructuralRatio(e) for e in implied], mp, {"fairing": 300.0, "payload": 787.0})
+    assert prob2.get_val("glom")[0] == pytest.approx(71728.0, abs=0.5)
+
+
+def test_power_law_mer_public_fit():
+    """The example MER reproduces the public motor inert masses within its stated scatter (≤ 14 %)
+    and is ~0.360 m_p^0.860; m_s and dm_s/dm_p against an independent finite difference."""
+    mer = public_srm_mer()
+    assert mer.a == pytest.approx(0.3602, rel=1e-3) and mer.b == pytest.approx(0.8597, rel=1e-3)
+    for _, mp, mi in PUBLIC_SRM_INERT:
+        assert abs(mer.mass(mp)[0] / mi - 1.0) <= 0.14
+    m, d = PowerLawMER(0.5, 0.9, 100.0).mass(2.0e4)
+    assert m == pytest.approx(0.5 * 2.0e4**0.9 + 100.0, rel=1e-15)
+    h = 1e-3
+    fd = (PowerLawMER(0.5, 0.9, 100.0).mass(2.0e4 + h)[0] - PowerLawMER(0.5, 0.9, 100.0).mass(2.0e4 - h)[0]) / (2 * h)
+    assert d == pytest.approx(fd, rel=1e-8)
+
+
+def test_check_partials_mixed_models():
+    prob = _vehicle([StructuralRatio(0.09), public_srm_mer(), PowerLawMER(0.2, 0.95, 50.0)],
+                    [8.0e4, 2.0e4, 5.0e3], {"avum": AVUM, "fairing": 540.0, "payload": PAYLOAD})
+    data = prob.check_partials(method="cs", out_stream=None)
+    assert_check_partials(data, atol=1e-8, rtol=1e-10)
+
+
+def test_bad_structural_ratio():
+    with pytest.raises(ValueError, match=r"\(0, 1\)"):
+        StructuralRatio(1.0)
