@@ -1,12 +1,11 @@
 """Designed vs reference thrust-profile metrics (for thesis Figs 5.26-5.32)."""
 import numpy as np
 import pytest
-
 from scipy.integrate import quad
 
 from lvmdo.constants import G0
-from lvmdo.design.thrust_shape import thrust_at
 from lvmdo.design.profile_compare import compare_thrust_profile
+from lvmdo.design.thrust_shape import thrust_at
 from lvmdo.propulsion.motors import load_motor
 from lvmdo.propulsion.thrust_table import ThrustTable
 
