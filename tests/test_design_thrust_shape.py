@@ -6,7 +6,7 @@ from openmdao.utils.assert_utils import assert_check_partials
 from scipy.integrate import quad
 
 from lvmdo.constants import G0
-from lvmdo.design.thrust_shape import EqualBurnTimeComp, ThrustShapeComp, knot_fractions, slope_bounds, thrust_at
+from lvmdo.design.thrust_shape import ConstantThrustComp, EqualBurnTimeComp, ThrustShapeComp, knot_fractions, slope_bounds, thrust_at
 
 
 def _run(n, ti, slopes, tb, isp, tr=None, tmax=None, **opts):
@@ -140,3 +140,19 @@ def test_equal_burn_time():
     prob.run_model()
     np.testing.assert_allclose(prob.get_val("burn_time_difference"), [0.0, 90.0 - 70.22], atol=1e-12)
     assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-12, rtol=1e-12)
+
+
+def test_constant_thrust_decoupled_table_5_3():
+    """Eqs 5.1-5.2 on Table 5.3 (decoupled Vega, t_b = 90 s): T = Isp g0 m_p / t_b = 2678 / 613.3 /
+    194 kN to the printed digits (±0.5 kN, ±0.05 kN, ±0.5 kN plus the m_p rounding ±0.5 kg)."""
+    prob = om.Problem()
+    prob.model.add_subsystem("ct", ConstantThrustComp(num_stages=3), promotes=["*"])
+    prob.setup(force_alloc_complex=True)
+    prob.set_val("propellant_mass", [87765.0, 19579.0, 6016.0], units="kg")
+    prob.set_val("burn_time", [90.0, 90.0, 90.0], units="s")
+    prob.set_val("isp", [280.0, 287.5, 295.9], units="s")
+    prob.run_model()
+    thrust = prob.get_val("thrust", units="kN")
+    assert np.all(np.abs(thrust - [2678.0, 613.3, 194.0]) <= [0.52, 0.07, 0.52])
+    np.testing.assert_allclose(prob.get_val("mass_flow"), np.array([87765.0, 19579.0, 6016.0]) / 90.0, rtol=1e-15)
+    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-8, rtol=1e-10)

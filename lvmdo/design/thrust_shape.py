@@ -30,6 +30,9 @@ Outputs, with h = t_b / n:
     since they are bounds on design variables, :func:`slope_bounds` returns the same limits for
     use as desvar bounds (IPOPT then never leaves them), which is the better way to impose them.
 
+The decoupled approach goes the other way (Sec 5.1.1): staging gives m_p, the burn time is
+given, and :class:`ConstantThrustComp` returns ṁ = m_p / t_b (Eq 5.1) and T = Isp g0 ṁ (Eq 5.2).
+
 Equal burn times across named stages (Taurus, Sec 5.2.3 item 5: t_b,2 = t_b,3) are the linear
 equality t_b,i − t_b,first = 0: :class:`EqualBurnTimeComp`.
 
@@ -42,7 +45,8 @@ import openmdao.api as om
 
 from lvmdo.constants import G0
 
-__all__ = ["ThrustShapeComp", "EqualBurnTimeComp", "slope_bounds", "knot_fractions", "thrust_at"]
+__all__ = ["ThrustShapeComp", "ConstantThrustComp", "EqualBurnTimeComp", "slope_bounds", "knot_fractions",
+           "thrust_at"]
 
 #: Default slope limits of Eqs 5.7 / 5.10 as fractions of T_max,design per second.
 SLOPE_LOWER = 0.02
@@ -286,7 +290,10 @@ class ThrustShapeComp(om.ExplicitComponent):
 
 
 class EqualBurnTimeComp(om.ExplicitComponent):
-    """Equal burn times across named stages (Taurus, Sec 5.2.3 item 5: t_b,2 = t_b,3).
+    """The decoupled approach goes the other way (Sec 5.1.1): staging gives m_p, the burn time is
+given, and :class:`ConstantThrustComp` returns ṁ = m_p / t_b (Eq 5.1) and T = Isp g0 ṁ (Eq 5.2).
+
+Equal burn times across named stages (Taurus, Sec 5.2.3 item 5: t_b,2 = t_b,3).
 
     Option ``stages`` (≥ 2 names). Inputs ``burn_time_<name>`` (s) each; output
     ``burn_time_difference`` (len − 1,) s = t_b,name_k − t_b,name_0 for k ≥ 1, constrain to 0.
@@ -314,3 +321,41 @@ class EqualBurnTimeComp(om.ExplicitComponent):
         names = list(self.options["stages"])
         base = inputs[f"burn_time_{names[0]}"][0]
         outputs["burn_time_difference"] = np.array([inputs[f"burn_time_{n}"][0] - base for n in names[1:]])
+
+
+class ConstantThrustComp(om.ExplicitComponent):
+    """Constant thrust of stages sized by staging (decoupled approach, Eqs 5.1–5.2), vectorized.
+
+    Option ``num_stages`` n. Inputs ``propellant_mass`` (n,) kg, ``burn_time`` (n,) s, ``isp`` (n,) s.
+    Outputs ``mass_flow`` (n,) kg/s = m_p / t_b (Eq 5.1), ``thrust`` (n,) N = Isp g0 ṁ (Eq 5.2).
+    Partials diagonal.
+    """
+
+    def initialize(self):
+        self.options.declare("num_stages", types=int, lower=1)
+        self.options.declare("g0", default=G0, types=float)
+
+    def setup(self):
+        n = self.options["num_stages"]
+        ar = np.arange(n)
+        self.add_input("propellant_mass", val=np.full(n, 1.0e4), units="kg", desc="propellant mass per stage")
+        self.add_input("burn_time", val=np.full(n, 90.0), units="s", desc="burn time per stage")
+        self.add_input("isp", val=np.full(n, 280.0), units="s", desc="vacuum specific impulse per stage")
+        self.add_output("mass_flow", val=np.full(n, 100.0), units="kg/s", desc="m_p / t_b (Eq 5.1)")
+        self.add_output("thrust", val=np.full(n, 3.0e5), units="N", desc="Isp g0 m_dot (Eq 5.2)")
+        self.declare_partials("mass_flow", ["propellant_mass", "burn_time"], rows=ar, cols=ar)
+        self.declare_partials("thrust", ["propellant_mass", "burn_time", "isp"], rows=ar, cols=ar)
+
+    def compute(self, inputs, outputs):
+        mdot = inputs["propellant_mass"] / inputs["burn_time"]
+        outputs["mass_flow"] = mdot
+        outputs["thrust"] = inputs["isp"] * self.options["g0"] * mdot
+
+    def compute_partials(self, inputs, partials):
+        mp, tb, isp = inputs["propellant_mass"], inputs["burn_time"], inputs["isp"]
+        c = isp * self.options["g0"]
+        partials["mass_flow", "propellant_mass"] = 1.0 / tb
+        partials["mass_flow", "burn_time"] = -mp / tb**2
+        partials["thrust", "propellant_mass"] = c / tb
+        partials["thrust", "burn_time"] = -c * mp / tb**2
+        partials["thrust", "isp"] = self.options["g0"] * mp / tb
