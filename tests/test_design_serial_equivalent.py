@@ -5,10 +5,11 @@ import numpy as np
 import pytest
 
 from lvmdo.constants import G0
-from lvmdo.design.serial_equivalent import parallel_from_serial, serial_equivalent
+from lvmdo.design.serial_equivalent import parallel_from_serial, serial_equivalent, serial_study_tables
 from lvmdo.staging import evaluate_serial, optimal_staging
 from lvmdo.staging.parallel import average_isp
-from lvmdo.study.loader import load_study
+from lvmdo.study.loader import load_study, read_study_dict, validate_study
+from lvmdo.vehicle.sequence import flight_plan
 
 ROOT = Path(__file__).resolve().parents[1]
 PAYLOAD = 4164.0
@@ -111,3 +112,22 @@ def test_rejects_fairing_and_thrust_tables():
     vehicle = s.vehicle.model_copy(update={"fairing_mass": 0.0})
     with pytest.raises(ValueError, match="constant-thrust burns only"):
         serial_equivalent(vehicle, s.phases)
+
+
+def test_serial_study_flies_the_same_plan(eq):
+    """The 4SLV written as study tables validates and has Delta III's flight plan phase by phase
+    (thrust, mass flow, durations, drops, lift-off mass): the basis of Figs 5.2-5.3. With Table 5.2's
+    masses the burn times are 59.5 / 55.6 / 20 / 866 s (fixed mass flows, Eq 5.1)."""
+    base = read_study_dict(ROOT / "studies" / "delta3_gto.toml")
+    study = validate_study(base | serial_study_tables(eq))
+    original = load_study(ROOT / "studies" / "delta3_gto.toml")
+    got, ref = flight_plan(study.vehicle, study.phases), flight_plan(original.vehicle, original.phases)
+    assert got.lift_off_mass == pytest.approx(ref.lift_off_mass, rel=1e-14)
+    assert got.final_dry_mass == pytest.approx(ref.final_dry_mass, rel=1e-14)
+    for a, b in zip(got.phases, ref.phases):
+        assert (a.thrust_vac, a.mdot, a.max_duration, a.drop_mass) == pytest.approx(
+            (b.thrust_vac, b.mdot, b.max_duration, b.drop_mass), rel=1e-13)
+    opt = serial_study_tables(eq, T52_MP, T52_MS)
+    tb = [s["burn_time"] for s in opt["vehicle"]["stages"]]
+    assert np.all(np.abs(np.array(tb) - T52_TB) <= [0.05, 0.05, 0.5, 0.5])
+    assert validate_study(base | opt).vehicle.stages[3].propellant_mass == pytest.approx(20811.0)

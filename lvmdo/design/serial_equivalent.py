@@ -34,6 +34,10 @@ vehicle, 59.5 s as a 2SLV unit), as in the thesis. The thesis's own rounding (13
 
 :func:`lvmdo.staging.parallel.convert_serial_to_parallel` (one booster group, upper stages
 re-sized) does not apply here: Delta III's boosters burn in two groups in two phases.
+
+:func:`serial_study_tables` writes a serial vehicle (the 4SLV, or a staging result for it) as the
+``vehicle`` / ``phases`` tables of a trajectory study (SI numbers), so the trajectory of the serial
+vehicle can be flown (Figs 5.2–5.3: the 4SLV flies Delta III's trajectory exactly).
 """
 from __future__ import annotations
 
@@ -45,7 +49,7 @@ from lvmdo.constants import G0
 from lvmdo.vehicle.sequence import flight_plan, unit_thrust_and_mdot
 
 __all__ = ["SerialStage", "SerialEquivalent", "ConvertedStage", "ParallelDesign", "serial_equivalent",
-           "parallel_from_serial"]
+           "parallel_from_serial", "serial_study_tables"]
 
 
 @dataclass(frozen=True)
@@ -223,3 +227,35 @@ def parallel_from_serial(equivalent: SerialEquivalent, propellant_mass, structur
                                   structural_mass=struct[name] / u["count"], isp=u["isp"], burn_time=tb,
                                   thrust=u["isp"] * G0 * m_p / tb if tb > 0 else 0.0, mass_flow=u["mass_flow"]))
     return ParallelDesign(stages=tuple(out), serial_burn_time=t, payload_mass=equivalent.payload_mass)
+
+
+def serial_study_tables(equivalent: SerialEquivalent, propellant_mass=None, structural_mass=None,
+                        payload_mass: float | None = None, prefix: str = "serial") -> dict:
+    """``{"vehicle": {...}, "phases": [...]}`` of the serial vehicle, to merge over a trajectory study.
+
+    Defaults: the equivalent's own masses and payload. Stage k is ``<prefix><k+1>`` with the
+    serial stage's Isp and fixed mass flow (Sec 5.1.1): burn time t_k = m_p,k/ṁ_k (Eq 5.1) and
+    thrust ΣT of the phase (Eq 5.2). Phase k keeps its name, burns stage k, lasts t_k and jettisons
+    stage k; the last phase has ``duration_bounds = [0, t_k]`` (free final time, as Delta III's) and
+    carries its structure to the end.
+    """
+    st = equivalent.stages
+    mp = equivalent.propellant_mass if propellant_mass is None else np.asarray(propellant_mass, dtype=float)
+    eps = equivalent.structural_ratio
+    ms = (equivalent.structural_mass if propellant_mass is None else eps / (1.0 - eps) * mp) \
+        if structural_mass is None else np.asarray(structural_mass, dtype=float)
+    stages, phases = [], []
+    for k, s in enumerate(st):
+        name = f"{prefix}{k + 1}"
+        tb = float(mp[k] / s.mass_flow)
+        stages.append({"name": name, "propellant_mass": float(mp[k]), "structural_mass": float(ms[k]),
+                       "thrust": float(s.thrust), "burn_time": tb})
+        ph = {"name": s.phase, "burn": {name: 1}}
+        if k < len(st) - 1:
+            ph["duration"] = tb
+            ph["jettison"] = {name: 1}
+        else:
+            ph["duration_bounds"] = [0.0, tb]
+        phases.append(ph)
+    pl = equivalent.payload_mass if payload_mass is None else float(payload_mass)
+    return {"vehicle": {"payload_mass": pl, "stages": stages}, "phases": phases}
