@@ -131,3 +131,21 @@ def test_serial_study_flies_the_same_plan(eq):
     tb = [s["burn_time"] for s in opt["vehicle"]["stages"]]
     assert np.all(np.abs(np.array(tb) - T52_TB) <= [0.05, 0.05, 0.5, 0.5])
     assert validate_study(base | opt).vehicle.stages[3].propellant_mass == pytest.approx(20811.0)
+
+
+@pytest.mark.validation
+def test_4slv_flies_delta3_trajectory(eq, tmp_path):
+    """Figs 5.2-5.3: the 4SLV's optimal trajectory is Delta III's. Measured: final mass 7529.703 kg
+    (SOCS 7529.712 kg; lvmdo's Delta III 7529.70 kg), t_f 924.14 s (PSOPT 924.1413 s), and the
+    885.7 kg left in the second stage are Table 5.2's "886 kg excess fuel". ~36 s on 2 loaded cores."""
+    from lvmdo.pipeline import run_study
+
+    base = read_study_dict(ROOT / "studies" / "delta3_gto.toml")
+    data = base | serial_study_tables(eq)
+    data["study"] = dict(base["study"], name="delta3_4slv")
+    out = run_study(validate_study(data), tmp_path)
+    s = out.result.summary
+    assert out.result.converged
+    assert s["final_mass"] == pytest.approx(7529.712, abs=0.02)
+    assert s["final_time"] == pytest.approx(924.1413, abs=0.01)
+    assert s["remaining_propellant"] == pytest.approx(886.0, abs=0.5)
