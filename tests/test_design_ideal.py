@@ -71,3 +71,20 @@ def test_vega_ideal_glom_mixes_payloads():
     assert small.stage_mass_ideal[0] / 102645.0 - 1.0 == pytest.approx(2695.0 / 2753.0 - 1.0, abs=1e-4)
     assert r.glom == pytest.approx(137778.0, abs=1e-9)  # Table 5.8 Vega GLOM
     assert _optimal().glom == pytest.approx(126285.0, abs=1e-9)  # Table 5.8 optimal GLOM
+
+
+def test_decoupled_vega_is_the_ideal_staging_of_its_delta_v():
+    """The decoupled approach sizes stages by Lagrange staging (Sec 5.1.1), so Table 5.3's vehicle
+    (stage masses of Table 5.4) must be its own ideal: deviations ≤ 0.06 % (the m_p printed to 5
+    digits), at ΔV = 8753.1 m/s: the ΔV the thesis's decoupled loop converged to. The coupled
+    constant-thrust vehicle (Table 5.5) is not (−4.1 / +12.6 / +10.2 % from its ideal): the
+    trajectory moved mass to stage 1 (Sec 5.1.4: "a larger and more powerful motor in the first stage")."""
+    mp = np.array([87765.0, 19579.0, 6016.0])
+    m = np.array([96304.0, 22124.0, 6832.0])
+    r = ideal_cross_check(ISP, VEGA_STRUCTURAL_RATIOS, mp, m - mp, UPPER)
+    assert r.total_delta_v == pytest.approx(8753.1, abs=0.1)
+    assert np.all(np.abs(r.mass_deviation_pct) <= 0.06)
+    mp5 = np.array([90409.0, 16974.0, 5375.7])
+    m5 = np.array([99205.0, 19181.0, 6105.0])
+    c = ideal_cross_check(ISP, VEGA_STRUCTURAL_RATIOS, mp5, m5 - mp5, UPPER)
+    assert c.mass_deviation_pct[0] < -3.0 and np.all(c.mass_deviation_pct[1:] > 3.0)
