@@ -109,3 +109,19 @@ def test_check_partials_mixed_models():
 def test_bad_structural_ratio():
     with pytest.raises(ValueError, match=r"\(0, 1\)"):
         StructuralRatio(1.0)
+
+
+def test_separation_mass_without_the_fairing():
+    """Table 5.8 lists the optimal stage 2 as 25178 kg without the fairing: m_2 - 540 kg, so what
+    drops at stage-2 separation (fairing jettisoned separately) is m_s2 - 540 = 2959 - 540 = 2419 kg
+    (Table 5.6 m_p 22759, Table 5.12 m_2 25718)."""
+    prob = om.Problem()
+    prob.model.add_subsystem("mass", StageMassComp(models=VEGA, included_mass=[0.0, 540.0, 0.0]), promotes=["*"])
+    prob.setup(force_alloc_complex=True)
+    prob.set_val("propellant_mass", [82428.0, 22759.0, 6488.0])
+    prob.run_model()
+    sep = prob.get_val("separation_mass")
+    assert sep[1] == pytest.approx(25718.0 - 22759.0 - 540.0, abs=1.1)
+    assert prob.get_val("stage_mass")[1] - 540.0 == pytest.approx(25178.0, abs=1.1)
+    np.testing.assert_allclose(sep[[0, 2]], prob.get_val("structural_mass")[[0, 2]], rtol=1e-15)
+    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-8, rtol=1e-10)

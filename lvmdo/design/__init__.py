@@ -42,8 +42,10 @@ ConstantThrustComp(num_stages=N): in ``propellant_mass`` (N,) kg, ``burn_time`` 
 EqualBurnTimeComp(stages=[a, b, …]): in ``burn_time_<a>`` … (1,) s; out
 ``burn_time_difference`` (len−1,) s (= 0).
 
-StageMassComp(models=[…]): in ``propellant_mass`` (N,) kg; out ``structural_mass`` (N,) kg,
-``stage_mass`` (N,) kg = m_p + m_s. Models: ``sizing.StructuralRatio(ε)`` (Eq 3.12),
+StageMassComp(models=[…], included_mass=None): in ``propellant_mass`` (N,) kg; out
+``structural_mass`` (N,) kg, ``stage_mass`` (N,) kg = m_p + m_s, ``separation_mass`` (N,) kg =
+m_s − included_mass (dropped at the stage's separation when e.g. the fairing inside ε2 leaves at
+its own event). Models: ``sizing.StructuralRatio(ε)`` (Eq 3.12),
 ``sizing.PowerLawMER(a, b, c)``, anything with ``mass(m_p) -> (m_s, dm_s/dm_p)``.
 
 KnotThrustComp(num_nodes=nn, n_knots=max(n,1)+1): in ``time`` (nn,) s, ``ignition_time`` (1,) s,
@@ -56,7 +58,7 @@ is inside stage 2 through ε2 = (2486 + 540)/26300 (:data:`sizing.VEGA_STRUCTURA
 
 VehicleDesignGroup(stages=[DesignedStage…], items={…}, equal_burn_time=[…]): promoted inputs
 ``<stage>_thrust_initial``, ``<stage>_slopes``, ``<stage>_burn_time``, ``<stage>_isp``,
-``mass_<item>``; promoted outputs ``glom``, ``stage_mass``, ``structural_mass``,
+``mass_<item>``; promoted outputs ``glom``, ``stage_mass``, ``structural_mass``, ``separation_mass``,
 ``burn_time_difference``; per stage ``thrust_<stage>.<output of ThrustShapeComp>``.
 
 Functions (plain Python):

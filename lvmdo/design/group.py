@@ -10,7 +10,7 @@ Each stage's propellant mass feeds ``mass.propellant_mass[k]`` through an ``om.M
 Promoted inputs (the design variables and fixed data): ``<name>_thrust_initial`` (N),
 ``<name>_slopes`` ((n,) N/s, shaped stages only), ``<name>_burn_time`` (s), ``<name>_isp`` (s,
 default from the spec), ``mass_<item>`` (kg, default from ``items``). Promoted outputs: ``glom``
-(kg), ``stage_mass`` / ``structural_mass`` ((N,) kg), ``burn_time_difference`` (s, with
+(kg), ``stage_mass`` / ``structural_mass`` / ``separation_mass`` ((N,) kg), ``burn_time_difference`` (s, with
 ``equal_burn_time``). Everything else stays under ``thrust_<name>.`` (``knots``, ``impulse``,
 ``propellant_mass``, ``thrust_avg``, ``tr_margin``, ``slope_margin_lo/hi``, KS max/min).
 """
@@ -38,6 +38,7 @@ class DesignedStage:
     thrust_ratio: float | None = None  # TR, Eqs 5.3 / 5.6 / 5.9
     slope_lower: float = SLOPE_LOWER  # 1/s, Eq 5.7
     slope_upper: float = SLOPE_UPPER  # 1/s, Eq 5.7
+    included_mass: float = 0.0  # kg inside m_s that leaves at its own event (e.g. a fairing)
 
 
 class VehicleDesignGroup(om.Group):
@@ -70,8 +71,9 @@ class VehicleDesignGroup(om.Group):
             self.set_input_defaults(f"{st.name}_isp", val=st.isp, units="s")
         mux = self.add_subsystem("mux", om.MuxComp(vec_size=len(stages)))
         mux.add_var("propellant_mass", shape=(1,), axis=0, units="kg")
-        self.add_subsystem("mass", StageMassComp(models=[s.structure for s in stages]),
-                           promotes_outputs=["stage_mass", "structural_mass"])
+        self.add_subsystem("mass", StageMassComp(models=[s.structure for s in stages],
+                                                 included_mass=[s.included_mass for s in stages]),
+                           promotes_outputs=["stage_mass", "structural_mass", "separation_mass"])
         self.add_subsystem("glom", GlomComp(num_stages=len(stages), items=list(items)),
                            promotes_inputs=["stage_mass"] + [f"mass_{it}" for it in items], promotes_outputs=["glom"])
         for it, val in items.items():

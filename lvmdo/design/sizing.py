@@ -111,13 +111,18 @@ VEGA_STRUCTURAL_RATIOS = (8533.0 / 96243.0, (2486.0 + 540.0) / 26300.0, 1433.0 /
 class StageMassComp(om.ExplicitComponent):
     """Structural and stage mass of ``len(models)`` designed stages, one model each.
 
-    Option ``models``: list of :class:`StructuralMassModel` (stage 1 first).
+    Option ``models``: list of :class:`StructuralMassModel` (stage 1 first); ``included_mass``
+    (n,) kg of fixed items that a stage's m_s contains but that leave at their own event (Vega's
+    540 kg fairing inside ε2, when the trajectory jettisons it apart from stage 2), default 0.
     Input ``propellant_mass`` (n,) kg. Outputs ``structural_mass`` (n,) kg, ``stage_mass``
-    (n,) kg = m_p + m_s. Partials diagonal.
+    (n,) kg = m_p + m_s, ``separation_mass`` (n,) kg = m_s − included (what drops at the stage's
+    separation). Partials diagonal.
     """
 
     def initialize(self):
         self.options.declare("models", types=(list, tuple), desc="one StructuralMassModel per stage")
+        self.options.declare("included_mass", default=None, allow_none=True,
+                             desc="(n,) kg inside m_s that leaves at its own event (default 0)")
 
     def setup(self):
         models = list(self.options["models"])
@@ -131,7 +136,14 @@ class StageMassComp(om.ExplicitComponent):
         self.add_input("propellant_mass", val=np.full(n, 1.0e4), units="kg", desc="propellant mass per stage")
         self.add_output("structural_mass", val=np.full(n, 1.0e3), units="kg", desc="structural mass per stage")
         self.add_output("stage_mass", val=np.full(n, 1.1e4), units="kg", desc="m_p + m_s per stage")
-        self.declare_partials(["structural_mass", "stage_mass"], "propellant_mass", rows=ar, cols=ar)
+        self.add_output("separation_mass", val=np.full(n, 1.0e3), units="kg",
+                        desc="m_s minus included items: the mass dropped at the stage's separation")
+        inc = self.options["included_mass"]
+        self._included = np.zeros(n) if inc is None else np.asarray(inc, dtype=float).reshape(-1)
+        if self._included.shape != (n,) or np.any(self._included < 0):
+            raise ValueError(f"{self.pathname}: included_mass needs {n} values >= 0 kg")
+        self.declare_partials(["structural_mass", "stage_mass", "separation_mass"], "propellant_mass",
+                              rows=ar, cols=ar)
 
     def _eval(self, mp):
         out = [m.mass(mp[i]) for i, m in enumerate(self.options["models"])]
@@ -142,10 +154,12 @@ class StageMassComp(om.ExplicitComponent):
         ms, _ = self._eval(mp)
         outputs["structural_mass"] = ms
         outputs["stage_mass"] = mp + ms
+        outputs["separation_mass"] = ms - self._included
 
     def compute_partials(self, inputs, partials):
         _, d = self._eval(inputs["propellant_mass"])
         partials["structural_mass", "propellant_mass"] = d
+        partials["separation_mass", "propellant_mass"] = d
         partials["stage_mass", "propellant_mass"] = 1.0 + d
 
 
