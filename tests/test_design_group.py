@@ -35,8 +35,8 @@ def test_table_5_5_constant_thrust():
     assert np.all(np.abs(prob.get_val("stage_mass") - [99205.0, 19181.0, 6105.0]) <= tol + 0.5)
     assert prob.get_val("glom", units="kg")[0] == pytest.approx(127245.0, abs=tol.sum() + 1.5)
     # the group's m_1 by hand: T t_b / (Isp g0) / (1 - ε1)
-    assert prob.get_val("stage_mass")[0] == pytest.approx(2758e3 * 90.0 / (280.0 * G0) / (1 - VEGA_STRUCTURAL_RATIOS[0]),
-                                                          rel=1e-14)
+    m1 = 2758e3 * 90.0 / (280.0 * G0) / (1 - VEGA_STRUCTURAL_RATIOS[0])
+    assert prob.get_val("stage_mass")[0] == pytest.approx(m1, rel=1e-14)
 
 
 def test_shaped_totals_and_equal_burn_time():
