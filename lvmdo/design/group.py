@@ -11,8 +11,9 @@ Promoted inputs (the design variables and fixed data): ``<name>_thrust_initial``
 ``<name>_slopes`` ((n,) N/s, shaped stages only), ``<name>_burn_time`` (s), ``<name>_isp`` (s,
 default from the spec), ``mass_<item>`` (kg, default from ``items``). Promoted outputs: ``glom``
 (kg), ``stage_mass`` / ``structural_mass`` / ``separation_mass`` ((N,) kg),
-``burn_time_difference`` (s, with ``equal_burn_time``). Everything else stays under ``thrust_<name>.`` (``knots``, ``impulse``,
-``propellant_mass``, ``thrust_avg``, ``tr_margin``, ``slope_margin_lo/hi``, KS max/min).
+``burn_time_difference`` (s, with ``equal_burn_time``). Everything else stays under
+``thrust_<name>.`` (``knots``, ``impulse``, ``propellant_mass``, ``thrust_avg``, ``tr_margin``,
+``slope_margin_lo/hi``, KS max/min).
 """
 from __future__ import annotations
 
