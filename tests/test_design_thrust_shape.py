@@ -6,7 +6,8 @@ from openmdao.utils.assert_utils import assert_check_partials
 from scipy.integrate import quad
 
 from lvmdo.constants import G0
-from lvmdo.design.thrust_shape import EqualBurnTimeComp, ThrustShapeComp, knot_fractions, slope_bounds, thrust_at
+from lvmdo.design.thrust_shape import (ConstantThrustComp, EqualBurnTimeComp, ThrustShapeComp, knot_fractions,
+                                       slope_bounds, thrust_at)
 
 
 def _run(n, ti, slopes, tb, isp, tr=None, tmax=None, **opts):
@@ -64,6 +65,11 @@ def test_impulse_is_the_integral_of_the_curve(n, ti, slopes, tb, isp, tr, tmax):
     (2758.0, 90.0, 280.0, 90409.0, 0.5), (531.7, 90.0, 287.5, 16974.0, 0.05), (173.3, 90.0, 295.9, 5375.7, 0.05),
     # Table 5.6 (coupled, shaped, constrained): average thrust and optimised burn time
     (2337.0, 96.85, 280.0, 82428.0, 0.5), (953.7, 67.28, 287.5, 22759.0, 0.05), (156.9, 120.0, 295.9, 6488.0, 0.05),
+    # Table 5.7 (coupled, shaped, unconstrained)
+    (2925.0, 74.83, 280.0, 79705.0, 0.5), (952.7, 60.0, 287.5, 20275.0, 0.05), (143.3, 120.0, 295.9, 5928.0, 0.05),
+    # Table 5.13 (Taurus coupled), Isp of Table 4.19
+    (1719.1, 76.6, 278.98, 48133.0, 0.05), (423.0, 70.22, 286.44, 10572.0, 0.5), (146.1, 70.22, 292.25, 3580.0, 0.05),
+    (27.9, 90.0, 288.99, 885.0, 0.05),
     # Table 5.3 (decoupled, t_b = 90 s)
     (2678.0, 90.0, 280.0, 87765.0, 0.5), (613.3, 90.0, 287.5, 19579.0, 0.05), (194.0, 90.0, 295.9, 6016.0, 0.5),
 ])
@@ -140,3 +146,19 @@ def test_equal_burn_time():
     prob.run_model()
     np.testing.assert_allclose(prob.get_val("burn_time_difference"), [0.0, 90.0 - 70.22], atol=1e-12)
     assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-12, rtol=1e-12)
+
+
+def test_constant_thrust_decoupled_table_5_3():
+    """Eqs 5.1-5.2 on Table 5.3 (decoupled Vega, t_b = 90 s): T = Isp g0 m_p / t_b = 2678 / 613.3 /
+    194 kN to the printed digits (±0.5 kN, ±0.05 kN, ±0.5 kN plus the m_p rounding ±0.5 kg)."""
+    prob = om.Problem()
+    prob.model.add_subsystem("ct", ConstantThrustComp(num_stages=3), promotes=["*"])
+    prob.setup(force_alloc_complex=True)
+    prob.set_val("propellant_mass", [87765.0, 19579.0, 6016.0], units="kg")
+    prob.set_val("burn_time", [90.0, 90.0, 90.0], units="s")
+    prob.set_val("isp", [280.0, 287.5, 295.9], units="s")
+    prob.run_model()
+    thrust = prob.get_val("thrust", units="kN")
+    assert np.all(np.abs(thrust - [2678.0, 613.3, 194.0]) <= [0.52, 0.07, 0.52])
+    np.testing.assert_allclose(prob.get_val("mass_flow"), np.array([87765.0, 19579.0, 6016.0]) / 90.0, rtol=1e-15)
+    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-8, rtol=1e-10)
