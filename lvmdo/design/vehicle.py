@@ -216,7 +216,7 @@ def glom(study, stages: list[DesignedStage], values: DesignValues) -> float:
 def trajectory_study(study, stages: list[DesignedStage], values: DesignValues, *, name_suffix: str = ""):
     """The trajectory study of one design: designed stages as constant-thrust stages of their
     design's propellant, average thrust and burn time, the phase burning each lasting t_b; the
-    payload is the desired one (objective kind kept from the study)."""
+    payload is the desired one (objective ``max_final_mass``: a design fixes the payload)."""
     from lvmdo.study.schema import StageSpec
 
     by_name = {d.name: d for d in stages}
@@ -235,7 +235,8 @@ def trajectory_study(study, stages: list[DesignedStage], values: DesignValues, *
         phases[d.phase] = phases[d.phase].model_copy(update={"duration": values.t_b[d.name], "duration_bounds": None})
     vehicle = study.vehicle.model_copy(update={"stages": new_stages, "payload_mass": study.design.payload_mass})
     meta = study.study.model_copy(update={"name": study.study.name + name_suffix, "kind": "trajectory"})
-    return study.model_copy(update={"vehicle": vehicle, "phases": phases, "study": meta})
+    objective = study.objective.model_copy(update={"kind": "max_final_mass"})  # the payload is the desired one
+    return study.model_copy(update={"vehicle": vehicle, "phases": phases, "study": meta, "objective": objective})
 
 
 def check_design(study) -> None:
