@@ -46,6 +46,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("staging", help="run a staging study (thesis Ch. 3)")
     _add_common(p)
     _add_run_options(p)
+    p = sub.add_parser("compare", help="design runs (or study files, run first) side by side: thesis Table 5.12")
+    p.add_argument("runs", nargs="+", help="run directories (reports/<study>/<timestamp>) or study TOML files")
+    p.add_argument("--out", default=None, help="reports root (default: ./reports or $LVMDO_REPORTS)")
+    p.add_argument("--json", action="store_true", help="print the comparison (compare.json) on stdout")
     p = sub.add_parser("n2", help="write the N2 diagram of a study's OpenMDAO model")
     _add_common(p)
     p.add_argument("--out", default=None, help="reports root")
@@ -87,6 +91,22 @@ def cmd_run(args, required_kind: str | None = None) -> int:
     return outcome.exit_code
 
 
+def cmd_compare(args) -> int:
+    from lvmdo.approaches.compare import load_run
+    from lvmdo.reports.compare_report import write_compare_report
+    from lvmdo.reports.rundir import default_reports_root, run_directory
+
+    root = args.out or default_reports_root()
+    with contextlib.redirect_stdout(sys.stderr):
+        records = [load_run(p, reports_root=root) for p in args.runs]
+    with run_directory(root, "compare") as rd:
+        write_compare_report(records, rd.path)
+    if args.json:
+        print((rd.final / "compare.json").read_text())
+    print(f"compare: {rd.final / 'compare.md'}", file=sys.stderr)
+    return EXIT_OK if all(r.summary.get("status") in ("optimal", "acceptable") for r in records) else EXIT_NOT_CONVERGED
+
+
 def cmd_n2(args) -> int:
     study = _load(args)
     from lvmdo.reports.n2 import write_n2
@@ -101,6 +121,7 @@ COMMANDS = {
     "check": cmd_check,
     "run": cmd_run,
     "staging": lambda a: cmd_run(a, "staging"),
+    "compare": cmd_compare,
     "n2": cmd_n2,
 }
 

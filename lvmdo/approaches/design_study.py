@@ -115,11 +115,19 @@ def design_summary(study, stages, values) -> dict:
 
     out = {"approach": study.design.approach, "payload_mass": study.design.payload_mass, "stages": []}
     total = 0.0
+    motors = {s.name: s.motor for s in study.vehicle.stages}
     for d in stages:
         mp = values.m_p[d.name]
         ms = d.structural_mass(mp)
         total += mp + ms
+        # the fairing leaves with this stage: Table 5.12 counts it in the stage's mass (m2 of Vega)
+        extra = (study.vehicle.fairing_mass if d.drop_phase < len(study.phases)
+                 and study.phases[d.drop_phase].jettison_fairing else 0.0)
         out["stages"].append({"name": d.name, "m_p": mp, "m_s": ms, "m_stage": mp + ms, "isp": d.isp,
+                              "extra_drop": extra, "m_stage_table_5_12": mp + ms + extra,
+                              "reference_motor": motors.get(d.name),
+                              "thrust_bounds": list(d.thrust_bounds), "thrust_max_design": d.thrust_max,
+                              "burn_time_bounds": list(d.t_b_bounds) if d.t_b_bounds else None,
                               "structural_ratio": ms / (mp + ms), "thrust_model": d.thrust_model,
                               "segments": d.segments, "t_b": values.t_b[d.name],
                               "T_avg": values.average_thrust(d.name), "knots": list(values.knots[d.name]),

@@ -74,6 +74,9 @@ class InnerTrajectoryComp(om.ExplicitComponent):
         from lvmdo.approaches.trajectory_study import solve_nlp
         from lvmdo.trajectory.builder import build_trajectory_problem
         m_p = np.array(inputs["propellant_mass"], dtype=float)
+        if self._last is not None and np.array_equal(m_p, self._m_p):  # the same vehicle: its optimum
+            outputs["payload_max"] = self.history[-1]["payload_max"]
+            return
         tstudy = self.inner_study(m_p)
         k = len(self.history)
         run_dir = Path(self.options["run_dir"]) / f"inner_{k:02d}"
@@ -131,7 +134,9 @@ class BracketedSecantSolver(NonlinearSolver):
         system._outputs[name] = x
         self._gs_iter()
         system._outputs[name] = x
-        self._run_apply()
+        # the residual of the balance alone: the group's apply_nonlinear would run every explicit
+        # component's compute again (one more inner optimization per evaluation)
+        system._get_subsystem(name.rsplit(".", 1)[0])._apply_nonlinear()
         r = float(system._residuals[name][0])
         self.history.append((x, r))
         return r

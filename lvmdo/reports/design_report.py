@@ -15,11 +15,17 @@ def write_report(result, study, run_dir) -> list[Path]:
     files = trajectory_report.write_report(result, flown, run_dir)
     result.data["tables"] = [design_table(result.summary["design"])] + result.data.get("tables", [])
     files.append(_write_design_csv(result.summary["design"], run_dir / "design.csv"))
+    from lvmdo.reports.design_plots import plot_thrust_profiles
+
+    thrust_plots = plot_thrust_profiles([(result.summary.get("study", "design"), result.summary["design"])],
+                                        run_dir / "plots", prefix="design_thrust")
+    files += thrust_plots
     md = run_dir / "report.md"
     if md.exists():
         text = md.read_text(encoding="utf-8")
         head, sep, rest = text.partition("## Results")
-        md.write_text(head + "\n".join(design_section(result.summary)) + "\n" + sep + rest, encoding="utf-8")
+        figs = [f"![{p.stem}](plots/{p.name})" for p in thrust_plots] + [""]
+        md.write_text(head + "\n".join(design_section(result.summary) + figs) + "\n" + sep + rest, encoding="utf-8")
     return files
 
 

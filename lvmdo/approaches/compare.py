@@ -1,0 +1,131 @@
+"""``lvmdo compare``: design (and trajectory) runs side by side, as thesis Table 5.12.
+
+Each input is a run directory (``summary.json`` + ``trajectory.csv``) or a study file, which is
+run first. The comparison has one column per run: stage masses, payload, GLOM, average thrust and
+burn time per stage, a_max, q_max, (qα)_max and run time; and the ideal-rocket cross-check of
+Tables 5.9–5.11 for every design run (its ΔV split against the trajectory-independent optimal
+staging of the same total ΔV). No plotting here: :mod:`lvmdo.reports.compare_report`.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass
+class RunRecord:
+    label: str
+    path: Path
+    summary: dict
+    histories: dict = field(default_factory=dict)  # column -> array over the whole flight
+
+    @property
+    def design(self) -> dict | None:
+        return self.summary.get("design")
+
+
+def load_run(path: Path, reports_root: Path | None = None, progress=None) -> RunRecord:
+    """A run directory, or a study file that is run first (into ``reports_root``)."""
+    path = Path(path)
+    if path.is_file() and path.suffix == ".toml":
+        from lvmdo.pipeline import run_study
+        from lvmdo.study import load_study
+
+        outcome = run_study(load_study(path), reports_root or Path("reports"), progress=progress)
+        path = outcome.run_dir
+    summary_path = path / "summary.json"
+    if not summary_path.is_file():
+        from lvmdo.errors import StudyError
+
+        raise StudyError(str(path), "is neither a study file nor a run directory with summary.json",
+                         "a *.toml study or a reports/<study>/<timestamp> directory")
+    summary = json.loads(summary_path.read_text(encoding="utf-8"))
+    return RunRecord(summary.get("study", path.name), path, summary, _read_histories(path / "trajectory.csv"))
+
+
+def _read_histories(path: Path) -> dict:
+    if not path.is_file():
+        return {}
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = list(csv.reader(f))
+    head, body = rows[0], rows[1:]
+    out = {"phase": np.array([r[0] for r in body])}
+    for j, name in enumerate(head[1:], start=1):
+        try:
+            out[name] = np.array([float(r[j]) for r in body])
+        except ValueError:
+            continue
+    return out
+
+
+def run_time(summary: dict) -> float:
+    d = summary.get("design")
+    if d is not None and "wall_time" in d:
+        return float(d["wall_time"])
+    t = summary.get("nlp", {}).get("timing", {})
+    return float(sum(t.values())) if t else float("nan")
+
+
+def _max(rec: RunRecord, column: str) -> float:
+    y = rec.histories.get(column)
+    return float(np.nanmax(np.abs(y))) if y is not None and y.size else float("nan")
+
+
+def table_rows(records: list[RunRecord]) -> list[tuple[str, str, list]]:
+    """(quantity, unit, one value per run) rows of Table 5.12."""
+    n_st = max((len(r.design["stages"]) for r in records if r.design), default=0)
+    rows = []
+
+    def stage(rec, k, key, scale=1.0):
+        d = rec.design
+        if d is None or k >= len(d["stages"]):
+            return float("nan")
+        return d["stages"][k][key] * scale
+
+    for k in range(n_st):
+        rows.append((f"m{k + 1}", "kg", [stage(r, k, "m_stage_table_5_12") for r in records]))
+    rows.append(("m_pl", "kg", [r.summary.get("payload_mass", float("nan")) for r in records]))
+    rows.append(("GLOM", "kg", [r.summary.get("glom", float("nan")) for r in records]))
+    for k in range(n_st):
+        rows.append((f"T_avg,{k + 1}", "kN", [stage(r, k, "T_avg", 1e-3) for r in records]))
+    for k in range(n_st):
+        rows.append((f"t_b,{k + 1}", "s", [stage(r, k, "t_b") for r in records]))
+    rows.append(("a_max", "m/s^2", [_max(r, "axial acceleration [m/s^2]") for r in records]))
+    rows.append(("q_max", "kPa", [_max(r, "dynamic pressure [Pa]") * 1e-3 for r in records]))
+    rows.append(("(q alpha)_max", "kPa deg", [_max(r, "q alpha [Pa deg]") * 1e-3 for r in records]))
+    rows.append(("status", "", [r.summary.get("status", "") for r in records]))
+    rows.append(("run time", "s", [run_time(r.summary) for r in records]))
+    return rows
+
+
+def ideal_check(rec: RunRecord) -> dict | None:
+    """Tables 5.9–5.11 for a design run: ΔV split and stage masses against the ideal staging."""
+    d = rec.design
+    if d is None:
+        return None
+    from lvmdo.design.ideal import ideal_cross_check
+
+    st = d["stages"]
+    upper = sum(v for k, v in d["fixed_items"].items() if k != "fairing")
+    extra = [s.get("extra_drop", 0.0) for s in st]
+    eps = [s["structural_ratio"] for s in st]
+    res = ideal_cross_check([s["isp"] for s in st], eps, [s["m_p"] for s in st], [s["m_s"] for s in st],
+                            upper, extra_drops=extra)
+    return {"stages": [s["name"] for s in st], "delta_v": res.delta_v.tolist(),
+            "delta_v_ideal": res.delta_v_ideal.tolist(), "delta_v_deviation_pct": res.delta_v_deviation_pct.tolist(),
+            "stage_mass": res.stage_mass.tolist(), "stage_mass_ideal": res.stage_mass_ideal.tolist(),
+            "mass_deviation_pct": res.mass_deviation_pct.tolist(), "total_delta_v": res.total_delta_v,
+            "glom_ideal": res.glom_ideal}
+
+
+def fmt(value) -> str:
+    if isinstance(value, str):
+        return value
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "–"
+    return f"{value:,.1f}" if abs(value) >= 100 else f"{value:.3g}"
