@@ -22,10 +22,13 @@ from lvmdo.result import Result
 
 
 def solve(study, run_dir, progress=None) -> Result:
+    from lvmdo.design.vehicle import resolve_design_study
+
+    study, equivalent = resolve_design_study(study)
     if study.design.approach == "decoupled":
         from lvmdo.design.decoupled import solve_decoupled
 
-        return solve_decoupled(study, run_dir, progress)
+        return solve_decoupled(study, run_dir, progress, equivalent)
     return solve_coupled(study, run_dir, progress)
 
 

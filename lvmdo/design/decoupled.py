@@ -29,7 +29,6 @@ import numpy as np
 import openmdao.api as om
 from openmdao.solvers.solver import NonlinearSolver
 
-from lvmdo.constants import G0
 from lvmdo.errors import StudyError
 
 
@@ -61,12 +60,10 @@ class InnerTrajectoryComp(om.ExplicitComponent):
 
     def inner_study(self, m_p):
         """The maximum-payload trajectory study of the vehicle with propellant masses ``m_p``."""
-        from lvmdo.design.vehicle import DesignValues, trajectory_study
+        from lvmdo.design.vehicle import trajectory_study
 
         study, stages = self.options["study"], self.options["stages"]
-        values = DesignValues({d.name: float(m) for d, m in zip(stages, m_p)},
-                              {d.name: d.t_b for d in stages},
-                              {d.name: [d.isp * G0 * float(m) / d.t_b] for d, m in zip(stages, m_p)})
+        values = constant_thrust_values(stages, m_p)
         tstudy = trajectory_study(study, stages, values, name_suffix=f"_inner{len(self.history)}")
         return tstudy.model_copy(update={"objective": tstudy.objective.model_copy(update={"kind": "max_payload"})})
 
@@ -228,12 +225,12 @@ def build_outer_problem(study, stages, run_dir, progress=None, bracket=None):
     return prob
 
 
-def solve_decoupled(study, run_dir, progress=None):
+def solve_decoupled(study, run_dir, progress=None, equivalent=None):
     """Run the decoupled loop; the result is the design of the last inner optimization (its
     vehicle, its trajectory) with the loop's history."""
     from lvmdo.approaches.design_study import design_result
     from lvmdo.approaches.trajectory_study import openmdao_workdir
-    from lvmdo.design.vehicle import DesignValues, designed_stages
+    from lvmdo.design.vehicle import designed_stages
 
     t0 = time.perf_counter()
     stages = designed_stages(study)
@@ -262,8 +259,7 @@ def solve_decoupled(study, run_dir, progress=None):
         raise om.AnalysisError(failure or "decoupled loop: no inner optimization converged")
     m_p = inner._m_p  # the last converged inner optimization's vehicle
     run = inner._run
-    values = DesignValues({d.name: float(m) for d, m in zip(stages, m_p)}, {d.name: d.t_b for d in stages},
-                          {d.name: [d.isp * G0 * float(m) / d.t_b] for d, m in zip(stages, m_p)})
+    values = constant_thrust_values(stages, m_p)
     run["study"] = inner._study
     if failure is not None:
         run["status"] = "not_converged"
@@ -276,7 +272,32 @@ def solve_decoupled(study, run_dir, progress=None):
     res.summary["design"]["delta_v"] = float(prob.get_val("balance.delta_v", units="m/s")[0])
     res.summary["design"]["payload_max"] = inner.history[-1]["payload_max"]
     res.summary["design"]["n2"] = ["n2_outer.html", "n2_inner.html"]
+    if equivalent is not None:  # back to boosters + core (Table 5.2)
+        res.summary["design"]["parallel"] = parallel_summary(equivalent, values, stages)
     return res
+
+
+def constant_thrust_values(stages, m_p) -> "DesignValues":
+    """The constant-thrust design of propellant masses ``m_p``: T = Isp g0 m_p / t_b with t_b fixed,
+    or t_b = Isp g0 m_p / T with the thrust (ṁ) fixed (Eqs 5.1–5.2)."""
+    from lvmdo.design.vehicle import DesignValues
+
+    m = {d.name: float(x) for d, x in zip(stages, m_p)}
+    return DesignValues(m, {d.name: d.burn_time_of(m[d.name]) for d in stages},
+                        {d.name: [d.thrust_of(m[d.name])] for d in stages})
+
+
+def parallel_summary(equivalent, values, stages) -> dict:
+    """The optimal serial vehicle converted back to the original's boosters and core (Table 5.2)."""
+    from lvmdo.design.serial_equivalent import parallel_from_serial
+
+    par = parallel_from_serial(equivalent, [values.m_p[d.name] for d in stages],
+                               [d.structural_mass(values.m_p[d.name]) for d in stages])
+    return {"stages": [{"name": s.name, "count": s.count, "m_p": s.propellant_mass, "m_s": s.structural_mass,
+                        "isp": s.isp, "t_b": s.burn_time, "thrust": s.thrust} for s in par.stages],
+            "glom": float(sum(s.count * (s.propellant_mass + s.structural_mass) for s in par.stages)
+                          + par.payload_mass),
+            "serial_burn_time": [float(t) for t in par.serial_burn_time]}
 
 
 def _write_n2(prob, path: Path) -> None:

@@ -38,6 +38,14 @@ class DesignedStage:
     slope_bounds: tuple[float, float]
     model: object = None  # lvmdo.design.sizing.StructuralMassModel: ε (Eq 3.12) or an MER
     exit_area: float = 0.0
+    fixed_thrust: float | None = None  # decoupled with ṁ fixed: t_b = Isp g0 m_p / T
+
+    def burn_time_of(self, m_p: float) -> float:
+        """The burn time of a constant-thrust design of propellant ``m_p`` (Eqs 5.1–5.2)."""
+        return self.isp * G0 * m_p / self.fixed_thrust if self.fixed_thrust else self.t_b
+
+    def thrust_of(self, m_p: float) -> float:
+        return self.fixed_thrust if self.fixed_thrust else self.isp * G0 * m_p / self.t_b
 
     @property
     def free_burn_time(self) -> bool:
@@ -68,6 +76,34 @@ class DesignValues:
 DEFAULT_BURN_TIME = 90.0  # s, Sec 5.1.3 item 9: "an average value of similar SRMs (Figure D.1)"
 
 
+def resolve_design_study(study):
+    """``(study, equivalent)``: the study the design works on and its serial equivalent or None.
+
+    With ``[design] serial_equivalent`` the vehicle is replaced by its serial equivalent
+    (Sec 5.1.2): one stage ``serial<k>`` per phase, with the phase's Isp, fixed mass flow and
+    thrust (Table 5.1), the phases keeping their other settings; the equivalent
+    (:class:`~lvmdo.design.serial_equivalent.SerialEquivalent`) converts the optimum back."""
+    if not study.design.serial_equivalent:
+        return study, None
+    from lvmdo.design.serial_equivalent import serial_equivalent, serial_study_tables
+    from lvmdo.study.schema import StageSpec
+
+    try:
+        eq = serial_equivalent(study.vehicle, study.phases)
+    except ValueError as exc:
+        raise StudyError("design.serial_equivalent", str(exc).split(" (allowed")[0],
+                         "a vehicle of constant-thrust stages whose phases burn all their propellant") from None
+    tables = serial_study_tables(eq, payload_mass=study.design.payload_mass)
+    stages = [StageSpec(**st) for st in tables["vehicle"]["stages"]]
+    phases = []
+    for old, new in zip(study.phases, tables["phases"]):
+        upd = {"burn": new["burn"], "jettison": new.get("jettison", {}), "duration": new.get("duration"),
+               "duration_bounds": new.get("duration_bounds")}
+        phases.append(old.model_copy(update=upd))
+    vehicle = study.vehicle.model_copy(update={"stages": stages})
+    return study.model_copy(update={"vehicle": vehicle, "phases": phases}), eq
+
+
 def designed_stages(study) -> list[DesignedStage]:
     """Resolve ``[design] stages`` against ``vehicle.stages`` and ``phases``; raises StudyError."""
     spec = study.design
@@ -93,6 +129,11 @@ def designed_stages(study) -> list[DesignedStage]:
                              f"(burns in {[study.phases[i].name for i in burns]})",
                              "one phase per designed stage, burning only it")
         drop = next((i for i, ph in enumerate(study.phases) if ds.name in ph.jettison), len(study.phases))
+        if ds.thrust is not None and (ds.burn_time is not None or ds.burn_time_bounds is not None
+                                      or spec.approach != "decoupled" or ds.thrust_model != "constant"):
+            raise StudyError(f"{where}.thrust", "a fixed thrust (burn time following from m_p) is for constant-thrust "
+                             "stages of the decoupled approach, without burn_time or burn_time_bounds",
+                             "thrust with approach = 'decoupled', or burn_time / burn_time_bounds")
         if ds.burn_time is not None and ds.burn_time_bounds is not None:
             raise StudyError(f"{where}.burn_time", "give burn_time (fixed) or burn_time_bounds (free), not both",
                              "one of burn_time, burn_time_bounds")
@@ -105,6 +146,11 @@ def designed_stages(study) -> list[DesignedStage]:
         if eps is None:
             eps = st.structural_mass / (st.structural_mass + st.propellant_mass)
         isp = ds.isp if ds.isp is not None else st.isp
+        if isp is None:  # thrust and burn time given: Isp = T / (g0 m_p / t_b) (Eqs 4.42–4.43)
+            from lvmdo.vehicle.sequence import unit_thrust_and_mdot
+
+            thrust, mdot = unit_thrust_and_mdot(st)
+            isp = thrust / (G0 * mdot)
         shaped = ds.thrust_model == "shaped"
         if shaped and ds.thrust_max is None:
             raise StudyError(f"{where}.thrust_max", "a shaped thrust needs T_max (Eqs 5.5, 5.8)", "> 0 N")
@@ -113,6 +159,8 @@ def designed_stages(study) -> list[DesignedStage]:
         elif shaped:
             tr = ds.thrust_ratio_max or 2.0
             tb = (ds.thrust_max / (2.0 * tr), ds.thrust_max)
+        elif spec.approach == "decoupled":  # the staging sizes the stage, the burn time sets T
+            tb = (0.0, math.inf)
         else:
             raise StudyError(f"{where}.thrust_bounds", "a constant thrust needs bounds set by the designer "
                              "(Sec 5.2.1)", "[low, high] vacuum thrust")
@@ -125,11 +173,18 @@ def designed_stages(study) -> list[DesignedStage]:
                              "[low <= 0, high >= 0] per second")
         from lvmdo.design.sizing import PowerLawMER, StructuralRatio
 
+        fixed_thrust = ds.thrust
+        if (fixed_thrust is None and spec.approach == "decoupled" and ds.burn_time is None
+                and ds.burn_time_bounds is None and st.thrust is not None):
+            from lvmdo.vehicle.sequence import unit_thrust_and_mdot
+
+            fixed_thrust = unit_thrust_and_mdot(st)[0]  # the stage's own ṁ (Sec 5.1.1, Table 5.1)
+
         mer = ds.structural_mer
         model = StructuralRatio(eps) if mer is None else PowerLawMER(mer.a, mer.b, mer.c, source="study file")
         out.append(DesignedStage(ds.name, k, j, burns[0], drop, isp, eps, ds.thrust_model,
                                  ds.segments if shaped else 0, t_b, bounds, tb, ds.thrust_max,
-                                 ds.thrust_ratio_max, slopes, model, st.exit_area))
+                                 ds.thrust_ratio_max, slopes, model, st.exit_area, fixed_thrust))
     out.sort(key=lambda d: d.phase)
     _check_equal_groups(spec.equal_burn_times, {d.name: d for d in out})
     return out
@@ -190,10 +245,10 @@ def reference_design(study, stages: list[DesignedStage], delta_v: float | None =
     res = optimal_staging([d.isp for d in stages], [d.eps for d in stages], fixed_upper_mass(study, stages), dv)
     m_p, t_b, knots = {}, {}, {}
     for d, mp in zip(stages, res.propellant_mass):
-        t_b[d.name] = d.t_b
-        thrust = min(max(d.isp * G0 * mp / d.t_b, d.thrust_bounds[0]), d.thrust_bounds[1])
+        t_b[d.name] = d.burn_time_of(float(mp))
+        thrust = min(max(d.thrust_of(float(mp)), d.thrust_bounds[0]), d.thrust_bounds[1])
         knots[d.name] = [thrust] * (d.segments + 1 if d.segments else 1)
-        m_p[d.name] = thrust * d.t_b / (d.isp * G0)  # consistent with the clipped thrust
+        m_p[d.name] = thrust * t_b[d.name] / (d.isp * G0)  # consistent with the clipped thrust
     return DesignValues(m_p, t_b, knots)
 
 

@@ -25,11 +25,13 @@ def check_study(study) -> None:
         for name in ("vehicle", "launch", "phases", "target", "design"):
             if getattr(study, name) is None:
                 raise StudyError(name, "missing section for a design study", f"[{name}] table")
-        from lvmdo.design.vehicle import check_design, designed_stages, reference_design, trajectory_study
+        from lvmdo.design.vehicle import (check_design, designed_stages, reference_design, resolve_design_study,
+                                          trajectory_study)
 
-        stages = designed_stages(study)
-        check_trajectory(trajectory_study(study, stages, reference_design(study, stages)), final_orbit=True)
-        check_design(study)
+        resolved, _ = resolve_design_study(study)
+        stages = designed_stages(resolved)
+        check_trajectory(trajectory_study(resolved, stages, reference_design(resolved, stages)), final_orbit=True)
+        check_design(resolved)
 
 
 # --------------------------------------------------------------------------- staging

@@ -42,6 +42,8 @@ class DesignStageSpec(StrictModel):
     segments: int = Field(1, ge=1, le=40, description="shaped: linear pieces on evenly spaced intervals "
                           "of the burn time (Fig 5.13)")
     burn_time: Quantity("s", gt=0, description="fixed burn time (constant thrust: Sec 5.2.2.1)") | None = None
+    thrust: Quantity("N", gt=0, description="decoupled: fixed vacuum thrust, the burn time follows as "
+                     "t_b = Isp g0 m_p / T (ṁ fixed, Sec 5.1.1; Delta III, Table 5.2)") | None = None
     burn_time_bounds: QuantityList("s", min_length=2, gt=0) | None = Field(
         None, description="free burn time within [low, high] (Sec 5.2.2.2 item 3)")
     thrust_bounds: QuantityList("N", min_length=2, gt=0) | None = Field(
@@ -68,6 +70,9 @@ class DesignSpec(StrictModel):
     stages: list[DesignStageSpec] = Field(min_length=1)
     equal_burn_times: list[list[str]] = Field(default_factory=list,
                                               description="groups of stage names with t_b equal (Sec 5.2.3 item 5)")
+    serial_equivalent: bool = Field(False, description="design the serial equivalent of the vehicle (one "
+                                    "stage per phase, Sec 5.1.2: Delta III as 4SLV, stages serial1..N) and "
+                                    "convert the optimum back to its boosters and core (Table 5.2)")
     reference_delta_v: Quantity("m/s", gt=0, description="ΔV of the designed stages for the reference "
                                 "staging (default: the ideal ΔV of the base vehicle's stages)") | None = None
     decoupled: DecoupledSpec = Field(default_factory=DecoupledSpec)
