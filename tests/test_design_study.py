@@ -136,3 +136,33 @@ def test_coupled_report_files(coupled_const):
     assert summary["kind"] == "design" and math.isfinite(summary["glom"])
     assert len(summary["design"]["stages"]) == 3 and all(len(s["knots"]) == 2 for s in summary["design"]["stages"])
     assert np.isfinite(summary["resimulation_error"]["position_error"])
+
+
+def test_small_decoupled_loop(tmp_path):
+    """The decoupled loop of Fig 5.1 on Delta III's serial equivalent (Sec 5.1.2), coarse mesh,
+    started near the root (reference dV 11,200 m/s; the thesis's optimum is the Lagrange staging
+    at 11,172.7 m/s, Table 5.2) with a 25 kg payload tolerance: the loop ends on a vehicle whose
+    maximum payload is the desired 4164 kg, every inner optimization optimal, and the staging of
+    the final dV is the vehicle flown (Eq 3.39 independently: lvmdo.staging.optimal_staging)."""
+    from lvmdo.pipeline import run_study
+    from lvmdo.staging import optimal_staging
+    from lvmdo.study.loader import apply_overrides
+
+    data = read_study_dict(STUDIES / "design_delta3_2slv_decoupled.toml")
+    over = [f"phases.{k}.segments=4" for k in range(4)] + ["design.reference_delta_v=11200",
+                                                           "design.decoupled.payload_tolerance=25"]
+    study = validate_study(apply_overrides(data, over))
+    res = run_study(study, tmp_path).result
+    d = res.summary["design"]
+    assert res.status == "optimal"
+    assert abs(d["payload_max"] - 4164.0) <= 25.0
+    assert 2 <= len(d["loop"]) <= 6 and all(e["status"] == "optimal" for e in d["loop"])
+    # Table 5.1's 4SLV technology: Isp 287.2 / 289.8 / 301.7 / 467.2 s, eps 0.096 / 0.080 / 0.179 / 0.129
+    isp = [s["isp"] for s in d["stages"]]
+    assert isp == pytest.approx([287.2, 289.8, 301.7, 467.2], abs=0.06)
+    stag = optimal_staging(isp, [s["structural_ratio"] for s in d["stages"]], 4164.0, d["delta_v"])
+    assert [s["m_p"] for s in d["stages"]] == pytest.approx(list(stag.propellant_mass), rel=1e-9)
+    # within 2 % of the thesis's 2SLV (Table 5.2: 209,328 kg + 4,164 kg payload)
+    assert d["glom"] == pytest.approx(213492.0, rel=0.02)
+    assert d["parallel"]["glom"] == pytest.approx(d["glom"], rel=1e-9)
+    assert (tmp_path / study.study.name).exists()

@@ -1,0 +1,87 @@
+"""Full vehicle-design studies against the thesis's Ch. 5 tables (``pytest -m validation``).
+
+Each study runs through the pipeline as ``lvmdo run`` does; the GLOM goal of the design issue is
+±2 % of the thesis. Measured values (2 shared cores) are in the README's validation table.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lvmdo.constants import G0
+
+pytestmark = pytest.mark.validation
+STUDIES = Path(__file__).resolve().parents[1] / "studies"
+
+
+def _run(name, tmp_path):
+    from lvmdo.pipeline import run_study
+    from lvmdo.study import load_study
+
+    return run_study(load_study(STUDIES / f"{name}.toml"), tmp_path).result
+
+
+def _check_shape(stage, tr, t_max, slopes=(-0.02, 0.005)):
+    """Eqs 5.3-5.5 / 5.7 on the optimal knots: knots <= T_max, max/min <= TR, slopes in bounds."""
+    k = np.asarray(stage["knots"])
+    assert k.max() <= t_max * (1 + 1e-6)
+    assert k.max() / k.min() <= tr * (1 + 1e-6)
+    n = len(k) - 1
+    s = np.diff(k) / (stage["t_b"] / n)
+    assert np.all(s >= slopes[0] * t_max * (1 + 1e-6)) and np.all(s <= slopes[1] * t_max * (1 + 1e-6))
+
+
+def test_vega_shaped_constrained(tmp_path):
+    """Table 5.6: GLOM 126,285 kg; t_b 96.85 / 67.28 / 120 s; a <= 4.5 g, q <= 55 kPa (Sec 5.2.2.2)."""
+    res = _run("design_vega_peo_coupled_shaped", tmp_path)
+    assert res.status == "optimal"
+    d = res.summary["design"]
+    assert d["glom"] == pytest.approx(126285.0, rel=0.02)
+    ext = res.summary["path_extremes"]
+    assert ext["max_q"] <= 55e3 * 1.001 and ext["max_axial_accel"] <= 4.5 * G0 * 1.001
+    for s, tr, t_max in zip(d["stages"], (1.5, 2.2, 2.2), (3500e3, 1200e3, 250e3)):  # Eqs 5.5-5.6
+        _check_shape(s, tr, t_max)
+        assert 60.0 - 1e-6 <= s["t_b"] <= 120.0 + 1e-6
+
+
+def test_vega_shaped_unconstrained(tmp_path):
+    """Table 5.7: GLOM 119,860 kg."""
+    res = _run("design_vega_peo_coupled_shaped_unconstrained", tmp_path)
+    assert res.status == "optimal"
+    assert res.summary["design"]["glom"] == pytest.approx(119860.0, rel=0.02)
+
+
+def test_taurus_coupled(tmp_path):
+    """Tables 5.13-5.14: GLOM 71,728 kg; t_b2 = t_b3 (Sec 5.2.3 item 5); a <= 50 m/s^2, q <= 120 kPa."""
+    res = _run("design_taurus_sso_coupled", tmp_path)
+    assert res.status == "optimal"
+    d = res.summary["design"]
+    assert d["glom"] == pytest.approx(71728.0, rel=0.02)
+    tb = {s["name"]: s["t_b"] for s in d["stages"]}
+    assert tb["orion50sg"] == pytest.approx(tb["orion50"], abs=1e-6)
+    ext = res.summary["path_extremes"]
+    assert ext["max_q"] <= 120e3 * 1.001 and ext["max_axial_accel"] <= 50.0 * 1.001
+
+
+def test_vega_decoupled(tmp_path):
+    """Tables 5.3-5.4: GLOM 128,013 kg; the loop ends with max payload = 1488 kg (tolerance 1 kg)."""
+    res = _run("design_vega_peo_decoupled", tmp_path)
+    assert res.status == "optimal"
+    d = res.summary["design"]
+    assert d["glom"] == pytest.approx(128013.0, rel=0.02)
+    assert abs(d["payload_max"] - 1488.0) <= 1.0
+    assert all(e["status"] == "optimal" for e in d["loop"])
+
+
+def test_delta3_2slv_decoupled(tmp_path):
+    """Table 5.2: 2SLV GLOM 209,328 kg + 4,164 kg payload, 9 boosters (all fuel burned)."""
+    res = _run("design_delta3_2slv_decoupled", tmp_path)
+    assert res.status == "optimal"
+    d = res.summary["design"]
+    assert d["glom"] == pytest.approx(209328.0 + 4164.0, rel=0.02)
+    par = d["parallel"]
+    # the parallel vehicle has the serial one's mass (conversion with fixed unit mass flows)
+    assert par["glom"] == pytest.approx(d["glom"], rel=1e-9)
+    assert next(s for s in par["stages"] if s["name"] == "booster")["count"] == 9
