@@ -166,3 +166,24 @@ def test_small_decoupled_loop(tmp_path):
     assert d["glom"] == pytest.approx(213492.0, rel=0.02)
     assert d["parallel"]["glom"] == pytest.approx(d["glom"], rel=1e-9)
     assert (tmp_path / study.study.name).exists()
+
+
+def test_design_n2_shows_the_disciplines(tmp_path):
+    """``lvmdo n2`` of a coupled design: the design group (per stage design variables and thrust
+    shape, propellant, sizing, GLOM) feeds the trajectory, whose end states feed the separation
+    and lift-off constraints; of a decoupled design: staging → inner trajectory → balance."""
+    from lvmdo.reports.n2 import build_model, write_n2
+
+    study = _validate(_data())
+    prob = build_model(study)
+    top = [s.name for s in prob.model._subsystems_myproc]
+    assert top.index("design") < top.index("traj") < top.index("separation")
+    design = [s.name for s in prob.model.design._subsystems_myproc]
+    assert design == ["P80", "Z23", "Z9", "propellant", "mass", "glom"]
+    conns = prob.model._conn_global_abs_in2out
+    assert conns["traj.phases.p80.param_comp.parameters:thrust_knots"] == "design.P80.shape.knots"
+    assert conns["traj.phases.z23.time.t_duration"] == "design.Z23.dv.burn_time"
+    outer = build_model(_validate(_data(STUDIES / "design_vega_peo_decoupled.toml")))
+    assert [s.name for s in outer.model._subsystems_myproc] == ["staging", "inner", "balance"]
+    path = write_n2(study, tmp_path)
+    assert path.is_file() and path.stat().st_size > 10_000

@@ -23,10 +23,36 @@ def _staging_problem(study):
     return prob
 
 
+def _design_problem(study):
+    """The coupled design problem (design group, trajectory phases, separations, GLOM) at the
+    reference vehicle, or the decoupled loop's outer model."""
+    from lvmdo.design.vehicle import designed_stages, reference_design, resolve_design_study, trajectory_study
+
+    study, _ = resolve_design_study(study)
+    stages = designed_stages(study)
+    if study.design.approach == "decoupled":
+        import tempfile
+
+        from lvmdo.design.decoupled import build_outer_problem
+
+        return build_outer_problem(study, stages, tempfile.mkdtemp(prefix="lvmdo_n2_"))
+    from lvmdo.design.coupling import DesignCoupling
+    from lvmdo.trajectory.builder import build_trajectory_problem
+    from lvmdo.trajectory.guess import apply_guess
+
+    values = reference_design(study, stages)
+    tstudy = trajectory_study(study, stages, values)
+    tp = build_trajectory_problem(tstudy, extension=DesignCoupling(study, stages, values))
+    apply_guess(tstudy, tp)
+    return tp.prob
+
+
 def build_model(study):
     """The set-up (not solved) problem of a study, with the study's values in it."""
     if study.study.kind == "staging":
         return _staging_problem(study)
+    if study.study.kind == "design":
+        return _design_problem(study)
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.guess import apply_guess
 
