@@ -176,7 +176,7 @@ def test_design_n2_shows_the_disciplines(tmp_path):
 
     study = _validate(_data())
     prob = build_model(study)
-    top = [s.name for s in prob.model._subsystems_myproc]
+    top = [s.name for s in prob.model._subsystems_myproc]  # (after _auto_ivc)
     assert top.index("design") < top.index("traj") < top.index("separation")
     design = [s.name for s in prob.model.design._subsystems_myproc]
     assert design == ["P80", "Z23", "Z9", "propellant", "mass", "glom"]
@@ -184,6 +184,6 @@ def test_design_n2_shows_the_disciplines(tmp_path):
     assert conns["traj.phases.p80.param_comp.parameters:thrust_knots"] == "design.P80.shape.knots"
     assert conns["traj.phases.z23.time.t_duration"] == "design.Z23.dv.burn_time"
     outer = build_model(_validate(_data(STUDIES / "design_vega_peo_decoupled.toml")))
-    assert [s.name for s in outer.model._subsystems_myproc] == ["staging", "inner", "balance"]
+    assert [s.name for s in outer.model._subsystems_myproc if s.name != "_auto_ivc"] == ["staging", "inner", "balance"]
     path = write_n2(study, tmp_path)
     assert path.is_file() and path.stat().st_size > 10_000
