@@ -24,7 +24,10 @@ def _reference_table(motor: str | None):
         m = motor_from_path(motor)
     except (ValueError, OSError):
         return None
-    return (m.t, m.thrust_vac, m.name) if getattr(m, "t", None) is not None else None
+    if getattr(m, "t", None) is None:
+        return None
+    t = np.linspace(0.0, float(m.t[-1]), 400)  # the table as the ODE reads it (PCHIP between knots)
+    return t, np.asarray(m.table(t), dtype=float), m.name
 
 
 def plot_thrust_profiles(designs: list[tuple[str, dict]], out_dir: Path, prefix: str = "thrust") -> list[Path]:
