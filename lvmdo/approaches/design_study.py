@@ -152,6 +152,13 @@ def design_result(study, stages, run, final, steps, wall) -> Result:
     s["objective"] = s["glom"]
     s["objective_kind"] = "min_glom"
     s["design"]["wall_time"] = wall
+    last = study.phases[-1]
+    if last.orbit is not None:  # flown to its transfer orbit (Sec 5.1.3 item 7): that is the target shown
+        from lvmdo.trajectory.targets import transfer_radii
+
+        r_p, r_a = transfer_radii(last.orbit, study.target)
+        s["target"] = {"a": 0.5 * (r_p + r_a), "e": (r_a - r_p) / (r_a + r_p), "transfer_orbit": True,
+                       **({"i": float(np.degrees(study.target.inc))} if study.target.inc is not None else {})}
     if steps:
         s["design"]["strategy_steps"] = steps
     if study.reference:
