@@ -5,14 +5,17 @@ Exit codes: 0 success, 1 optimizer did not converge, 2 bad input.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import os
 import sys
 import warnings
 
 # OpenMDAO loads MPI on import unless told not to (about 1 s); lvmdo runs serial by default.
 os.environ.setdefault("OPENMDAO_USE_MPI", "0")
-# OpenMDAO warns about its own deprecated INF_BOUND at import; not actionable for users.
+# Dymos reads OpenMDAO's deprecated INF_BOUND at import, which warns; not actionable for users.
+# OpenMDAO installs its own warning filters (in front) when om_warnings is imported, so ours
+# must come after that import to take precedence.
+import openmdao.utils.om_warnings  # noqa: E402,F401  (light: no numpy / model code)
+
 warnings.filterwarnings("ignore", message="The INF_BOUND sentinel")
 
 from lvmdo.errors import StudyError  # noqa: E402
@@ -32,7 +35,7 @@ def _add_common(p: argparse.ArgumentParser, study_optional: bool = False) -> Non
 def _add_run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="also print summary.json on stdout")
     p.add_argument("--out", default=None, help="reports root (default: ./reports or $LVMDO_REPORTS)")
-    p.add_argument("--quiet", action="store_true", help="no progress or tables")
+    p.add_argument("--quiet", action="store_true", help="print nothing unless something fails")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -75,9 +78,8 @@ def cmd_run(args, required_kind: str | None = None) -> int:
     from lvmdo.reports.writers import to_json
 
     progress = None if args.quiet else console.progress_printer()
-    # stdout carries only --json; whatever OpenMDAO/Dymos print goes to stderr
-    with contextlib.redirect_stdout(sys.stderr):
-        outcome = run_study(study, args.out or default_reports_root(), progress=progress)
+    # stdout carries only --json; what OpenMDAO/Dymos print goes to run.log (lvmdo.pipeline)
+    outcome = run_study(study, args.out or default_reports_root(), progress=progress)
     if not args.quiet:
         console.print_summary(outcome.result)
     if args.json:

@@ -77,3 +77,32 @@ def test_n2_written_in_run_directory(tmp_path):
     path = Path(p.stdout.strip().split("n2: ", 1)[1])
     assert path.is_file() and path.parent.parent == out / "table3_3_gslv"
     assert "<html" in path.read_text()[:2000].lower()
+
+
+# what OpenMDAO prints when it computes a total coloring (openmdao/utils/coloring.py) and its
+# deprecation warning for INF_BOUND, read by Dymos at import (openmdao/core/constants.py)
+OPENMDAO_LINES = ("Jacobian shape", "FWD solves", "Coloring created on", "Time to compute", "INF_BOUND",
+                  "Warning", "Dense total jacobian")
+COARSE = [f"--set=phases.{k}.segments=2" for k in range(4)]  # Delta III, 4 phases x 2 segments
+
+
+def test_quiet_staging_prints_nothing(tmp_path):
+    p = lvmdo("run", "studies/table3_2_3stage_150kg.toml", "--quiet", "--out", str(tmp_path / "r"))
+    assert p.returncode == 0 and p.stdout == "" and p.stderr == ""
+
+
+@pytest.mark.slow
+def test_quiet_trajectory_prints_nothing_and_default_shows_no_openmdao_internals(tmp_path):
+    env = {"LVMDO_NO_COLORING_CACHE": "1"}  # the coloring is computed (and would be reported) each run
+    p = lvmdo("run", "studies/delta3_gto.toml", "--quiet", "--out", str(tmp_path / "q"), *COARSE, env_extra=env)
+    assert p.returncode == 0 and p.stdout == "" and p.stderr == "", p.stdout + p.stderr
+    p = lvmdo("run", "studies/delta3_gto.toml", "--json", "--out", str(tmp_path / "d"), *COARSE, env_extra=env)
+    assert p.returncode == 0, p.stderr
+    for text in OPENMDAO_LINES:
+        assert text not in p.stdout and text not in p.stderr, text
+    s = json.loads(p.stdout)  # stdout is the summary alone
+    # SOCS optimum 7529.712 kg (thesis Sec 4.2); 2 segments a phase stay within 0.1 %
+    assert s["status"] == "optimal" and s["final_mass"] == pytest.approx(7529.712, rel=1e-3)
+    assert "iter" in p.stderr and "status: OPTIMAL" in p.stderr  # lvmdo's own progress and table
+    # OpenMDAO's coloring report is kept in the run directory
+    assert "Coloring created on" in (Path(s["run_dir"]) / "run.log").read_text()
