@@ -1,5 +1,6 @@
 """``lvmdo`` command line: a thin command map over load → solve → report.
 
+A study argument is a file or the name of a shipped example (``lvmdo list``).
 Exit codes: 0 success, 1 optimizer did not converge, 2 bad input.
 """
 from __future__ import annotations
@@ -18,6 +19,7 @@ import openmdao.utils.om_warnings  # noqa: E402,F401  (light: no numpy / model c
 
 warnings.filterwarnings("ignore", message="The INF_BOUND sentinel")
 
+from lvmdo import __version__  # noqa: E402
 from lvmdo.errors import StudyError  # noqa: E402
 
 EXIT_OK, EXIT_NOT_CONVERGED, EXIT_BAD_INPUT = 0, 1, 2
@@ -25,9 +27,10 @@ EXIT_OK, EXIT_NOT_CONVERGED, EXIT_BAD_INPUT = 0, 1, 2
 
 def _add_common(p: argparse.ArgumentParser, study_optional: bool = False) -> None:
     if study_optional:
-        p.add_argument("study", nargs="?", default=None, help="study TOML file (default: the embedded default study)")
+        p.add_argument("study", nargs="?", default=None,
+                       help="study TOML file or example name (default: the example delta3_gto)")
     else:
-        p.add_argument("study", help="study TOML file")
+        p.add_argument("study", help="study TOML file or example name (lvmdo list)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a study field, e.g. --set staging.payload_mass=[2,\"t\"] (repeatable)")
 
@@ -40,7 +43,9 @@ def _add_run_options(p: argparse.ArgumentParser) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="lvmdo", description="Multistage launch vehicle design and optimization.")
+    parser.add_argument("--version", action="version", version=f"lvmdo {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
+    sub.add_parser("list", help="list the shipped motors, C_D tables and example studies")
     p = sub.add_parser("check", help="validate a study file without running it")
     _add_common(p)
     p = sub.add_parser("run", help="run a study (dispatch on [study].kind)")
@@ -89,6 +94,18 @@ def cmd_run(args, required_kind: str | None = None) -> int:
     return outcome.exit_code
 
 
+def cmd_list(args) -> int:
+    from lvmdo import catalog
+    from lvmdo.reports.console import format_catalog
+
+    print(format_catalog([
+        ("motors", 'motor = "NAME"', catalog.motors()),
+        ("C_D(Mach) tables", 'cd_table = "NAME"', catalog.aero_tables()),
+        ("example studies", "lvmdo run NAME", catalog.studies()),
+    ]))
+    return EXIT_OK
+
+
 def cmd_n2(args) -> int:
     study = _load(args)
     from lvmdo.reports.n2 import write_n2
@@ -101,6 +118,7 @@ def cmd_n2(args) -> int:
 
 COMMANDS = {
     "check": cmd_check,
+    "list": cmd_list,
     "run": cmd_run,
     "staging": lambda a: cmd_run(a, "staging"),
     "n2": cmd_n2,

@@ -20,9 +20,9 @@ class StudyError(LvmdoError, ValueError):
         super().__init__(self.one_line())
 
     def one_line(self) -> str:
-        where = f"{self.file}:" if self.file else ""
+        where = ":".join(p for p in (self.file, self.field) if p)
         tail = f" (allowed: {self.allowed})" if self.allowed else ""
-        return f"{where}{self.field}: {self.problem}{tail}"
+        return f"{where}: {self.problem}{tail}" if where else f"{self.problem}{tail}"
 
     def with_file(self, file: str) -> "StudyError":
         return StudyError(self.field, self.problem, self.allowed, file)

@@ -79,6 +79,31 @@ def test_n2_written_in_run_directory(tmp_path):
     assert "<html" in path.read_text()[:2000].lower()
 
 
+# --------------------------------------------------------------------------- issue 10
+def test_example_study_by_name_from_any_directory(tmp_path):
+    p = lvmdo("check", "taurus_sso", cwd=tmp_path)
+    assert p.returncode == 0 and p.stdout.strip() == "taurus_sso: ok (trajectory study 'taurus_sso')", p.stderr
+    p = lvmdo("check", "taurus_ss", cwd=tmp_path)
+    assert p.returncode == 2 and "taurus_sso" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_list_and_version():
+    from lvmdo import __version__, catalog
+
+    p = lvmdo("list")
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.splitlines()
+    # one line per entry, with its description from the file
+    assert any(line.split()[:3] == ["P80FW", "solid", "Vega"] for line in lines)
+    assert any(line.split()[:4] == ["vega_full", "d", "=", "3"] for line in lines)
+    assert any(line.split()[:2] == ["taurus_sso", "trajectory"] and "Sec 4.4" in line for line in lines)
+    listed = {line.split()[0] for line in lines if line.startswith("  ")}
+    assert listed == set(catalog.motor_names()) | set(catalog.aero_names()) | set(catalog.study_names())
+    p = lvmdo("--version")
+    assert p.returncode == 0 and p.stdout.strip() == f"lvmdo {__version__}"
+
+
 # what OpenMDAO prints when it computes a total coloring (openmdao/utils/coloring.py) and its
 # deprecation warning for INF_BOUND, read by Dymos at import (openmdao/core/constants.py)
 OPENMDAO_LINES = ("Jacobian shape", "FWD solves", "Coloring created on", "Time to compute", "INF_BOUND",
@@ -94,9 +119,9 @@ def test_quiet_staging_prints_nothing(tmp_path):
 @pytest.mark.slow
 def test_quiet_trajectory_prints_nothing_and_default_shows_no_openmdao_internals(tmp_path):
     env = {"LVMDO_NO_COLORING_CACHE": "1"}  # the coloring is computed (and would be reported) each run
-    p = lvmdo("run", "studies/delta3_gto.toml", "--quiet", "--out", str(tmp_path / "q"), *COARSE, env_extra=env)
+    p = lvmdo("run", "delta3_gto", "--quiet", "--out", str(tmp_path / "q"), *COARSE, env_extra=env)
     assert p.returncode == 0 and p.stdout == "" and p.stderr == "", p.stdout + p.stderr
-    p = lvmdo("run", "studies/delta3_gto.toml", "--json", "--out", str(tmp_path / "d"), *COARSE, env_extra=env)
+    p = lvmdo("run", "delta3_gto", "--json", "--out", str(tmp_path / "d"), *COARSE, env_extra=env)
     assert p.returncode == 0, p.stderr
     for text in OPENMDAO_LINES:
         assert text not in p.stdout and text not in p.stderr, text

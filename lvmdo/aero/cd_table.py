@@ -21,12 +21,10 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 
+from lvmdo.catalog import AERO_DIR  # components/aero (installed as package data)
 from lvmdo.propulsion.thrust_table import PiecewiseCubic
 
 __all__ = ["CdTable", "CdMachComp", "load_cd_table", "list_cd_tables", "AERO_DIR"]
-
-#: Directory of the drag tables (top-level ``components/aero``).
-AERO_DIR = Path(__file__).resolve().parents[2] / "components" / "aero"
 
 
 @dataclass(frozen=True)

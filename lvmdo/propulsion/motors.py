@@ -42,14 +42,12 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq
 
+from lvmdo.catalog import MOTOR_DIR  # components/motors (installed as package data)
 from lvmdo.constants import G0
 from lvmdo.propulsion.thrust_table import ThrustTable
 
 __all__ = ["Motor", "load_motor", "list_motors", "construct_solid_curve", "MOTOR_DIR",
            "T_RISE", "T_MAX_FRAC", "T_TAIL_FRAC", "TAIL_RESIDUAL"]
-
-#: Directory of the motor files (top-level ``components/motors`` of the repository).
-MOTOR_DIR = Path(__file__).resolve().parents[2] / "components" / "motors"
 
 #: Shape parameters of :func:`construct_solid_curve` (assumptions, see module docstring).
 T_RISE = 0.5  # s, ignition transient to the start thrust

@@ -37,3 +37,15 @@ def print_summary(result) -> None:
     style = "green" if result.converged else "bold red"
     label = status.upper().replace("_", " ")
     console.print(f"status: [{style}]{label}[/{style}]")
+
+
+def format_catalog(sections) -> str:
+    """Plain text of ``lvmdo list``: per section (title, how a study uses it, entries) one line an entry."""
+    lines = []
+    for title, usage, entries in sections:
+        lines.append(f"{title} ({usage}):")
+        w = max((len(e.name) for e in entries), default=0)
+        k = max((len(e.kind) for e in entries), default=0)
+        lines += [f"  {e.name:<{w}}  {e.kind:<{k}}  {e.description}".rstrip() for e in entries]
+        lines.append("")
+    return "\n".join(lines).rstrip()

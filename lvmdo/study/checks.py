@@ -163,14 +163,6 @@ def _check_mission_structure(study, stages) -> None:
         if ph.orbit is not None and ph.orbit.apogee_at_target and ph.orbit.apogee_altitude is not None:
             raise StudyError(f"phases[{k}].orbit.apogee_at_target", "excludes apogee_altitude",
                              "either apogee_altitude or apogee_at_target = true")
-        if ph.cd_table is not None:
-            from lvmdo.aero.cd_table import AERO_DIR
-            from lvmdo.vehicle.motors import resolve_component
-            try:
-                resolve_component(ph.cd_table, AERO_DIR)
-            except ValueError as exc:
-                raise StudyError(f"phases[{k}].cd_table", str(exc).split(" (allowed")[0],
-                                 "a file under components/aero") from None
     fairing = [k for k, ph in enumerate(phases) if ph.jettison_fairing]
     if len(fairing) > 1:
         raise StudyError(f"phases[{fairing[1]}].jettison_fairing", "the fairing is already jettisoned",

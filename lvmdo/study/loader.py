@@ -1,9 +1,12 @@
-"""Load a study file: TOML → overrides (``--set a.b=v``) → pydantic validation → checks."""
+"""Load a study file: TOML → overrides (``--set a.b=v``) → pydantic validation → checks.
+
+A study is a file path or the name of a shipped example (``lvmdo run taurus_sso``,
+:data:`lvmdo.catalog.STUDIES_DIR`); component paths in it may be relative to its directory.
+"""
 from __future__ import annotations
 
 import copy
 import tomllib
-from importlib import resources
 from pathlib import Path
 
 from pydantic import ValidationError
@@ -12,12 +15,28 @@ from lvmdo.errors import StudyError
 from lvmdo.study.errors import study_error_from_validation
 from lvmdo.study.schema import Study
 
-#: The study that ``lvmdo run`` solves when no file is given (shipped inside the package).
+#: The example study that ``lvmdo run`` solves when no file is given (studies/, shipped).
 DEFAULT_STUDY = "delta3_gto.toml"
 
 
 def default_study_path() -> Path:
-    return Path(str(resources.files("lvmdo") / "data" / DEFAULT_STUDY))
+    from lvmdo.catalog import STUDIES_DIR
+
+    return STUDIES_DIR / DEFAULT_STUDY
+
+
+def study_path(ref: str | Path | None) -> Path:
+    """The file of a study argument: an existing path, else a shipped example of that name."""
+    if ref is None:
+        return default_study_path()
+    path = Path(ref)
+    if not path.exists():
+        from lvmdo.catalog import resolve_study
+
+        found = resolve_study(str(ref))
+        if found is not None:
+            return found
+    return path
 
 
 def parse_override(text: str) -> tuple[list[str], object]:
@@ -66,14 +85,17 @@ def apply_overrides(data: dict, overrides: list[str]) -> dict:
     return data
 
 
-def validate_study(data: dict) -> Study:
-    """Validate a study dict (already parsed); raises StudyError without file name."""
+def validate_study(data: dict, study_dirs=()) -> Study:
+    """Validate a study dict (already parsed); raises StudyError without file name.
+
+    ``study_dirs``: directories that relative component paths may be relative to (the file's).
+    """
     from lvmdo.study.checks import check_study
 
     if not isinstance(data, dict):
         raise StudyError("", "a study must be a TOML table")
     try:
-        study = Study.model_validate(data)
+        study = Study.model_validate(data, context={"study_dirs": [str(d) for d in study_dirs]})
     except ValidationError as exc:
         raise study_error_from_validation(exc, Study) from None
     check_study(study)
@@ -107,12 +129,30 @@ def read_study_dict(path: str | Path, _seen: tuple = ()) -> dict:
     return data
 
 
+def study_dirs(path: str | Path) -> list[Path]:
+    """The directories of a study file and of its ``[study] base`` chain (nearest first)."""
+    out, path = [], Path(path).resolve()
+    while path not in out and len(out) < 32:
+        out.append(path)
+        try:
+            base = _read_toml(path).get("study", {}).get("base")
+        except StudyError:
+            break
+        if not isinstance(base, str):
+            break
+        path = (path.parent / base).resolve()
+    return list(dict.fromkeys(p.parent for p in out))
+
+
 def _read_toml(path: str | Path) -> dict:
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise StudyError("", "file not found", file=str(path)) from None
+        from lvmdo.catalog import study_names
+
+        raise StudyError("", "file not found", "a study file, or an example study: " + ", ".join(study_names()),
+                         file=str(path)) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise StudyError("", f"cannot read file ({exc.__class__.__name__})", file=str(path)) from None
     try:
@@ -123,9 +163,9 @@ def _read_toml(path: str | Path) -> dict:
 
 def load_study(path: str | Path | None = None, overrides: list[str] | None = None) -> Study:
     """Read, override and validate a study file; every error is a one-line StudyError."""
-    path = Path(path) if path is not None else default_study_path()
+    path = study_path(path)
     data = read_study_dict(path)
     try:
-        return validate_study(apply_overrides(data, overrides or []))
+        return validate_study(apply_overrides(data, overrides or []), study_dirs(path))
     except StudyError as exc:
         raise exc.with_file(str(path)) from None

@@ -10,7 +10,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from lvmdo.study.fields import Quantity, QuantityList, StrictModel
+from lvmdo.study.fields import ComponentRef, Quantity, QuantityList, StrictModel
 
 StudyKind = Literal["staging", "trajectory"]
 
@@ -74,10 +74,10 @@ class StageSpec(StrictModel):
 
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_]+$")
     count: int = Field(1, ge=1, le=32, description="identical units (e.g. 9 strap-on boosters)")
-    motor: str | None = Field(None, description="motor file (components/motors/*.toml, path relative to the "
-                              "repository or a motor name): fills propellant_mass, structural_mass, isp, burn_time, "
-                              "exit_area (and thrust of a liquid engine) unless given; a solid motor's thrust table "
-                              "T_vac(t) replaces the constant thrust")
+    motor: ComponentRef("motor") | None = Field(
+        None, description="motor name (`lvmdo list`) or file (components/motors/*.toml, relative to the study "
+        "file or the repository): fills propellant_mass, structural_mass, isp, burn_time, exit_area (and thrust "
+        "of a liquid engine) unless given; a solid motor's thrust table T_vac(t) replaces the constant thrust")
     propellant_mass: Quantity("kg", ge=0) | None = None
     structural_mass: Quantity("kg", ge=0) | None = None
     # any two of isp, thrust, burn_time define the unit (Eqs 4.42–4.43); with all three, isp must agree
@@ -85,8 +85,8 @@ class StageSpec(StrictModel):
     thrust: Quantity("N", gt=0, description="vacuum thrust of one unit") | None = None
     burn_time: Quantity("s", gt=0, description="burn time at full thrust: mdot = m_p / t_b (Eq 4.42)") | None = None
     exit_area: Quantity("m**2", ge=0) | None = None
-    descent_cd_table: str | None = Field(None, description="C_D(Mach) file of the separated stage for its "
-                                         "impact point (components/aero/*.toml); none: vacuum descent")
+    descent_cd_table: ComponentRef("aero") | None = Field(None, description="C_D(Mach) table name or file of the "
+                                                          "separated stage for its impact point; none: vacuum descent")
 
     @model_validator(mode="after")
     def _fill_from_motor(self):
@@ -177,8 +177,8 @@ class PhaseSpec(StrictModel):
     jettison: dict[str, int] = Field(default_factory=dict, description="stage name -> units whose dry mass drops at phase end")
     jettison_fairing: bool = Field(False, description="the payload fairing drops at the end of this phase")
     aero: bool = True
-    cd_table: str | None = Field(None, description="C_D(Mach) file (components/aero/*.toml, relative to the "
-                                 "repository, or a table name); its diameter sets S_ref")
+    cd_table: ComponentRef("aero") | None = Field(None, description="C_D(Mach) table name (`lvmdo list`) or file "
+                                                  "(components/aero/*.toml); its diameter sets S_ref")
     constraints: PathConstraintSpec = Field(default_factory=PathConstraintSpec)
     orbit: PhaseOrbitSpec | None = Field(None, description="orbit constraints at the end of this (not last) phase")
     segments: int = Field(10, ge=2, le=200)

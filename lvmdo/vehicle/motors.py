@@ -1,30 +1,30 @@
-"""Stage ← motor file: resolve ``motor = "components/motors/P80FW.toml"`` and fill the stage fields.
+"""Stage ← motor file: resolve ``motor = "P80FW"`` (or a path) and fill the stage fields.
 
 A motor file (:mod:`lvmdo.propulsion.motors`) carries the thesis's stage data (Tables 4.5, 4.19):
 propellant, stage structural mass, vacuum Isp, burn time, nozzle exit diameter, and either a
 solid thrust table or a liquid engine's constant thrust. Fields the study gives win; the rest
-come from the file. Paths are relative to the repository root (or absolute), or a bare motor
-name looked up in ``components/motors``.
+come from the file. A reference is a catalog name (``"P80FW"``) or a path
+(:func:`lvmdo.catalog.resolve_component`); the validated study holds the absolute path.
 """
 from __future__ import annotations
 
 from functools import lru_cache
 from pathlib import Path
 
+from lvmdo import catalog
 from lvmdo.propulsion.motors import MOTOR_DIR, load_motor
 
-#: repository root: relative motor / C_D table paths are resolved from here
-REPO_ROOT = MOTOR_DIR.parents[1]
+#: root of relative motor / C_D table paths (the repository, or the installed catalog)
+REPO_ROOT = catalog.CATALOG_ROOT
 
 
-def resolve_component(path: str, folder: Path) -> Path:
-    """A component file: absolute, relative to the repository, or a bare name in ``folder``."""
-    p = Path(path)
-    for cand in (p, REPO_ROOT / p, folder / p, folder / f"{path}.toml"):
-        if cand.is_file():
-            return cand.resolve()
-    avail = ", ".join(sorted(q.stem for q in folder.glob("*.toml")))
-    raise ValueError(f"no file '{path}' (allowed: a path under the repository or one of {avail})")
+def resolve_component(path: str, folder: Path = MOTOR_DIR, search_dirs=()) -> Path:
+    """A component file of ``folder`` (MOTOR_DIR or AERO_DIR): a path or a catalog name.
+
+    Raises ValueError (:class:`lvmdo.catalog.UnknownComponent`) listing the names.
+    """
+    kind = next(k for k, d in catalog.KINDS.items() if Path(folder) == d)
+    return catalog.resolve_component(path, kind, search_dirs)
 
 
 @lru_cache(maxsize=64)
