@@ -20,7 +20,7 @@ import openmdao.utils.om_warnings  # noqa: E402,F401  (light: no numpy / model c
 warnings.filterwarnings("ignore", message="The INF_BOUND sentinel")
 
 from lvmdo import __version__  # noqa: E402
-from lvmdo.errors import StudyError  # noqa: E402
+from lvmdo.errors import LvmdoError, StudyError  # noqa: E402
 
 EXIT_OK, EXIT_NOT_CONVERGED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -131,6 +131,15 @@ def main(argv: list[str] | None = None) -> int:
         return COMMANDS[args.command](args)
     except StudyError as exc:
         print(f"error: {exc.one_line()}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except LvmdoError as exc:
+        from lvmdo.drivers.factory import DriverError
+
+        if not isinstance(exc, DriverError):
+            raise
+        # a driver that passed the checks but cannot be built here (pyOptSparse without SNOPT)
+        field = StudyError("driver.name", str(exc), file=getattr(args, "study", None) or "default study")
+        print(f"error: {field.one_line()}", file=sys.stderr)
         return EXIT_BAD_INPUT
 
 

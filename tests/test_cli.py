@@ -80,6 +80,26 @@ def test_n2_written_in_run_directory(tmp_path):
 
 
 # --------------------------------------------------------------------------- issue 10
+def test_unknown_driver_is_exit_2_one_line_before_any_run(tmp_path):
+    out = tmp_path / "reports"
+    for cmd in ("run", "check"):
+        extra = ["--out", str(out)] if cmd == "run" else []
+        p = lvmdo(cmd, "studies/delta3_gto.toml", "--set", 'driver.name="snopt_fake"', *extra)
+        assert p.returncode == 2, p.stderr
+        assert p.stderr.strip() == ("error: studies/delta3_gto.toml:driver.name: unknown driver 'snopt_fake' "
+                                    "(allowed: ipopt, pyoptsparse:IPOPT, pyoptsparse:SNOPT, slsqp)")
+    assert not out.exists()
+
+
+def test_reversed_plsf_bounds_exit_2_before_any_run(tmp_path):
+    out = tmp_path / "reports"
+    p = lvmdo("run", "studies/vega_leto.toml", "--set", 'objective.kind="max_payload"',
+              "--set", "objective.plsf_bounds=[3.0, 0.01]", "--out", str(out))
+    assert p.returncode == 2
+    assert p.stderr.strip().startswith("error: studies/vega_leto.toml:objective.plsf_bounds: lower bound 3 is above")
+    assert not out.exists()
+
+
 def test_example_study_by_name_from_any_directory(tmp_path):
     p = lvmdo("check", "taurus_sso", cwd=tmp_path)
     assert p.returncode == 0 and p.stdout.strip() == "taurus_sso: ok (trajectory study 'taurus_sso')", p.stderr

@@ -99,3 +99,8 @@ def make_driver(name='ipopt', *, coloring=True, **settings):
     if coloring:
         driver.declare_coloring()
     return driver
+
+
+def validate_driver_name(name):
+    """The canonical form of ``name`` (one of :data:`DRIVER_NAMES`); :class:`UnknownDriver` if none."""
+    return _canonical(name)

@@ -21,6 +21,9 @@ def check_study(study) -> None:
             if getattr(study, name) is None:
                 raise StudyError(name, "missing section for a trajectory study", f"[{name}] table")
         check_trajectory(study)
+        from lvmdo.study.driver_checks import check_driver
+
+        check_driver(study.driver)
 
 
 # --------------------------------------------------------------------------- staging
@@ -56,11 +59,6 @@ def check_staging(spec) -> None:
                              f"{spec.delta_v:.1f} m/s cannot be delivered by these stages, whose maximum is "
                              f"sum C_k ln(1/eps_k) = {dv_max:.1f} m/s; increase Isp, or decrease epsilon or payload mass",
                              f"< {dv_max:.1f} m/s")
-    if spec.sweeps is not None:
-        for fld in ("delta_v_range", "payload_range"):
-            rng = getattr(spec.sweeps, fld)
-            if rng is not None and not (len(rng) == 2 and rng[0] < rng[1]):
-                raise StudyError(f"staging.sweeps.{fld}", "must be [low, high] with low < high", "two increasing values")
 
 
 # --------------------------------------------------------------------------- trajectory
@@ -101,11 +99,6 @@ def check_trajectory(study) -> None:
         if (ph.duration is None) == (ph.duration_bounds is None):
             raise StudyError(f"{where}.duration", "give either duration or duration_bounds",
                              "exactly one of duration, duration_bounds")
-        if ph.duration_bounds is not None:
-            lo, hi = ph.duration_bounds[0], ph.duration_bounds[-1]
-            if len(ph.duration_bounds) != 2 or not hi > lo:
-                raise StudyError(f"{where}.duration_bounds", "must be [low, high] with low < high",
-                                 "two increasing durations")
         for table in ("burn", "jettison"):
             for name, n in getattr(ph, table).items():
                 if name not in stages:

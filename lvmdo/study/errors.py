@@ -82,6 +82,9 @@ def study_error_from_validation(exc: ValidationError, model: type[BaseModel], pr
         return StudyError(field, "unknown field", ", ".join(names) or None)
     if etype == "missing":
         return StudyError(field, "missing required field")
+    if etype == "literal_error":  # strategy, guess kind, atmosphere, ...: name the allowed values once
+        expected = (err.get("ctx") or {}).get("expected", "")
+        return StudyError(field, f"unknown value {err.get('input')!r}", expected.replace(" or ", ", ").replace("'", ""))
     # find the field info (skip trailing list indices)
     field_loc = loc
     while field_loc and isinstance(field_loc[-1], int):

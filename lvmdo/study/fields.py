@@ -4,6 +4,13 @@
 stores kilograms; ``QuantityList("s", gt=0)`` is the list form (``[[270, 305], "s"]``).
 The unit and range live in the field metadata so that errors can name them.
 
+``OrderedPair("s", ge=0)`` is a ``[lower, upper]`` pair (``[[60, 900], "s"]`` or ``[60, 900]``),
+checked as one field: exactly two values, each within the item range, and lower < upper
+(``allow_equal=True``: lower <= upper). Every (lower, upper) pair of the schema uses it
+(``objective.plsf_bounds``, ``phases[k].duration_bounds``, the staging sweep ranges); a new
+bound pair (vehicle design bounds: burn time, thrust, ...) should too, so a reversed pair is
+always the one-line error ``field: lower bound 3 is above the upper bound 0.01 (allowed: ...)``.
+
 ``ComponentRef("motor" | "aero")`` is a catalog reference (``"P80FW"``, a path to a ``.toml``)
 resolved by :func:`lvmdo.catalog.resolve_component` and stored as the absolute path; a path
 relative to the study file needs the loader's validation context ``{"study_dirs": [...]}``.
@@ -67,6 +74,34 @@ def allowed_error(problem: str, allowed: str) -> PydanticCustomError:
     return PydanticCustomError("lvmdo_value", "{problem}", {"problem": problem, "expected": allowed})
 
 
+def _fmt(value: float, unit: str | None) -> str:
+    return f"{value:g}" + (f" {unit}" if unit else "")
+
+
+def OrderedPair(unit: str | None, allow_equal: bool = False, **item_constraints) -> Any:
+    """A ``[lower, upper]`` pair of floats in ``unit``, item range ``item_constraints``, lower < upper."""
+    marker = SIUnit(unit)
+    relation = "<=" if allow_equal else "<"
+    allowed = f"[lower, upper] with lower {relation} upper"
+
+    def convert(value):
+        out = marker(value)
+        if not isinstance(out, list) or len(out) != 2:
+            got = len(out) if isinstance(out, list) else 1
+            raise allowed_error(f"needs two values, got {got}", allowed)
+        return out
+
+    def ordered(pair):
+        lo, hi = pair
+        if lo > hi or (lo == hi and not allow_equal):
+            where = "above" if lo > hi else "equal to"
+            raise allowed_error(f"lower bound {_fmt(lo, unit)} is {where} the upper bound {_fmt(hi, unit)}", allowed)
+        return pair
+
+    item = Annotated[float, Field(**item_constraints)]
+    return Annotated[list[item], BeforeValidator(convert), AfterValidator(ordered), marker]
+
+
 def ComponentRef(kind: str) -> Any:
     """A motor (``kind='motor'``) or C_D table (``'aero'``) reference, stored as its absolute path."""
 
@@ -80,6 +115,21 @@ def ComponentRef(kind: str) -> Any:
             raise allowed_error(exc.problem, exc.allowed) from None
 
     return Annotated[str, AfterValidator(resolve)]
+
+
+def DriverName() -> Any:
+    """An optimizer name :func:`lvmdo.drivers.make_driver` accepts (case-insensitive, aliases)."""
+
+    def check(value: str) -> str:
+        from lvmdo.drivers.factory import DRIVER_NAMES, UnknownDriver, validate_driver_name
+
+        try:
+            validate_driver_name(value)
+        except UnknownDriver:
+            raise allowed_error(f"unknown driver '{value}'", ", ".join(DRIVER_NAMES)) from None
+        return value
+
+    return Annotated[str, AfterValidator(check)]
 
 
 class StrictModel(BaseModel):

@@ -10,7 +10,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from lvmdo.study.fields import ComponentRef, Quantity, QuantityList, StrictModel
+from lvmdo.study.fields import ComponentRef, DriverName, OrderedPair, Quantity, QuantityList, StrictModel
 
 StudyKind = Literal["staging", "trajectory"]
 
@@ -53,8 +53,8 @@ class SweepSpec(StrictModel):
     """GLOM sweeps as thesis Figs 3.6–3.8."""
 
     max_stages: int = Field(6, ge=1, le=10, description="Fig 3.6 sweep; stages beyond those given repeat the last one")
-    delta_v_range: QuantityList("m/s", min_length=2, gt=0) | None = None
-    payload_range: QuantityList("kg", min_length=2, gt=0) | None = None
+    delta_v_range: OrderedPair("m/s", gt=0) | None = None
+    payload_range: OrderedPair("kg", gt=0) | None = None
     points: int = Field(25, ge=2, le=1000)
 
 
@@ -173,7 +173,7 @@ class PhaseSpec(StrictModel):
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_]+$")
     burn: dict[str, int] = Field(default_factory=dict, description="stage name -> number of units burning (empty: coast)")
     duration: Quantity("s", gt=0) | None = None
-    duration_bounds: QuantityList("s", min_length=2, ge=0) | None = None
+    duration_bounds: OrderedPair("s", ge=0) | None = None
     jettison: dict[str, int] = Field(default_factory=dict, description="stage name -> units whose dry mass drops at phase end")
     jettison_fairing: bool = Field(False, description="the payload fairing drops at the end of this phase")
     aero: bool = True
@@ -207,11 +207,11 @@ class ObjectiveSpec(StrictModel):
     so the lift-off mass changes with it."""
 
     kind: Literal["max_final_mass", "max_payload"] = "max_final_mass"
-    plsf_bounds: QuantityList(None, min_length=2, gt=0) = Field(default_factory=lambda: [0.01, 3.0])
+    plsf_bounds: OrderedPair(None, gt=0) = Field(default_factory=lambda: [0.01, 3.0])
 
 
 class DriverSpec(StrictModel):
-    name: str = "ipopt"
+    name: DriverName() = Field("ipopt", description="optimizer (lvmdo.drivers.DRIVER_NAMES)")
     tol: Quantity(None, gt=0, lt=1) = 1e-6
     max_iter: int = Field(500, ge=1, le=100000)
     print_level: int = Field(0, ge=0, le=12)
