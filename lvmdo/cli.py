@@ -91,6 +91,9 @@ def cmd_run(args, required_kind: str | None = None) -> int:
         print(to_json(outcome.result.summary))
     if not args.quiet:
         print(f"report: {outcome.run_dir}", file=sys.stderr)
+    elif outcome.exit_code != EXIT_OK:  # quiet: silent on success only
+        label = outcome.result.status.upper().replace("_", " ")
+        print(f"{study.study.name}: {label}, report: {outcome.run_dir}", file=sys.stderr)
     return outcome.exit_code
 
 

@@ -151,3 +151,11 @@ def test_quiet_trajectory_prints_nothing_and_default_shows_no_openmdao_internals
     assert "iter" in p.stderr and "status: OPTIMAL" in p.stderr  # lvmdo's own progress and table
     # OpenMDAO's coloring report is kept in the run directory
     assert "Coloring created on" in (Path(s["run_dir"]) / "run.log").read_text()
+
+
+@pytest.mark.slow
+def test_quiet_run_that_does_not_converge_says_so_in_one_line(tmp_path):
+    p = lvmdo("run", "delta3_gto", "--quiet", "--out", str(tmp_path / "q"), *COARSE, "--set=driver.max_iter=2")
+    assert p.returncode == 1 and p.stdout == ""
+    (line,) = p.stderr.splitlines()
+    assert line.startswith("delta3_gto: NOT CONVERGED, report: ") and Path(line.split("report: ")[1]).is_dir()
