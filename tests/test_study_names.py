@@ -43,6 +43,19 @@ def test_motor_by_name_by_path_and_relative_to_the_study(tmp_path):
         assert Path(st.motor).is_absolute() and Path(st.motor).is_file()
 
 
+def test_component_relative_to_a_base_study_in_another_directory(tmp_path):
+    base_dir = tmp_path / "base"
+    base_dir.mkdir()
+    shutil.copy(ROOT / "components" / "motors" / "P80FW.toml", base_dir / "first.toml")
+    text = LETO.read_text()
+    assert 'motor = "components/motors/P80FW.toml"' in text
+    (base_dir / "leto.toml").write_text(text.replace('motor = "components/motors/P80FW.toml"', 'motor = "first.toml"'))
+    (tmp_path / "variant.toml").write_text('[study]\nbase = "base/leto.toml"\nname = "variant"\n')
+    s = load_study(tmp_path / "variant.toml")
+    assert Path(s.vehicle.stages[0].motor) == base_dir / "first.toml"
+    assert s.vehicle.stages[0].propellant_mass == 87710.0  # P80FW, thesis Tables 4.5-4.6
+
+
 def test_unknown_motor_lists_the_catalog():
     e = _err(LETO, 'vehicle.stages.0.motor="P80"')
     assert e.field == "vehicle.stages[0].motor" and e.problem == "no motor 'P80'"

@@ -135,9 +135,10 @@ def study_dirs(path: str | Path) -> list[Path]:
     while path not in out and len(out) < 32:
         out.append(path)
         try:
-            base = _read_toml(path).get("study", {}).get("base")
+            meta = _read_toml(path).get("study")
         except StudyError:
             break
+        base = meta.get("base") if isinstance(meta, dict) else None
         if not isinstance(base, str):
             break
         path = (path.parent / base).resolve()
