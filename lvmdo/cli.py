@@ -1,30 +1,36 @@
 """``lvmdo`` command line: a thin command map over load → solve → report.
 
+A study argument is a file or the name of a shipped example (``lvmdo list``).
 Exit codes: 0 success, 1 optimizer did not converge, 2 bad input.
 """
 from __future__ import annotations
 
 import argparse
-import contextlib
 import os
 import sys
 import warnings
 
 # OpenMDAO loads MPI on import unless told not to (about 1 s); lvmdo runs serial by default.
 os.environ.setdefault("OPENMDAO_USE_MPI", "0")
-# OpenMDAO warns about its own deprecated INF_BOUND at import; not actionable for users.
+# Dymos reads OpenMDAO's deprecated INF_BOUND at import, which warns; not actionable for users.
+# OpenMDAO installs its own warning filters (in front) when om_warnings is imported, so ours
+# must come after that import to take precedence.
+import openmdao.utils.om_warnings  # noqa: E402,F401  (light: no numpy / model code)
+
 warnings.filterwarnings("ignore", message="The INF_BOUND sentinel")
 
-from lvmdo.errors import StudyError  # noqa: E402
+from lvmdo import __version__  # noqa: E402
+from lvmdo.errors import LvmdoError, StudyError  # noqa: E402
 
 EXIT_OK, EXIT_NOT_CONVERGED, EXIT_BAD_INPUT = 0, 1, 2
 
 
 def _add_common(p: argparse.ArgumentParser, study_optional: bool = False) -> None:
     if study_optional:
-        p.add_argument("study", nargs="?", default=None, help="study TOML file (default: the embedded default study)")
+        p.add_argument("study", nargs="?", default=None,
+                       help="study TOML file or example name (default: the example delta3_gto)")
     else:
-        p.add_argument("study", help="study TOML file")
+        p.add_argument("study", help="study TOML file or example name (lvmdo list)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a study field, e.g. --set staging.payload_mass=[2,\"t\"] (repeatable)")
 
@@ -32,12 +38,14 @@ def _add_common(p: argparse.ArgumentParser, study_optional: bool = False) -> Non
 def _add_run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="also print summary.json on stdout")
     p.add_argument("--out", default=None, help="reports root (default: ./reports or $LVMDO_REPORTS)")
-    p.add_argument("--quiet", action="store_true", help="no progress or tables")
+    p.add_argument("--quiet", action="store_true", help="print nothing unless something fails")
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="lvmdo", description="Multistage launch vehicle design and optimization.")
+    parser.add_argument("--version", action="version", version=f"lvmdo {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
+    sub.add_parser("list", help="list the shipped motors, C_D tables and example studies")
     p = sub.add_parser("check", help="validate a study file without running it")
     _add_common(p)
     p = sub.add_parser("run", help="run a study (dispatch on [study].kind)")
@@ -79,15 +87,17 @@ def cmd_run(args, required_kind: str | None = None) -> int:
     from lvmdo.reports.writers import to_json
 
     progress = None if args.quiet else console.progress_printer()
-    # stdout carries only --json; whatever OpenMDAO/Dymos print goes to stderr
-    with contextlib.redirect_stdout(sys.stderr):
-        outcome = run_study(study, args.out or default_reports_root(), progress=progress)
+    # stdout carries only --json; what OpenMDAO/Dymos print goes to run.log (lvmdo.pipeline)
+    outcome = run_study(study, args.out or default_reports_root(), progress=progress)
     if not args.quiet:
         console.print_summary(outcome.result)
     if args.json:
         print(to_json(outcome.result.summary))
     if not args.quiet:
         print(f"report: {outcome.run_dir}", file=sys.stderr)
+    elif outcome.exit_code != EXIT_OK:  # quiet: silent on success only
+        label = outcome.result.status.upper().replace("_", " ")
+        print(f"{study.study.name}: {label}, report: {outcome.run_dir}", file=sys.stderr)
     return outcome.exit_code
 
 
@@ -107,6 +117,18 @@ def cmd_compare(args) -> int:
     return EXIT_OK if all(r.summary.get("status") in ("optimal", "acceptable") for r in records) else EXIT_NOT_CONVERGED
 
 
+def cmd_list(args) -> int:
+    from lvmdo import catalog
+    from lvmdo.reports.console import format_catalog
+
+    print(format_catalog([
+        ("motors", 'motor = "NAME"', catalog.motors()),
+        ("C_D(Mach) tables", 'cd_table = "NAME"', catalog.aero_tables()),
+        ("example studies", "lvmdo run NAME", catalog.studies()),
+    ]))
+    return EXIT_OK
+
+
 def cmd_n2(args) -> int:
     study = _load(args)
     from lvmdo.reports.n2 import write_n2
@@ -119,6 +141,7 @@ def cmd_n2(args) -> int:
 
 COMMANDS = {
     "check": cmd_check,
+    "list": cmd_list,
     "run": cmd_run,
     "staging": lambda a: cmd_run(a, "staging"),
     "compare": cmd_compare,
@@ -132,6 +155,15 @@ def main(argv: list[str] | None = None) -> int:
         return COMMANDS[args.command](args)
     except StudyError as exc:
         print(f"error: {exc.one_line()}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except LvmdoError as exc:
+        from lvmdo.drivers.factory import DriverError
+
+        if not isinstance(exc, DriverError):
+            raise
+        # a driver that passed the checks but cannot be built here (pyOptSparse without SNOPT)
+        field = StudyError("driver.name", str(exc), file=getattr(args, "study", None) or "default study")
+        print(f"error: {field.one_line()}", file=sys.stderr)
         return EXIT_BAD_INPUT
 
 

@@ -77,3 +77,85 @@ def test_n2_written_in_run_directory(tmp_path):
     path = Path(p.stdout.strip().split("n2: ", 1)[1])
     assert path.is_file() and path.parent.parent == out / "table3_3_gslv"
     assert "<html" in path.read_text()[:2000].lower()
+
+
+# --------------------------------------------------------------------------- issue 10
+def test_unknown_driver_is_exit_2_one_line_before_any_run(tmp_path):
+    out = tmp_path / "reports"
+    for cmd in ("run", "check"):
+        extra = ["--out", str(out)] if cmd == "run" else []
+        p = lvmdo(cmd, "studies/delta3_gto.toml", "--set", 'driver.name="snopt_fake"', *extra)
+        assert p.returncode == 2, p.stderr
+        assert p.stderr.strip() == ("error: studies/delta3_gto.toml:driver.name: unknown driver 'snopt_fake' "
+                                    "(allowed: ipopt, pyoptsparse:IPOPT, pyoptsparse:SNOPT, slsqp)")
+    assert not out.exists()
+
+
+def test_reversed_plsf_bounds_exit_2_before_any_run(tmp_path):
+    out = tmp_path / "reports"
+    p = lvmdo("run", "studies/vega_leto.toml", "--set", 'objective.kind="max_payload"',
+              "--set", "objective.plsf_bounds=[3.0, 0.01]", "--out", str(out))
+    assert p.returncode == 2
+    assert p.stderr.strip().startswith("error: studies/vega_leto.toml:objective.plsf_bounds: lower bound 3 is above")
+    assert not out.exists()
+
+
+def test_example_study_by_name_from_any_directory(tmp_path):
+    p = lvmdo("check", "taurus_sso", cwd=tmp_path)
+    assert p.returncode == 0 and p.stdout.strip() == "taurus_sso: ok (trajectory study 'taurus_sso')", p.stderr
+    p = lvmdo("check", "taurus_ss", cwd=tmp_path)
+    assert p.returncode == 2 and "taurus_sso" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_list_and_version():
+    from lvmdo import __version__, catalog
+
+    p = lvmdo("list")
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.splitlines()
+    # one line per entry, with its description from the file
+    assert any(line.split()[:3] == ["P80FW", "solid", "Vega"] for line in lines)
+    assert any(line.split()[:4] == ["vega_full", "d", "=", "3"] for line in lines)
+    assert any(line.split()[:2] == ["taurus_sso", "trajectory"] and "Sec 4.4" in line for line in lines)
+    listed = {line.split()[0] for line in lines if line.startswith("  ")}
+    assert listed == set(catalog.motor_names()) | set(catalog.aero_names()) | set(catalog.study_names())
+    p = lvmdo("--version")
+    assert p.returncode == 0 and p.stdout.strip() == f"lvmdo {__version__}"
+
+
+# what OpenMDAO prints when it computes a total coloring (openmdao/utils/coloring.py) and its
+# deprecation warning for INF_BOUND, read by Dymos at import (openmdao/core/constants.py)
+OPENMDAO_LINES = ("Jacobian shape", "FWD solves", "Coloring created on", "Time to compute", "INF_BOUND",
+                  "Warning", "Dense total jacobian")
+COARSE = [f"--set=phases.{k}.segments=2" for k in range(4)]  # Delta III, 4 phases x 2 segments
+
+
+def test_quiet_staging_prints_nothing(tmp_path):
+    p = lvmdo("run", "studies/table3_2_3stage_150kg.toml", "--quiet", "--out", str(tmp_path / "r"))
+    assert p.returncode == 0 and p.stdout == "" and p.stderr == ""
+
+
+@pytest.mark.slow
+def test_quiet_trajectory_prints_nothing_and_default_shows_no_openmdao_internals(tmp_path):
+    env = {"LVMDO_NO_COLORING_CACHE": "1"}  # the coloring is computed (and would be reported) each run
+    p = lvmdo("run", "delta3_gto", "--quiet", "--out", str(tmp_path / "q"), *COARSE, env_extra=env)
+    assert p.returncode == 0 and p.stdout == "" and p.stderr == "", p.stdout + p.stderr
+    p = lvmdo("run", "delta3_gto", "--json", "--out", str(tmp_path / "d"), *COARSE, env_extra=env)
+    assert p.returncode == 0, p.stderr
+    for text in OPENMDAO_LINES:
+        assert text not in p.stdout and text not in p.stderr, text
+    s = json.loads(p.stdout)  # stdout is the summary alone
+    # SOCS optimum 7529.712 kg (thesis Sec 4.2); 2 segments a phase stay within 0.1 %
+    assert s["status"] == "optimal" and s["final_mass"] == pytest.approx(7529.712, rel=1e-3)
+    assert "iter" in p.stderr and "status: OPTIMAL" in p.stderr  # lvmdo's own progress and table
+    # OpenMDAO's coloring report is kept in the run directory
+    assert "Coloring created on" in (Path(s["run_dir"]) / "run.log").read_text()
+
+
+@pytest.mark.slow
+def test_quiet_run_that_does_not_converge_says_so_in_one_line(tmp_path):
+    p = lvmdo("run", "delta3_gto", "--quiet", "--out", str(tmp_path / "q"), *COARSE, "--set=driver.max_iter=2")
+    assert p.returncode == 1 and p.stdout == ""
+    (line,) = p.stderr.splitlines()
+    assert line.startswith("delta3_gto: NOT CONVERGED, report: ") and Path(line.split("report: ")[1]).is_dir()
