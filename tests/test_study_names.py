@@ -106,7 +106,7 @@ def test_pyoptsparse_driver_without_pyoptsparse(monkeypatch):
 
 
 @pytest.mark.parametrize("override,field,allowed", [
-    ('solve.strategy="two_step"', "solve.strategy", "direct, relax_then_constrain, transfer_first"),
+    ('solve.strategy="two_step"', "solve.strategy", "direct, relax_then_constrain, transfer_first, constant_first"),
     ('guess.kind="spline"', "guess.kind", "guided_ascent, linear, thesis_constant"),
     ('environment.atmosphere="msis"', "environment.atmosphere", "exponential, us76, nrlmsis"),
     ('environment.gravity="j4"', "environment.gravity", "spherical, j2"),
