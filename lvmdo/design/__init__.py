@@ -11,8 +11,6 @@ EqualBurnTimeComp          thrust_shape: t_b,i − t_b,first = 0 (Taurus, Sec 5.
 StageMassComp              sizing: m_s and m_stage from m_p, one StructuralMassModel per stage
 GlomComp                   sizing: GLOM = Σ stage masses + fixed items
 VehicleDesignGroup         group: the above wired for N designed stages (+ an om.MuxComp)
-KnotThrustComp             knot_thrust: ODE side, T_vac at nn nodes from the knots (drop-in for
-                           ThrustTableComp)
 =========================  =====================================================================
 
 Vocabulary (name, shape, units — description). n = segments of a stage, N = designed stages.
@@ -48,9 +46,8 @@ m_s − included_mass (dropped at the stage's separation when e.g. the fairing i
 its own event). Models: ``sizing.StructuralRatio(ε)`` (Eq 3.12),
 ``sizing.PowerLawMER(a, b, c)``, anything with ``mass(m_p) -> (m_s, dm_s/dm_p)``.
 
-KnotThrustComp(num_nodes=nn, n_knots=max(n,1)+1): in ``time`` (nn,) s, ``ignition_time`` (1,) s,
-``knots`` (n_knots,) N, ``burn_time`` (1,) s; out ``thrust_vac`` (nn,) N (linear between knots,
-τ = (time − ignition_time)/t_b clamped to [0, 1]).
+The trajectory side reads the knots through the ODE option ``thrust_knots`` (phase parameter
+``thrust_knots``, :mod:`lvmdo.propulsion.thrust_shape`), wired by :mod:`lvmdo.design.coupling`.
 
 GlomComp(num_stages=N, items=[…]): in ``stage_mass`` (N,) kg, ``mass_<item>`` (1,) kg; out
 ``glom`` (1,) kg. Vega (Table 5.12): items avum = 1265 kg, payload = 1488 kg; the 540 kg fairing

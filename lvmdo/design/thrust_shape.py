@@ -63,10 +63,13 @@ def knot_fractions(n_segments: int) -> np.ndarray:
 
 
 def thrust_at(knots, burn_time: float, t):
-    """Piecewise-linear vacuum thrust at times ``t`` since ignition (0 after the burn)."""
+    """Piecewise-linear vacuum thrust at times ``t`` since ignition (0 outside the burn): the
+    trajectory's own model, :func:`lvmdo.propulsion.thrust_shape.piecewise_linear_thrust`."""
+    from lvmdo.propulsion.thrust_shape import piecewise_linear_thrust
+
     knots = np.asarray(knots, dtype=float)
     tt = np.asarray(t, dtype=float)
-    val = np.interp(tt / burn_time, knot_fractions(knots.size - 1), knots)
+    val = piecewise_linear_thrust(tt, burn_time, knots)[0]
     return np.where((tt < 0.0) | (tt > burn_time), 0.0, val)
 
 
