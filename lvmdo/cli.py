@@ -1,6 +1,7 @@
 """``lvmdo`` command line: a thin command map over load → solve → report.
 
-Exit codes: 0 success, 1 optimizer did not converge, 2 bad input.
+Exit codes: 0 success, 1 optimizer did not converge or the report is incomplete (a plot
+failed; the error is printed and shown in the report), 2 bad input.
 """
 from __future__ import annotations
 
@@ -46,6 +47,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("staging", help="run a staging study (thesis Ch. 3)")
     _add_common(p)
     _add_run_options(p)
+    p = sub.add_parser("report", help="rebuild report.md / report.html and the plots of a run directory "
+                                      "from its recorded data (no solve)")
+    p.add_argument("run_dir", help="a run directory, e.g. reports/delta3_gto/20260101T000000Z")
     p = sub.add_parser("n2", help="write the N2 diagram of a study's OpenMDAO model")
     _add_common(p)
     p.add_argument("--out", default=None, help="reports root")
@@ -82,9 +86,25 @@ def cmd_run(args, required_kind: str | None = None) -> int:
         console.print_summary(outcome.result)
     if args.json:
         print(to_json(outcome.result.summary))
+    for err in outcome.report_errors:  # even with --quiet: the report is not what was asked
+        print(f"error: report incomplete: {err}", file=sys.stderr)
     if not args.quiet:
         print(f"report: {outcome.run_dir}", file=sys.stderr)
     return outcome.exit_code
+
+
+def cmd_report(args) -> int:
+    from lvmdo.reports.rebuild import rebuild_report
+    from lvmdo.reports.render import PlotError
+
+    try:
+        files = rebuild_report(args.run_dir)
+    except PlotError as exc:
+        print(f"error: report incomplete: plots failed: {exc}", file=sys.stderr)
+        return EXIT_NOT_CONVERGED
+    html = next((p for p in files if p.name == "report.html"), None)
+    print(f"report: {html or args.run_dir}")
+    return EXIT_OK
 
 
 def cmd_n2(args) -> int:
@@ -101,6 +121,7 @@ COMMANDS = {
     "check": cmd_check,
     "run": cmd_run,
     "staging": lambda a: cmd_run(a, "staging"),
+    "report": cmd_report,
     "n2": cmd_n2,
 }
 

@@ -1,12 +1,16 @@
 """The fixed pipeline every command runs: load → solve → report, dispatched on study kind.
 
 A study kind maps to an *approach* module with ``solve(study, run_dir, progress) -> Result``
-and a *report* module with ``write_report(result, study, run_dir) -> list[Path]``.
+and a *report* module with ``write_report(result, study, run_dir) -> list[Path]`` (and
+optionally ``PLOT_MODULES``, the modules its plot workers import while the solve runs, see
+:mod:`lvmdo.reports.render`).  The run directory also records the resolved study
+(``study.toml``), so that ``lvmdo report RUN_DIR`` can rebuild the report without re-running.
 """
 from __future__ import annotations
 
 import importlib
-from dataclasses import dataclass
+import time
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from lvmdo.reports.rundir import run_directory
@@ -22,20 +26,38 @@ APPROACHES = {
 class Outcome:
     result: Result
     run_dir: Path
+    #: what is missing from the report (e.g. a plot job that failed); the run itself is complete
+    report_errors: list[str] = field(default_factory=list)
 
     @property
     def exit_code(self) -> int:
-        return 0 if self.result.converged else 1
+        return 0 if self.result.converged and not self.report_errors else 1
+
+
+def report_module(kind: str):
+    return importlib.import_module(APPROACHES[kind][1])
 
 
 def run_study(study, reports_root: str | Path, progress=None) -> Outcome:
+    from lvmdo.reports import render
+    from lvmdo.reports.study_file import write_study_file
+
     approach_name, report_name = APPROACHES[study.study.kind]
-    approach = importlib.import_module(approach_name)
     report = importlib.import_module(report_name)
-    with run_directory(reports_root, study.study.name) as rd:
-        result = approach.solve(study, rd.path, progress=progress)
-        result.summary.setdefault("study", study.study.name)
-        result.summary.setdefault("kind", study.study.kind)
-        report.write_report(result, study, rd.path)
+    errors = []
+    # the plot workers start (and import matplotlib) now, while the solve runs
+    with render.plot_pool(getattr(report, "PLOT_MODULES", ())):
+        approach = importlib.import_module(approach_name)
+        with run_directory(reports_root, study.study.name) as rd:
+            write_study_file(study, rd.path)
+            result = approach.solve(study, rd.path, progress=progress)
+            result.summary.setdefault("study", study.study.name)
+            result.summary.setdefault("kind", study.study.kind)
+            t0 = time.perf_counter()
+            try:
+                report.write_report(result, study, rd.path)
+            except render.PlotError as exc:  # every other file is written; say what is missing
+                errors.append(f"plots failed: {exc}")
+            result.summary["report_time"] = time.perf_counter() - t0
     result.summary["run_dir"] = str(rd.final)
-    return Outcome(result, rd.final)
+    return Outcome(result, rd.final, errors)

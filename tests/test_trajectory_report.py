@@ -117,7 +117,7 @@ def test_failed_report_has_banner_first_and_no_solution_needed(tmp_path):
                "nlp": {"driver": "ipopt", "iterations": 500, "message": "Maximum iterations"}}
     result = Result("trajectory", "not_converged", summary, {})
     files = write_report(result, None, tmp_path)
-    assert [p.name for p in files] == ["summary.json", "report.md"]
+    assert [p.name for p in files] == ["summary.json", "report.md", "report.html"]
     md = (tmp_path / "report.md").read_text()
     assert md.splitlines()[0].startswith("> **NOT CONVERGED** — status `not_converged`")
     assert "Maximum iterations" in md and "No trajectory solution available" in md

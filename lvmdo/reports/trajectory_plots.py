@@ -18,6 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from lvmdo.constants import G0  # noqa: E402
+from lvmdo.reports.trajectory_figures import PLOT_NAMES  # noqa: E402
 
 __all__ = ["write_plots", "orbit_phases", "PLOT_NAMES"]
 
@@ -26,28 +27,6 @@ _DPI = 100
 _SIZE = (7.0, 4.2)
 #: altitude (m) above which a phase counts as exo-atmospheric for the orbit-elements plot
 ORBIT_PLOT_MIN_ALTITUDE = 100e3
-
-#: file stem -> title, in the order the plots are written
-PLOT_NAMES = {
-    "position": "ECI position",
-    "velocity": "ECI inertial velocity",
-    "controls": "thrust direction (controls u)",
-    "mass": "mass",
-    "altitude": "altitude",
-    "speeds": "inertial and relative speed",
-    "flight_path_angle": "flight path angle",
-    "heading": "heading angle",
-    "thrust_angles": "thrust direction angles relative to the velocity",
-    "acceleration": "acceleration",
-    "dynamic_pressure": "dynamic pressure",
-    "heat_flux": "aerodynamic heat flux",
-    "angle_of_attack": "angle of attack",
-    "density": "air density",
-    "orbit_elements": "osculating orbit elements",
-    "ground_track": "ground track",
-    "altitude_downrange": "altitude vs downrange",
-}
-
 
 def orbit_phases(derived) -> list[str]:
     """Phases shown in the orbit-elements plot: from the first one starting above 100 km
@@ -154,7 +133,8 @@ def _break_wraps(lon_deg, lat_deg):
 
 
 def write_plots(solution, derived, out_dir, *, target: dict | None = None,
-                title_prefix: str = "", impact_points: list | None = None) -> list[Path]:
+                title_prefix: str = "", impact_points: list | None = None,
+                only=None) -> list[Path]:
     """Write the trajectory PNGs into ``out_dir`` and return their paths.
 
     ``derived`` is :func:`lvmdo.post.derived.derive` of ``solution``; ``target`` optionally
@@ -163,44 +143,57 @@ def write_plots(solution, derived, out_dir, *, target: dict | None = None,
     ``impact_points`` is ``summary["impact_points"]`` (:mod:`lvmdo.trajectory.impacts`): the
     separated stages' impact points and descent tracks on the ground-track and the
     altitude-downrange plots (thesis Figs 4.40, 4.58, 4.59).
+    ``only`` (stems of :data:`PLOT_NAMES`) draws a subset, e.g. one plot worker's share
+    (:func:`lvmdo.reports.trajectory_figures.plot_groups`); ``solution`` is not used (kept for
+    callers; pass None).
     """
     out = Path(out_dir)
     os.makedirs(out, exist_ok=True)
     d = derived
     p = _Plotter(d, out, title_prefix)
     get = lambda k: np.asarray(d[k], dtype=float)  # noqa: E731
+    draw = {
+        "position": lambda: p.vector_plot("position", get("r"), ["x", "y", "z"], "position [km]", 1e-3),
+        "velocity": lambda: p.vector_plot("velocity", get("v"), ["v_x", "v_y", "v_z"], "inertial velocity [m/s]"),
+        "controls": lambda: p.vector_plot("controls", get("u"), ["u_x", "u_y", "u_z"],
+                                          "thrust direction cosines [-]"),
+        "mass": lambda: p.time_plot("mass", [(get("m") * 1e-3, "mass", "-")], "mass [t]", legend=True),
+        "altitude": lambda: p.time_plot("altitude", [(get("h") * 1e-3, "altitude above R_e", "-"),
+                                                     (get("alt_geodetic") * 1e-3, "geodetic altitude (WGS-84)", "--")],
+                                        "altitude [km]"),
+        "speeds": lambda: p.time_plot("speeds", [(get("v_inertial"), "inertial speed", "-"),
+                                                 (get("v_rel"), "relative speed", "--")], "speed [m/s]"),
+        "flight_path_angle": lambda: p.time_plot("flight_path_angle", [(get("fpa") * _DEG, "relative", "-"),
+                                                                       (get("fpa_inertial") * _DEG, "inertial", "--")],
+                                                 "flight path angle [deg]"),
+        "heading": lambda: p.time_plot("heading", [(get("heading") * _DEG, "relative", "-"),
+                                                   (get("heading_inertial") * _DEG, "inertial", "--")],
+                                       "heading angle from north [deg]"),
+        "thrust_angles": lambda: p.time_plot("thrust_angles", [(get("psi_vertical") * _DEG, "vertical", "-"),
+                                                               (get("psi_lateral") * _DEG, "lateral", "--")],
+                                             "thrust angle to velocity [deg]"),
+        "acceleration": lambda: p.time_plot("acceleration", [(get("axial_accel") / G0, "axial (T-D)/m", "-"),
+                                                             (get("dvdt") / G0, "d|v|/dt", "--")],
+                                            "acceleration [g]"),
+        "dynamic_pressure": lambda: p.time_plot("dynamic_pressure", [(get("q") * 1e-3, "q", "-")],
+                                                "dynamic pressure [kPa]", legend=True),
+        "heat_flux": lambda: p.time_plot("heat_flux", [(get("heat_flux") * 1e-6, "Q", "-")],
+                                         "heat flux [MW/m^2]", legend=True),
+        "angle_of_attack": lambda: p.time_plot("angle_of_attack", [(get("alpha") * _DEG, "alpha", "-")],
+                                               "angle of attack [deg]", legend=True),
+        "density": lambda: _density(p, get("rho")),
+        "orbit_elements": lambda: _orbit_elements(p, target),
+        "ground_track": lambda: _ground_track(p, impact_points),
+        "altitude_downrange": lambda: _altitude_downrange(p, impact_points),
+    }
+    assert list(draw) == list(PLOT_NAMES)
+    wanted = list(PLOT_NAMES) if only is None else [s for s in PLOT_NAMES if s in set(only)]
+    unknown = set(only or ()) - set(PLOT_NAMES)
+    if unknown:
+        raise ValueError(f"unknown trajectory plots {sorted(unknown)} (allowed: {', '.join(PLOT_NAMES)})")
     try:
-        p.vector_plot("position", get("r"), ["x", "y", "z"], "position [km]", 1e-3)
-        p.vector_plot("velocity", get("v"), ["v_x", "v_y", "v_z"], "inertial velocity [m/s]")
-        p.vector_plot("controls", get("u"), ["u_x", "u_y", "u_z"], "thrust direction cosines [-]")
-        p.time_plot("mass", [(get("m") * 1e-3, "mass", "-")], "mass [t]", legend=True)
-        p.time_plot("altitude", [(get("h") * 1e-3, "altitude above R_e", "-"),
-                                 (get("alt_geodetic") * 1e-3, "geodetic altitude (WGS-84)", "--")],
-                    "altitude [km]")
-        p.time_plot("speeds", [(get("v_inertial"), "inertial speed", "-"),
-                               (get("v_rel"), "relative speed", "--")], "speed [m/s]")
-        p.time_plot("flight_path_angle", [(get("fpa") * _DEG, "relative", "-"),
-                                          (get("fpa_inertial") * _DEG, "inertial", "--")],
-                    "flight path angle [deg]")
-        p.time_plot("heading", [(get("heading") * _DEG, "relative", "-"),
-                                (get("heading_inertial") * _DEG, "inertial", "--")],
-                    "heading angle from north [deg]")
-        p.time_plot("thrust_angles", [(get("psi_vertical") * _DEG, "vertical", "-"),
-                                      (get("psi_lateral") * _DEG, "lateral", "--")],
-                    "thrust angle to velocity [deg]")
-        p.time_plot("acceleration", [(get("axial_accel") / G0, "axial (T-D)/m", "-"),
-                                     (get("dvdt") / G0, "d|v|/dt", "--")],
-                    "acceleration [g]")
-        p.time_plot("dynamic_pressure", [(get("q") * 1e-3, "q", "-")], "dynamic pressure [kPa]",
-                    legend=True)
-        p.time_plot("heat_flux", [(get("heat_flux") * 1e-6, "Q", "-")], "heat flux [MW/m^2]",
-                    legend=True)
-        p.time_plot("angle_of_attack", [(get("alpha") * _DEG, "alpha", "-")],
-                    "angle of attack [deg]", legend=True)
-        _density(p, get("rho"))
-        _orbit_elements(p, target)
-        _ground_track(p, impact_points)
-        _altitude_downrange(p, impact_points)
+        for stem in wanted:
+            draw[stem]()
     finally:
         plt.close(p.fig)
     return p.paths

@@ -10,15 +10,18 @@ console summary (:func:`lvmdo.reports.console.print_summary`).
 from __future__ import annotations
 
 import math
-import warnings
 from pathlib import Path
 
 import numpy as np
 
 from lvmdo.constants import G0
+from lvmdo.reports.trajectory_figures import PLOT_NAMES, plot_groups
 from lvmdo.reports.writers import md_table, write_json
 
-__all__ = ["write_report", "summary_tables", "orbit_rows", "ORBIT_ELEMENTS"]
+__all__ = ["write_report", "summary_tables", "orbit_rows", "ORBIT_ELEMENTS", "PLOT_MODULES", "RESIMULATION_FILE"]
+
+#: the re-simulation's result (without its histories), for ``lvmdo report``
+RESIMULATION_FILE = "resimulation.json"
 
 _DEG = 180.0 / math.pi
 _DASH = "—"
@@ -445,8 +448,6 @@ def _plots_section(plot_paths, run_dir: Path, plot_error) -> list[str]:
         lines += [f"**Plots failed**: `{plot_error}`", ""]
     if not plot_paths:
         return lines if plot_error else []
-    from lvmdo.reports.trajectory_plots import PLOT_NAMES
-
     for path in plot_paths:
         rel = path.relative_to(run_dir).as_posix()
         lines += [f"![{PLOT_NAMES.get(path.stem, path.stem)}]({rel})", ""]
@@ -454,41 +455,71 @@ def _plots_section(plot_paths, run_dir: Path, plot_error) -> list[str]:
 
 
 # ------------------------------------------------------------------ entry point
+#: modules the plot workers import before the solve ends (lvmdo.reports.render.plot_pool)
+PLOT_MODULES = ("lvmdo.reports.trajectory_plots",)
+
+
+def submit_plots(derived, run_dir: Path, target=None, impact_points=None) -> list:
+    """Submit the trajectory figure set to the plot workers, one job per worker's share."""
+    from lvmdo.reports import render
+    from lvmdo.reports.trajectory_plots import write_plots
+
+    return [render.submit(write_plots, None, derived, run_dir / "plots", target=target,
+                          impact_points=impact_points, only=group, label=f"trajectory plots ({', '.join(group)})")
+            for group in plot_groups(render.workers() if render.active() else 1)]
+
+
 def write_report(result, study, run_dir) -> list[Path]:
     """Write the trajectory report into ``run_dir``; returns the files written.
 
-    ``summary.json`` first (so it survives anything that fails later), then
-    ``trajectory.csv`` (+ ``trajectory.xlsx`` with openpyxl), ``plots/*.png`` and ``report.md``.
+    ``summary.json`` first (so it survives anything that fails later); the plots are submitted
+    to the plot workers (:mod:`lvmdo.reports.render`) as soon as the derived histories exist,
+    and drawn while ``trajectory.csv`` (+ ``trajectory.xlsx`` with openpyxl) and
+    ``resimulation.json`` are written; then ``report.md`` and ``report.html``, which embed them.
+    A failed plot job is shown in both reports and then raised as
+    :class:`lvmdo.reports.render.PlotError` (every other file is written by then).
     """
+    from lvmdo.reports import render
+    from lvmdo.reports.html import write_html_report
+
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     files = [write_json(run_dir / "summary.json", result.summary)]
     result.data["tables"] = summary_tables(result, study)
 
     solution = result.data.get("solution")
-    derived, plot_paths, plot_error = None, [], None
+    derived, jobs, plot_paths, plot_error = None, [], [], None
     if solution is not None and solution.phases:
         from lvmdo.post.derived import derive
         from lvmdo.reports.tables import write_trajectory_csv, write_trajectory_xlsx
 
         launch = getattr(study, "launch", None) if study is not None else None
-        derived = derive(solution, launch.longitude if launch is not None else 0.0)
+        lon = launch.longitude if launch is not None else solution.meta.get("launch_longitude", 0.0)
+        derived = derive(solution, lon)
+        jobs = submit_plots(derived, run_dir, target=_target_orbit(result.summary, study),
+                            impact_points=result.summary.get("impact_points"))
         files.append(write_trajectory_csv(derived, run_dir / "trajectory.csv"))
         xlsx = write_trajectory_xlsx(derived, run_dir / "trajectory.xlsx", result.summary)
         if xlsx is not None:
             files.append(xlsx)
-        try:
-            from lvmdo.reports.trajectory_plots import write_plots
-
-            plot_paths = write_plots(solution, derived, run_dir / "plots",
-                                     target=_target_orbit(result.summary, study),
-                                     impact_points=result.summary.get("impact_points"))
-        except Exception as exc:  # the report must still be written; the failure is shown in it
-            plot_error = f"{type(exc).__name__}: {exc}"
-            warnings.warn(f"trajectory plots failed: {plot_error}", RuntimeWarning, stacklevel=2)
-        files += plot_paths
+    resim = result.data.get("resimulation")
+    if isinstance(resim, dict) and resim:  # what lvmdo report needs to rebuild this report
+        files.append(write_json(run_dir / RESIMULATION_FILE, {k: v for k, v in resim.items() if k != "histories"}))
+    try:
+        plot_paths = render.gather(jobs)
+    except render.PlotError as exc:
+        plot_paths, plot_error = exc.paths, exc
+    order = list(PLOT_NAMES)
+    plot_paths = sorted(plot_paths, key=lambda p: order.index(p.stem) if p.stem in order else len(order))
+    files += plot_paths
+    if plot_error is not None:
+        result.summary["report_errors"] = [f"plots failed: {plot_error}"]
+        write_json(run_dir / "summary.json", result.summary)
 
     files.append(_write_markdown(result, study, run_dir, derived, plot_paths, plot_error))
+    files.append(write_html_report(run_dir, result.summary))
+    if plot_error is not None:
+        raise plot_error
     return files
 
 
@@ -527,3 +558,56 @@ def _write_markdown(result, study, run_dir, derived, plot_paths, plot_error) -> 
     path = run_dir / "report.md"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
+
+
+# ------------------------------------------------------------------ lvmdo report RUN_DIR
+def load_result(run_dir, summary: dict, study=None):
+    """The :class:`~lvmdo.result.Result` of a finished run, rebuilt from its run directory:
+    ``summary.json`` (given), the solution from ``trajectory.csv`` (every timeseries of
+    :data:`lvmdo.post.solution.TIMESERIES` is a column of it, written with ``repr`` precision)
+    and ``resimulation.json``.  Without ``trajectory.csv`` the result has no solution, as a
+    failed run's."""
+    import csv
+    import json
+
+    from lvmdo.post.solution import TIMESERIES, PhaseSolution, TrajectorySolution
+    from lvmdo.reports.tables import COLUMNS
+    from lvmdo.result import Result
+
+    run_dir = Path(run_dir)
+    data = {}
+    path = run_dir / "trajectory.csv"
+    if path.is_file():
+        with path.open(newline="", encoding="utf-8") as fh:
+            rows = list(csv.reader(fh))
+        header, body = rows[0], rows[1:]
+        col = {h: i for i, h in enumerate(header)}
+        names = []
+        for r in body:
+            if not names or names[-1] != r[0]:
+                names.append(r[0])
+        phases = []
+        for name in names:
+            block = np.array([[float(x) for x in r[1:]] for r in body if r[0] == name]).reshape(-1, len(header) - 1)
+            pdata = {}
+            for key, comp, head, scale in COLUMNS:
+                if key in TIMESERIES and head in col:
+                    arr = block[:, col[head] - 1] / scale
+                    if comp is None:
+                        pdata[key] = arr
+                    else:
+                        pdata.setdefault(key, np.full((len(block), 3), np.nan))[:, comp] = arr
+            if "relative speed [m/s]" in col:  # the ODE's |v_rel|; the table has the derived one
+                pdata["v_rel_mag"] = block[:, col["relative speed [m/s]"] - 1]
+            phases.append(PhaseSolution(name, pdata))
+        mf, mpl, rem = (_num(summary.get(k)) for k in ("final_mass", "payload_mass", "remaining_propellant"))
+        dry = mf - mpl - rem if None not in (mf, mpl, rem) else float("nan")
+        sol = TrajectorySolution(phases, mpl if mpl is not None else float("nan"), dry)
+        if "longitude [deg]" in col and "longitude from launch meridian [deg]" in col and body:
+            lon = float(body[0][col["longitude [deg]"]]) - float(body[0][col["longitude from launch meridian [deg]"]])
+            sol.meta["launch_longitude"] = math.radians((lon + 180.0) % 360.0 - 180.0)
+        data["solution"] = sol
+    resim = run_dir / RESIMULATION_FILE
+    if resim.is_file():
+        data["resimulation"] = json.loads(resim.read_text(encoding="utf-8"))
+    return Result("trajectory", summary.get("status", "failed"), summary, data)

@@ -1,0 +1,165 @@
+"""Plots off the critical path: figures are drawn in worker processes while the main process
+solves and writes its tables.
+
+Interface (used by the pipeline, ``lvmdo report`` and every ``*_report`` module):
+
+* :func:`plot_pool` ``(modules)`` — context manager around a whole run.  On entry it starts a
+  ``forkserver`` whose server process imports ``modules`` (matplotlib and the plot modules of
+  the study kind, about 0.5 s) *while the solve runs*; workers are then forked from it on demand,
+  already warm.  On exit the pool is shut down (jobs still running are waited for).
+* :func:`submit` ``(fn, *args, **kwargs) -> Job`` — run ``fn`` (a module-level function, so that
+  it pickles by name) in the active pool; with no active pool (library use, tests) or with
+  ``LVMDO_PLOT_WORKERS=0`` it runs in this process, at once.
+* :func:`gather` ``(jobs) -> list[Path]`` — wait for every job and return the paths they wrote,
+  in submission order; if any job failed (an exception in ``fn``, or a worker that died) it
+  raises :class:`PlotError` naming every failure, after all jobs have finished, so nothing is
+  lost and nothing is left running.
+* :func:`workers` — the number of worker processes (``LVMDO_PLOT_WORKERS``, default 2 = the
+  cores this tool is sized for), which report modules use to split their figure set, and
+  :func:`active` — whether a pool is running (without one, one job per figure set is enough).
+
+Nothing here imports matplotlib: the main process of a run never does.
+"""
+from __future__ import annotations
+
+import multiprocessing
+import os
+from concurrent.futures import Future, ProcessPoolExecutor
+from contextlib import contextmanager
+from pathlib import Path
+
+__all__ = ["PlotError", "plot_pool", "submit", "gather", "workers", "active", "Job"]
+
+_active: ProcessPoolExecutor | None = None
+
+
+class PlotError(RuntimeError):
+    """One or more plot jobs failed; ``failures`` lists ``(job label, exception)``, ``paths``
+    the files the other jobs wrote."""
+
+    def __init__(self, failures, paths=()):
+        self.failures = list(failures)
+        self.paths = list(paths)
+        super().__init__("; ".join(f"{label}: {type(exc).__name__}: {exc}" for label, exc in self.failures))
+
+
+def workers() -> int:
+    """Worker processes for plots: ``$LVMDO_PLOT_WORKERS`` (0 = draw in this process), default
+    ``min(2, cpu count)``."""
+    raw = os.environ.get("LVMDO_PLOT_WORKERS")
+    if raw is not None and raw.strip():
+        try:
+            return max(0, int(raw))
+        except ValueError:
+            raise ValueError(f"LVMDO_PLOT_WORKERS={raw!r} is not an integer (allowed: 0, 1, 2, ...)") from None
+    return max(1, min(2, os.cpu_count() or 1))
+
+
+def active() -> bool:
+    """True inside :func:`plot_pool` with workers (jobs then run in other processes)."""
+    return _active is not None
+
+
+def _context():
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+
+
+@contextmanager
+def plot_pool(modules=()):
+    """Make a warm process pool the target of :func:`submit` for the duration of the block.
+
+    ``modules`` are imported by the forkserver before it forks the workers.  Nested use keeps
+    the outer pool.  With no ``modules`` (a kind that draws in process, see
+    ``staging_report.PLOT_MODULES``) or :func:`workers` ``== 0`` no process is started.
+    """
+    global _active
+    n = workers()
+    if _active is not None or n == 0 or not modules:
+        yield _active
+        return
+    ctx = _context()
+    if ctx.get_start_method() == "forkserver":
+        ctx.set_forkserver_preload(list(modules))
+        from multiprocessing import forkserver
+
+        forkserver.ensure_running()  # starts the server (and its imports) now, returns at once
+    pool = ProcessPoolExecutor(max_workers=n, mp_context=ctx)
+    # fork every worker now (not at the first real job) and let each draw one tiny figure, so
+    # that process start-up, font loading and the first-figure set-up all overlap the solve
+    warm = [pool.submit(_warm_up, modules) for _ in range(n)]
+    _active = pool
+    try:
+        yield pool
+    finally:
+        _active = None
+        pool.shutdown(wait=True, cancel_futures=True)
+        for f in warm:  # a worker that could not even start: say so (the jobs failed already)
+            if not f.cancelled() and f.exception() is not None:
+                raise PlotError([("plot worker start-up", f.exception())])
+
+
+def _warm_up(modules) -> None:
+    """Runs in each new worker: import ``modules`` (already imported when the forkserver
+    preloaded them) and render one small figure (fonts, Agg canvas)."""
+    import importlib
+    import io
+
+    for name in modules:
+        importlib.import_module(name)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(2, 1), dpi=50)
+    ax = fig.add_subplot(111)
+    ax.plot([0, 1], [0, 1], label="x")
+    ax.set_xlabel("t")
+    ax.legend()
+    fig.savefig(io.BytesIO(), format="png")
+    plt.close(fig)
+
+
+class Job:
+    """A submitted plot job: a future (pool) or an already computed outcome (in process)."""
+
+    def __init__(self, label: str, future: Future | None = None, value=None, error: BaseException | None = None):
+        self.label, self.future, self.value, self.error = label, future, value, error
+
+    def outcome(self):
+        """``(value, error)`` after waiting for the job."""
+        if self.future is None:
+            return self.value, self.error
+        try:
+            return self.future.result(), None
+        except Exception as exc:  # the worker's exception, or BrokenProcessPool if it died
+            return None, exc
+
+
+def submit(fn, *args, label: str | None = None, **kwargs) -> Job:
+    """Run ``fn(*args, **kwargs)`` in the active pool (or here); see the module docstring."""
+    label = label or getattr(fn, "__name__", "plot")
+    if _active is not None:
+        try:
+            return Job(label, future=_active.submit(fn, *args, **kwargs))
+        except Exception as exc:  # pool already broken: report it like a failed job
+            return Job(label, error=exc)
+    try:
+        return Job(label, value=fn(*args, **kwargs))
+    except Exception as exc:
+        return Job(label, error=exc)
+
+
+def gather(jobs) -> list[Path]:
+    """Wait for all ``jobs``; their paths (flattened, in order), or :class:`PlotError`."""
+    paths, failures = [], []
+    for job in jobs:
+        value, error = job.outcome()
+        if error is not None:
+            failures.append((job.label, error))
+        elif value:
+            paths += [Path(p) for p in value]
+    if failures:
+        raise PlotError(failures, paths)
+    return paths

@@ -1,0 +1,90 @@
+"""The resolved study of a run, recorded as ``study.toml`` in its run directory.
+
+"Resolved" means what the run actually solved: ``[study] base`` merged, ``--set`` overrides
+applied, every quantity in SI (angles in rad) as a bare number.  The file is valid input:
+``lvmdo run reports/<study>/<stamp>/study.toml`` solves the same study again, and
+``lvmdo report RUN_DIR`` reads it back instead of the (possibly edited) original.
+"""
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+
+__all__ = ["STUDY_FILE", "dumps_toml", "write_study_file", "read_study_file"]
+
+STUDY_FILE = "study.toml"
+_BARE = re.compile(r"^[A-Za-z0-9_-]+$")
+
+
+def _key(k) -> str:
+    k = str(k)
+    return k if _BARE.match(k) else json.dumps(k)
+
+
+def _value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)
+    if isinstance(v, str):
+        return json.dumps(v)  # JSON string escapes are valid TOML basic-string escapes
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{_key(k)} = {_value(x)}" for k, x in v.items() if x is not None) + "}"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+
+
+def _is_table_array(v) -> bool:
+    return isinstance(v, (list, tuple)) and len(v) > 0 and all(isinstance(x, dict) for x in v)
+
+
+def _emit(table: dict, path: list[str], out: list[str]) -> None:
+    scalars = {k: v for k, v in table.items() if v is not None and not isinstance(v, dict) and not _is_table_array(v)}
+    for k, v in scalars.items():
+        out.append(f"{_key(k)} = {_value(v)}")
+    for k, v in table.items():
+        if isinstance(v, dict):
+            sub = path + [_key(k)]
+            out += ["", f"[{'.'.join(sub)}]"]
+            _emit(v, sub, out)
+        elif _is_table_array(v):
+            sub = path + [_key(k)]
+            for item in v:
+                out += ["", f"[[{'.'.join(sub)}]]"]
+                _emit(item, sub, out)
+
+
+def dumps_toml(data: dict, header: str = "") -> str:
+    """A TOML document of ``data`` (None values left out: TOML has no null)."""
+    out = [f"# {line}" if line else "#" for line in header.splitlines()]
+    _emit(data, [], out)
+    return "\n".join(out).lstrip("\n") + "\n"
+
+
+def write_study_file(study, run_dir) -> Path:
+    """Write the resolved study (a validated :class:`lvmdo.study.Study`) to ``run_dir/study.toml``."""
+    data = study.model_dump(mode="python")
+    header = ("Resolved study of this run (written by lvmdo): base merged, --set overrides applied,\n"
+              "every quantity in SI units (angles in rad). Valid input for `lvmdo run`.")
+    path = Path(run_dir) / STUDY_FILE
+    path.write_text(dumps_toml(data, header), encoding="utf-8")
+    return path
+
+
+def read_study_file(run_dir):
+    """The study recorded in ``run_dir`` (validated again), or None if the run has none."""
+    path = Path(run_dir) / STUDY_FILE
+    if not path.is_file():
+        return None
+    from lvmdo.study import load_study
+
+    return load_study(path)
