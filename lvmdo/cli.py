@@ -13,6 +13,9 @@ import warnings
 
 # OpenMDAO loads MPI on import unless told not to (about 1 s); lvmdo runs serial by default.
 os.environ.setdefault("OPENMDAO_USE_MPI", "0")
+# lvmdo only writes image files. With the backend named, openmdao.api's probe for modopt
+# (matplotlib.get_backend()) no longer imports matplotlib.pyplot: 0.2 s CPU of every run.
+os.environ.setdefault("MPLBACKEND", "Agg")
 # OpenMDAO warns about its own deprecated INF_BOUND at import; not actionable for users.
 warnings.filterwarnings("ignore", message="The INF_BOUND sentinel")
 

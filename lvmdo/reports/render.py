@@ -8,7 +8,8 @@ Interface (used by the pipeline, ``lvmdo report`` and every ``*_report`` module)
   the study kind, about 0.5 s) *while the solve runs*; workers are then forked from it on demand,
   already warm.  On exit the pool is shut down (jobs still running are waited for).
 * :func:`submit` ``(fn, *args, **kwargs) -> Job`` — run ``fn`` (a module-level function, so that
-  it pickles by name) in the active pool; with no active pool (library use, tests) or with
+  it pickles by name, or ``"module:function"`` so that the module is imported only where the
+  job runs) in the active pool; with no active pool (library use, tests) or with
   ``LVMDO_PLOT_WORKERS=0`` it runs in this process, at once.
 * :func:`gather` ``(jobs) -> list[Path]`` — wait for every job and return the paths they wrote,
   in submission order; if any job failed (an exception in ``fn``, or a worker that died) it
@@ -137,8 +138,23 @@ class Job:
             return None, exc
 
 
+def _call(target: str, /, *args, **kwargs):
+    """Import ``"module:function"`` and call it (in the worker: the main process never imports
+    the plot module, and with it matplotlib.pyplot)."""
+    import importlib
+
+    module, _, name = target.partition(":")
+    return getattr(importlib.import_module(module), name)(*args, **kwargs)
+
+
 def submit(fn, *args, label: str | None = None, **kwargs) -> Job:
-    """Run ``fn(*args, **kwargs)`` in the active pool (or here); see the module docstring."""
+    """Run ``fn(*args, **kwargs)`` in the active pool (or here); see the module docstring.
+
+    ``fn`` is a module-level function or its name ``"package.module:function"``; the name form
+    imports the module only where the job runs."""
+    if isinstance(fn, str):
+        label = label or fn
+        fn, args = _call, (fn, *args)
     label = label or getattr(fn, "__name__", "plot")
     if _active is not None:
         try:

@@ -38,9 +38,8 @@ def write_report(result, study, run_dir: Path) -> list[Path]:
     sweeps = result.data.get("sweeps") or []
     jobs = []
     if sweeps:
-        from lvmdo.staging.plots import write_sweep_plots
-
-        jobs.append(render.submit(write_sweep_plots, run_dir / "plots", sweeps, label="staging sweep plots"))
+        jobs.append(render.submit("lvmdo.staging.plots:write_sweep_plots", run_dir / "plots", sweeps,
+                                  label="staging sweep plots"))
     for title, columns, rows in result.data["tables"]:
         files.append(write_csv(run_dir / f"{table_stem(title)}.csv", columns, rows))
     for sw in sweeps:

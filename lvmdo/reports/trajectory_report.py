@@ -462,9 +462,8 @@ PLOT_MODULES = ("lvmdo.reports.trajectory_plots",)
 def submit_plots(derived, run_dir: Path, target=None, impact_points=None) -> list:
     """Submit the trajectory figure set to the plot workers, one job per worker's share."""
     from lvmdo.reports import render
-    from lvmdo.reports.trajectory_plots import write_plots
 
-    return [render.submit(write_plots, None, derived, run_dir / "plots", target=target,
+    return [render.submit("lvmdo.reports.trajectory_plots:write_plots", None, derived, run_dir / "plots", target=target,
                           impact_points=impact_points, only=group, label=f"trajectory plots ({', '.join(group)})")
             for group in plot_groups(render.workers() if render.active() else 1)]
 

@@ -1,0 +1,153 @@
+"""Plots off the critical path (lvmdo.reports.render): worker pool, failures that surface,
+the figure split, and commands that import only what they need."""
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from lvmdo.reports import render
+from lvmdo.reports.trajectory_figures import PLOT_NAMES, _COST, plot_groups
+
+sys.path.insert(0, str(Path(__file__).parent))
+from report_fixtures import ROOT, STUDY, synthetic_result  # noqa: E402
+
+
+def _boom(x):
+    raise ValueError(f"bad value {x}")
+
+
+def _die():
+    os._exit(3)  # a worker that dies (segfault, OOM kill) without raising
+
+
+def _paths(tmp):
+    p = Path(tmp) / "a.txt"
+    p.write_text("x")
+    return [p]
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 5])
+def test_plot_groups_cover_every_figure_once_and_balance(n):
+    groups = plot_groups(n)
+    flat = [s for g in groups for s in g]
+    assert sorted(flat) == sorted(PLOT_NAMES) and len(flat) == len(set(flat))
+    assert len(groups) == min(n, len(PLOT_NAMES))
+    loads = [sum(_COST.get(s, 1.0) for s in g) for g in groups]
+    # greedy largest-first: no group exceeds the mean by more than the largest single cost
+    assert max(loads) - sum(loads) / len(loads) <= max(_COST.values())
+    for g in groups:  # catalogue order kept inside a group
+        assert g == sorted(g, key=list(PLOT_NAMES).index)
+
+
+def test_pool_jobs_run_in_other_processes_and_failures_surface(tmp_path, monkeypatch):
+    monkeypatch.setenv("LVMDO_PLOT_WORKERS", "2")
+    with render.plot_pool(("lvmdo.reports.render",)):
+        assert render.active()
+        ok = render.submit(_paths, str(tmp_path), label="ok")
+        bad = render.submit(_boom, 7, label="bad job")
+        with pytest.raises(render.PlotError) as info:
+            render.gather([ok, bad])
+    assert not render.active()
+    err = info.value
+    assert [label for label, _ in err.failures] == ["bad job"]
+    assert "bad job: ValueError: bad value 7" in str(err)
+    assert err.paths == [tmp_path / "a.txt"]  # the other job's work is not lost
+
+
+def test_dead_worker_is_an_error_not_a_hang(monkeypatch):
+    monkeypatch.setenv("LVMDO_PLOT_WORKERS", "1")
+    with pytest.raises(render.PlotError, match="BrokenProcessPool"):
+        with render.plot_pool(("lvmdo.reports.render",)):
+            render.gather([render.submit(_die, label="dying worker")])
+
+
+def test_without_pool_jobs_run_here_and_still_raise():
+    assert not render.active()
+    with pytest.raises(render.PlotError, match="ValueError: bad value 1"):
+        render.gather([render.submit(_boom, 1)])
+
+
+def test_bad_worker_count_is_a_clear_error(monkeypatch):
+    monkeypatch.setenv("LVMDO_PLOT_WORKERS", "two")
+    with pytest.raises(ValueError, match="LVMDO_PLOT_WORKERS"):
+        render.workers()
+
+
+def test_report_in_pool_has_every_plot_and_main_never_imports_pyplot(tmp_path):
+    """The trajectory report drawn by two workers: all 17 PNGs, in catalogue order in report.md,
+    and the main process never imported matplotlib.pyplot (checked in a fresh interpreter)."""
+    code = f"""
+import sys, pickle
+sys.path.insert(0, {str(Path(__file__).parent)!r})
+from report_fixtures import synthetic_result, STUDY
+from lvmdo.reports import render, trajectory_report
+from lvmdo.study import load_study
+if __name__ == "__main__":
+    study = load_study(STUDY)
+    with render.plot_pool(trajectory_report.PLOT_MODULES):
+        files = trajectory_report.write_report(synthetic_result(), study, {str(tmp_path)!r})
+    print("PYPLOT", "matplotlib.pyplot" in sys.modules)
+"""
+    # MPLBACKEND as lvmdo.cli sets it: otherwise openmdao.api itself imports pyplot
+    env = dict(os.environ, LVMDO_PLOT_WORKERS="2", OPENMDAO_USE_MPI="0", MPLBACKEND="Agg")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=ROOT, timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert "PYPLOT False" in p.stdout
+    pngs = sorted((tmp_path / "plots").glob("*.png"))
+    assert {q.stem for q in pngs} == set(PLOT_NAMES)
+    for q in pngs:
+        assert q.stat().st_size > 1000 and q.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    md = (tmp_path / "report.md").read_text()
+    shown = [line.split("](plots/")[1][:-5] for line in md.splitlines() if line.startswith("![")]
+    assert shown == list(PLOT_NAMES)
+
+
+def test_failed_plot_is_reported_everywhere_and_raised(tmp_path, monkeypatch):
+    from lvmdo.reports import trajectory_plots, trajectory_report
+    from lvmdo.study import load_study
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("injected plot failure")
+
+    monkeypatch.setattr(trajectory_plots, "write_plots", broken)
+    with pytest.raises(render.PlotError, match="injected plot failure"):
+        trajectory_report.write_report(synthetic_result(), load_study(STUDY), tmp_path)
+    import json
+
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert "injected plot failure" in summary["report_errors"][0]
+    assert "**Plots failed**" in (tmp_path / "report.md").read_text()
+    html = (tmp_path / "report.html").read_text()
+    assert "report incomplete" in html and "injected plot failure" in html
+    assert (tmp_path / "trajectory.csv").is_file()  # everything else was still written
+
+
+def _imports(*args):
+    env = dict(os.environ, OPENMDAO_USE_MPI="0")
+    p = subprocess.run([sys.executable, "-X", "importtime", "-m", "lvmdo", *args], capture_output=True, text=True,
+                       env=env, cwd=ROOT, timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    return {line.split("|")[-1].strip() for line in p.stderr.splitlines() if line.startswith("import time:")}
+
+
+def test_staging_run_without_sweeps_imports_no_dymos_openmdao_or_matplotlib(tmp_path):
+    mods = _imports("staging", "studies/table3_2_3stage_150kg.toml", "--quiet", "--out", str(tmp_path))
+    assert "lvmdo.staging.lagrange" in mods  # the measurement works
+    assert not {"dymos", "matplotlib", "openmdao.api"} & mods
+
+
+def test_cli_names_the_matplotlib_backend():
+    """openmdao.api calls matplotlib.get_backend(), which imports pyplot unless a backend is set."""
+    code = "import os, sys; os.environ.pop('MPLBACKEND', None); import lvmdo.cli, openmdao.api; " \
+           "print(os.environ['MPLBACKEND'], 'matplotlib.pyplot' in sys.modules)"
+    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=ROOT, timeout=300)
+    assert p.stdout.split() == ["Agg", "False"], p.stderr[-2000:]
+
+
+def test_check_imports_no_dymos():
+    mods = _imports("check", "studies/delta3_gto.toml")
+    assert "lvmdo.study.loader" in mods
+    assert "dymos" not in mods
