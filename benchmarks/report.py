@@ -7,10 +7,11 @@ total-coloring cache of its own (one untimed run first), run in alternating orde
 * ``before``  — the lvmdo package of ``--before-rev`` (default: the merge base with ``main``),
   exported with ``git archive`` into a temporary directory: plots drawn in the main process;
 * ``after``   — the lvmdo package of ``--after-rev`` (default ``HEAD``, exported the same way,
-  so that editing the checkout during a run changes nothing): plots in two warm worker
-  processes (lvmdo.reports.render);
-* ``after_serial`` — the same with ``LVMDO_PLOT_WORKERS=0`` (plots in the main process),
-  which separates the gain of the workers from the other changes (MPLBACKEND, imports).
+  so that editing the checkout during a run changes nothing), as a user runs it: two plot
+  workers when a core is idle, plots in the main process otherwise (``plot_workers`` records
+  which);
+* ``after_pool`` — the same with ``LVMDO_PLOT_WORKERS=2`` (workers whatever the load), which
+  separates the gain of the workers from the other changes (cheaper drawing, MPLBACKEND).
 
 Every process runs through a small driver that wraps the trajectory report module's
 ``write_report`` with a timer (same wrapper for every variant), so ``write_report_s`` is
@@ -18,7 +19,7 @@ measured the same way before and after.  Peak RSS and CPU are those of the main 
 (``wait4``; the plot workers are children of the forkserver, not of the main process).
 The machine is shared: the load average is recorded beside each run, and medians are given.
 
-    python benchmarks/report.py [--repeats 5] [--before-rev REV] [--no-serial]
+    python benchmarks/report.py [--repeats 5] [--before-rev REV] [--after-rev REV] [--no-pool]
 Results: benchmarks/results/report.json
 """
 import argparse
@@ -87,7 +88,7 @@ def _run(pythonpath: Path, cache: Path, reports: Path, driver: Path, extra_env=N
     return {"wall_s": wall, "cpu_main_s": usage.ru_utime + usage.ru_stime, "peak_rss_main_mb": usage.ru_maxrss / 1024.0,
             "exit_code": code, "write_report_s": json.loads(timing.read_text())["write_report_s"],
             "pngs": pngs, "html": (run_dir / "report.html").is_file(), "final_mass": s["final_mass"],
-            "iterations": s["nlp"]["iterations"], "load_avg_1min": load, **{f"{k}_s": v for k, v in t.items()}}
+            "iterations": s["nlp"]["iterations"], "load_avg_1min": load, "plot_workers": s.get("plot_workers"), **{f"{k}_s": v for k, v in t.items()}}
 
 
 def _median(rows, key):
@@ -100,7 +101,7 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--before-rev", default=None, help="git revision of the 'before' lvmdo (default: merge-base HEAD main)")
     ap.add_argument("--after-rev", default="HEAD", help="git revision of the 'after' lvmdo (default: HEAD)")
-    ap.add_argument("--no-serial", action="store_true", help="skip the after_serial variant")
+    ap.add_argument("--no-pool", action="store_true", help="skip the after_pool variant")
     args = ap.parse_args(argv)
     rev = args.before_rev or subprocess.run(["git", "merge-base", "HEAD", "main"], cwd=ROOT, capture_output=True,
                                             text=True, check=True).stdout.strip()
@@ -113,8 +114,8 @@ def main(argv=None):
         driver.write_text(DRIVER)
         after = _export(head, tmp / "after")
         variants = {"before": (_export(rev, tmp / "before"), {}), "after": (after, {})}
-        if not args.no_serial:
-            variants["after_serial"] = (after, {"LVMDO_PLOT_WORKERS": "0"})
+        if not args.no_pool:
+            variants["after_pool"] = (after, {"LVMDO_PLOT_WORKERS": "2"})
         for name, (path, env) in variants.items():  # warm each variant's coloring cache, untimed
             _run(path, tmp / f"cache_{name}", tmp / "warm", driver, env)
         runs = {name: [] for name in variants}

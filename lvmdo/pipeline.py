@@ -13,6 +13,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from lvmdo.errors import StudyError
 from lvmdo.reports.rundir import run_directory
 from lvmdo.result import Result
 
@@ -49,8 +50,12 @@ def run_study(study, reports_root: str | Path, progress=None) -> Outcome:
     with render.plot_pool(getattr(report, "PLOT_MODULES", ())):
         approach = importlib.import_module(approach_name)
         with run_directory(reports_root, study.study.name) as rd:
-            write_study_file(study, rd.path)
-            result = approach.solve(study, rd.path, progress=progress)
+            study_file = write_study_file(study, rd.path)
+            try:
+                result = approach.solve(study, rd.path, progress=progress)
+            except StudyError:  # bad input found by the solve: nothing written (exit 2)
+                study_file.unlink(missing_ok=True)
+                raise
             result.summary.setdefault("study", study.study.name)
             result.summary.setdefault("kind", study.study.kind)
             t0 = time.perf_counter()
@@ -59,5 +64,6 @@ def run_study(study, reports_root: str | Path, progress=None) -> Outcome:
             except render.PlotError as exc:  # every other file is written; say what is missing
                 errors.append(f"plots failed: {exc}")
             result.summary["report_time"] = time.perf_counter() - t0
+            result.summary["plot_workers"] = render.active_workers()
     result.summary["run_dir"] = str(rd.final)
     return Outcome(result, rd.final, errors)

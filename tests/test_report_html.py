@@ -138,3 +138,20 @@ def test_chromium_renders_report_with_figures(tmp_path, have_chromium):
     # not blank: the page's figures put many colours on it (a blank or text-only page has few)
     colours = img.getcolors(maxcolors=1 << 20)
     assert colours is not None and len(colours) > 500
+
+
+def test_bad_input_found_by_the_solve_leaves_no_run_directory(tmp_path, monkeypatch):
+    """study.toml is written before the solve; a StudyError from the solve (exit 2) must still
+    leave nothing behind (the project's rule for bad input)."""
+    from lvmdo.approaches import staging_study
+    from lvmdo.errors import StudyError
+    from lvmdo.pipeline import run_study
+
+    def bad(study, run_dir, progress=None):
+        assert (run_dir / "study.toml").is_file()
+        raise StudyError("staging.parallel", "injected")
+
+    monkeypatch.setattr(staging_study, "solve", bad)
+    with pytest.raises(StudyError):
+        run_study(load_study(ROOT / "studies" / "table3_2_3stage_150kg.toml"), tmp_path)
+    assert list(tmp_path.rglob("*")) in ([], [tmp_path / "table3_2_3stage_150kg"])

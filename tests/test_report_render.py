@@ -151,3 +151,16 @@ def test_check_imports_no_dymos():
     mods = _imports("check", "studies/delta3_gto.toml")
     assert "lvmdo.study.loader" in mods
     assert "dymos" not in mods
+
+
+def test_default_workers_only_with_an_idle_core(monkeypatch):
+    """Workers pay only with an idle core (autogroup scheduling gives a session one share of a
+    saturated machine); LVMDO_PLOT_WORKERS overrides."""
+    monkeypatch.delenv("LVMDO_PLOT_WORKERS", raising=False)
+    monkeypatch.setattr(os, "cpu_count", lambda: 2)
+    monkeypatch.setattr(os, "getloadavg", lambda: (0.9, 0.9, 0.9))
+    assert render.workers() == 2
+    monkeypatch.setattr(os, "getloadavg", lambda: (1.2, 1.0, 1.0))
+    assert render.workers() == 0
+    monkeypatch.setenv("LVMDO_PLOT_WORKERS", "2")
+    assert render.workers() == 2

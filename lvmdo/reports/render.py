@@ -15,8 +15,8 @@ Interface (used by the pipeline, ``lvmdo report`` and every ``*_report`` module)
   in submission order; if any job failed (an exception in ``fn``, or a worker that died) it
   raises :class:`PlotError` naming every failure, after all jobs have finished, so nothing is
   lost and nothing is left running.
-* :func:`workers` — the number of worker processes (``LVMDO_PLOT_WORKERS``, default 2 = the
-  cores this tool is sized for), which report modules use to split their figure set, and
+* :func:`workers` — the number of worker processes (``LVMDO_PLOT_WORKERS``; default 2 = the
+  cores this tool is sized for, or 0 when no core is idle), which report modules use to split their figure set, and
   :func:`active` — whether a pool is running (without one, one job per figure set is enough).
 
 Nothing here imports matplotlib: the main process of a run never does.
@@ -32,6 +32,7 @@ from pathlib import Path
 __all__ = ["PlotError", "plot_pool", "submit", "gather", "workers", "active", "Job"]
 
 _active: ProcessPoolExecutor | None = None
+_active_n = 0
 
 
 class PlotError(RuntimeError):
@@ -45,15 +46,31 @@ class PlotError(RuntimeError):
 
 
 def workers() -> int:
-    """Worker processes for plots: ``$LVMDO_PLOT_WORKERS`` (0 = draw in this process), default
-    ``min(2, cpu count)``."""
+    """Worker processes for plots: ``$LVMDO_PLOT_WORKERS`` (0 = draw in this process); by
+    default ``min(2, cpu count)`` when at least one core is idle, else 0.
+
+    Workers only pay with an idle core: on a saturated machine (and with Linux's autogroup
+    scheduling, which gives a session one share however many processes it runs) they add
+    their start-up and IPC to the same CPU share.  Measured, Delta III on the 2 shared cores
+    at load 10-13: ``write_report`` 6.0-6.9 s in process vs 8.2-10.3 s with two workers.
+    """
     raw = os.environ.get("LVMDO_PLOT_WORKERS")
     if raw is not None and raw.strip():
         try:
             return max(0, int(raw))
         except ValueError:
             raise ValueError(f"LVMDO_PLOT_WORKERS={raw!r} is not an integer (allowed: 0, 1, 2, ...)") from None
-    return max(1, min(2, os.cpu_count() or 1))
+    cores = os.cpu_count() or 1
+    try:
+        idle = cores - os.getloadavg()[0]
+    except (OSError, AttributeError):  # no load average on this platform: assume idle cores
+        idle = cores
+    return min(2, cores) if idle >= 1.0 else 0
+
+
+def active_workers() -> int:
+    """Worker processes of the active pool (0: plots are drawn in this process)."""
+    return _active_n if _active is not None else 0
 
 
 def active() -> bool:
@@ -74,7 +91,7 @@ def plot_pool(modules=()):
     the outer pool.  With no ``modules`` (a kind that draws in process, see
     ``staging_report.PLOT_MODULES``) or :func:`workers` ``== 0`` no process is started.
     """
-    global _active
+    global _active, _active_n
     n = workers()
     if _active is not None or n == 0 or not modules:
         yield _active
@@ -89,7 +106,7 @@ def plot_pool(modules=()):
     # fork every worker now (not at the first real job) and let each draw one tiny figure, so
     # that process start-up, font loading and the first-figure set-up all overlap the solve
     warm = [pool.submit(_warm_up, modules) for _ in range(n)]
-    _active = pool
+    _active, _active_n = pool, n
     try:
         yield pool
     finally:
