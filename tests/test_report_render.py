@@ -164,3 +164,24 @@ def test_default_workers_only_with_an_idle_core(monkeypatch):
     assert render.workers() == 0
     monkeypatch.setenv("LVMDO_PLOT_WORKERS", "2")
     assert render.workers() == 2
+
+
+def test_cli_plot_failure_is_an_error_with_exit_1(tmp_path, monkeypatch, capsys):
+    """A failed plot: the run finishes (its directory is not '-crashed'), the CLI prints one
+    'error: report incomplete' line even with --quiet and exits 1."""
+    from lvmdo import cli
+    from lvmdo.staging import plots
+
+    def broken(*args, **kwargs):
+        raise OSError("disk full (injected)")
+
+    monkeypatch.setattr(plots, "write_sweep_plots", broken)
+    monkeypatch.chdir(ROOT)
+    code = cli.main(["staging", "studies/table3_2_2stage_150kg.toml", "--quiet", "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert err.strip().splitlines() == ["error: report incomplete: plots failed: staging sweep plots: "
+                                        "OSError: disk full (injected)"]
+    run_dirs = list((tmp_path / "table3_2_2stage_150kg").iterdir())
+    assert len(run_dirs) == 1 and not run_dirs[0].name.endswith("crashed")
+    assert "**Plots failed**" in (run_dirs[0] / "report.md").read_text()
