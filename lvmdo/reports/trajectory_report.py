@@ -359,7 +359,8 @@ def _resimulation_section(result) -> list[str]:
         return []
     lines = ["### Re-simulation (explicit integration of the solved controls)", ""]
     if isinstance(resim, dict) and resim:
-        lines += [md_table(["item", "value"], _flat_rows(resim), fmt=".6g"), ""]
+        shown = {k: v for k, v in resim.items() if k != "histories"}  # the arrays are not a table
+        lines += [md_table(["item", "value"], _flat_rows(shown), fmt=".6g"), ""]
     elif isinstance(err, dict) and err:
         lines += [md_table(["item", "value"], _flat_rows(err), fmt=".6g"), ""]
     elif err is not None:
