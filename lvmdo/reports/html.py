@@ -140,8 +140,9 @@ def inputs_section(run_dir) -> Section:
     path = Path(run_dir) / "study.toml"
     if path.is_file():
         text = path.read_text(encoding="utf-8")
+        n = len(text.splitlines())
         body = f'<p>Recorded as <a href="study.toml">study.toml</a>; rerun with <code>lvmdo run study.toml</code>.</p>' \
-               f"<pre>{html.escape(text)}</pre>"
+               f"<details><summary>study.toml ({n} lines)</summary><pre>{html.escape(text)}</pre></details>"
     else:
         body = "<p>This run directory has no <code>study.toml</code>.</p>"
     return Section("Study inputs", body, id="study-inputs")
