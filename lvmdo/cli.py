@@ -1,7 +1,8 @@
 """``lvmdo`` command line: a thin command map over load → solve → report.
 
 A study argument is a file or the name of a shipped example (``lvmdo list``).
-Exit codes: 0 success, 1 optimizer did not converge, 2 bad input.
+Exit codes: 0 success, 1 optimizer did not converge or the report is incomplete (a plot
+failed; the error is printed and shown in the report), 2 bad input.
 """
 from __future__ import annotations
 
@@ -17,6 +18,9 @@ os.environ.setdefault("OPENMDAO_USE_MPI", "0")
 # must come after that import to take precedence.
 import openmdao.utils.om_warnings  # noqa: E402,F401  (light: no numpy / model code)
 
+# lvmdo only writes image files. With the backend named, openmdao.api's probe for modopt
+# (matplotlib.get_backend()) no longer imports matplotlib.pyplot: 0.2 s CPU of every run.
+os.environ.setdefault("MPLBACKEND", "Agg")
 warnings.filterwarnings("ignore", message="The INF_BOUND sentinel")
 
 from lvmdo import __version__  # noqa: E402
@@ -58,6 +62,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("runs", nargs="+", help="run directories (reports/<study>/<timestamp>) or study TOML files")
     p.add_argument("--out", default=None, help="reports root (default: ./reports or $LVMDO_REPORTS)")
     p.add_argument("--json", action="store_true", help="print the comparison (compare.json) on stdout")
+    p = sub.add_parser("report", help="rebuild report.md / report.html and the plots of a run directory "
+                                      "from its recorded data (no solve)")
+    p.add_argument("run_dir", help="a run directory, e.g. reports/delta3_gto/20260101T000000Z")
     p = sub.add_parser("n2", help="write the N2 diagram of a study's OpenMDAO model")
     _add_common(p)
     p.add_argument("--out", default=None, help="reports root")
@@ -93,6 +100,8 @@ def cmd_run(args, required_kind: str | None = None) -> int:
         console.print_summary(outcome.result)
     if args.json:
         print(to_json(outcome.result.summary))
+    for err in outcome.report_errors:  # even with --quiet: the report is not what was asked
+        print(f"error: report incomplete: {err}", file=sys.stderr)
     if not args.quiet:
         print(f"report: {outcome.run_dir}", file=sys.stderr)
     elif outcome.exit_code != EXIT_OK:  # quiet: silent on success only
@@ -102,6 +111,8 @@ def cmd_run(args, required_kind: str | None = None) -> int:
 
 
 def cmd_compare(args) -> int:
+    import contextlib
+
     from lvmdo.approaches.compare import load_run
     from lvmdo.reports.compare_report import write_compare_report
     from lvmdo.reports.rundir import default_reports_root, run_directory
@@ -129,6 +140,20 @@ def cmd_list(args) -> int:
     return EXIT_OK
 
 
+def cmd_report(args) -> int:
+    from lvmdo.reports.rebuild import rebuild_report
+    from lvmdo.reports.render import PlotError
+
+    try:
+        files = rebuild_report(args.run_dir)
+    except PlotError as exc:
+        print(f"error: report incomplete: plots failed: {exc}", file=sys.stderr)
+        return EXIT_NOT_CONVERGED
+    html = next((p for p in files if p.name == "report.html"), None)
+    print(f"report: {html or args.run_dir}")
+    return EXIT_OK
+
+
 def cmd_n2(args) -> int:
     study = _load(args)
     from lvmdo.reports.n2 import write_n2
@@ -145,6 +170,7 @@ COMMANDS = {
     "run": cmd_run,
     "staging": lambda a: cmd_run(a, "staging"),
     "compare": cmd_compare,
+    "report": cmd_report,
     "n2": cmd_n2,
 }
 

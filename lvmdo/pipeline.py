@@ -1,7 +1,11 @@
 """The fixed pipeline every command runs: load → solve → report, dispatched on study kind.
 
 A study kind maps to an *approach* module with ``solve(study, run_dir, progress) -> Result``
-and a *report* module with ``write_report(result, study, run_dir) -> list[Path]``.
+and a *report* module with ``write_report(result, study, run_dir) -> list[Path]`` (and
+optionally ``PLOT_MODULES``, the modules its plot workers import while the solve runs, see
+:mod:`lvmdo.reports.render`).  The run directory also records the resolved study
+(``study.toml``), so that ``lvmdo report RUN_DIR`` can rebuild the report without re-running.
+
 
 What OpenMDAO and Dymos print during a run (the total-coloring report, driver messages) and
 the warnings raised go to ``run.log`` in the run directory, not to the terminal: the terminal
@@ -12,10 +16,12 @@ from __future__ import annotations
 import contextlib
 import importlib
 import io
+import time
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
+from lvmdo.errors import StudyError
 from lvmdo.reports.rundir import run_directory
 from lvmdo.result import Result
 
@@ -30,10 +36,16 @@ APPROACHES = {
 class Outcome:
     result: Result
     run_dir: Path
+    #: what is missing from the report (e.g. a plot job that failed); the run itself is complete
+    report_errors: list[str] = field(default_factory=list)
 
     @property
     def exit_code(self) -> int:
-        return 0 if self.result.converged else 1
+        return 0 if self.result.converged and not self.report_errors else 1
+
+
+def report_module(kind: str):
+    return importlib.import_module(APPROACHES[kind][1])
 
 
 #: file in the run directory that receives what OpenMDAO / Dymos print, and the warnings
@@ -82,14 +94,31 @@ def _run_log(path: Path):
 
 
 def run_study(study, reports_root: str | Path, progress=None) -> Outcome:
+    from lvmdo.reports import render
+    from lvmdo.reports.study_file import write_study_file
+
     approach_name, report_name = APPROACHES[study.study.kind]
-    approach = importlib.import_module(approach_name)
     report = importlib.import_module(report_name)
-    with run_directory(reports_root, study.study.name) as rd:
-        with _run_log(Path(rd.path) / RUN_LOG):
-            result = approach.solve(study, rd.path, progress=progress)
-        result.summary.setdefault("study", study.study.name)
-        result.summary.setdefault("kind", study.study.kind)
-        report.write_report(result, study, rd.path)
+    errors = []
+    # the plot workers start (and import matplotlib) now, while the solve runs
+    with render.plot_pool(getattr(report, "PLOT_MODULES", ())):
+        approach = importlib.import_module(approach_name)
+        with run_directory(reports_root, study.study.name) as rd:
+            study_file = write_study_file(study, rd.path)
+            try:
+                with _run_log(Path(rd.path) / RUN_LOG):
+                    result = approach.solve(study, rd.path, progress=progress)
+            except StudyError:  # bad input found by the solve: nothing written (exit 2)
+                study_file.unlink(missing_ok=True)
+                raise
+            result.summary.setdefault("study", study.study.name)
+            result.summary.setdefault("kind", study.study.kind)
+            t0 = time.perf_counter()
+            try:
+                report.write_report(result, study, rd.path)
+            except render.PlotError as exc:  # every other file is written; say what is missing
+                errors.append(f"plots failed: {exc}")
+            result.summary["report_time"] = time.perf_counter() - t0
+            result.summary["plot_workers"] = render.active_workers()
     result.summary["run_dir"] = str(rd.final)
-    return Outcome(result, rd.final)
+    return Outcome(result, rd.final, errors)
