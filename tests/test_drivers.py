@@ -8,8 +8,8 @@ import openmdao.api as om  # noqa: E402
 import pytest  # noqa: E402
 from openmdao.test_suite.components.sellar import SellarDerivatives  # noqa: E402
 
-from lvmdo.drivers import (DriverNotAvailable, IpoptDriver, UnknownDriver,  # noqa: E402
-                           make_driver, pyoptsparse_available)
+from lvmdo.drivers import (STUDY_IPOPT_SETTINGS, DriverNotAvailable, IpoptDriver,  # noqa: E402
+                           UnknownDriver, make_driver, make_study_driver, pyoptsparse_available)
 from lvmdo.drivers.examples import brachistochrone as _brachistochrone  # noqa: E402
 from lvmdo.errors import LvmdoError  # noqa: E402
 
@@ -215,8 +215,9 @@ def test_max_iter_reports_not_converged():
 
 
 def test_not_converged_keeps_the_best_feasible_iterate():
-    """Brachistochrone, 5 segments, 4 iterations (measured history: iterate 3 objective
-    18.04023 at inf_pr 2.1e-7, iterate 4 18.01381 at 4.5e-3): with best_feasible_tol 1e-3 the
+    """Brachistochrone, 5 segments, 4 iterations (measured history on the pyOptSparse/IPOPT
+    defaults: iterate 3 objective 18.04276 at inf_pr 2.1e-7, iterate 4 18.01412 at 4.6e-3):
+    with best_feasible_tol 1e-3 the
     run ends at iterate 3, still not_converged; with None at the last iterate."""
     out = {}
     for tol in (1e-3, None):
@@ -318,6 +319,46 @@ def test_make_driver_names_and_settings():
         make_driver('snopt')
     with pytest.raises(LvmdoError):
         make_driver('slsqp', iter_callback=print)
+
+
+#: what the driver gives IPOPT whatever the settings: infinite-bound markers (IPOPT's own default
+#: values, stated because the driver maps inf to them) and sb (banner, from print_level)
+_ALWAYS = {'nlp_lower_bound_inf': -1e19, 'nlp_upper_bound_inf': 1e19, 'sb': 'yes'}
+
+
+def test_ipopt_starts_from_the_pyoptsparse_defaults():
+    """With no settings IPOPT gets exactly what om.pyOptSparseDriver(optimizer='IPOPT') adds to
+    IPOPT's defaults: OpenMDAO's DEFAULT_OPT_SETTINGS['IPOPT'] (limited-memory Hessian,
+    user-scaling, mumps) and pyOptSparse's print_level 0 (pyoptsparse/pyIPOPT/pyIPOPT.py,
+    _getDefaultOptions); nothing of lvmdo's own (no mu_strategy, bound_mult_init_method, tol,
+    acceptable_tol, max_iter). opt_settings names win over everything, as in pyOptSparseDriver."""
+    from openmdao.drivers.pyoptsparse_driver import DEFAULT_OPT_SETTINGS
+
+    opts = make_driver('ipopt')._ipopt_options()
+    assert opts == {**_ALWAYS, **DEFAULT_OPT_SETTINGS['IPOPT'], 'print_level': 0}
+    d = make_driver('ipopt', opt_settings={'mu_strategy': 'adaptive', 'linear_solver': 'ma27',
+                                           'nlp_scaling_method': 'gradient-based'})
+    assert d._ipopt_options() == {**_ALWAYS, 'hessian_approximation': 'limited-memory',
+                                  'print_level': 0, 'mu_strategy': 'adaptive',
+                                  'linear_solver': 'ma27', 'nlp_scaling_method': 'gradient-based'}
+    assert make_driver('ipopt').options['best_feasible_tol'] is None  # the last iterate, as pyOptSparse
+
+
+def test_study_driver_adds_the_study_preferences():
+    """A study's driver: its tol/max_iter/print_level, STUDY_IPOPT_SETTINGS, best_feasible_tol
+    1e-6; driver.settings override them."""
+    from lvmdo.study.schema import DriverSpec
+
+    opts = make_study_driver(DriverSpec())._ipopt_options()
+    assert {k: opts[k] for k in STUDY_IPOPT_SETTINGS} == STUDY_IPOPT_SETTINGS
+    assert (opts['tol'], opts['max_iter'], opts['print_level']) == (1e-6, 500, 0)
+    d = make_study_driver(DriverSpec(settings={'bound_mult_init_method': 'constant', 'mu_init': 0.1}))
+    opts = d._ipopt_options()
+    assert opts['bound_mult_init_method'] == 'constant' and opts['mu_init'] == 0.1
+    assert opts['mu_strategy'] == STUDY_IPOPT_SETTINGS['mu_strategy']
+    assert d.options['best_feasible_tol'] == 1e-6 and d.options['print_results'] is False
+    slsqp = make_study_driver(DriverSpec(name='slsqp'))  # the IPOPT preferences are IPOPT's only
+    assert 'mu_strategy' not in slsqp.opt_settings and slsqp.options['maxiter'] == 500
 
 
 @pytest.mark.skipif(pyoptsparse_available(), reason='pyoptsparse is installed here')

@@ -25,18 +25,6 @@ def openmdao_workdir(path: Path):
             os.environ["OPENMDAO_WORKDIR"] = old
 
 
-def make_study_driver(spec, progress=None):
-    from lvmdo.drivers import make_driver
-
-    settings = dict(tol=spec.tol, max_iter=spec.max_iter, print_level=spec.print_level)
-    if spec.name.lower() in ("ipopt", "cyipopt", "lvmdo:ipopt"):
-        settings["print_results"] = False
-        if progress is not None:
-            settings["iter_callback"] = progress
-    settings.update(spec.settings)
-    return make_driver(spec.name, **settings)
-
-
 def _status(driver, failed_flag) -> tuple[str, dict]:
     res = getattr(driver, "result", None)
     status = getattr(res, "status", None)
@@ -67,6 +55,7 @@ def solve(study, run_dir, progress=None) -> Result:
     from openmdao.api import SqliteRecorder
 
     from lvmdo.drivers import coloring_cache
+    from lvmdo.drivers.study_driver import make_study_driver
     from lvmdo.orbits.elements import rv_to_elements
     from lvmdo.post.resimulate import resimulate
     from lvmdo.post.solution import extract_solution

@@ -33,7 +33,8 @@ class UnknownDriver(DriverError):
     """No driver of that name."""
 
 
-def _canonical(name):
+def canonical_name(name):
+    """The DRIVER_NAMES entry ``name`` stands for (aliases, any case); UnknownDriver if none."""
     key = name.strip().lower()
     aliases = {'ipopt': 'ipopt', 'lvmdo:ipopt': 'ipopt', 'cyipopt': 'ipopt',
                'slsqp': 'slsqp', 'scipy:slsqp': 'slsqp',
@@ -41,6 +42,9 @@ def _canonical(name):
     if key not in aliases:
         raise UnknownDriver(f"Unknown driver {name!r}; choose one of {', '.join(DRIVER_NAMES)}.")
     return aliases[key]
+
+
+_canonical = canonical_name
 
 
 def pyoptsparse_available():
@@ -54,7 +58,9 @@ def make_driver(name='ipopt', *, coloring=True, **settings):
     Parameters
     ----------
     name : str
-        'ipopt' (lvmdo's :class:`IpoptDriver`, the default), 'pyoptsparse:IPOPT',
+        'ipopt' (lvmdo's :class:`IpoptDriver`, the default; a drop-in for
+        ``om.pyOptSparseDriver(optimizer='IPOPT')``: IPOPT's defaults plus what pyOptSparse
+        sets, see :data:`~lvmdo.drivers.ipopt_driver.PYOPTSPARSE_DEFAULTS`), 'pyoptsparse:IPOPT',
         'pyoptsparse:SNOPT' (om.pyOptSparseDriver) or 'slsqp' (om.ScipyOptimizeDriver).
     coloring : bool
         Call ``driver.declare_coloring()`` (dynamic total coloring; what Dymos wants).
@@ -63,7 +69,7 @@ def make_driver(name='ipopt', *, coloring=True, **settings):
         a driver option is set as one; ``opt_settings`` (dict) is merged into the driver's
         opt_settings; remaining keys go to opt_settings (IPOPT/SNOPT/scipy option names).
     """
-    canon = _canonical(name)
+    canon = canonical_name(name)
     settings = dict(settings)
     extra = dict(settings.pop('opt_settings', None) or {})
     if canon == 'ipopt':

@@ -17,23 +17,39 @@ from openmdao.vectors.optimizer_vector import OptimizerVector
 from lvmdo.drivers._layout import IPOPT_INF, LinearBlock, SparseTotals, ipopt_bounds, voi_size
 from lvmdo.drivers.result import (INTERRUPTED, NOT_CONVERGED, IpoptResult, classify_status, ipopt_code_name)
 
-#: IPOPT options the driver sets unless the user overrides them (opt_settings wins).
-#: 'm-ampl' bound-multiplier initialisation only exists from Ipopt 3.14.12 on (the
-#: cyipopt-wheels build is 3.14.11, whose choices are constant/mu-based).
-DYMOS_DEFAULTS = {
-    'mu_strategy': 'adaptive',
-    'nlp_scaling_method': 'gradient-based',
-    'bound_mult_init_method': 'm-ampl' if tuple(cyipopt.IPOPT_VERSION) >= (3, 14, 12)
-                              else 'mu-based',
+#: What ``om.pyOptSparseDriver(optimizer='IPOPT')`` gives IPOPT on top of IPOPT's own defaults,
+#: and so what this driver starts from (``opt_settings`` and the options below override it):
+#:
+#: - ``hessian_approximation``, ``nlp_scaling_method``, ``linear_solver``: OpenMDAO's
+#:   ``DEFAULT_OPT_SETTINGS['IPOPT']`` (openmdao/drivers/pyoptsparse_driver.py), applied when the
+#:   user's opt_settings do not name them; cyipopt also sets the limited-memory Hessian itself when
+#:   the problem object has no ``hessian`` callback, as pyOptSparse's has not. 'user-scaling' with
+#:   no scaling factors given (pyOptSparse gives none) is IPOPT without its own NLP scaling: the
+#:   problem is seen in OpenMDAO's driver scaling (ref/ref0/scaler/adder), as here.
+#: - ``print_level``, ``sb``, ``linear_solver``: pyOptSparse's IPOPT defaults
+#:   (pyoptsparse/pyIPOPT/pyIPOPT.py, ``_getDefaultOptions``); its ``file_print_level``,
+#:   ``print_user_options`` and ``output_file`` only write IPOPT.out (see the option output_file).
+#:
+#: Everything else (tol 1e-8, acceptable_tol 1e-6, max_iter 3000, mu_strategy monotone,
+#: bound_mult_init_method constant, ...) is IPOPT's default. The settings lvmdo's studies prefer
+#: are in :mod:`lvmdo.drivers.study_driver`.
+PYOPTSPARSE_DEFAULTS = {
+    'hessian_approximation': 'limited-memory',
+    'nlp_scaling_method': 'user-scaling',
+    'linear_solver': 'mumps',
+    'print_level': 0,
 }
 
 
 class IpoptDriver(Driver):
     """Gradient-based optimization of an OpenMDAO problem with IPOPT (cyipopt).
 
-    Any IPOPT option can be given through the ``opt_settings`` dict attribute; it overrides
-    both the declared options and :data:`DYMOS_DEFAULTS`. Results are in ``self.result``
-    (an :class:`~lvmdo.drivers.result.IpoptResult`).
+    A drop-in for ``om.pyOptSparseDriver(optimizer='IPOPT')``: IPOPT starts from its own
+    defaults plus :data:`PYOPTSPARSE_DEFAULTS`. Any IPOPT option can be given through the
+    ``opt_settings`` dict attribute (the same names pyOptSparse passes on to IPOPT); it
+    overrides the declared options. An option declared here whose value is None is not given to
+    IPOPT (IPOPT's default holds). Results are in ``self.result`` (an
+    :class:`~lvmdo.drivers.result.IpoptResult`).
     """
 
     _inf_bound = IPOPT_INF
@@ -62,30 +78,35 @@ class IpoptDriver(Driver):
 
     def _declare_options(self):
         o = self.options
-        o.declare('tol', default=1e-6, types=float, lower=0.0,
-                  desc='IPOPT tol (scaled NLP error for convergence)')
-        o.declare('acceptable_tol', default=1e-4, types=float, lower=0.0,
-                  desc='IPOPT acceptable_tol')
+        o.declare('tol', default=None, types=float, lower=0.0, allow_none=True,
+                  desc='IPOPT tol (scaled NLP error for convergence; None: IPOPT default 1e-8)')
+        o.declare('acceptable_tol', default=None, types=float, lower=0.0, allow_none=True,
+                  desc='IPOPT acceptable_tol (None: IPOPT default 1e-6)')
         o.declare('constr_viol_tol', default=None, types=float, allow_none=True,
                   desc='IPOPT constr_viol_tol (None: IPOPT default 1e-4)')
-        o.declare('max_iter', default=500, types=int, lower=0, desc='IPOPT max_iter')
+        o.declare('max_iter', default=None, types=int, lower=0, allow_none=True,
+                  desc='IPOPT max_iter (None: IPOPT default 3000)')
         o.declare('max_wall_time', default=None, types=float, allow_none=True,
                   desc='IPOPT max_wall_time in seconds (None: unlimited)')
-        o.declare('print_level', default=5, types=int, lower=0, upper=12,
-                  desc='IPOPT print_level; 0 silences IPOPT, >= 6 also prints its banner')
-        o.declare('hessian_approximation', default='limited-memory',
+        o.declare('print_level', default=PYOPTSPARSE_DEFAULTS['print_level'], types=int,
+                  lower=0, upper=12,
+                  desc='IPOPT print_level (pyOptSparse default 0: silent); >= 6 also prints '
+                       'its banner')
+        o.declare('hessian_approximation', default=PYOPTSPARSE_DEFAULTS['hessian_approximation'],
                   values=['limited-memory'],
                   desc='IPOPT hessian_approximation (no exact Hessians from OpenMDAO)')
-        o.declare('mu_strategy', default=DYMOS_DEFAULTS['mu_strategy'],
-                  values=['monotone', 'adaptive'], desc='IPOPT mu_strategy')
-        o.declare('nlp_scaling_method', default=DYMOS_DEFAULTS['nlp_scaling_method'],
+        o.declare('mu_strategy', default=None, values=[None, 'monotone', 'adaptive'],
+                  desc='IPOPT mu_strategy (None: IPOPT default monotone)')
+        o.declare('nlp_scaling_method', default=PYOPTSPARSE_DEFAULTS['nlp_scaling_method'],
                   values=['none', 'user-scaling', 'gradient-based', 'equilibration-based'],
-                  desc='IPOPT nlp_scaling_method')
-        o.declare('bound_mult_init_method', default=DYMOS_DEFAULTS['bound_mult_init_method'],
-                  values=['constant', 'mu-based', 'm-ampl'],
-                  desc='IPOPT bound_mult_init_method')
-        o.declare('linear_solver', default=None, types=str, allow_none=True,
-                  desc='IPOPT linear_solver (None: the build default, MUMPS in the wheels)')
+                  desc="IPOPT nlp_scaling_method (pyOptSparseDriver's user-scaling: the "
+                       "driver-scaled problem as it is)")
+        o.declare('bound_mult_init_method', default=None,
+                  values=[None, 'constant', 'mu-based', 'm-ampl'],
+                  desc='IPOPT bound_mult_init_method (None: IPOPT default constant)')
+        o.declare('linear_solver', default=PYOPTSPARSE_DEFAULTS['linear_solver'], types=str,
+                  allow_none=True,
+                  desc='IPOPT linear_solver (pyOptSparse: mumps; None: the build default)')
         o.declare('output_file', default=None, types=str, allow_none=True,
                   desc='IPOPT output_file (written at file_print_level = print_level)')
         o.declare('iter_callback', default=None, allow_none=True,
@@ -95,11 +116,12 @@ class IpoptDriver(Driver):
                        'restoration. Returning False stops the solve (status interrupted).')
         o.declare('print_results', default=True, types=bool,
                   desc='Print a one-line outcome after the solve')
-        o.declare('best_feasible_tol', default=1e-6, allow_none=True, types=float,
+        o.declare('best_feasible_tol', default=None, allow_none=True, types=float,
                   desc='A solve that does not converge ends at the best (lowest objective) '
                        'iterate whose scaled constraint violation was <= this, if the '
                        'last iterate is worse or less feasible; the status stays not_converged '
-                       'and the message says which iterate it is. None: the last iterate.')
+                       'and the message says which iterate it is. None (as pyOptSparseDriver): '
+                       'the last iterate.')
 
     def _get_name(self):
         return 'IPOPT'
@@ -256,14 +278,13 @@ class IpoptDriver(Driver):
 
     def _ipopt_options(self):
         o = self.options
-        opts = {'tol': o['tol'], 'acceptable_tol': o['acceptable_tol'],
-                'max_iter': o['max_iter'], 'print_level': o['print_level'],
+        opts = {'print_level': o['print_level'],
                 'hessian_approximation': o['hessian_approximation'],
-                'mu_strategy': o['mu_strategy'], 'nlp_scaling_method': o['nlp_scaling_method'],
-                'bound_mult_init_method': o['bound_mult_init_method'],
+                'nlp_scaling_method': o['nlp_scaling_method'],
                 'nlp_lower_bound_inf': -1e19, 'nlp_upper_bound_inf': 1e19,
                 'sb': 'no' if o['print_level'] >= 6 else 'yes'}
-        for key in ('constr_viol_tol', 'max_wall_time', 'linear_solver', 'output_file'):
+        for key in ('tol', 'acceptable_tol', 'constr_viol_tol', 'max_iter', 'max_wall_time',
+                    'mu_strategy', 'bound_mult_init_method', 'linear_solver', 'output_file'):
             if o[key] is not None:
                 opts[key] = o[key]
         if o['output_file'] is not None:

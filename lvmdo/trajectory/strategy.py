@@ -87,8 +87,8 @@ def transfer_study(study):
 
 def _solve_step(study, name: str):
     """Build, guess and solve ``study`` on its own driver; returns the problem and the step's info."""
-    from lvmdo.approaches.trajectory_study import make_study_driver
     from lvmdo.drivers import coloring_cache
+    from lvmdo.drivers.study_driver import make_study_driver
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.guess import apply_guess
 
