@@ -22,7 +22,8 @@ from lvmdo.drivers.examples import BRACHISTOCHRONE_TF as TF_KNOWN, brachistochro
 
 def _driver(name, coloring):
     if name == 'ipopt':
-        d = make_driver('ipopt', coloring=False, print_level=0, print_results=False)
+        # IPOPT's own defaults (the drop-in for pyOptSparseDriver) at SLSQP's tolerance
+        d = make_driver('ipopt', coloring=False, tol=1e-6, print_results=False)
     else:
         d = make_driver('slsqp', coloring=False, max_iter=500, print_level=0, tol=1e-6)
     d.use_fixed_coloring(coloring)
@@ -31,7 +32,7 @@ def _driver(name, coloring):
 
 def shared_coloring(num_segments):
     """Compute the total coloring once (both drivers use it); returns (coloring, seconds)."""
-    p, _ = brachistochrone(num_segments, make_driver('ipopt', print_level=0))
+    p, _ = brachistochrone(num_segments, make_driver('ipopt'))
     p.final_setup()
     p.run_model()
     t0 = time.perf_counter()

@@ -367,3 +367,32 @@ def test_make_driver_pyoptsparse_missing():
         make_driver('pyoptsparse:SNOPT')
     with pytest.raises(ValueError):  # DriverNotAvailable is a ValueError too
         make_driver('pyoptsparse:IPOPT')
+
+
+def _lvmdo_imports(path):
+    """Every lvmdo module a source file imports, at any scope (function-level imports too)."""
+    import ast
+
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith('lvmdo'):
+            out.add(node.module)
+        elif isinstance(node, ast.Import):
+            out.update(a.name for a in node.names if a.name.startswith('lvmdo'))
+    return out
+
+
+def test_study_driver_lives_with_the_drivers():
+    """make_study_driver is in lvmdo.drivers, which imports nothing of the study layers above it,
+    so approaches.trajectory_study -> trajectory.strategy no longer comes back
+    (trajectory.strategy imported make_study_driver from approaches.trajectory_study)."""
+    from pathlib import Path
+
+    import lvmdo
+    root = Path(lvmdo.__file__).parent
+    strategy = _lvmdo_imports(root / 'trajectory' / 'strategy.py')
+    assert not any(m.startswith('lvmdo.approaches') for m in strategy), strategy
+    for path in (root / 'drivers').glob('*.py'):
+        above = {m for m in _lvmdo_imports(path)
+                 if (m.split('.') + [''])[1] in ('approaches', 'trajectory', 'study', 'pipeline', 'cli')}
+        assert not above, (path.name, above)
