@@ -111,10 +111,13 @@ def test_cannonball_implicit_duration(drivers):
 
 
 @pytest.mark.slow
+@pytest.mark.validation
 def test_goddard_rocket(drivers):
     """dymos/examples/goddard_rocket_problem/test/test_goddard_rocket_problem.py (LGL): the
     Goddard rocket's maximum altitude 18745 ft within 1e-4, with no opt_settings at all: IPOPT's
-    defaults plus pyOptSparse's (tol 1e-8, monotone mu, user-scaling). 30-70 s."""
+    defaults plus pyOptSparse's (tol 1e-8, monotone mu, user-scaling): 137 iterations, ends
+    'acceptable'. 35-65 s on an idle machine, 220 s on the shared one: not in the default run
+    (``-m validation``)."""
     import dymos as dm
     from dymos.examples.goddard_rocket_problem.test.test_goddard_rocket_problem import (
         TestGoddardRocketProblem, goddard_rocket_direct_collocation)

@@ -10,8 +10,20 @@ import cyipopt
 from lvmdo.drivers.factory import canonical_name, make_driver
 
 #: IPOPT options lvmdo's studies are solved with (either IPOPT backend), unless the study's
-#: driver.settings say otherwise. 'm-ampl' bound-multiplier initialisation only exists from
-#: Ipopt 3.14.12 on (the cyipopt-wheels build is 3.14.11, whose choices are constant/mu-based).
+#: driver.settings say otherwise. Measured on the five missions (IPOPT iterations Delta III GTO /
+#: Vega LETO / PEO / SSO / Taurus SSO, `lvmdo run`, tol 1e-6, max_iter 500; every run optimal,
+#: payloads within 0.03 kg of 7529.70 / 2112.31 / 1503.27 / 1390.13 / 804.07 kg), switching
+#: one of them back to IPOPT's / pyOptSparseDriver's default:
+#:
+#: - all four (as here):                      28 /  94 / 178 / 198 / 52  (550 in all)
+#: - mu_strategy monotone:                    51 / 128 / 161 / 178 / 55  (573)
+#: - nlp_scaling_method user-scaling:         28 /  95 / 195 / 391 / 64  (773)
+#: - bound_mult_init_method constant:         34 /  91 / 218 / 222 / 49  (614)
+#: - none of them (IPOPT + pyOptSparse):      42 / 143 / 150 / 201 / 69  (605)
+#:
+#: acceptable_tol never decides these five (all end optimal); it lets a hard case end
+#: 'acceptable' instead of running to max_iter. 'm-ampl' bound-multiplier initialisation only
+#: exists from Ipopt 3.14.12 on (the cyipopt-wheels build is 3.14.11: constant/mu-based).
 STUDY_IPOPT_SETTINGS = {
     'mu_strategy': 'adaptive',
     'nlp_scaling_method': 'gradient-based',
