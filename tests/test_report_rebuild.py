@@ -79,7 +79,7 @@ def test_rebuild_without_study_file_uses_the_recorded_launch_longitude(tmp_path)
 def test_report_of_a_directory_that_is_not_a_run_is_a_one_line_error(tmp_path):
     p = lvmdo("report", str(tmp_path))
     assert p.returncode == 2
-    assert p.stderr.strip().splitlines() == [f"error: {tmp_path}:: not a run directory (no summary.json) "
+    assert p.stderr.strip().splitlines() == [f"error: {tmp_path}: not a run directory (no summary.json) "
                                              "(allowed: a directory written by lvmdo run)"]
     p = lvmdo("report", str(tmp_path / "nope"))
     assert p.returncode == 2 and "no such run directory" in p.stderr
