@@ -87,7 +87,8 @@ def test_ascent_ode_option_partials():
     np.testing.assert_allclose(p.get_val("thrust_vac"), t_ref, rtol=1e-13)
     # Eq 4.9 with the vacuum thrust
     np.testing.assert_allclose(p.get_val("m_dot"), -t_ref / (280.0 * G0), rtol=1e-13)
-    data = p.check_partials(method="cs", out_stream=None, includes=["*thrust_shape*", "*propulsion*"])
+    data = p.check_partials(method="cs", out_stream=None)
+    assert ("thrust_vac", "thrust_knots") in data["ode.ode"] and ("m_dot", "t_duration") in data["ode.ode"]
     assert_check_partials(data, atol=1e-6, rtol=1e-9)
     with pytest.raises(ValueError, match="exclusive"):
         q = om.Problem()

@@ -11,6 +11,31 @@ import openmdao.api as om
 from lvmdo.ode._sparsity import scalar_to_vec, vec_diag
 
 
+def drag_force(rho, cd, s_ref, vm, v_rel, jac=True):
+    """Drag D = -rho C_D S |v_rel| v_rel / 2 (Eq 4.15), |D| = rho C_D S |v_rel|^2 / 2, for
+    (n,) rho, cd, s_ref, |v_rel| and (n, 3) v_rel.
+
+    Returns ``(D, |D|, partials)``; ``partials`` (None if not ``jac``) maps each argument name to
+    ``(dD/dx, d|D|/dx)``: (n, 3) and (n,) for the scalars, and for ``v_rel`` the diagonal (n,)
+    of dD/dv_rel (= -k |v_rel| I) with d|D|/dv_rel = 0 (|D| depends on v_rel via |v_rel| only).
+    """
+    k = 0.5 * rho * cd * s_ref
+    drag = -(k * vm)[..., None] * v_rel
+    mag = k * vm ** 2
+    if not jac:
+        return drag, mag, None
+    half_vm_vrel = -0.5 * vm[..., None] * v_rel
+    half_vm2 = 0.5 * vm ** 2
+    partials = {
+        'rho': ((cd * s_ref)[..., None] * half_vm_vrel, cd * s_ref * half_vm2),
+        'cd': ((rho * s_ref)[..., None] * half_vm_vrel, rho * s_ref * half_vm2),
+        's_ref': ((rho * cd)[..., None] * half_vm_vrel, rho * cd * half_vm2),
+        'v_rel_mag': (-k[..., None] * v_rel, 2.0 * k * vm),
+        'v_rel': (-k * vm, None),
+    }
+    return drag, mag, partials
+
+
 class DragComp(om.ExplicitComponent):
 
     def initialize(self):
@@ -33,24 +58,15 @@ class DragComp(om.ExplicitComponent):
         self.declare_partials('drag', 'v_rel', rows=rows, cols=cols)
         self.declare_partials('drag_mag', ['rho', 'cd', 's_ref', 'v_rel_mag'], rows=ar, cols=ar)
 
+    def _eval(self, inputs, jac):
+        return drag_force(inputs['rho'], inputs['cd'], inputs['s_ref'], inputs['v_rel_mag'], inputs['v_rel'], jac)
+
     def compute(self, inputs, outputs):
-        rho, cd, s = inputs['rho'], inputs['cd'], inputs['s_ref']
-        vm = inputs['v_rel_mag']
-        outputs['drag'] = -(0.5 * rho * cd * s * vm)[:, None] * inputs['v_rel']
-        outputs['drag_mag'] = 0.5 * rho * cd * s * vm ** 2
+        outputs['drag'], outputs['drag_mag'], _ = self._eval(inputs, False)
 
     def compute_partials(self, inputs, partials):
-        rho, cd, s = inputs['rho'], inputs['cd'], inputs['s_ref']
-        vm = inputs['v_rel_mag']
-        v_rel = inputs['v_rel']
-        half_vm_vrel = -0.5 * vm[:, None] * v_rel
-        partials['drag', 'rho'] = ((cd * s)[:, None] * half_vm_vrel).ravel()
-        partials['drag', 'cd'] = ((rho * s)[:, None] * half_vm_vrel).ravel()
-        partials['drag', 's_ref'] = ((rho * cd)[:, None] * half_vm_vrel).ravel()
-        k = 0.5 * rho * cd * s
-        partials['drag', 'v_rel_mag'] = (-k[:, None] * v_rel).ravel()
-        partials['drag', 'v_rel'] = np.repeat(-k * vm, 3)
-        partials['drag_mag', 'rho'] = 0.5 * cd * s * vm ** 2
-        partials['drag_mag', 'cd'] = 0.5 * rho * s * vm ** 2
-        partials['drag_mag', 's_ref'] = 0.5 * rho * cd * vm ** 2
-        partials['drag_mag', 'v_rel_mag'] = 2.0 * k * vm
+        d = self._eval(inputs, True)[2]
+        for name in ('rho', 'cd', 's_ref', 'v_rel_mag'):
+            partials['drag', name] = d[name][0].ravel()
+            partials['drag_mag', name] = d[name][1]
+        partials['drag', 'v_rel'] = np.repeat(d['v_rel'][0], 3)

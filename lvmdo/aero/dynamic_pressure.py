@@ -3,6 +3,11 @@ import numpy as np
 import openmdao.api as om
 
 
+def dynamic_pressure(rho, vm):
+    """(q, dq/drho, dq/d|v_rel|) with q = rho |v_rel|^2 / 2 (Eq 4.37)."""
+    return 0.5 * rho * vm ** 2, 0.5 * vm ** 2, rho * vm
+
+
 class DynamicPressureComp(om.ExplicitComponent):
 
     def initialize(self):
@@ -17,9 +22,7 @@ class DynamicPressureComp(om.ExplicitComponent):
         self.declare_partials('q', ['rho', 'v_rel_mag'], rows=ar, cols=ar)
 
     def compute(self, inputs, outputs):
-        outputs['q'] = 0.5 * inputs['rho'] * inputs['v_rel_mag'] ** 2
+        outputs['q'] = dynamic_pressure(inputs['rho'], inputs['v_rel_mag'])[0]
 
     def compute_partials(self, inputs, partials):
-        vm = inputs['v_rel_mag']
-        partials['q', 'rho'] = 0.5 * vm ** 2
-        partials['q', 'v_rel_mag'] = inputs['rho'] * vm
+        _, partials['q', 'rho'], partials['q', 'v_rel_mag'] = dynamic_pressure(inputs['rho'], inputs['v_rel_mag'])

@@ -3,6 +3,16 @@ import numpy as np
 import openmdao.api as om
 
 
+def mach_number(vm, sos):
+    """(M, dM/d|v_rel|, dM/da) with M = |v_rel| / a (Eq 4.17)."""
+    return vm / sos, 1.0 / sos, -vm / sos ** 2
+
+
+def heat_flux(q, vm):
+    """(q_dot, dq_dot/dq, dq_dot/d|v_rel|) with q_dot = q |v_rel| (Eq 4.39)."""
+    return q * vm, vm, q
+
+
 class FlightConditionsComp(om.ExplicitComponent):
 
     def initialize(self):
@@ -21,12 +31,10 @@ class FlightConditionsComp(om.ExplicitComponent):
 
     def compute(self, inputs, outputs):
         vm = inputs['v_rel_mag']
-        outputs['mach'] = vm / inputs['sos']
-        outputs['heat_flux'] = inputs['q'] * vm
+        outputs['mach'] = mach_number(vm, inputs['sos'])[0]
+        outputs['heat_flux'] = heat_flux(inputs['q'], vm)[0]
 
     def compute_partials(self, inputs, partials):
-        vm, sos = inputs['v_rel_mag'], inputs['sos']
-        partials['mach', 'v_rel_mag'] = 1.0 / sos
-        partials['mach', 'sos'] = -vm / sos ** 2
-        partials['heat_flux', 'v_rel_mag'] = inputs['q']
-        partials['heat_flux', 'q'] = vm
+        vm = inputs['v_rel_mag']
+        _, partials['mach', 'v_rel_mag'], partials['mach', 'sos'] = mach_number(vm, inputs['sos'])
+        _, partials['heat_flux', 'q'], partials['heat_flux', 'v_rel_mag'] = heat_flux(inputs['q'], vm)

@@ -17,7 +17,7 @@ import importlib
 
 from lvmdo.atmosphere.us76 import US76AtmosphereComp
 
-__all__ = ["US76AtmosphereComp", "make_atmosphere", "ATMOSPHERE_MODELS"]
+__all__ = ["US76AtmosphereComp", "make_atmosphere", "atmosphere_function", "ATMOSPHERE_MODELS"]
 
 #: name -> (module, class) of the available atmosphere components.
 ATMOSPHERE_MODELS = {
@@ -38,6 +38,32 @@ def make_atmosphere(name, num_nodes, **options):
         raise ValueError(f"unknown atmosphere model {name!r}; choose from {sorted(ATMOSPHERE_MODELS)}")
     module, cls = ATMOSPHERE_MODELS[key]
     return getattr(importlib.import_module(module), cls)(num_nodes=num_nodes, **options)
+
+
+def atmosphere_function(name, table=None, rho0=None, scale_height=None):
+    """The vectorised model ``h -> (rho, p, T, sos, drho/dh, dp/dh, dT/dh, dsos/dh)`` of ``name``:
+    what the components of that model evaluate (the ODE and the numpy right-hand side share it).
+
+    ``table``: the NRLMSISTable of 'nrlmsis'; ``rho0``, ``scale_height``: the exponential model's.
+    """
+    key = str(name).lower()
+    if key == "us76":
+        from lvmdo.atmosphere.us76 import us76_with_derivatives
+
+        return us76_with_derivatives
+    if key == "nrlmsis":
+        if table is None:
+            raise ValueError("atmosphere 'nrlmsis' needs its table")
+        return table.evaluate
+    if key == "exponential":
+        from functools import partial
+
+        from lvmdo.atmosphere.exponential import exponential_atmosphere
+        from lvmdo.constants import EXP_SCALE_HEIGHT, RHO0_SEA_LEVEL
+
+        return partial(exponential_atmosphere, rho0=RHO0_SEA_LEVEL if rho0 is None else rho0,
+                       scale_height=EXP_SCALE_HEIGHT if scale_height is None else scale_height)
+    raise ValueError(f"unknown atmosphere model {name!r}; choose from {sorted(ATMOSPHERE_MODELS)}")
 
 
 def __getattr__(name):

@@ -11,6 +11,18 @@ from lvmdo.constants import (EXP_SCALE_HEIGHT, GAMMA_AIR, P0_SEA_LEVEL, R_AIR,
                              RHO0_SEA_LEVEL, T0_SEA_LEVEL)
 
 
+def exponential_atmosphere(h, rho0=RHO0_SEA_LEVEL, scale_height=EXP_SCALE_HEIGHT, p0=P0_SEA_LEVEL,
+                           temperature=T0_SEA_LEVEL):
+    """``(rho, p, T, sos, drho/dh, dp/dh, dT/dh, dsos/dh)`` at altitudes h, the interface of
+    :func:`lvmdo.atmosphere.us76.us76_with_derivatives`."""
+    h = np.asarray(h)
+    e = np.exp(-h / scale_height)
+    temp = np.full(np.shape(h), float(temperature))
+    sos = np.full(np.shape(h), float(np.sqrt(GAMMA_AIR * R_AIR * temperature)))
+    zero = np.zeros(np.shape(h))
+    return rho0 * e, p0 * e, temp, sos, -rho0 * e / scale_height, -p0 * e / scale_height, zero, zero
+
+
 class ExponentialAtmosphereComp(om.ExplicitComponent):
     """rho, p, T, sos as functions of the altitude h."""
 
@@ -33,17 +45,13 @@ class ExponentialAtmosphereComp(om.ExplicitComponent):
         ar = np.arange(nn)
         self.declare_partials(['rho', 'p'], 'h', rows=ar, cols=ar)
 
+    def _eval(self, inputs):
+        o = self.options
+        return exponential_atmosphere(inputs['h'], o['rho0'], o['scale_height'], o['p0'], o['temperature'])
+
     def compute(self, inputs, outputs):
-        nn = self.options['num_nodes']
-        temp = self.options['temperature']
-        e = np.exp(-inputs['h'] / self.options['scale_height'])
-        outputs['rho'] = self.options['rho0'] * e
-        outputs['p'] = self.options['p0'] * e
-        outputs['T'] = np.full(nn, temp)
-        outputs['sos'] = np.full(nn, np.sqrt(GAMMA_AIR * R_AIR * temp))
+        outputs['rho'], outputs['p'], outputs['T'], outputs['sos'] = self._eval(inputs)[:4]
 
     def compute_partials(self, inputs, partials):
-        H = self.options['scale_height']
-        e = np.exp(-inputs['h'] / H)
-        partials['rho', 'h'] = -self.options['rho0'] * e / H
-        partials['p', 'h'] = -self.options['p0'] * e / H
+        d = self._eval(inputs)
+        partials['rho', 'h'], partials['p', 'h'] = d[4], d[5]

@@ -32,6 +32,28 @@ def _atan2_nonneg(y, x):
                         0.5 * np.pi - np.arctan(x / y_safe))
 
 
+def angle_of_attack(u, v_rel, eps=ALPHA_EPS_VREL, jac=True):
+    """Regularised total angle of attack (module docstring) for (n, 3) u, v_rel.
+
+    Returns ``(alpha, dalpha/du, dalpha/dv_rel)`` ((n,), (n, 3), (n, 3); None if not ``jac``).
+    """
+    w = np.cross(u, v_rel)
+    big_s = np.sqrt(np.sum(w * w, axis=-1) + eps ** 2)
+    x = np.sum(u * v_rel, axis=-1) + eps
+    y = big_s - eps
+    alpha = _atan2_nonneg(y, x)
+    if not jac:
+        return alpha, None, None
+    den = x ** 2 + y ** 2
+    # d atan2(y, x) = (x dy - y dx) / (x^2 + y^2);  dx/du = v, dx/dv = u,
+    # dy/du = (v x w)/S, dy/dv = (w x u)/S  with w = u x v.
+    dy_du = np.cross(v_rel, w) / big_s[..., None]
+    dy_dv = np.cross(w, u) / big_s[..., None]
+    da_du = (x[..., None] * dy_du - y[..., None] * v_rel) / den[..., None]
+    da_dv = (x[..., None] * dy_dv - y[..., None] * u) / den[..., None]
+    return alpha, da_du, da_dv
+
+
 class AngleOfAttackComp(om.ExplicitComponent):
 
     def initialize(self):
@@ -51,33 +73,16 @@ class AngleOfAttackComp(om.ExplicitComponent):
         self.declare_partials(['alpha', 'q_alpha'], ['u', 'v_rel'], rows=rows, cols=cols)
         self.declare_partials('q_alpha', 'q', rows=ar, cols=ar)
 
-    def _parts(self, inputs):
-        eps = self.options['eps']
-        u, v = inputs['u'], inputs['v_rel']
-        w = np.cross(u, v)
-        big_s = np.sqrt(np.sum(w * w, axis=1) + eps ** 2)
-        x = np.sum(u * v, axis=1) + eps
-        y = big_s - eps
-        return u, v, w, big_s, x, y
-
     def compute(self, inputs, outputs):
-        *_, x, y = self._parts(inputs)
-        alpha = _atan2_nonneg(y, x)
+        alpha = angle_of_attack(inputs['u'], inputs['v_rel'], self.options['eps'], jac=False)[0]
         outputs['alpha'] = alpha
         outputs['q_alpha'] = inputs['q'] * alpha
 
     def compute_partials(self, inputs, partials):
-        u, v, w, big_s, x, y = self._parts(inputs)
-        den = x ** 2 + y ** 2
-        # d atan2(y, x) = (x dy - y dx) / (x^2 + y^2);  dx/du = v, dx/dv = u,
-        # dy/du = (v x w)/S, dy/dv = (w x u)/S  with w = u x v.
-        dy_du = np.cross(v, w) / big_s[:, None]
-        dy_dv = np.cross(w, u) / big_s[:, None]
-        da_du = (x[:, None] * dy_du - y[:, None] * v) / den[:, None]
-        da_dv = (x[:, None] * dy_dv - y[:, None] * u) / den[:, None]
+        alpha, da_du, da_dv = angle_of_attack(inputs['u'], inputs['v_rel'], self.options['eps'])
         q = inputs['q'][:, None]
         partials['alpha', 'u'] = da_du.ravel()
         partials['alpha', 'v_rel'] = da_dv.ravel()
         partials['q_alpha', 'u'] = (q * da_du).ravel()
         partials['q_alpha', 'v_rel'] = (q * da_dv).ravel()
-        partials['q_alpha', 'q'] = _atan2_nonneg(y, x)
+        partials['q_alpha', 'q'] = alpha

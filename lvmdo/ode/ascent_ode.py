@@ -56,10 +56,33 @@ class AscentODE(om.Group):
         self.options.declare('exp_scale_height', default=EXP_SCALE_HEIGHT, types=float, desc='m')
         self.options.declare('alpha_limits', default=True, types=bool,
                              desc='compute the α / qα polygon terms (only phases that constrain them)')
+        self.options.declare('fused', default=True, types=bool,
+                             desc='one component (lvmdo.ode.fused.AscentODEComp) instead of one per discipline')
+        self.options.declare('extra_outputs', default=True, types=bool,
+                             desc='fused: also output g, v_rel, p, T, sos, drag, … (a phase needs none of them)')
+
+    def model(self):
+        """The options as an :class:`lvmdo.ode.fused.AscentModel`."""
+        from lvmdo.ode.fused import AscentModel
+
+        o = self.options
+        return AscentModel(atmosphere=o['atmosphere'], atmosphere_table=o['atmosphere_table'],
+                           thrust_table=o['thrust_table'], thrust_units=o['thrust_units'],
+                           thrust_knots=o['thrust_knots'], cd_table=o['cd_table'], gravity=o['gravity'],
+                           aero=o['aero'], thrust_model=o['thrust_model'], earth_radius=o['earth_radius'],
+                           omega_earth=o['omega_earth'], exp_rho0=o['exp_rho0'],
+                           exp_scale_height=o['exp_scale_height'], alpha_limits=o['alpha_limits'])
 
     def setup(self):
         nn = self.options['num_nodes']
         aero = self.options['aero']
+        if self.options['fused']:
+            from lvmdo.ode.fused import AscentODEComp
+
+            self.add_subsystem('ode', AscentODEComp(num_nodes=nn, model=self.model(),
+                                                    extra_outputs=self.options['extra_outputs']),
+                               promotes=['*'])
+            return
 
         self.add_subsystem('earth_relative',
                            EarthRelativeComp(num_nodes=nn,

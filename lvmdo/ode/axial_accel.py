@@ -4,6 +4,12 @@ import numpy as np
 import openmdao.api as om
 
 
+def axial_acceleration(thrust, m, drag_mag=None):
+    """``(a, da/dT, da/dm, da/d|D|)`` with a = (T - |D|) / m (Eq 4.38)."""
+    net = thrust if drag_mag is None else thrust - drag_mag
+    return net / m, 1.0 / m, -net / m ** 2, -1.0 / m
+
+
 class AxialAccelComp(om.ExplicitComponent):
 
     def initialize(self):
@@ -21,17 +27,14 @@ class AxialAccelComp(om.ExplicitComponent):
             self.add_input('drag_mag', shape=(nn,), units='N', desc='drag magnitude')
             self.declare_partials('axial_accel', 'drag_mag', rows=ar, cols=ar)
 
-    def _net(self, inputs):
-        if self.options['include_drag']:
-            return inputs['thrust'] - inputs['drag_mag']
-        return inputs['thrust']
+    def _eval(self, inputs):
+        drag = inputs['drag_mag'] if self.options['include_drag'] else None
+        return axial_acceleration(inputs['thrust'], inputs['m'], drag)
 
     def compute(self, inputs, outputs):
-        outputs['axial_accel'] = self._net(inputs) / inputs['m']
+        outputs['axial_accel'] = self._eval(inputs)[0]
 
     def compute_partials(self, inputs, partials):
-        m = inputs['m']
-        partials['axial_accel', 'thrust'] = 1.0 / m
-        partials['axial_accel', 'm'] = -self._net(inputs) / m ** 2
+        _, partials['axial_accel', 'thrust'], partials['axial_accel', 'm'], d_drag = self._eval(inputs)
         if self.options['include_drag']:
-            partials['axial_accel', 'drag_mag'] = -1.0 / m
+            partials['axial_accel', 'drag_mag'] = d_drag

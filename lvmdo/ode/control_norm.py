@@ -3,6 +3,7 @@ import numpy as np
 import openmdao.api as om
 
 from lvmdo.ode._sparsity import vec_to_scalar
+from lvmdo.ode.earth_relative import vector_norm
 
 
 class ControlNormComp(om.ExplicitComponent):
@@ -19,12 +20,8 @@ class ControlNormComp(om.ExplicitComponent):
         self.declare_partials('u_norm', 'u', rows=rows, cols=cols)
 
     def compute(self, inputs, outputs):
-        u = inputs['u']
-        outputs['u_norm'] = np.sqrt(np.sum(u * u, axis=1))
+        outputs['u_norm'] = vector_norm(inputs['u'], jac=False)[0]
 
     def compute_partials(self, inputs, partials):
-        u = inputs['u']
-        un = np.sqrt(np.sum(u * u, axis=1))
         # zero subgradient at u = 0 (e.g. an all-zero initial guess) instead of NaN
-        un_safe = np.where(un.real > 0.0, un, 1.0)
-        partials['u_norm', 'u'] = (u / un_safe[:, None]).ravel()
+        partials['u_norm', 'u'] = vector_norm(inputs['u'])[1].ravel()

@@ -10,6 +10,34 @@ from lvmdo.constants import OMEGA_EARTH, R_EQUATOR
 from lvmdo.ode._sparsity import vec_diag, vec_to_scalar
 
 
+def spherical_altitude(r, earth_radius=R_EQUATOR, jac=True):
+    """(h, dh/dr) = (|r| - R, r/|r|) for positions r (n, 3)."""
+    rn = np.sqrt(np.sum(r * r, axis=-1))
+    return rn - earth_radius, (r / rn[..., None] if jac else None)
+
+
+def rotation_matrix(omega=OMEGA_EARTH):
+    """W with v_rel = v + W r, i.e. W r = -omega k x r = omega (r_y, -r_x, 0) (Eq 4.16)."""
+    return np.array([[0.0, omega, 0.0], [-omega, 0.0, 0.0], [0.0, 0.0, 0.0]])
+
+
+def relative_velocity(r, v, omega=OMEGA_EARTH):
+    """v_rel = v - omega k x r (Eq 4.16) for (n, 3) arrays; d/dv = I, d/dr = :func:`rotation_matrix`."""
+    v_rel = v.copy()
+    v_rel[..., 0] = v[..., 0] + omega * r[..., 1]
+    v_rel[..., 1] = v[..., 1] - omega * r[..., 0]
+    return v_rel
+
+
+def vector_norm(x, jac=True):
+    """(|x|, x/|x|) for (n, 3) vectors, with the zero subgradient at x = 0 (|v_rel| at lift-off)."""
+    n = np.sqrt(np.sum(x * x, axis=-1))
+    if not jac:
+        return n, None
+    safe = np.where(np.real(n) > 0.0, n, 1.0)
+    return n, x / safe[..., None]
+
+
 class EarthRelativeComp(om.ExplicitComponent):
     """h, v_rel and |v_rel| from the ECI state (r, v)."""
 
@@ -39,31 +67,18 @@ class EarthRelativeComp(om.ExplicitComponent):
                               cols=np.concatenate([i3 + 1, i3]),
                               val=np.concatenate([np.full(nn, w), np.full(nn, -w)]))
 
-    def _v_rel(self, r, v):
-        w = self.options['omega_earth']
-        v_rel = v.copy()
-        v_rel[:, 0] = v[:, 0] + w * r[:, 1]
-        v_rel[:, 1] = v[:, 1] - w * r[:, 0]
-        return v_rel
-
     def compute(self, inputs, outputs):
         r = inputs['r']
-        v_rel = self._v_rel(r, inputs['v'])
-        outputs['h'] = np.sqrt(np.sum(r * r, axis=1)) - self.options['earth_radius']
+        v_rel = relative_velocity(r, inputs['v'], self.options['omega_earth'])
+        outputs['h'] = spherical_altitude(r, self.options['earth_radius'], jac=False)[0]
         outputs['v_rel'] = v_rel
-        outputs['v_rel_mag'] = np.sqrt(np.sum(v_rel * v_rel, axis=1))
+        outputs['v_rel_mag'] = vector_norm(v_rel, jac=False)[0]
 
     def compute_partials(self, inputs, partials):
         r = inputs['r']
-        w = self.options['omega_earth']
-        v_rel = self._v_rel(r, inputs['v'])
-        partials['h', 'r'] = (r / np.sqrt(np.sum(r * r, axis=1))[:, None]).ravel()
-        vm = np.sqrt(np.sum(v_rel * v_rel, axis=1))
-        # |v_rel| is not differentiable at v_rel = 0 (lift-off); use the zero subgradient there.
-        vm_safe = np.where(vm.real > 0.0, vm, 1.0)
-        dvm_dvrel = v_rel / vm_safe[:, None]
+        w = rotation_matrix(self.options['omega_earth'])
+        v_rel = relative_velocity(r, inputs['v'], self.options['omega_earth'])
+        partials['h', 'r'] = spherical_altitude(r, self.options['earth_radius'])[1].ravel()
+        dvm_dvrel = vector_norm(v_rel)[1]
         partials['v_rel_mag', 'v'] = dvm_dvrel.ravel()
-        dvm_dr = np.zeros_like(dvm_dvrel)
-        dvm_dr[:, 0] = -w * dvm_dvrel[:, 1]
-        dvm_dr[:, 1] = w * dvm_dvrel[:, 0]
-        partials['v_rel_mag', 'r'] = dvm_dr.ravel()
+        partials['v_rel_mag', 'r'] = (dvm_dvrel @ w).ravel()

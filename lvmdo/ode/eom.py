@@ -12,6 +12,18 @@ import openmdao.api as om
 from lvmdo.ode._sparsity import scalar_to_vec, vec_diag
 
 
+def acceleration(g, thrust, u, m, drag=None):
+    """v_dot = g + (T u + D) / m (Eq 4.2) for (n, 3) g, u, D and (n,) T, m.
+
+    Returns ``(v_dot, force)`` with ``force = T u + D``; the partials are dv_dot/dg = I,
+    dv_dot/du = (T/m) I, dv_dot/dT = u/m, dv_dot/dm = -force/m², dv_dot/dD = I/m.
+    """
+    force = thrust[..., None] * u
+    if drag is not None:
+        force = force + drag
+    return g + force / m[..., None], force
+
+
 class EOMComp(om.ExplicitComponent):
 
     def initialize(self):
@@ -37,19 +49,17 @@ class EOMComp(om.ExplicitComponent):
             rows, cols = vec_diag(nn)
             self.declare_partials('v_dot', 'drag', rows=rows, cols=cols)
 
-    def _force(self, inputs):
-        f = inputs['thrust'][:, None] * inputs['u']
-        if self.options['include_drag']:
-            f = f + inputs['drag']
-        return f
+    def _eval(self, inputs):
+        drag = inputs['drag'] if self.options['include_drag'] else None
+        return acceleration(inputs['g'], inputs['thrust'], inputs['u'], inputs['m'], drag)
 
     def compute(self, inputs, outputs):
-        outputs['v_dot'] = inputs['g'] + self._force(inputs) / inputs['m'][:, None]
+        outputs['v_dot'] = self._eval(inputs)[0]
 
     def compute_partials(self, inputs, partials):
         m = inputs['m']
         partials['v_dot', 'u'] = np.repeat(inputs['thrust'] / m, 3)
         partials['v_dot', 'thrust'] = (inputs['u'] / m[:, None]).ravel()
-        partials['v_dot', 'm'] = (-self._force(inputs) / (m ** 2)[:, None]).ravel()
+        partials['v_dot', 'm'] = (-self._eval(inputs)[1] / (m ** 2)[:, None]).ravel()
         if self.options['include_drag']:
             partials['v_dot', 'drag'] = np.repeat(1.0 / m, 3)

@@ -12,6 +12,14 @@ import openmdao.api as om
 from lvmdo.constants import G0
 
 
+def thrust_and_mass_flow(thrust_vac, isp, p=None, exit_area=None):
+    """``(T, m_dot, dm_dot/dT_vac, dm_dot/dIsp)``: T = T_vac (or T_vac - p A_e if ``p`` is given,
+    Eq 4.7; dT/dT_vac = 1, dT/dp = -A_e, dT/dA_e = -p) and m_dot = -T_vac / (Isp g0) (Eq 4.9)."""
+    m_dot = -thrust_vac / (isp * G0)
+    thrust = thrust_vac if p is None else thrust_vac - p * exit_area
+    return thrust, m_dot, -1.0 / (isp * G0), thrust_vac / (isp ** 2 * G0)
+
+
 class PropulsionComp(om.ExplicitComponent):
     """thrust (N) and m_dot (kg/s, negative) from thrust_vac and isp (and p, exit_area)."""
 
@@ -34,18 +42,16 @@ class PropulsionComp(om.ExplicitComponent):
             self.add_input('exit_area', shape=(nn,), units='m**2', desc='total nozzle exit area')
             self.declare_partials('thrust', ['p', 'exit_area'], rows=ar, cols=ar)
 
-    def compute(self, inputs, outputs):
-        t_vac = inputs['thrust_vac']
-        outputs['m_dot'] = -t_vac / (inputs['isp'] * G0)
+    def _eval(self, inputs):
         if self.options['thrust_model'] == 'pressure_corrected':
-            outputs['thrust'] = t_vac - inputs['p'] * inputs['exit_area']
-        else:
-            outputs['thrust'] = t_vac
+            return thrust_and_mass_flow(inputs['thrust_vac'], inputs['isp'], inputs['p'], inputs['exit_area'])
+        return thrust_and_mass_flow(inputs['thrust_vac'], inputs['isp'])
+
+    def compute(self, inputs, outputs):
+        outputs['thrust'], outputs['m_dot'], _, _ = self._eval(inputs)
 
     def compute_partials(self, inputs, partials):
-        isp = inputs['isp']
-        partials['m_dot', 'thrust_vac'] = -1.0 / (isp * G0)
-        partials['m_dot', 'isp'] = inputs['thrust_vac'] / (isp ** 2 * G0)
+        _, _, partials['m_dot', 'thrust_vac'], partials['m_dot', 'isp'] = self._eval(inputs)
         if self.options['thrust_model'] == 'pressure_corrected':
             partials['thrust', 'p'] = -inputs['exit_area']
             partials['thrust', 'exit_area'] = -inputs['p']

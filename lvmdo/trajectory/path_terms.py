@@ -30,6 +30,50 @@ def _unit(x):
     return y, (np.eye(3)[None] - np.einsum("ni,nj->nij", y, y)) / n[:, None, None]
 
 
+def _basis(vr, r, v):
+    v2 = np.sum(vr * vr, axis=1)
+    nv = np.sqrt(v2 + _EPS_V**2)
+    vh = vr / nv[:, None]
+    n = np.cross(r, v)
+    s = np.sum(n * vh, axis=1)
+    e2, D2 = _unit(n - s[:, None] * vh)
+    e1 = np.cross(vh, e2)
+    return v2, nv, vh, n, s, e1, e2, D2
+
+
+def alpha_polygon(u, v_rel, r, v, dirs, blend_speed=10.0, jac=True):
+    """Projections P (n, k) of the thrust direction's pitch/yaw components (a1, a2) on the
+    polygon directions ``dirs`` (k, 2), and the lift-off fade w = V²/(V² + V_c²) (n,).
+
+    Returns ``(P, w, dP, dw_dv_rel)``; dP maps ``u``, ``v_rel``, ``r``, ``v`` to (n, k, 3)
+    Jacobians (None with ``jac=False``). See :class:`AlphaPolygonComp`.
+    """
+    v2, nv, vh, n, s, e1, e2, D2 = _basis(v_rel, r, v)
+    a = np.stack([np.sum(u * e1, 1), np.sum(u * e2, 1)], axis=1)
+    p = a @ dirs.T
+    vc2 = blend_speed ** 2
+    w = v2 / (v2 + vc2)
+    if not jac:
+        return p, w, None, None
+    J_vh = np.eye(3)[None] / nv[:, None, None] - np.einsum("ni,nj->nij", v_rel, v_rel) / nv[:, None, None] ** 3
+    eye = np.eye(3)[None]
+    # n_p = n - (n·v̂) v̂:  ∂/∂n = I - v̂v̂ᵀ,  ∂/∂v̂ = -(v̂ nᵀ + s I)
+    de2_dn = D2 @ (eye - np.einsum("ni,nj->nij", vh, vh))
+    de2_dvh = -D2 @ (np.einsum("ni,nj->nij", vh, n) + s[:, None, None] * eye)
+    de1_dvh = -skew(e2) + skew(vh) @ de2_dvh
+    de1_dn = skew(vh) @ de2_dn
+    # a = (u·e1, u·e2) → (nn, 2, 3) Jacobians
+    da_dvh = np.stack([np.einsum("ni,nij->nj", u, de1_dvh), np.einsum("ni,nij->nj", u, de2_dvh)], 1)
+    da_dn = np.stack([np.einsum("ni,nij->nj", u, de1_dn), np.einsum("ni,nij->nj", u, de2_dn)], 1)
+    jac_a = {"u": np.stack([e1, e2], 1),
+             "v_rel": da_dvh @ J_vh,
+             "r": da_dn @ -skew(v),  # n = r × v: ∂n/∂r = -[v]ₓ, ∂n/∂v = [r]ₓ
+             "v": da_dn @ skew(r)}
+    dp = {k: np.einsum("kc,ncj->nkj", dirs, J) for k, J in jac_a.items()}
+    dw_dv = (2.0 * vc2 / (v2 + vc2) ** 2)[:, None] * v_rel
+    return p, w, dp, dw_dv
+
+
 class AlphaPolygonComp(om.ExplicitComponent):
     """The angle-of-attack limits α ≤ α_max and q α ≤ (q α)_max (Eqs 4.81–4.83) as polygons.
 
@@ -78,53 +122,22 @@ class AlphaPolygonComp(om.ExplicitComponent):
             self.declare_partials(out, ["u", "v_rel", "r", "v"], rows=rows, cols=cols)
         self.declare_partials("q_alpha_proj", "q", rows=np.arange(nn * k), cols=np.repeat(np.arange(nn), k))
 
-    def _basis(self, inputs):
-        vr = inputs["v_rel"]
-        v2 = np.sum(vr * vr, axis=1)
-        nv = np.sqrt(v2 + _EPS_V**2)
-        vh = vr / nv[:, None]
-        J_vh = np.eye(3)[None] / nv[:, None, None] - np.einsum("ni,nj->nij", vr, vr) / nv[:, None, None] ** 3
-        n = np.cross(inputs["r"], inputs["v"])
-        s = np.sum(n * vh, axis=1)
-        e2, D2 = _unit(n - s[:, None] * vh)
-        e1 = np.cross(vh, e2)
-        return vr, v2, vh, J_vh, n, s, e1, e2, D2
+    def _eval(self, inputs, jac):
+        return alpha_polygon(inputs["u"], inputs["v_rel"], inputs["r"], inputs["v"], self._dirs,
+                             self.options["blend_speed"], jac)
 
     def compute(self, inputs, outputs):
-        _, v2, _, _, _, _, e1, e2, _ = self._basis(inputs)
-        u = inputs["u"]
-        a = np.stack([np.sum(u * e1, 1), np.sum(u * e2, 1)], axis=1)
-        p = a @ self._dirs.T
-        vc2 = self.options["blend_speed"] ** 2
-        outputs["alpha_proj"] = (v2 / (v2 + vc2))[:, None] * p
+        p, w, _, _ = self._eval(inputs, False)
+        outputs["alpha_proj"] = w[:, None] * p
         outputs["q_alpha_proj"] = inputs["q"][:, None] * p
 
     def compute_partials(self, inputs, partials):
-        vr, v2, vh, J_vh, n, s, e1, e2, D2 = self._basis(inputs)
-        u, q = inputs["u"], inputs["q"]
-        eye = np.eye(3)[None]
-        # n_p = n - (n·v̂) v̂:  ∂/∂n = I - v̂v̂ᵀ,  ∂/∂v̂ = -(v̂ nᵀ + s I)
-        de2_dn = D2 @ (eye - np.einsum("ni,nj->nij", vh, vh))
-        de2_dvh = -D2 @ (np.einsum("ni,nj->nij", vh, n) + s[:, None, None] * eye)
-        de1_dvh = -skew(e2) + skew(vh) @ de2_dvh
-        de1_dn = skew(vh) @ de2_dn
-        # a = (u·e1, u·e2) → (nn, 2, 3) Jacobians
-        da_dvh = np.stack([np.einsum("ni,nij->nj", u, de1_dvh), np.einsum("ni,nij->nj", u, de2_dvh)], 1)
-        da_dn = np.stack([np.einsum("ni,nij->nj", u, de1_dn), np.einsum("ni,nij->nj", u, de2_dn)], 1)
-        jac = {"u": np.stack([e1, e2], 1),
-               "v_rel": da_dvh @ J_vh,
-               "r": da_dn @ -skew(inputs["v"]),  # n = r × v: ∂n/∂r = -[v]ₓ, ∂n/∂v = [r]ₓ
-               "v": da_dn @ skew(inputs["r"])}
-        a = np.stack([np.sum(u * e1, 1), np.sum(u * e2, 1)], axis=1)
-        p = a @ self._dirs.T
-        vc2 = self.options["blend_speed"] ** 2
-        w = v2 / (v2 + vc2)
-        dw_dv = (2.0 * vc2 / (v2 + vc2) ** 2)[:, None] * vr
-        for wrt, J in jac.items():
-            dp = np.einsum("kc,ncj->nkj", self._dirs, J)
-            alpha = w[:, None, None] * dp
+        p, w, dp, dw_dv = self._eval(inputs, True)
+        q = inputs["q"]
+        for wrt, d in dp.items():
+            alpha = w[:, None, None] * d
             if wrt == "v_rel":
                 alpha = alpha + p[:, :, None] * dw_dv[:, None, :]
             partials["alpha_proj", wrt] = alpha.ravel()
-            partials["q_alpha_proj", wrt] = (q[:, None, None] * dp).ravel()
+            partials["q_alpha_proj", wrt] = (q[:, None, None] * d).ravel()
         partials["q_alpha_proj", "q"] = p.ravel()

@@ -137,6 +137,7 @@ def _ode_kwargs(settings: PhaseSettings, aero: bool, plan=None) -> dict:
         exp_rho0=settings.rho0,
         exp_scale_height=settings.scale_height,
         alpha_limits=_has_alpha_limits(settings.constraints, coast=plan is not None and plan.is_coast),
+        extra_outputs=False,
     )
 
 

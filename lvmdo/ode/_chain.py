@@ -1,0 +1,79 @@
+"""Forward chain rule over per-node quantities (the fused ascent ODE's bookkeeping).
+
+A :class:`Jet` is a per-node quantity ``val`` of shape (n, k) with its Jacobians ``d`` w.r.t.
+the component's inputs: ``d[name]`` of shape (n, k, m_name), where m_name is the width of the
+input per node (3 for r, 1 for m, n+1 for the static thrust knots, …). Only inputs a quantity
+depends on appear in ``d``: the keys are the structural sparsity of the fused component.
+
+:func:`lin` composes y = f(x_1, x_2, …) from the local derivatives ∂f/∂x_i; a local
+derivative is given by its ndim:
+
+- 1 (n,): a scalar per node times the identity (scalar → scalar, or s I for 3-vectors),
+- 2 (n, k): element-wise (a diagonal), or a column (n, k) of dy/dx for a scalar x,
+- 3 (n, k, k_in) or (1, k, k_in): a full per-node matrix.
+
+With ``jac=False`` the Jets carry no derivatives and :func:`lin` only wraps the value (the
+numpy right-hand side of the guess and the re-simulation).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+class Jet:
+    __slots__ = ("val", "d")
+
+    def __init__(self, val, d=None):
+        self.val = val
+        self.d = d
+
+
+def independent(name: str, val, jac: bool) -> Jet:
+    """An input of the component: (n,) or (n, k) values, identity Jacobian w.r.t. itself."""
+    v = val if val.ndim == 2 else val[:, None]
+    if not jac:
+        return Jet(v)
+    k = v.shape[1]
+    return Jet(v, {name: np.broadcast_to(np.eye(k), (v.shape[0], k, k))})
+
+
+def static(name: str, val, n: int, jac: bool) -> Jet:
+    """A node-independent input (shape (m,)) seen by each of ``n`` nodes."""
+    v = np.broadcast_to(val, (n, val.shape[0]))
+    if not jac:
+        return Jet(v)
+    return Jet(v, {name: np.broadcast_to(np.eye(val.shape[0]), (n, val.shape[0], val.shape[0]))})
+
+
+def _apply(local, dj):
+    if local.ndim == 1:
+        return local[:, None, None] * dj
+    if local.ndim == 2:
+        return local[:, :, None] * dj
+    return local @ dj
+
+
+def lin(val, *terms) -> Jet:
+    """The Jet of ``val`` (n,) or (n, k) given ``(local derivative, Jet)`` pairs (chain rule)."""
+    v = val if np.ndim(val) == 2 else np.asarray(val)[:, None]
+    if not terms or terms[0][1].d is None:
+        return Jet(v)
+    d = {}
+    for local, jet in terms:
+        for name, dj in jet.d.items():
+            c = _apply(local, dj)
+            if c.shape[1] != v.shape[1]:  # scalar input spread over a vector output
+                c = np.broadcast_to(c, (c.shape[0], v.shape[1], c.shape[2]))
+            d[name] = d[name] + c if name in d else c
+    return Jet(v, d)
+
+
+def block_pattern(n: int, k: int, m: int, static_input: bool = False):
+    """rows, cols of an (n, k) output's Jacobian w.r.t. an (n, m) input (a dense k×m block per
+    node), or w.r.t. a static (m,) input (every node's row reads all m columns); the values are
+    ``d[name].ravel()``."""
+    rows = np.repeat(np.arange(n * k), m)
+    cols = np.tile(np.arange(m), n * k)
+    if not static_input:
+        cols = cols + m * np.repeat(np.arange(n), k * m)
+    return rows, cols

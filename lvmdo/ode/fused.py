@@ -1,0 +1,391 @@
+"""The ascent ODE as one component: the physics functions composed by the chain rule.
+
+:func:`evaluate` evaluates every quantity of the 3-DOF ascent (thesis Sec 4.1.1) at n nodes from
+the physics functions of each discipline, with their per-node Jacobians w.r.t. the inputs
+(:mod:`lvmdo.ode._chain`):
+
+    r, v ─► h (earth_relative.altitude)          ─► ρ, p, T, a (atmosphere_function(model))
+         ─► v_rel = v − ω×r, |v_rel| (Eq 4.16)    ─► q (Eq 4.37), M (Eq 4.17), q̇ = q|v_rel| (Eq 4.39)
+    r    ─► g (gravity_acceleration, Eq 4.21 / J2)   C_D = C_D(M) (table) or the input cd
+    T_vac (input | thrust table at t_phase − t_ign | piecewise-linear knots at t_phase/t_duration)
+         ─► T = T_vac (− p A_e, Eq 4.7), ṁ = −T_vac/(Isp g0) (Eq 4.9)
+    D = −½ρ C_D S |v_rel| v_rel (Eq 4.15) ─► v̇ = g + (T u + D)/m (Eq 4.2), (T − |D|)/m (Eq 4.38)
+    u ─► α (regularised total angle), qα, |u| (Eq 4.36), the α / qα polygon projections.
+
+:class:`AscentODEComp` is the Dymos ODE of a phase in one component (its partials are the Jets'
+Jacobians, block-sparse per node); the numpy right-hand side of the guess and the re-simulation
+(:func:`rates`) calls the same :func:`evaluate` without derivatives.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import openmdao.api as om
+
+from lvmdo.aero.drag import drag_force
+from lvmdo.aero.dynamic_pressure import dynamic_pressure
+from lvmdo.aero.flight_conditions import heat_flux, mach_number
+from lvmdo.atmosphere import atmosphere_function
+from lvmdo.constants import ALPHA_EPS_VREL, EXP_SCALE_HEIGHT, OMEGA_EARTH, R_EQUATOR, RHO0_SEA_LEVEL
+from lvmdo.ode._chain import Jet, block_pattern, independent, lin, static
+from lvmdo.ode._geometry import POLYGON_SIDES, polygon_directions
+from lvmdo.ode.angle_of_attack import angle_of_attack
+from lvmdo.ode.axial_accel import axial_acceleration
+from lvmdo.ode.earth_relative import relative_velocity, rotation_matrix, spherical_altitude, vector_norm
+from lvmdo.ode.eom import acceleration
+from lvmdo.ode.gravity import gravity_acceleration
+from lvmdo.propulsion.thrust import thrust_and_mass_flow
+
+#: name -> (units, width per node or None = k of the polygon, description) of every output
+OUTPUTS = {
+    "h": ("m", 1, "altitude"),
+    "v_rel": ("m/s", 3, "air-relative velocity (ECI axes)"),
+    "v_rel_mag": ("m/s", 1, "air-relative speed"),
+    "g": ("m/s**2", 3, "gravitational acceleration"),
+    "rho": ("kg/m**3", 1, "air density"),
+    "p": ("Pa", 1, "static pressure"),
+    "T": ("K", 1, "temperature"),
+    "sos": ("m/s", 1, "speed of sound"),
+    "q": ("Pa", 1, "dynamic pressure"),
+    "mach": (None, 1, "Mach number"),
+    "heat_flux": ("W/m**2", 1, "aerothermal heat flux"),
+    "cd": (None, 1, "drag coefficient"),
+    "drag": ("N", 3, "drag force vector"),
+    "drag_mag": ("N", 1, "drag force magnitude"),
+    "thrust_vac": ("N", 1, "vacuum thrust"),
+    "thrust": ("N", 1, "actual thrust magnitude"),
+    "m_dot": ("kg/s", 1, "mass rate (negative)"),
+    "v_dot": ("m/s**2", 3, "ECI acceleration"),
+    "axial_accel": ("m/s**2", 1, "axial acceleration"),
+    "alpha": ("rad", 1, "total angle of attack"),
+    "q_alpha": ("Pa*rad", 1, "q * alpha"),
+    "u_norm": (None, 1, "|u|"),
+    "alpha_proj": (None, None, "fade x alpha polygon projections"),
+    "q_alpha_proj": ("Pa", None, "q x alpha polygon projections"),
+}
+#: what a Dymos phase reads: rates, timeseries, path constraints
+PHASE_OUTPUTS = ("h", "v_rel_mag", "rho", "q", "mach", "heat_flux", "thrust", "m_dot", "v_dot",
+                 "axial_accel", "alpha", "q_alpha", "u_norm", "alpha_proj", "q_alpha_proj")
+#: name -> (units, width, description) of the inputs (width None: the number of knots)
+INPUTS = {
+    "r": ("m", 3, "ECI position"), "v": ("m/s", 3, "ECI velocity"), "m": ("kg", 1, "vehicle mass"),
+    "u": (None, 3, "thrust direction (ECI)"), "thrust_vac": ("N", 1, "vacuum thrust"),
+    "isp": ("s", 1, "(vacuum) specific impulse"), "exit_area": ("m**2", 1, "total nozzle exit area"),
+    "cd": (None, 1, "drag coefficient"), "s_ref": ("m**2", 1, "aerodynamic reference area"),
+    "t_phase": ("s", 1, "time since the phase start"),
+}
+STATIC_INPUTS = {
+    "ignition_time": ("s", "mission time of the motor's ignition"),
+    "t_duration": ("s", "phase duration = burn time"),
+    "thrust_knots": ("N", "vacuum thrust at tau_k = k/n"),
+}
+
+
+@dataclass(frozen=True)
+class AscentModel:
+    """The options of an ascent ODE (see :class:`lvmdo.ode.AscentODE`)."""
+
+    atmosphere: str = "exponential"
+    atmosphere_table: object = None
+    thrust_table: object = None
+    thrust_units: int = 1
+    thrust_knots: int | None = None
+    cd_table: object = None
+    gravity: str = "spherical"
+    aero: bool = True
+    thrust_model: str = "vacuum_fixed"
+    earth_radius: float = R_EQUATOR
+    omega_earth: float = OMEGA_EARTH
+    exp_rho0: float = RHO0_SEA_LEVEL
+    exp_scale_height: float = EXP_SCALE_HEIGHT
+    alpha_limits: bool = True
+    alpha_eps: float = ALPHA_EPS_VREL
+    polygon_sides: int = POLYGON_SIDES
+    blend_speed: float = 10.0
+    _atm: object = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        if self.thrust_table is not None and self.thrust_knots is not None:
+            raise ValueError("AscentODE: thrust_table and thrust_knots are exclusive")
+        tab = self.thrust_table
+        if tab is not None and not hasattr(tab, "evaluate"):
+            from lvmdo.propulsion.thrust_table import ThrustTable
+
+            object.__setattr__(self, "thrust_table", ThrustTable(*tab))
+        cd = self.cd_table
+        if cd is not None and not hasattr(cd, "evaluate"):
+            from lvmdo.aero.cd_table import CdTable
+
+            object.__setattr__(self, "cd_table", CdTable(*cd))
+        object.__setattr__(self, "_atm", atmosphere_function(self.atmosphere, self.atmosphere_table,
+                                                             self.exp_rho0, self.exp_scale_height))
+
+    @property
+    def pressure_corrected(self) -> bool:
+        return self.thrust_model == "pressure_corrected"
+
+    def input_names(self) -> list[str]:
+        names = ["r", "v", "m", "u", "isp"]
+        if self.thrust_table is not None:
+            names += ["t_phase", "ignition_time"]
+        elif self.thrust_knots is not None:
+            names += ["t_phase", "t_duration", "thrust_knots"]
+        else:
+            names.append("thrust_vac")
+        if self.pressure_corrected:
+            names.append("exit_area")
+        if self.aero:
+            names += ([] if self.cd_table is not None else ["cd"]) + ["s_ref"]
+        return names
+
+    def output_names(self, extra: bool = False) -> list[str]:
+        names = list(OUTPUTS if extra else PHASE_OUTPUTS)
+        drop = set()
+        if not self.alpha_limits:
+            drop |= {"alpha_proj", "q_alpha_proj"}
+        if not self.aero:
+            drop |= {"cd", "drag", "drag_mag"}
+        elif self.cd_table is None:
+            drop.add("cd")
+        if self.thrust_table is None and self.thrust_knots is None:
+            drop.add("thrust_vac")
+        return [n for n in names if n not in drop]
+
+
+def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool = False) -> dict:
+    """Every quantity of the ascent at n nodes as Jets (values (n, k), Jacobians w.r.t. the
+    inputs ``x`` if ``jac``). ``x``: r, v, u (n, 3); m, isp, … (n,); static inputs (m,).
+
+    ``floor_thrust`` (numpy right-hand side only): the pressure-corrected thrust of a burning
+    motor is not negative, T = max(T_vac − p A_e, 0) for T_vac > 0 (a tail-off at low altitude).
+    """
+    r, v, u = x["r"], x["v"], x["u"]
+    n = r.shape[0]
+    R, V, U = independent("r", r, jac), independent("v", v, jac), independent("u", u, jac)
+    M = independent("m", x["m"], jac)
+    m = x["m"]
+    one = np.ones(n)
+    q_ = {}
+
+    h, dh_dr = spherical_altitude(r, model.earth_radius, jac)
+    q_["h"] = H = lin(h, (dh_dr[:, None, :] if jac else None, R))
+    v_rel = relative_velocity(r, v, model.omega_earth)
+    q_["v_rel"] = VREL = lin(v_rel, (one, V), (rotation_matrix(model.omega_earth)[None], R))
+    vm, dvm = vector_norm(v_rel, jac)
+    q_["v_rel_mag"] = VM = lin(vm, (dvm[:, None, :] if jac else None, VREL))
+    g, dg = gravity_acceleration(r, model.gravity, jac=jac)
+    q_["g"] = G = lin(g, (dg, R))
+
+    rho, p, temp, sos, drho, dp, dtemp, dsos = model._atm(h)
+    q_["rho"] = RHO = lin(rho, (drho, H))
+    q_["p"] = P = lin(p, (dp, H))
+    q_["T"] = lin(temp, (dtemp, H))
+    q_["sos"] = SOS = lin(sos, (dsos, H))
+    q, dq_drho, dq_dvm = dynamic_pressure(rho, vm)
+    q_["q"] = Q = lin(q, (dq_drho, RHO), (dq_dvm, VM))
+    mach, dm_dvm, dm_dsos = mach_number(vm, sos)
+    q_["mach"] = MACH = lin(mach, (dm_dvm, VM), (dm_dsos, SOS))
+    qdot, dqd_dq, dqd_dvm = heat_flux(q, vm)
+    q_["heat_flux"] = lin(qdot, (dqd_dq, Q), (dqd_dvm, VM))
+
+    drag = DRAG = DMAG = drag_mag = None
+    if model.aero:
+        if model.cd_table is not None:
+            cd, dcd = model.cd_table.evaluate(mach)
+            q_["cd"] = CD = lin(cd, (dcd, MACH))
+        else:
+            cd = x["cd"]
+            CD = independent("cd", cd, jac)
+        S = independent("s_ref", x["s_ref"], jac)
+        drag, drag_mag, dd = drag_force(rho, cd, x["s_ref"], vm, v_rel, jac)
+        if jac:
+            q_["drag"] = DRAG = lin(drag, (dd["rho"][0], RHO), (dd["cd"][0], CD), (dd["s_ref"][0], S),
+                                    (dd["v_rel_mag"][0], VM), (dd["v_rel"][0], VREL))
+            q_["drag_mag"] = DMAG = lin(drag_mag, (dd["rho"][1], RHO), (dd["cd"][1], CD), (dd["s_ref"][1], S),
+                                        (dd["v_rel_mag"][1], VM))
+        else:
+            q_["drag"], q_["drag_mag"] = DRAG, DMAG = Jet(drag), Jet(drag_mag[:, None])
+
+    TV = _vacuum_thrust(model, x, n, jac)
+    if "thrust_vac" not in x:
+        q_["thrust_vac"] = TV
+    t_vac = TV.val[:, 0]
+    ISP = independent("isp", x["isp"], jac)
+    if model.pressure_corrected:
+        area = x["exit_area"]
+        thrust, m_dot, dmd_dtv, dmd_disp = thrust_and_mass_flow(t_vac, x["isp"], p, area)
+        if floor_thrust:
+            thrust = np.where(t_vac > 0, np.maximum(thrust, 0.0), t_vac)
+        THR = lin(thrust, (one, TV), (-area, P), (-p, independent("exit_area", area, jac)))
+    else:
+        thrust, m_dot, dmd_dtv, dmd_disp = thrust_and_mass_flow(t_vac, x["isp"])
+        THR = TV
+    q_["thrust"] = THR
+    q_["m_dot"] = lin(m_dot, (dmd_dtv, TV), (dmd_disp, ISP))
+
+    v_dot, force = acceleration(g, thrust, u, m, drag)
+    terms = [(one, G), (u / m[:, None], THR), (thrust / m, U), (-force / (m ** 2)[:, None], M)]
+    if DRAG is not None:
+        terms.append((1.0 / m, DRAG))
+    q_["v_dot"] = lin(v_dot, *terms)
+    ax, dax_dt, dax_dm, dax_dd = axial_acceleration(thrust, m, drag_mag)
+    terms = [(dax_dt, THR), (dax_dm, M)] + ([(dax_dd, DMAG)] if DMAG is not None else [])
+    q_["axial_accel"] = lin(ax, *terms)
+
+    alpha, da_du, da_dv = angle_of_attack(u, v_rel, model.alpha_eps, jac)
+    q_["alpha"] = ALPHA = lin(alpha, (da_du[:, None, :] if jac else None, U), (da_dv[:, None, :] if jac else None, VREL))
+    q_["q_alpha"] = lin(q * alpha, (alpha, Q), (q, ALPHA))
+    un, dun = vector_norm(u, jac)
+    q_["u_norm"] = lin(un, (dun[:, None, :] if jac else None, U))
+    if model.alpha_limits:
+        from lvmdo.trajectory.path_terms import alpha_polygon
+
+        dirs = polygon_directions(model.polygon_sides)
+        pp, w, dpp, dw = alpha_polygon(u, v_rel, r, v, dirs, model.blend_speed, jac)
+        if jac:
+            PP = lin(pp, (dpp["u"], U), (dpp["v_rel"], VREL), (dpp["r"], R), (dpp["v"], V))
+            W = lin(w, (dw[:, None, :], VREL))
+        else:
+            PP, W = Jet(pp), Jet(w[:, None])
+        q_["alpha_proj"] = lin(w[:, None] * pp, (w, PP), (pp, W))
+        q_["q_alpha_proj"] = lin(q[:, None] * pp, (q, PP), (pp, Q))
+    return q_
+
+
+def _vacuum_thrust(model: AscentModel, x: dict, n: int, jac: bool) -> Jet:
+    if model.thrust_table is not None:
+        t_ign = x.get("ignition_time", np.zeros(1))
+        val, der = model.thrust_table.evaluate(x["t_phase"] - t_ign[0])
+        k = float(model.thrust_units)
+        return lin(k * val, (k * der, independent("t_phase", x["t_phase"], jac)),
+                   (-k * der[:, None], static("ignition_time", t_ign, n, jac)))
+    if model.thrust_knots is not None:
+        from lvmdo.propulsion.thrust_shape import piecewise_linear_thrust
+
+        val, d_t, d_tb, d_k = piecewise_linear_thrust(x["t_phase"], x["t_duration"][0], x["thrust_knots"])
+        return lin(val, (d_t, independent("t_phase", x["t_phase"], jac)),
+                   (d_tb[:, None], static("t_duration", x["t_duration"], n, jac)),
+                   (d_k[:, None, :], static("thrust_knots", x["thrust_knots"], n, jac)))
+    return independent("thrust_vac", x["thrust_vac"], jac)
+
+
+def rates(model: AscentModel, r, v, m, u, isp, thrust_vac=None, t_phase=0.0, **params):
+    """(v̇ (3,), ṁ) of one state for explicit integration (guess, re-simulation): the same
+    :func:`evaluate` at one node, no derivatives, pressure-corrected thrust floored at 0."""
+    x = {"r": np.reshape(r, (1, 3)), "v": np.reshape(v, (1, 3)), "u": np.reshape(u, (1, 3)),
+         "m": np.array([m], float), "isp": np.array([isp], float), "t_phase": np.array([t_phase], float)}
+    if thrust_vac is not None:
+        x["thrust_vac"] = np.array([thrust_vac], float)
+    for k, val in params.items():
+        x[k] = np.atleast_1d(np.asarray(val, float))
+    out = evaluate(model, x, jac=False, floor_thrust=True)
+    return out["v_dot"].val[0], float(out["m_dot"].val[0, 0])
+
+
+class AscentODEComp(om.ExplicitComponent):
+    """The ascent ODE of :func:`evaluate` as one component, vectorised over ``num_nodes``.
+
+    Options: ``num_nodes``, ``model`` (:class:`AscentModel`), ``extra_outputs`` (also the
+    intermediate quantities g, v_rel, p, T, sos, drag, … — not needed by a phase).
+    """
+
+    def initialize(self):
+        self.options.declare("num_nodes", types=int)
+        self.options.declare("model", types=AscentModel)
+        self.options.declare("extra_outputs", default=False, types=bool)
+
+    def setup(self):
+        nn = self.options["num_nodes"]
+        model = self.options["model"]
+        self._inputs = model.input_names()
+        self._outputs = model.output_names(self.options["extra_outputs"])
+        n_knots = (model.thrust_knots or 0) + 1
+        for name in self._inputs:
+            if name in STATIC_INPUTS:
+                units, desc = STATIC_INPUTS[name]
+                size = n_knots if name == "thrust_knots" else 1
+                self.add_input(name, val=np.ones(size) if name != "ignition_time" else np.zeros(1),
+                               units=units, desc=desc)
+            else:
+                units, k, desc = INPUTS[name]
+                shape = (nn, 3) if k == 3 else (nn,)
+                self.add_input(name, val=_default(name, nn), shape=shape, units=units, desc=desc)
+        k_poly = model.polygon_sides // 2
+        for name in self._outputs:
+            units, k, desc = OUTPUTS[name]
+            k = k_poly if k is None else k
+            self.add_output(name, shape=(nn, k) if k > 1 else (nn,), units=units, desc=desc)
+        # sparsity: the per-node block pattern of every Jacobian, the union of its non-zeros at
+        # random inputs spread over the flight envelope (structural zeros, such as the
+        # off-diagonal terms of dv_dot/du, stay exact zeros and are not declared)
+        rng = np.random.default_rng(20261215)
+        masks = {}
+        for _ in range(3):
+            probe = evaluate(model, _probe_inputs(model, self._inputs, nn, rng), jac=True)
+            for out in self._outputs:
+                for wrt, d in probe[out].d.items():
+                    if wrt in self._inputs:
+                        nz = np.any(np.asarray(d) != 0.0, axis=0)
+                        masks[out, wrt] = masks[out, wrt] | nz if (out, wrt) in masks else nz
+        self._pattern = {}
+        for (out, wrt), mask in masks.items():
+            if wrt in STATIC_INPUTS:  # the knots a node reads depend on t_phase: declare all
+                mask = np.ones_like(mask)
+            if not mask.any():
+                continue
+            k, m = mask.shape
+            a, b = np.nonzero(mask)
+            node = np.repeat(np.arange(nn), len(a))
+            rows = node * k + np.tile(a, nn)
+            cols = np.tile(b, nn) + (0 if wrt in STATIC_INPUTS else node * m)
+            self.declare_partials(out, wrt, rows=rows, cols=cols)
+            self._pattern[out, wrt] = (a, b)
+
+    def _x(self, inputs):
+        return {name: inputs[name] for name in self._inputs}
+
+    def compute(self, inputs, outputs):
+        q = evaluate(self.options["model"], self._x(inputs), jac=False)
+        for name in self._outputs:
+            outputs[name] = q[name].val.reshape(outputs[name].shape)
+
+    def compute_partials(self, inputs, partials):
+        q = evaluate(self.options["model"], self._x(inputs), jac=True)
+        for (out, wrt), (a, b) in self._pattern.items():
+            partials[out, wrt] = q[out].d[wrt][:, a, b].ravel()
+
+
+def _probe_inputs(model: AscentModel, names, nn: int, rng) -> dict:
+    """Random inputs over the ascent envelope: 1-120 km, v_rel of 0.1-4 km/s, any u, inside the
+    thrust table / burn and (roughly) the C_D table's Mach range."""
+    up = rng.normal(size=(nn, 3))
+    up /= np.linalg.norm(up, axis=1, keepdims=True)
+    r = up * (R_EQUATOR + rng.uniform(1.0e3, 1.2e5, nn))[:, None]
+    v = relative_velocity(r, np.zeros((nn, 3)), -model.omega_earth) + rng.normal(scale=1.5e3, size=(nn, 3))
+    x = {"r": r, "v": v, "u": rng.normal(size=(nn, 3))}
+    for name in names:
+        if name in x:
+            continue
+        if name == "t_phase":
+            tab = model.thrust_table
+            lo, hi = (tab.t[0], tab.t_end) if tab is not None else (0.0, 1.0)
+            x[name] = rng.uniform(lo, hi, nn)
+        elif name == "thrust_knots":
+            x[name] = rng.uniform(1.0e5, 1.0e6, model.thrust_knots + 1)
+        elif name in STATIC_INPUTS:
+            x[name] = np.ones(1)
+        else:
+            x[name] = rng.uniform(0.5, 2.0, nn) * {"m": 1e5, "thrust_vac": 2e6, "isp": 300.0}.get(name, 1.0)
+    return x
+
+
+def _default(name, nn):
+    """Plausible input values (also the structural probe): an ascending vehicle off the pad."""
+    if name == "r":
+        return np.tile([R_EQUATOR + 1.0e4, 1.0e3, 2.0e3], (nn, 1))
+    if name == "v":
+        return np.tile([10.0, 500.0, 20.0], (nn, 1))
+    if name == "u":
+        return np.tile([1.0, 0.0, 0.0], (nn, 1))
+    return np.ones(nn)
