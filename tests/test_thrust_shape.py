@@ -173,7 +173,15 @@ def test_radau_with_knot_segments_integrates_trapezoid_impulse():
 
 def test_numpy_right_hand_side_reads_the_shape():
     shape = PiecewiseLinearThrust(KNOTS, T_B)
-    forces = PhaseForces(0.0, 0.0, 0.0, 0.0, 0.0, False, isp=280.0, thrust_shape=shape)
+    from lvmdo.ode.fused import AscentModel
+    from lvmdo.trajectory.dynamics import state_derivative
+
+    forces = PhaseForces(AscentModel(thrust_knots=4, aero=False), isp=280.0, knots=KNOTS, burn_time=T_B)
     thrust, mdot = vacuum_thrust(forces, 36.0)
     assert thrust == pytest.approx(0.5 * (KNOTS[1] + KNOTS[2]), rel=1e-14)
     assert mdot == pytest.approx(thrust / (280.0 * G0), rel=1e-14)
+    r, v, u = np.array([R_EQUATOR, 0.0, 0.0]), np.zeros(3), np.array([1.0, 0.0, 0.0])
+    _, v_dot, m_dot = state_derivative(r, v, 1e5, u, forces, t_phase=36.0)
+    assert m_dot == pytest.approx(-mdot, rel=1e-14)
+    # Eq 4.2 without drag: g + T u / m
+    assert v_dot[0] == pytest.approx(-3.986004e14 / R_EQUATOR**2 + thrust / 1e5, rel=1e-12)

@@ -192,7 +192,7 @@ def _smooth_tables():
 def _eval_pp(coef, grid, z):
     """Evaluate piecewise cubic and its derivative at z (complex-step safe)."""
     n_int = coef.shape[1]
-    idx = np.clip(np.floor(np.real(z) / _DZ_GRID).astype(int), 0, n_int - 1)
+    idx = np.minimum(np.maximum(np.floor(np.real(z) / _DZ_GRID).astype(int), 0), n_int - 1)
     dx = z - grid[idx]
     c3, c2, c1, c0 = coef[0, idx], coef[1, idx], coef[2, idx], coef[3, idx]
     val = ((c3 * dx + c2) * dx + c1) * dx + c0

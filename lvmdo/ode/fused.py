@@ -153,12 +153,14 @@ class AscentModel:
         return [n for n in names if n not in drop]
 
 
-def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool = False) -> dict:
+def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool = False,
+             rates_only: bool = False) -> dict:
     """Every quantity of the ascent at n nodes as Jets (values (n, k), Jacobians w.r.t. the
     inputs ``x`` if ``jac``). ``x``: r, v, u (n, 3); m, isp, … (n,); static inputs (m,).
 
     ``floor_thrust`` (numpy right-hand side only): the pressure-corrected thrust of a burning
-    motor is not negative, T = max(T_vac − p A_e, 0) for T_vac > 0 (a tail-off at low altitude).
+    motor is not negative, T = max(T_vac − p A_e, 0) for T_vac > 0 (a tail-off at low altitude);
+    ``rates_only``: stop after v̇ and ṁ (no axial acceleration, α, |u|, polygon terms).
     """
     r, v, u = x["r"], x["v"], x["u"]
     n = r.shape[0]
@@ -180,14 +182,17 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
     rho, p, temp, sos, drho, dp, dtemp, dsos = model._atm(h)
     q_["rho"] = RHO = lin(rho, (drho, H))
     q_["p"] = P = lin(p, (dp, H))
-    q_["T"] = lin(temp, (dtemp, H))
+    if not rates_only:
+        q_["T"] = lin(temp, (dtemp, H))
     q_["sos"] = SOS = lin(sos, (dsos, H))
-    q, dq_drho, dq_dvm = dynamic_pressure(rho, vm)
-    q_["q"] = Q = lin(q, (dq_drho, RHO), (dq_dvm, VM))
-    mach, dm_dvm, dm_dsos = mach_number(vm, sos)
-    q_["mach"] = MACH = lin(mach, (dm_dvm, VM), (dm_dsos, SOS))
-    qdot, dqd_dq, dqd_dvm = heat_flux(q, vm)
-    q_["heat_flux"] = lin(qdot, (dqd_dq, Q), (dqd_dvm, VM))
+    if not rates_only:
+        q, dq_drho, dq_dvm = dynamic_pressure(rho, vm)
+        q_["q"] = Q = lin(q, (dq_drho, RHO), (dq_dvm, VM))
+        qdot, dqd_dq, dqd_dvm = heat_flux(q, vm)
+        q_["heat_flux"] = lin(qdot, (dqd_dq, Q), (dqd_dvm, VM))
+    if not rates_only or model.cd_table is not None:
+        mach, dm_dvm, dm_dsos = mach_number(vm, sos)
+        q_["mach"] = MACH = lin(mach, (dm_dvm, VM), (dm_dsos, SOS))
 
     drag = DRAG = DMAG = drag_mag = None
     if model.aero:
@@ -229,6 +234,8 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
     if DRAG is not None:
         terms.append((1.0 / m, DRAG))
     q_["v_dot"] = lin(v_dot, *terms)
+    if rates_only:
+        return q_
     ax, dax_dt, dax_dm, dax_dd = axial_acceleration(thrust, m, drag_mag)
     terms = [(dax_dt, THR), (dax_dm, M)] + ([(dax_dd, DMAG)] if DMAG is not None else [])
     q_["axial_accel"] = lin(ax, *terms)
@@ -279,7 +286,7 @@ def rates(model: AscentModel, r, v, m, u, isp, thrust_vac=None, t_phase=0.0, **p
         x["thrust_vac"] = np.array([thrust_vac], float)
     for k, val in params.items():
         x[k] = np.atleast_1d(np.asarray(val, float))
-    out = evaluate(model, x, jac=False, floor_thrust=True)
+    out = evaluate(model, x, jac=False, floor_thrust=True, rates_only=True)
     return out["v_dot"].val[0], float(out["m_dot"].val[0, 0])
 
 

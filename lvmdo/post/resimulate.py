@@ -13,7 +13,7 @@ from scipy.integrate import solve_ivp
 from scipy.interpolate import BarycentricInterpolator
 
 from lvmdo.orbits.elements import rv_to_elements
-from lvmdo.trajectory.dynamics import density_function, phase_forces, pressure_function, state_derivative
+from lvmdo.trajectory.dynamics import phase_forces, state_derivative
 
 
 def _segment_interpolants(t, u, segment_indices):
@@ -28,7 +28,7 @@ def _control_function(segments):
     starts = np.array([s[0] for s in segments])
 
     def u_of(t):
-        k = int(np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(segments) - 1))
+        k = min(max(int(np.searchsorted(starts, t, side="right")) - 1, 0), len(segments) - 1)
         u = segments[k][2](t)
         n = np.linalg.norm(u)
         return u / n if n > 0 else u
@@ -38,12 +38,10 @@ def _control_function(segments):
 
 def resimulate(study, tp, solution, rtol=1e-10, atol=1e-8) -> dict:
     """Chained explicit integration of the solved controls; returns errors and the final state."""
-    density = density_function(study.environment, study.launch)
-    pressure = pressure_function(study.environment, study.launch)
     # lift-off mass of the solution (the payload may be a design variable)
     y = np.concatenate([tp.r0, tp.v0, [float(solution.phases[0]["m"][0])]])
     histories = []
-    all_forces = phase_forces(study, tp.plan)
+    all_forces = phase_forces(study, tp)
     for name, plan, forces, ph_sol in zip(tp.phase_names, tp.plan.phases, all_forces, solution.phases):
         t = ph_sol["time"]
         if plan.is_coast:
@@ -53,8 +51,7 @@ def resimulate(study, tp, solution, rtol=1e-10, atol=1e-8) -> dict:
             u_of = _control_function(_segment_interpolants(t, ph_sol["u"], seg_idx))
 
         def rhs(tt, yy, t0=t[0], forces=forces, u_of=u_of):
-            rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u_of(tt), forces, density, pressure,
-                                          t_phase=tt - t0)
+            rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u_of(tt), forces, t_phase=tt - t0)
             return np.concatenate([rd, vd, [md]])
 
         sol = solve_ivp(rhs, (t[0], t[-1]), y, method="DOP853", rtol=rtol, atol=atol, dense_output=False)

@@ -46,7 +46,7 @@ def piecewise_linear_thrust(t, t_b, knots):
     inside = (np.real(tau_raw) >= 0.0) & (np.real(tau_raw) <= 1.0)
     tau = np.where(inside, tau_raw, np.clip(np.real(tau_raw), 0.0, 1.0))
     s = n * tau
-    k = np.clip(np.floor(np.real(s)).astype(int), 0, n - 1)
+    k = np.minimum(np.maximum(np.floor(np.real(s)).astype(int), 0), n - 1)
     w = s - k
     t_lo, t_hi = knots[k], knots[k + 1]
     slope = t_hi - t_lo

@@ -63,7 +63,7 @@ class PiecewiseCubic:
         xq = np.asarray(xq)
         xr = np.real(xq)
         x = self.x
-        i = np.clip(np.searchsorted(x, xr, side="right") - 1, 0, len(x) - 2)
+        i = np.minimum(np.maximum(np.searchsorted(x, xr, side="right") - 1, 0), len(x) - 2)  # np.clip is ~10x slower on small arrays
         dx = xq - x[i]
         c0, c1, c2, c3 = (self.coef[k, i] for k in range(4))
         val = ((c0 * dx + c1) * dx + c2) * dx + c3

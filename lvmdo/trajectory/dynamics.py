@@ -1,9 +1,11 @@
-"""The ascent equations of motion in plain numpy, for explicit integration.
+"""The ascent physics of a study as numpy functions, for explicit integration.
 
-Used to build the initial guess (a simulated guided ascent) and to re-integrate the optimal
-controls after a solve. Same physics as :class:`lvmdo.ode.AscentODE` (thesis Eqs 4.1, 4.2,
-4.9, 4.15–4.16, 4.21, 4.41), written independently so the re-simulation also checks the
-collocation model.
+Used to build the initial guess (a simulated guided ascent), to re-integrate the optimal
+controls after a solve and for the separated stages' descents. There is no second copy of the
+physics here: the right-hand side is :func:`lvmdo.ode.fused.evaluate` — the functions the
+OpenMDAO ODE composes — at one node, with the model each phase's ODE was built with (read from
+the phase, so the two cannot disagree). The re-simulation still checks the collocation: it
+integrates the solved controls explicitly (DOP853) instead of satisfying the Radau defects.
 """
 from __future__ import annotations
 
@@ -13,25 +15,13 @@ from functools import lru_cache
 
 import numpy as np
 
-from lvmdo.constants import G0, MU_EARTH, OMEGA_EARTH, R_EQUATOR
-
-OMEGA_VEC = np.array([0.0, 0.0, OMEGA_EARTH])
-
-
-def exponential_density(rho0: float, scale_height: float):
-    def density(h):
-        if np.ndim(h) == 0:
-            return rho0 * math.exp(-h / scale_height)
-        return rho0 * np.exp(-np.asarray(h) / scale_height)
-
-    return density
+from lvmdo.constants import G0
+from lvmdo.ode.earth_relative import relative_velocity  # noqa: F401  (v − ω×r of one state or many)
 
 
 def nrlmsis_table(environment, launch):
     """The NRLMSISE-00 corridor table of the study (built once per parameter set)."""
-    import math as _m
-
-    return _nrlmsis_cached(environment.date, _m.degrees(launch.latitude), _m.degrees(launch.longitude),
+    return _nrlmsis_cached(environment.date, math.degrees(launch.latitude), math.degrees(launch.longitude),
                            environment.f107, environment.f107a, environment.ap)
 
 
@@ -42,31 +32,36 @@ def _nrlmsis_cached(date, lat, lon, f107, f107a, ap):
     return build_nrlmsis_table(date, lat, lon, f107, f107a, ap)
 
 
-def _vector_model(environment, launch):
-    """The study's tabulated atmosphere as a vectorised h -> (rho, p, ...) function, or None."""
-    if environment.atmosphere == "nrlmsis":
-        return _shared_cached(nrlmsis_table(environment, launch).evaluate)
-    if environment.atmosphere == "us76":
-        from lvmdo.atmosphere.us76 import us76
+def atmosphere_model(environment, launch=None):
+    """The study's atmosphere ``h -> (rho, p, T, sos, d/dh …)``, vectorised (the ODE's function)."""
+    from lvmdo.atmosphere import atmosphere_function
 
-        return _shared_cached(us76)
-    return None
+    table = nrlmsis_table(environment, launch) if environment.atmosphere == "nrlmsis" else None
+    return atmosphere_function(environment.atmosphere, table, environment.rho0, environment.scale_height)
+
+
+def exponential_density(rho0: float, scale_height: float):
+    """ρ(h) of the exponential atmosphere (Eq 4.41)."""
+    from lvmdo.atmosphere.exponential import exponential_atmosphere
+
+    return lambda h: exponential_atmosphere(h, rho0, scale_height)[0]
 
 
 _CACHED = {}
 
 
-def _shared_cached(model):
-    """One :func:`_last_scalar_cached` wrapper per model function, shared by ρ(h), p(h), a(h)."""
-    key = (getattr(model, "__self__", None) and id(model.__self__), getattr(model, "__func__", model))
+def _shared_cached(environment, launch):
+    """One :func:`_last_scalar_cached` model per atmosphere, shared by ρ(h), p(h), a(h)."""
+    table = nrlmsis_table(environment, launch) if environment.atmosphere == "nrlmsis" else None
+    key = (environment.atmosphere, id(table), environment.rho0, environment.scale_height)
     if key not in _CACHED:
-        _CACHED[key] = (model, _last_scalar_cached(model))  # holds model: the id stays unique
+        _CACHED[key] = (table, _last_scalar_cached(atmosphere_model(environment, launch)))  # holds table
     return _CACHED[key][1]
 
 
 def _last_scalar_cached(model):
-    """``model`` that remembers its last scalar call: one right-hand side of the equations of
-    motion asks for ρ, p and the speed of sound at the same h (three calls, one evaluation)."""
+    """``model`` that remembers its last scalar call: the guess asks for ρ, p and the speed of
+    sound at the same h (three calls, one evaluation)."""
     last = {}
 
     def evaluate(h):
@@ -86,107 +81,95 @@ def _column(model, k):
 
 
 def density_function(environment, launch=None):
-    """A numpy ρ(h) for the study's atmosphere (same model the ODE uses)."""
-    model = _vector_model(environment, launch)
-    if model is not None:
-        return _column(model, 0)
-    return exponential_density(environment.rho0, environment.scale_height)
+    """A numpy ρ(h) for the study's atmosphere (the ODE's model)."""
+    return _column(_shared_cached(environment, launch), 0)
 
 
 def pressure_function(environment, launch=None):
-    model = _vector_model(environment, launch)
-    if model is not None:
-        return _column(model, 1)
-    from lvmdo.constants import P0_SEA_LEVEL
-
-    H = environment.scale_height
-    return lambda h: P0_SEA_LEVEL * np.exp(-np.asarray(h) / H)
+    return _column(_shared_cached(environment, launch), 1)
 
 
 def sos_function(environment, launch=None):
-    """Speed of sound a(h) (m/s) of the study's atmosphere, as the ODE's atmosphere component."""
-    model = _vector_model(environment, launch)
-    if model is not None:
-        return _column(model, 3)
-    from lvmdo.constants import GAMMA_AIR, R_AIR, T0_SEA_LEVEL
-
-    a0 = math.sqrt(GAMMA_AIR * R_AIR * T0_SEA_LEVEL)
-    return lambda h: a0
+    """Speed of sound a(h) (m/s) of the study's atmosphere, as the ODE's atmosphere."""
+    return _column(_shared_cached(environment, launch), 3)
 
 
 @dataclass(frozen=True)
 class PhaseForces:
-    """What one phase needs to evaluate forces: propulsion and aero constants."""
+    """One phase's physics: the :class:`lvmdo.ode.fused.AscentModel` of its ODE and the values of
+    its parameters (constant thrust and mass flow, Isp, exit area, C_D, S_ref, thrust knots)."""
 
-    thrust_vac: float
-    mdot: float
-    exit_area: float
-    cd: float
-    s_ref: float
-    aero: bool
-    pressure_corrected: bool = False
-    #: solid-motor thrust table of one unit (T_vac(t_phase)), units burning, vacuum Isp (s)
-    table: object = None
-    table_units: int = 0
-    isp: float = 0.0
-    #: C_D(Mach) table (replaces cd) and speed of sound a(h)
-    cd_table: object = None
-    sos: object = None
-    #: piecewise-linear T_vac(t_phase) of a designed solid stage (total), replaces thrust_vac
-    thrust_shape: object = None
+    model: object
+    thrust_vac: float = 0.0
+    mdot: float = 0.0
+    isp: float = 1.0
+    exit_area: float = 0.0
+    cd: float = 0.0
+    s_ref: float = 0.0
+    #: piecewise-linear thrust: knot values (N) and the burn time (s)
+    knots: object = None
+    burn_time: float = 0.0
 
-
-def gravity(r: np.ndarray) -> np.ndarray:
-    """Newtonian gravity −μ r/|r|³ (Eq 4.21); r of shape (3,) or (n, 3)."""
-    rn = np.linalg.norm(r, axis=-1, keepdims=True)
-    return -MU_EARTH * r / rn**3
-
-
-def relative_velocity(r, v):
-    """v − ω×r for a single state (Eq 4.16), written out (np.cross is slow for one vector)."""
-    return np.array([v[0] + OMEGA_EARTH * r[1], v[1] - OMEGA_EARTH * r[0], v[2]])
+    @property
+    def params(self) -> dict:
+        m = self.model
+        out = {"exit_area": self.exit_area} if m.pressure_corrected else {}
+        if m.aero:
+            out["s_ref"] = self.s_ref
+            if m.cd_table is None:
+                out["cd"] = self.cd
+        if m.thrust_knots is not None:
+            out.update(thrust_knots=self.knots, t_duration=self.burn_time)
+        return out
 
 
 def vacuum_thrust(forces: PhaseForces, t_phase: float) -> tuple[float, float]:
     """(T_vac, ṁ) of a phase ``t_phase`` s after its start: its thrust table, its piecewise-linear
     thrust (Sec 5.2.1) or constants (Eq 4.9)."""
-    if forces.table is not None:
-        thrust = forces.table_units * float(forces.table(t_phase))
-        return thrust, thrust / (forces.isp * G0)
-    if forces.thrust_shape is not None:
-        thrust = float(forces.thrust_shape(t_phase))
-        return thrust, thrust / (forces.isp * G0)
-    return forces.thrust_vac, forces.mdot
+    m = forces.model
+    if m.thrust_table is not None:
+        thrust = m.thrust_units * float(m.thrust_table(t_phase))
+    elif m.thrust_knots is not None:
+        from lvmdo.propulsion.thrust_shape import piecewise_linear_thrust
+
+        thrust = float(piecewise_linear_thrust(t_phase, forces.burn_time, forces.knots)[0])
+    else:
+        return forces.thrust_vac, forces.mdot
+    return thrust, thrust / (forces.isp * G0)
 
 
-def state_derivative(r, v, m, u, forces: PhaseForces, density, pressure, earth_radius=R_EQUATOR, t_phase=0.0):
-    """(ṙ, v̇, ṁ) for one state (r, v, m) and unit thrust direction u (Eqs 4.1, 4.2, 4.9);
-    ``t_phase`` (s since the phase start) reads a thrust table."""
-    rn = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
-    h = rn - earth_radius
-    thrust, mdot = vacuum_thrust(forces, t_phase)
-    if forces.pressure_corrected and thrust > 0:
-        thrust = max(thrust - float(pressure(h)) * forces.exit_area, 0.0)
-    acc = (-MU_EARTH / rn**3) * r + (thrust / m) * u
-    if forces.aero and (forces.cd > 0 or forces.cd_table is not None):
-        v_rel = relative_velocity(r, v)
-        vr = math.sqrt(v_rel[0] ** 2 + v_rel[1] ** 2 + v_rel[2] ** 2)
-        cd = forces.cd if forces.cd_table is None else float(forces.cd_table(vr / forces.sos(h)))
-        acc = acc - (0.5 * float(density(h)) * cd * forces.s_ref * vr / m) * v_rel
-    return v, acc, -mdot
+def state_derivative(r, v, m, u, forces: PhaseForces, t_phase=0.0):
+    """(ṙ, v̇, ṁ) for one state (r, v, m) and thrust direction u (Eqs 4.1, 4.2, 4.9):
+    :func:`lvmdo.ode.fused.rates` of the phase's model; ``t_phase`` (s since the phase start)
+    reads a thrust table or the thrust knots."""
+    from lvmdo.ode.fused import rates
+
+    thrust = None if forces.model.thrust_table is not None or forces.model.thrust_knots is not None \
+        else forces.thrust_vac
+    v_dot, m_dot = rates(forces.model, r, v, m, u, forces.isp, thrust, t_phase, **forces.params)
+    return v, v_dot, m_dot
 
 
-def phase_forces(study, plan) -> list[PhaseForces]:
-    """The numpy force models of every phase of a flight plan (guess and re-simulation)."""
-    from lvmdo.trajectory.builder import phase_aero
+def phase_forces(study, tp) -> list[PhaseForces]:
+    """The numpy force models of every phase of a built problem: each phase's ODE model and
+    parameter values, read from the Dymos phase (guess and re-simulation)."""
+    from lvmdo.ode.fused import AscentModel
 
-    sos = sos_function(study.environment, study.launch)
-    corrected = any(p.exit_area > 0 for p in plan.phases)
     out = []
-    for p, spec in zip(plan.phases, study.phases):
-        cd, s_ref, table = phase_aero(study, spec)
-        out.append(PhaseForces(p.thrust_vac, p.mdot, p.exit_area, cd, s_ref, spec.aero, pressure_corrected=corrected,
-                               table=p.table, table_units=p.table_units, isp=p.isp, cd_table=table, sos=sos,
-                               thrust_shape=getattr(p, "thrust_shape", None)))
-    return out
+    for name, plan in zip(tp.phase_names, tp.plan.phases):
+        phase = tp.phase(name)
+        kw = dict(phase.options["ode_init_kwargs"])
+        kw.pop("extra_outputs", None)
+        kw["alpha_limits"] = False  # the rates only
+        par = phase.parameter_options
 
+        def val(key, default=0.0):
+            return float(np.ravel(par[key]["val"])[0]) if key in par else default
+
+        shape = getattr(plan, "thrust_shape", None)
+        out.append(PhaseForces(AscentModel(**kw), thrust_vac=val("thrust_vac", plan.thrust_vac), mdot=plan.mdot,
+                               isp=val("isp", plan.isp), exit_area=val("exit_area"), cd=val("cd"),
+                               s_ref=val("s_ref"),
+                               knots=None if shape is None else np.asarray(par["thrust_knots"]["val"], float),
+                               burn_time=0.0 if shape is None else shape.burn_time))
+    return out

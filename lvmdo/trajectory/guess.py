@@ -17,8 +17,8 @@ import numpy as np
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.orbits.elements import rv_to_elements
-from lvmdo.trajectory.dynamics import (density_function, phase_forces, pressure_function, relative_velocity,
-                                      state_derivative, vacuum_thrust)
+from lvmdo.trajectory.dynamics import (density_function, phase_forces, relative_velocity, state_derivative,
+                                      vacuum_thrust)
 from lvmdo.trajectory.targets import target_elements, transfer_radii
 
 VERTICAL_TIME = 10.0  # s of vertical rise before the kick
@@ -140,7 +140,7 @@ def _radial_guidance(r, v, m, thrust, mdot, isp_g0, r_target, target):
     tgo = max(m / mdot * (1.0 - math.exp(-dv / isp_g0)), 10.0) if mdot > 0 else 10.0
     a_kin = (6.0 * (r_target - rn) - 4.0 * v_r * tgo) / tgo**2
     a_r = a_kin + MU_EARTH / rn**2 - v_h**2 / rn
-    s = float(np.clip(a_r / max(thrust / m, 1e-9), -1.0, 1.0))
+    s = min(max(a_r / max(thrust / m, 1e-9), -1.0), 1.0)
     return s * up + math.sqrt(1 - s * s) * horiz
 
 
@@ -161,7 +161,7 @@ def _limit_alpha(u, y, limits, density):
         if q > 0:
             alpha_lim = min(alpha_lim, limits.q_alpha_max / q)
     alpha_lim *= 0.9  # inside the bound
-    cos_a = float(np.clip(np.dot(u, e_v), -1.0, 1.0))
+    cos_a = min(max(float(np.dot(u, e_v)), -1.0), 1.0)
     alpha = math.acos(cos_a)
     if alpha <= alpha_lim:
         return u
@@ -213,8 +213,7 @@ def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
     target = TargetOrbit(study, tp.r0)
     targets = phase_targets(study, target)
     density = density_function(study.environment, study.launch)
-    pressure = pressure_function(study.environment, study.launch)
-    forces = phase_forces(study, tp.plan)
+    forces = phase_forces(study, tp)
     out, reached = [], False
     last = len(tp.plan.phases) - 1
     r_ground = np.linalg.norm(tp.r0) - 1.0  # below the pad: crashed (the pad may sit below R_e)
@@ -249,7 +248,7 @@ def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
             if pitch_over:
                 # fly at the α limit (_limit_alpha clips this to 0.9 α_max) until the air-relative
                 # flight path is ``kick`` from vertical, then the gravity turn (α = 0)
-                if math.acos(float(np.clip(e_v @ up, -1.0, 1.0))) < kick:
+                if math.acos(min(max(float(e_v @ up), -1.0), 1.0)) < kick:
                     return _unit(e_v + target.downrange(r))
                 return e_v
             if tt < VERTICAL_TIME + KICK_TIME:
@@ -271,8 +270,7 @@ def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
 
             def f(yy, tau, t0=t0, fk=fk, steer=steer, t_start=t_start):
                 u = steer(t0, yy)  # steering held over the step (as before), thrust table read at t
-                rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u, fk, density, pressure,
-                                              t_phase=t0 + tau - t_start)
+                rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u, fk, t_phase=t0 + tau - t_start)
                 return np.concatenate([rd, vd, [md]])
 
             y = _rk4(f, y, dt)

@@ -1,0 +1,98 @@
+"""The fused ascent ODE (lvmdo.ode.fused.AscentODEComp): partials against complex step for every
+option, and values / total derivatives equal to the per-discipline components' group."""
+import numpy as np
+import openmdao.api as om
+import pytest
+from openmdao.utils.assert_utils import assert_check_partials
+
+from lvmdo.atmosphere.nrlmsis_table import NRLMSISTable
+from lvmdo.constants import OMEGA_EARTH, R_EQUATOR
+from lvmdo.ode import AscentODE
+from lvmdo.propulsion.motors import load_motor
+
+NN = 5
+# a synthetic corridor table (NRLMSISE-00 layout): exponential-like density, smooth temperature
+_H = np.arange(0.0, 200.0e3 + 1.0, 2.0e3)
+NRL = NRLMSISTable(_H, 1.2 * np.exp(-_H / 7.5e3), 288.0 - 60.0 * np.sin(_H / 4.0e4) ** 2,
+                   "2026-01-01T00:00", 5.2, -52.8, 150.0, 150.0, 15.0)
+P80 = load_motor("P80FW").table
+
+OPTIONS = {
+    "default": {},
+    "j2_pressure": {"gravity": "j2", "thrust_model": "pressure_corrected"},
+    "no_aero": {"aero": False},
+    "no_alpha_limits": {"alpha_limits": False, "atmosphere": "us76"},
+    "cd_table_us76": {"cd_table": ([0.0, 0.8, 1.1, 2.0, 5.0], [0.3, 0.35, 0.6, 0.45, 0.3]),
+                      "atmosphere": "us76", "thrust_model": "pressure_corrected"},
+    "thrust_table": {"thrust_table": P80, "thrust_units": 2, "thrust_model": "pressure_corrected",
+                     "atmosphere": "nrlmsis", "atmosphere_table": NRL},
+    "thrust_knots": {"thrust_knots": 3, "thrust_model": "pressure_corrected"},
+}
+
+
+def _inputs(opts, nn=NN, seed=7):
+    rng = np.random.default_rng(seed)
+    up = rng.normal(size=(nn, 3))
+    up /= np.linalg.norm(up, axis=1, keepdims=True)
+    r = up * (R_EQUATOR + rng.uniform(2e3, 9e4, nn))[:, None]
+    x = {"r": r, "v": np.cross([0, 0, OMEGA_EARTH], r) + rng.normal(scale=800.0, size=(nn, 3)),
+         "u": rng.normal(size=(nn, 3)), "m": rng.uniform(5e4, 2e5, nn), "isp": rng.uniform(260, 300, nn)}
+    if "thrust_table" in opts or "thrust_knots" in opts:
+        x["t_phase"] = rng.uniform(1.0, 100.0, nn)
+        if "thrust_knots" in opts:
+            x["t_duration"] = np.array([105.0])
+            x["thrust_knots"] = rng.uniform(5e5, 3e6, opts["thrust_knots"] + 1)
+        else:
+            x["ignition_time"] = np.array([0.5])
+    else:
+        x["thrust_vac"] = rng.uniform(1e6, 4e6, nn)
+    if opts.get("thrust_model") == "pressure_corrected":
+        x["exit_area"] = rng.uniform(1.0, 4.0, nn)
+    if opts.get("aero", True):
+        x["s_ref"] = rng.uniform(3.0, 12.0, nn)
+        if "cd_table" not in opts:
+            x["cd"] = rng.uniform(0.2, 0.8, nn)
+    return x
+
+
+def _problem(opts, fused=True, extra=True):
+    p = om.Problem(reports=None)
+    p.model.add_subsystem("ode", AscentODE(num_nodes=NN, fused=fused, extra_outputs=extra, **opts), promotes=["*"])
+    p.setup(force_alloc_complex=True)
+    for k, v in _inputs(opts).items():
+        p.set_val(k, v)
+    p.run_model()
+    return p
+
+
+@pytest.mark.parametrize("name", list(OPTIONS))
+def test_fused_partials_complex_step(name):
+    p = _problem(OPTIONS[name], extra=True)
+    data = p.check_partials(method="cs", out_stream=None)
+    assert len(data["ode.ode"]) > 20  # one component with all the outputs' partials
+    assert_check_partials(data, atol=1e-8, rtol=1e-8)
+
+
+@pytest.mark.parametrize("name", list(OPTIONS))
+def test_fused_equals_component_group(name):
+    """Same physics functions assembled two ways: values and totals agree to round-off."""
+    opts = OPTIONS[name]
+    fused, group = _problem(opts, fused=True), _problem(opts, fused=False)
+    outs = ["v_dot", "m_dot", "h", "v_rel_mag", "rho", "q", "mach", "heat_flux", "thrust", "axial_accel",
+            "alpha", "q_alpha", "u_norm"]
+    if opts.get("alpha_limits", True):
+        outs += ["alpha_proj", "q_alpha_proj"]
+    for k in outs:
+        np.testing.assert_allclose(fused.get_val(k), group.get_val(k), rtol=1e-12, atol=1e-12, err_msg=k)
+    wrt = [k for k in _inputs(opts) if k != "ignition_time"]
+    j_f = fused.compute_totals(of=outs, wrt=wrt)
+    j_g = group.compute_totals(of=outs, wrt=wrt)
+    for key, ref in j_g.items():
+        scale = max(np.max(np.abs(ref)), 1e-30)
+        assert np.max(np.abs(j_f[key] - ref)) <= 1e-11 * scale, key
+
+
+def test_phase_outputs_only_without_extras():
+    p = _problem({}, extra=False)
+    names = {n for n, _ in p.model.ode.ode.list_outputs(out_stream=None)}
+    assert "v_dot" in names and "alpha_proj" in names and "drag" not in names and "g" not in names
