@@ -187,3 +187,49 @@ def test_ground_distance_geographiclib():
     assert float(az) == pytest.approx(90 * DEG, abs=1e-12)
     dr = geodesy.downrange(np.array([28.5, 28.0, 27.0]) * DEG, np.array([-80.6, -79.0, -75.0]) * DEG)
     assert dr[0] == 0.0 and np.all(np.diff(dr) > 0)
+
+
+def test_geodetic_height_against_closest_point_and_its_gradient():
+    """h above the WGS-84 ellipsoid (Issue 10 item 5) vs an independent calculation: the closest
+    point of the ellipsoid found by a bounded scalar minimisation over the parametric latitude
+    (not Bowring's iteration), h = ± the distance to it; dh/dr is the unit normal there."""
+    from scipy.optimize import minimize_scalar
+
+    from lvmdo.earth.geodesy import B_POLAR, geodetic_height
+
+    rng = np.random.default_rng(11)
+    n = 30
+    lat = rng.uniform(-1.5, 1.5, n)
+    lon = rng.uniform(-np.pi, np.pi, n)
+    rad = R_EQUATOR + rng.uniform(-2.2e4, 3.0e5, n)  # also inside the sphere, like the oblate pad
+    r = rad[:, None] * np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)], 1)
+    h, grad = geodetic_height(r)
+    a, b = R_EQUATOR, B_POLAR
+    for k in range(n):
+        p, z = np.hypot(r[k, 0], r[k, 1]), r[k, 2]
+
+        def dist2(beta):
+            return (p - a * np.cos(beta)) ** 2 + (z - b * np.sin(beta)) ** 2
+
+        beta0 = np.arctan2(a * z, b * p)
+        res = minimize_scalar(dist2, bounds=(beta0 - 0.01, beta0 + 0.01), method="bounded",
+                              options={"xatol": 1e-13})
+        fp, fz = a * np.cos(res.x), b * np.sin(res.x)
+        outside = (p / a) ** 2 + (z / b) ** 2 > 1.0
+        assert h[k] == pytest.approx((1 if outside else -1) * np.sqrt(dist2(res.x)), abs=1e-4)  # m
+        normal = np.array([fp / a**2, fz / b**2])  # the ellipsoid's outward normal at the foot point
+        normal /= np.linalg.norm(normal)
+        np.testing.assert_allclose([np.hypot(grad[k, 0], grad[k, 1]), grad[k, 2]], normal, atol=1e-7)
+    np.testing.assert_allclose(np.linalg.norm(grad, axis=1), 1.0, rtol=1e-14)
+    # complex step of each component (h is evaluated with the foot point of the real part)
+    for j in range(3):
+        dr = np.zeros((n, 3), complex)
+        dr[:, j] = 1e-30j
+        np.testing.assert_allclose(geodetic_height(r + dr, jac=False)[0].imag / 1e-30, grad[:, j], atol=1e-12)
+    # the App C.3 pad (geodetic 28.5 deg on the ellipsoid): h = 0, while |r| - R_e = -4.84 km
+    # (Eq B.33 at the geocentric latitude 28.339 deg)
+    pad = geodesy.geodetic_to_ecef(np.radians(28.5), 0.0, 0.0)
+    assert geodetic_height(pad[None])[0][0] == pytest.approx(0.0, abs=1e-6)
+    delta = np.arcsin(pad[2] / np.linalg.norm(pad))
+    assert np.linalg.norm(pad) - R_EQUATOR == pytest.approx(geodesy.ellipsoid_radius(delta) - R_EQUATOR, abs=1e-6)
+    assert np.linalg.norm(pad) - R_EQUATOR == pytest.approx(-4837.4, abs=0.1)

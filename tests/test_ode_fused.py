@@ -27,6 +27,7 @@ OPTIONS = {
     "thrust_table": {"thrust_table": P80, "thrust_units": 2, "thrust_model": "pressure_corrected",
                      "atmosphere": "nrlmsis", "atmosphere_table": NRL},
     "thrust_knots": {"thrust_knots": 3, "thrust_model": "pressure_corrected"},
+    "geodetic": {"altitude": "geodetic", "atmosphere": "us76", "thrust_model": "pressure_corrected"},
 }
 
 

@@ -20,7 +20,7 @@ def drag_force(rho, cd, s_ref, vm, v_rel, jac=True):
     of dD/dv_rel (= -k |v_rel| I) with d|D|/dv_rel = 0 (|D| depends on v_rel via |v_rel| only).
     """
     k = 0.5 * rho * cd * s_ref
-    drag = -(k * vm)[..., None] * v_rel
+    drag = -np.asarray(k * vm)[..., None] * v_rel
     mag = k * vm ** 2
     if not jac:
         return drag, mag, None

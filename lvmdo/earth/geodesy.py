@@ -29,6 +29,7 @@ __all__ = [
     "geodetic_to_ecef",
     "ecef_to_geodetic",
     "geodetic_altitude",
+    "geodetic_height",
     "ground_distance",
     "downrange",
 ]
@@ -121,6 +122,38 @@ def ecef_to_geodetic(r, tol=1e-13, max_iter=10):
 def geodetic_altitude(r):
     """Geodetic altitude (m) of ECEF (or ECI: it is rotation-invariant about z) positions."""
     return ecef_to_geodetic(r)[2]
+
+
+def geodetic_height(r, jac=True):
+    """(h, dh/dr): height above the WGS-84 ellipsoid of positions ``r`` (n, 3) and its gradient.
+
+    h depends on z and p = sqrt(x² + y²) only, so ECI and ECEF positions give the same value.
+    The foot-point latitude φ comes from Bowring's iteration (as :func:`ecef_to_geodetic`); then
+    h = p cos φ + z sin φ − a sqrt(1 − e² sin² φ), which is stationary in φ at the foot point,
+    so its gradient is the ellipsoid's outward unit normal there,
+    dh/dr = (cos φ x/p, cos φ y/p, sin φ). φ is computed from the real part (complex-step safe:
+    the stationarity makes the first-order derivative exact).
+    """
+    r = np.asarray(r)
+    x, y, z = r[..., 0], r[..., 1], r[..., 2]
+    # Bowring's estimate and one iteration on the real part (what ecef_to_geodetic converges to,
+    # < 1e-15 rad within 1000 km of the surface), without its convergence loop: this is called
+    # at every step of the guess and the re-simulation
+    a, b = R_EQUATOR, B_POLAR
+    ep2 = (a * a - b * b) / (b * b)
+    pr, zr = np.hypot(np.real(x), np.real(y)), np.real(z)
+    beta = np.arctan2(a * zr, b * pr)
+    for _ in range(2):
+        phi = np.arctan2(zr + ep2 * b * np.sin(beta) ** 3, pr - E2 * a * np.cos(beta) ** 3)
+        beta = np.arctan2(b * np.sin(phi), a * np.cos(phi))
+    p = np.sqrt(x * x + y * y)
+    sphi, cphi = np.sin(phi), np.cos(phi)
+    h = p * cphi + z * sphi - R_EQUATOR * np.sqrt(1.0 - E2 * sphi**2)
+    if not jac:
+        return h, None
+    safe = np.where(np.real(p) > 0.0, p, 1.0)
+    grad = np.stack([cphi * x / safe, cphi * y / safe, sphi + 0.0 * z], axis=-1)
+    return h, grad
 
 
 def ground_distance(lat1, lon1, lat2, lon2):

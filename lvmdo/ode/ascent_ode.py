@@ -51,6 +51,9 @@ class AscentODE(om.Group):
         self.options.declare('thrust_model', default='vacuum_fixed',
                              values=('vacuum_fixed', 'pressure_corrected'))
         self.options.declare('earth_radius', default=R_EQUATOR, types=float, desc='m')
+        self.options.declare('altitude', default='spherical', values=('spherical', 'geodetic'),
+                             desc="h of the atmosphere, q, heat flux: |r| - earth_radius or the height "
+                                  "above the WGS-84 ellipsoid (site_definition = 'geodetic_oblate')")
         self.options.declare('omega_earth', default=OMEGA_EARTH, types=float, desc='rad/s')
         self.options.declare('exp_rho0', default=RHO0_SEA_LEVEL, types=float, desc='kg/m**3')
         self.options.declare('exp_scale_height', default=EXP_SCALE_HEIGHT, types=float, desc='m')
@@ -70,6 +73,7 @@ class AscentODE(om.Group):
                            thrust_table=o['thrust_table'], thrust_units=o['thrust_units'],
                            thrust_knots=o['thrust_knots'], cd_table=o['cd_table'], gravity=o['gravity'],
                            aero=o['aero'], thrust_model=o['thrust_model'], earth_radius=o['earth_radius'],
+                           altitude=o['altitude'],
                            omega_earth=o['omega_earth'], exp_rho0=o['exp_rho0'],
                            exp_scale_height=o['exp_scale_height'], alpha_limits=o['alpha_limits'])
 
@@ -87,7 +91,8 @@ class AscentODE(om.Group):
         self.add_subsystem('earth_relative',
                            EarthRelativeComp(num_nodes=nn,
                                              earth_radius=self.options['earth_radius'],
-                                             omega_earth=self.options['omega_earth']),
+                                             omega_earth=self.options['omega_earth'],
+                                             altitude=self.options['altitude']),
                            promotes=['*'])
         # J2 is normalised by the WGS-84 equatorial radius whatever earth_radius is used for h
         self.add_subsystem('gravity', GravityComp(num_nodes=nn, gravity=self.options['gravity']),

@@ -16,6 +16,17 @@ def spherical_altitude(r, earth_radius=R_EQUATOR, jac=True):
     return rn - earth_radius, (r / rn[..., None] if jac else None)
 
 
+def altitude(r, model="spherical", earth_radius=R_EQUATOR, jac=True):
+    """(h, dh/dr) over the Earth model: ``'spherical'`` |r| − R (Eq 4.41) or ``'geodetic'`` the
+    height above the WGS-84 ellipsoid (:func:`lvmdo.earth.geodesy.geodetic_height`, the
+    oblate launch site of App C.3)."""
+    if model == "geodetic":
+        from lvmdo.earth.geodesy import geodetic_height
+
+        return geodetic_height(r, jac)
+    return spherical_altitude(r, earth_radius, jac)
+
+
 def rotation_matrix(omega=OMEGA_EARTH):
     """W with v_rel = v + W r, i.e. W r = -omega k x r = omega (r_y, -r_x, 0) (Eq 4.16)."""
     return np.array([[0.0, omega, 0.0], [-omega, 0.0, 0.0], [0.0, 0.0, 0.0]])
@@ -45,6 +56,8 @@ class EarthRelativeComp(om.ExplicitComponent):
         self.options.declare('num_nodes', types=int)
         self.options.declare('earth_radius', default=R_EQUATOR, types=float, desc='m')
         self.options.declare('omega_earth', default=OMEGA_EARTH, types=float, desc='rad/s')
+        self.options.declare('altitude', default='spherical', values=('spherical', 'geodetic'),
+                             desc='h over the sphere of earth_radius or over the WGS-84 ellipsoid')
 
     def setup(self):
         nn = self.options['num_nodes']
@@ -70,7 +83,7 @@ class EarthRelativeComp(om.ExplicitComponent):
     def compute(self, inputs, outputs):
         r = inputs['r']
         v_rel = relative_velocity(r, inputs['v'], self.options['omega_earth'])
-        outputs['h'] = spherical_altitude(r, self.options['earth_radius'], jac=False)[0]
+        outputs['h'] = altitude(r, self.options['altitude'], self.options['earth_radius'], jac=False)[0]
         outputs['v_rel'] = v_rel
         outputs['v_rel_mag'] = vector_norm(v_rel, jac=False)[0]
 
@@ -78,7 +91,7 @@ class EarthRelativeComp(om.ExplicitComponent):
         r = inputs['r']
         w = rotation_matrix(self.options['omega_earth'])
         v_rel = relative_velocity(r, inputs['v'], self.options['omega_earth'])
-        partials['h', 'r'] = spherical_altitude(r, self.options['earth_radius'])[1].ravel()
+        partials['h', 'r'] = altitude(r, self.options['altitude'], self.options['earth_radius'])[1].ravel()
         dvm_dvrel = vector_norm(v_rel)[1]
         partials['v_rel_mag', 'v'] = dvm_dvrel.ravel()
         partials['v_rel_mag', 'r'] = (dvm_dvrel @ w).ravel()

@@ -32,7 +32,7 @@ from lvmdo.ode._chain import Jet, block_pattern, independent, lin, static
 from lvmdo.ode._geometry import POLYGON_SIDES, polygon_directions
 from lvmdo.ode.angle_of_attack import angle_of_attack
 from lvmdo.ode.axial_accel import axial_acceleration
-from lvmdo.ode.earth_relative import relative_velocity, rotation_matrix, spherical_altitude, vector_norm
+from lvmdo.ode.earth_relative import altitude, relative_velocity, rotation_matrix, vector_norm
 from lvmdo.ode.eom import acceleration
 from lvmdo.ode.gravity import gravity_acceleration
 from lvmdo.propulsion.thrust import thrust_and_mass_flow
@@ -96,6 +96,8 @@ class AscentModel:
     aero: bool = True
     thrust_model: str = "vacuum_fixed"
     earth_radius: float = R_EQUATOR
+    #: 'spherical' (h = |r| − earth_radius) or 'geodetic' (height above the WGS-84 ellipsoid)
+    altitude: str = "spherical"
     omega_earth: float = OMEGA_EARTH
     exp_rho0: float = RHO0_SEA_LEVEL
     exp_scale_height: float = EXP_SCALE_HEIGHT
@@ -124,6 +126,12 @@ class AscentModel:
     @property
     def pressure_corrected(self) -> bool:
         return self.thrust_model == "pressure_corrected"
+
+    def height(self, r):
+        """Altitude (m) of positions r (n, 3) or (3,) over the model's Earth (the atmosphere's h)."""
+        rr = np.reshape(np.asarray(r, float), (-1, 3))
+        h = altitude(rr, self.altitude, self.earth_radius, jac=False)[0]
+        return float(h[0]) if np.ndim(r) == 1 else h
 
     def input_names(self) -> list[str]:
         names = ["r", "v", "m", "u", "isp"]
@@ -170,7 +178,7 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
     one = np.ones(n)
     q_ = {}
 
-    h, dh_dr = spherical_altitude(r, model.earth_radius, jac)
+    h, dh_dr = altitude(r, model.altitude, model.earth_radius, jac)
     q_["h"] = H = lin(h, (dh_dr[:, None, :] if jac else None, R))
     v_rel = relative_velocity(r, v, model.omega_earth)
     q_["v_rel"] = VREL = lin(v_rel, (one, V), (rotation_matrix(model.omega_earth)[None], R))

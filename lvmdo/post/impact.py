@@ -59,16 +59,20 @@ class ImpactPoint:
 
 def descent_derivative(t, y, mass, cd, s_ref, density, speed_of_sound=None,
                        omega=OMEGA_EARTH, mu=MU_EARTH, r_ref=R_EQUATOR):
-    """d/dt [r, v] of the unpowered stage; ``cd`` a float or a callable of Mach."""
+    """d/dt [r, v] of the unpowered stage; ``cd`` a float or a callable of Mach. The physics
+    functions of the ascent ODE: gravity (Eq 4.21), v_rel (Eq 4.16), drag (Eq 4.15)."""
+    from lvmdo.aero.drag import drag_force
+    from lvmdo.ode.earth_relative import relative_velocity
+    from lvmdo.ode.gravity import gravity_acceleration
+
     r, v = y[:3], y[3:6]
-    rn = np.sqrt(r @ r)
-    acc = -mu * r / rn**3
+    acc = gravity_acceleration(r, mu=mu, jac=False)[0]
     if density is not None:
-        v_rel = v - np.array([-omega * r[1], omega * r[0], 0.0])
+        v_rel = relative_velocity(r, v, omega)
         vr = np.sqrt(v_rel @ v_rel)
-        h = rn - r_ref
+        h = np.sqrt(r @ r) - r_ref
         c = cd(vr / speed_of_sound(h)) if callable(cd) else cd
-        acc = acc - 0.5 * float(density(h)) * float(c) * s_ref * vr * v_rel / mass
+        acc = acc + drag_force(float(density(h)), float(c), s_ref, vr, v_rel, jac=False)[0] / mass
     return np.concatenate([v, acc])
 
 

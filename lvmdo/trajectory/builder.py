@@ -22,6 +22,7 @@ import openmdao.api as om
 from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.earth.frames import launch_state
 from lvmdo.orbits.components import ApsisPolygonComp, EccentricityPolygonComp, OrbitElementsComp
+from lvmdo.trajectory.dynamics import altitude_model
 from lvmdo.trajectory.heat_load import add_heat_load
 from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, make_phase
 from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
@@ -122,6 +123,7 @@ def phase_settings(study, phase_spec, plan: FlightPlan) -> PhaseSettings:
         atmosphere_table=atmosphere_table(study),
         mass_input_initial=payload_is_free(study),
         constraints=phase_spec.constraints,
+        altitude=altitude_model(study),
     )
 
 

@@ -32,6 +32,21 @@ def _nrlmsis_cached(date, lat, lon, f107, f107a, ap):
     return build_nrlmsis_table(date, lat, lon, f107, f107a, ap)
 
 
+def altitude_model(study) -> str:
+    """The altitude the atmosphere, q and heat flux see: the height above the Earth model of the
+    launch site, 'geodetic' (WGS-84 ellipsoid) for ``site_definition = "geodetic_oblate"``,
+    else 'spherical' (|r| − R_e, Eq 4.41)."""
+    return "geodetic" if study.launch.site_definition == "geodetic_oblate" else "spherical"
+
+
+def altitude_function(study):
+    """h(r) (m) of one position (3,) over the study's Earth model (:func:`altitude_model`)."""
+    from lvmdo.ode.earth_relative import altitude
+
+    model = altitude_model(study)
+    return lambda r: float(altitude(np.reshape(r, (1, 3)), model, jac=False)[0][0])
+
+
 def atmosphere_model(environment, launch=None):
     """The study's atmosphere ``h -> (rho, p, T, sos, d/dh …)``, vectorised (the ODE's function)."""
     from lvmdo.atmosphere import atmosphere_function

@@ -17,8 +17,8 @@ import numpy as np
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.orbits.elements import rv_to_elements
-from lvmdo.trajectory.dynamics import (density_function, phase_forces, relative_velocity, state_derivative,
-                                      vacuum_thrust)
+from lvmdo.trajectory.dynamics import (altitude_function, density_function, phase_forces, relative_velocity,
+                                      state_derivative, vacuum_thrust)
 from lvmdo.trajectory.targets import target_elements, transfer_radii
 
 VERTICAL_TIME = 10.0  # s of vertical rise before the kick
@@ -144,7 +144,7 @@ def _radial_guidance(r, v, m, thrust, mdot, isp_g0, r_target, target):
     return s * up + math.sqrt(1 - s * s) * horiz
 
 
-def _limit_alpha(u, y, limits, density):
+def _limit_alpha(u, y, limits, density, height):
     """Turn u toward the air-relative velocity so that α ≤ α_max and q α ≤ (q α)_max (the
     phase's path constraints, Eqs 4.81–4.83), so the guess starts feasible in them."""
     if limits is None or (limits.alpha_max is None and limits.q_alpha_max is None):
@@ -157,7 +157,7 @@ def _limit_alpha(u, y, limits, density):
     e_v = v_rel / speed
     alpha_lim = limits.alpha_max if limits.alpha_max is not None else math.pi
     if limits.q_alpha_max is not None:
-        q = 0.5 * float(density(np.linalg.norm(r) - R_EQUATOR)) * speed * speed
+        q = 0.5 * float(density(height(r))) * speed * speed
         if q > 0:
             alpha_lim = min(alpha_lim, limits.q_alpha_max / q)
     alpha_lim *= 0.9  # inside the bound
@@ -172,10 +172,11 @@ def _limit_alpha(u, y, limits, density):
     return math.cos(alpha_lim) * e_v + math.sin(alpha_lim) * perp / n
 
 
-def heat_flux(y, density) -> float:
-    """Free-molecular heat flux q v_rel = ρ v_rel³ / 2 (W/m², Eq 4.39) at state ``y``."""
+def heat_flux(y, density, height) -> float:
+    """Free-molecular heat flux q v_rel = ρ v_rel³ / 2 (W/m², Eq 4.39) at state ``y``, ρ at the
+    altitude ``height(r)`` over the study's Earth model."""
     speed = float(np.linalg.norm(relative_velocity(y[:3], y[3:6])))
-    return 0.5 * float(density(np.linalg.norm(y[:3]) - R_EQUATOR)) * speed**3
+    return 0.5 * float(density(height(y[:3]))) * speed**3
 
 
 def _rk4(f, y, dt):
@@ -213,6 +214,7 @@ def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
     target = TargetOrbit(study, tp.r0)
     targets = phase_targets(study, target)
     density = density_function(study.environment, study.launch)
+    height = altitude_function(study)
     forces = phase_forces(study, tp)
     out, reached = [], False
     last = len(tp.plan.phases) - 1
@@ -257,7 +259,7 @@ def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
             return e_v
 
         def steer(tt, yy, limits=spec.constraints, steer_free=steer_free):
-            return _limit_alpha(steer_free(tt, yy), yy, limits, density)
+            return _limit_alpha(steer_free(tt, yy), yy, limits, density, height)
 
         ts, ys, us = [t], [y.copy()], [steer(t, y)]
         dt_phase = DT if spec.aero else DT_VACUUM
@@ -278,7 +280,7 @@ def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
             ts.append(t), ys.append(y.copy()), us.append(steer(t, y))
             if apogee_stop and t - t_start >= plan.duration_bounds[0] and np.dot(y[:3], y[3:6]) <= 0.0:
                 break
-            if heat_stop and t - t_start >= plan.duration_bounds[0] and heat_flux(y, density) <= q_fair:
+            if heat_stop and t - t_start >= plan.duration_bounds[0] and heat_flux(y, density, height) <= q_fair:
                 break
             if energy_stop:
                 energy = 0.5 * np.dot(y[3:6], y[3:6]) - MU_EARTH / np.linalg.norm(y[:3])
@@ -317,12 +319,13 @@ def guided_ascent(study, tp) -> list[PhaseHistory]:
     q_fair = study.vehicle.fairing_heat_flux_max
     k_fair = next((k for k, ph in enumerate(study.phases) if ph.jettison_fairing), None)
     density = density_function(study.environment, study.launch)
+    height = altitude_function(study)
 
     def heat_excess(hist):
         if q_fair is None or k_fair is None or len(hist) <= k_fair:
             return 0.0
         h = hist[k_fair]
-        return max(heat_flux(np.concatenate([h.r[-1], h.v[-1]]), density) / q_fair - 1.0, 0.0)
+        return max(heat_flux(np.concatenate([h.r[-1], h.v[-1]]), density, height) / q_fair - 1.0, 0.0)
 
     def score(kick):
         hist, m_final, reached = simulate_guided_ascent(study, tp, kick, pitch_over)

@@ -44,6 +44,8 @@ class PhaseSettings:
     mass_input_initial: bool = False
     #: PathConstraintSpec of the phase (None: none)
     constraints: object = None
+    #: the altitude the atmosphere sees: 'spherical' (|r| - earth_radius) or 'geodetic' (WGS-84)
+    altitude: str = "spherical"
 
 
 def segment_ends(plan, segments: int):
@@ -134,6 +136,7 @@ def _ode_kwargs(settings: PhaseSettings, aero: bool, plan=None) -> dict:
         aero=aero,
         thrust_model=settings.thrust_model,
         earth_radius=settings.earth_radius,
+        altitude=settings.altitude,
         exp_rho0=settings.rho0,
         exp_scale_height=settings.scale_height,
         alpha_limits=_has_alpha_limits(settings.constraints, coast=plan is not None and plan.is_coast),
