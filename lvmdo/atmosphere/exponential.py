@@ -4,6 +4,8 @@ rho = rho0 exp(-h/H); the pressure uses the same scale height, p = p0 exp(-h/H),
 so that the pressure-corrected thrust (Eq. 4.7) can be used with this model.
 Temperature is constant and the speed of sound is a = sqrt(k R T) (Eq. 4.18).
 """
+import math
+
 import numpy as np
 import openmdao.api as om
 
@@ -17,9 +19,8 @@ def exponential_atmosphere(h, rho0=RHO0_SEA_LEVEL, scale_height=EXP_SCALE_HEIGHT
     :func:`lvmdo.atmosphere.us76.us76_with_derivatives`."""
     h = np.asarray(h)
     e = np.exp(-h / scale_height)
-    temp = np.full(np.shape(h), float(temperature))
-    sos = np.full(np.shape(h), float(np.sqrt(GAMMA_AIR * R_AIR * temperature)))
-    zero = np.zeros(np.shape(h))
+    zero = np.zeros(h.shape)
+    temp, sos = zero + temperature, zero + math.sqrt(GAMMA_AIR * R_AIR * temperature)
     return rho0 * e, p0 * e, temp, sos, -rho0 * e / scale_height, -p0 * e / scale_height, zero, zero
 
 

@@ -30,7 +30,7 @@ class Jet:
 
 def independent(name: str, val, jac: bool) -> Jet:
     """An input of the component: (n,) or (n, k) values, identity Jacobian w.r.t. itself."""
-    v = val if val.ndim == 2 else val[:, None]
+    v = val if val.ndim == 2 else val.reshape(-1, 1)
     if not jac:
         return Jet(v)
     k = v.shape[1]
@@ -55,8 +55,8 @@ def _apply(local, dj):
 
 def lin(val, *terms) -> Jet:
     """The Jet of ``val`` (n,) or (n, k) given ``(local derivative, Jet)`` pairs (chain rule)."""
-    v = val if np.ndim(val) == 2 else np.asarray(val)[:, None]
-    if not terms or terms[0][1].d is None:
+    v = val if val.ndim == 2 else val.reshape(val.shape[0], -1)
+    if terms[0][1].d is None:  # values only (the numpy right-hand side)
         return Jet(v)
     d = {}
     for local, jet in terms:

@@ -12,7 +12,7 @@ from lvmdo.ode._sparsity import vec_diag, vec_to_scalar
 
 def spherical_altitude(r, earth_radius=R_EQUATOR, jac=True):
     """(h, dh/dr) = (|r| - R, r/|r|) for positions r (n, 3)."""
-    rn = np.sqrt(np.sum(r * r, axis=-1))
+    rn = np.sqrt((r * r).sum(-1))
     return rn - earth_radius, (r / rn[..., None] if jac else None)
 
 
@@ -42,7 +42,7 @@ def relative_velocity(r, v, omega=OMEGA_EARTH):
 
 def vector_norm(x, jac=True):
     """(|x|, x/|x|) for (n, 3) vectors, with the zero subgradient at x = 0 (|v_rel| at lift-off)."""
-    n = np.sqrt(np.sum(x * x, axis=-1))
+    n = np.sqrt((x * x).sum(-1))
     if not jac:
         return n, None
     safe = np.where(np.real(n) > 0.0, n, 1.0)

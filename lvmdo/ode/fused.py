@@ -175,13 +175,13 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
     R, V, U = independent("r", r, jac), independent("v", v, jac), independent("u", u, jac)
     M = independent("m", x["m"], jac)
     m = x["m"]
-    one = np.ones(n)
+    one = np.ones(n) if jac else None
     q_ = {}
 
     h, dh_dr = altitude(r, model.altitude, model.earth_radius, jac)
     q_["h"] = H = lin(h, (dh_dr[:, None, :] if jac else None, R))
     v_rel = relative_velocity(r, v, model.omega_earth)
-    q_["v_rel"] = VREL = lin(v_rel, (one, V), (rotation_matrix(model.omega_earth)[None], R))
+    q_["v_rel"] = VREL = lin(v_rel, (one, V), (rotation_matrix(model.omega_earth)[None], R)) if jac else Jet(v_rel)
     vm, dvm = vector_norm(v_rel, jac)
     q_["v_rel_mag"] = VM = lin(vm, (dvm[:, None, :] if jac else None, VREL))
     g, dg = gravity_acceleration(r, model.gravity, jac=jac)
@@ -230,7 +230,8 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
         thrust, m_dot, dmd_dtv, dmd_disp = thrust_and_mass_flow(t_vac, x["isp"], p, area)
         if floor_thrust:
             thrust = np.where(t_vac > 0, np.maximum(thrust, 0.0), t_vac)
-        THR = lin(thrust, (one, TV), (-area, P), (-p, independent("exit_area", area, jac)))
+        THR = lin(thrust, (one, TV), (-area, P), (-p, independent("exit_area", area, jac))) if jac \
+            else Jet(thrust[:, None])
     else:
         thrust, m_dot, dmd_dtv, dmd_disp = thrust_and_mass_flow(t_vac, x["isp"])
         THR = TV
@@ -238,10 +239,13 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
     q_["m_dot"] = lin(m_dot, (dmd_dtv, TV), (dmd_disp, ISP))
 
     v_dot, force = acceleration(g, thrust, u, m, drag)
-    terms = [(one, G), (u / m[:, None], THR), (thrust / m, U), (-force / (m ** 2)[:, None], M)]
-    if DRAG is not None:
-        terms.append((1.0 / m, DRAG))
-    q_["v_dot"] = lin(v_dot, *terms)
+    if jac:
+        terms = [(one, G), (u / m[:, None], THR), (thrust / m, U), (-force / (m ** 2)[:, None], M)]
+        if DRAG is not None:
+            terms.append((1.0 / m, DRAG))
+        q_["v_dot"] = lin(v_dot, *terms)
+    else:
+        q_["v_dot"] = Jet(v_dot)
     if rates_only:
         return q_
     ax, dax_dt, dax_dm, dax_dd = axial_acceleration(thrust, m, drag_mag)
@@ -293,7 +297,7 @@ def rates(model: AscentModel, r, v, m, u, isp, thrust_vac=None, t_phase=0.0, **p
     if thrust_vac is not None:
         x["thrust_vac"] = np.array([thrust_vac], float)
     for k, val in params.items():
-        x[k] = np.atleast_1d(np.asarray(val, float))
+        x[k] = val if isinstance(val, np.ndarray) and val.ndim == 1 else np.reshape(np.asarray(val, float), (-1,))
     out = evaluate(model, x, jac=False, floor_thrust=True, rates_only=True)
     return out["v_dot"].val[0], float(out["m_dot"].val[0, 0])
 

@@ -15,7 +15,7 @@ from lvmdo.ode._sparsity import vec_block
 
 def gravity_acceleration(r, model='spherical', mu=MU_EARTH, j2=J2_EARTH, r_equator=R_EQUATOR, jac=True):
     """(g, dg/dr) for ECI positions r (n, 3): g (n, 3), dg/dr (n, 3, 3) (None if not ``jac``)."""
-    r2 = np.sum(r * r, axis=-1)
+    r2 = (r * r).sum(-1)
     rn = np.sqrt(r2)
     g = -mu * r / (rn ** 3)[..., None]
     if model == 'j2':

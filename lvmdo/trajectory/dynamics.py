@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -125,8 +125,9 @@ class PhaseForces:
     knots: object = None
     burn_time: float = 0.0
 
-    @property
+    @cached_property
     def params(self) -> dict:
+        """The model's other inputs at one node, as arrays (built once)."""
         m = self.model
         out = {"exit_area": self.exit_area} if m.pressure_corrected else {}
         if m.aero:
@@ -135,7 +136,7 @@ class PhaseForces:
                 out["cd"] = self.cd
         if m.thrust_knots is not None:
             out.update(thrust_knots=self.knots, t_duration=self.burn_time)
-        return out
+        return {k: np.reshape(np.asarray(v, float), (-1,)) for k, v in out.items()}
 
 
 def vacuum_thrust(forces: PhaseForces, t_phase: float) -> tuple[float, float]:
