@@ -51,20 +51,48 @@ class AscentODE(om.Group):
         self.options.declare('thrust_model', default='vacuum_fixed',
                              values=('vacuum_fixed', 'pressure_corrected'))
         self.options.declare('earth_radius', default=R_EQUATOR, types=float, desc='m')
+        self.options.declare('altitude', default='spherical', values=('spherical', 'geodetic'),
+                             desc="h of the atmosphere, q, heat flux: |r| - earth_radius or the height "
+                                  "above the WGS-84 ellipsoid (site_definition = 'geodetic_oblate')")
         self.options.declare('omega_earth', default=OMEGA_EARTH, types=float, desc='rad/s')
         self.options.declare('exp_rho0', default=RHO0_SEA_LEVEL, types=float, desc='kg/m**3')
         self.options.declare('exp_scale_height', default=EXP_SCALE_HEIGHT, types=float, desc='m')
         self.options.declare('alpha_limits', default=True, types=bool,
                              desc='compute the α / qα polygon terms (only phases that constrain them)')
+        self.options.declare('fused', default=True, types=bool,
+                             desc='one component (lvmdo.ode.fused.AscentODEComp) instead of one per discipline')
+        self.options.declare('extra_outputs', default=True, types=bool,
+                             desc='fused: also output g, v_rel, p, T, sos, drag, … (a phase needs none of them)')
+
+    def model(self):
+        """The options as an :class:`lvmdo.ode.fused.AscentModel`."""
+        from lvmdo.ode.fused import AscentModel
+
+        o = self.options
+        return AscentModel(atmosphere=o['atmosphere'], atmosphere_table=o['atmosphere_table'],
+                           thrust_table=o['thrust_table'], thrust_units=o['thrust_units'],
+                           thrust_knots=o['thrust_knots'], cd_table=o['cd_table'], gravity=o['gravity'],
+                           aero=o['aero'], thrust_model=o['thrust_model'], earth_radius=o['earth_radius'],
+                           altitude=o['altitude'],
+                           omega_earth=o['omega_earth'], exp_rho0=o['exp_rho0'],
+                           exp_scale_height=o['exp_scale_height'], alpha_limits=o['alpha_limits'])
 
     def setup(self):
         nn = self.options['num_nodes']
         aero = self.options['aero']
+        if self.options['fused']:
+            from lvmdo.ode.fused import AscentODEComp
+
+            self.add_subsystem('ode', AscentODEComp(num_nodes=nn, model=self.model(),
+                                                    extra_outputs=self.options['extra_outputs']),
+                               promotes=['*'])
+            return
 
         self.add_subsystem('earth_relative',
                            EarthRelativeComp(num_nodes=nn,
                                              earth_radius=self.options['earth_radius'],
-                                             omega_earth=self.options['omega_earth']),
+                                             omega_earth=self.options['omega_earth'],
+                                             altitude=self.options['altitude']),
                            promotes=['*'])
         # J2 is normalised by the WGS-84 equatorial radius whatever earth_radius is used for h
         self.add_subsystem('gravity', GravityComp(num_nodes=nn, gravity=self.options['gravity']),
