@@ -186,6 +186,8 @@ def phase_forces(study, tp) -> list[PhaseForces]:
         out.append(PhaseForces(AscentModel(**kw), thrust_vac=val("thrust_vac", plan.thrust_vac), mdot=plan.mdot,
                                isp=val("isp", plan.isp), exit_area=val("exit_area"), cd=val("cd"),
                                s_ref=val("s_ref"),
-                               knots=None if shape is None else np.asarray(par["thrust_knots"]["val"], float),
+                               # the plan's knots: a design replaces the plan by the optimal vehicle's
+                               # (the parameter option's val is only its initial value)
+                               knots=None if shape is None else np.asarray(shape.knots, float),
                                burn_time=0.0 if shape is None else shape.burn_time))
     return out
