@@ -46,6 +46,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("staging", help="run a staging study (thesis Ch. 3)")
     _add_common(p)
     _add_run_options(p)
+    p = sub.add_parser("doe", help="run a DOE / trade study ([study] kind = doe); under mpirun the ranks share the cases")
+    _add_common(p)
+    _add_run_options(p)
+    p.add_argument("--resume", nargs="?", const=True, default=False, metavar="RUN_DIR",
+                   help="skip the cases already recorded in RUN_DIR (default: the newest run of this study)")
     p = sub.add_parser("n2", help="write the N2 diagram of a study's OpenMDAO model")
     _add_common(p)
     p.add_argument("--out", default=None, help="reports root")
@@ -87,6 +92,34 @@ def cmd_run(args, required_kind: str | None = None) -> int:
     return outcome.exit_code
 
 
+def cmd_doe(args) -> int:
+    study = _load(args)
+    if study.study.kind != "doe":
+        raise StudyError("study.kind", f"is '{study.study.kind}', this command runs 'doe' studies",
+                         "doe").with_file(args.study)
+    from lvmdo.approaches.doe import run_doe
+    from lvmdo.reports.rundir import default_reports_root
+    from lvmdo.reports.writers import to_json
+
+    with contextlib.redirect_stdout(sys.stderr):
+        outcome = run_doe(study, args.out or default_reports_root(), resume=args.resume, progress=not args.quiet)
+    if _mpi_rank() == 0:
+        s = outcome.result.summary
+        if args.json:
+            print(to_json(s))
+        if not args.quiet:
+            print(f"doe: {s['n_recorded']}/{s['n_cases']} cases recorded, {s['n_failed']} failed, "
+                  f"{s['wall_time']:.3g} s; table: {s['case_table']}", file=sys.stderr)
+    return outcome.exit_code
+
+
+def _mpi_rank() -> int:
+    from lvmdo.doe.runner import mpi_comm
+
+    comm = mpi_comm()
+    return comm.rank if comm is not None else 0
+
+
 def cmd_n2(args) -> int:
     study = _load(args)
     from lvmdo.reports.n2 import write_n2
@@ -101,6 +134,7 @@ COMMANDS = {
     "check": cmd_check,
     "run": cmd_run,
     "staging": lambda a: cmd_run(a, "staging"),
+    "doe": cmd_doe,
     "n2": cmd_n2,
 }
 

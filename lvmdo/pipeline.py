@@ -15,6 +15,7 @@ from lvmdo.result import Result
 APPROACHES = {
     "staging": ("lvmdo.approaches.staging_study", "lvmdo.reports.staging_report"),
     "trajectory": ("lvmdo.approaches.trajectory_study", "lvmdo.reports.trajectory_report"),
+    "doe": ("lvmdo.approaches.doe", "lvmdo.reports.doe_report"),
 }
 
 

@@ -21,6 +21,9 @@ def check_study(study) -> None:
             if getattr(study, name) is None:
                 raise StudyError(name, "missing section for a trajectory study", f"[{name}] table")
         check_trajectory(study)
+    elif kind == "doe":
+        if study.doe is None:
+            raise StudyError("doe", "missing section for a doe study", "[doe] table")
 
 
 # --------------------------------------------------------------------------- staging

@@ -126,6 +126,11 @@ def load_study(path: str | Path | None = None, overrides: list[str] | None = Non
     path = Path(path) if path is not None else default_study_path()
     data = read_study_dict(path)
     try:
-        return validate_study(apply_overrides(data, overrides or []))
+        study = validate_study(apply_overrides(data, overrides or []))
+        if study.study.kind == "doe":  # expand and validate every case before anything runs
+            from lvmdo.doe.design import attach_design
+
+            attach_design(study, path)
+        return study
     except StudyError as exc:
         raise exc.with_file(str(path)) from None

@@ -8,11 +8,11 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, PrivateAttr, model_validator
 
 from lvmdo.study.fields import Quantity, QuantityList, StrictModel
 
-StudyKind = Literal["staging", "trajectory"]
+StudyKind = Literal["staging", "trajectory", "doe"]
 
 
 class StudyMeta(StrictModel):
@@ -242,6 +242,37 @@ class ReferenceSpec(StrictModel):
     unit: str = ""
 
 
+# --------------------------------------------------------------------------- doe (design of experiments)
+class DoeSpec(StrictModel):
+    """A design of experiments over a base study (lvmdo.doe): every case is a complete run of the
+    base study with some fields overridden by the same dotted keys as ``--set``.
+
+    ``factors`` (full_factorial): key -> levels, a list of values or ``[[v1, v2], "unit"]``; a
+    table value is a *linked* factor whose keys vary together (one level = one row of every key).
+    ``ranges`` (lhs): key -> ``[low, high]`` or ``[[low, high], "unit"]`` sampled by
+    scipy.stats.qmc.LatinHypercube. ``cases`` (list): one table of key -> value per case. A key
+    may end in ``.*`` (every item of a list); those apply after the others."""
+
+    base: str = Field(min_length=1, description="study run per case: a path relative to this file, or a "
+                      "shipped example name")
+    method: Literal["full_factorial", "lhs", "list"] = "full_factorial"
+    factors: dict[str, list | dict[str, list]] = Field(default_factory=dict)
+    ranges: dict[str, list] = Field(default_factory=dict)
+    samples: int | None = Field(None, ge=1, le=100000, description="number of LHS samples")
+    seed: int = Field(0, ge=0, description="seed of the Latin hypercube")
+    cases: list[dict[str, object]] = Field(default_factory=list)
+    set: dict[str, object] = Field(default_factory=dict, description="overrides applied to every case "
+                                   "(dotted key -> value, as --set)")
+    unset: list[str] = Field(default_factory=list, description="dotted keys of the base study removed before "
+                             "the overrides (e.g. staging.sweeps: a trade study needs only the optimum)")
+    case_reports: bool | None = Field(None, description="write a full report per case (default: "
+                                      "trajectory studies yes, staging no)")
+    plot: dict[str, str] = Field(default_factory=dict, description="trade plot: x, y, z (columns of the "
+                                 "case table), panels (optional column: one panel per value)")
+    #: the expanded, validated design (lvmdo.doe.design.Design), attached by the loader
+    _design: object = PrivateAttr(None)
+
+
 class Study(StrictModel):
     study: StudyMeta
     staging: StagingSpec | None = None
@@ -256,3 +287,4 @@ class Study(StrictModel):
     guess: GuessSpec = Field(default_factory=GuessSpec)
     solve: SolveSpec = Field(default_factory=SolveSpec)
     reference: dict[str, ReferenceSpec] = Field(default_factory=dict, description="summary key -> published value")
+    doe: DoeSpec | None = None

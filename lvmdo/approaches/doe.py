@@ -1,0 +1,196 @@
+"""DOE / trade study: every case of ``[doe]`` is a complete run of the base study.
+
+:func:`run_doe` owns the run directory (``<root>/<study>/<timestamp>/``, written as a hidden
+``.partial`` directory until the sweep ends), the manifest ``doe.json`` that ties it to its
+design (``--resume`` refuses a directory of another design), the split of the cases over MPI
+ranks and the progress display; the cases themselves run through OpenMDAO's DOEDriver
+(:mod:`lvmdo.doe.runner`). :func:`solve` is the pipeline's entry point (``lvmdo run DOE.toml``).
+"""
+from __future__ import annotations
+
+import json
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from lvmdo.doe.design import design_of
+from lvmdo.doe.table import RECORDS, read_records, record_files, write_table
+from lvmdo.errors import StudyError
+from lvmdo.result import Result
+
+MANIFEST = "doe.json"
+
+
+@dataclass
+class DoeOutcome:
+    result: Result
+    run_dir: Path
+
+    @property
+    def exit_code(self) -> int:
+        return 0 if self.result.converged else 1
+
+
+def _manifest(design) -> dict:
+    return {"study": design.name, "fingerprint": design.fingerprint, "base": str(design.base_path),
+            "base_kind": design.base_kind, "n_cases": len(design.cases), "factors": design.factor_keys}
+
+
+def _check_manifest(run_dir: Path, design) -> None:
+    path = run_dir / MANIFEST
+    try:
+        found = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        raise StudyError("--resume", f"{run_dir} holds no DOE table ({MANIFEST} missing or unreadable)",
+                         "a DOE run directory of this study") from None
+    if found.get("study") != design.name or found.get("fingerprint") != design.fingerprint:
+        raise StudyError("--resume", f"{run_dir} holds the table of another study "
+                         f"('{found.get('study')}', design {found.get('fingerprint')}; this one is "
+                         f"'{design.name}', design {design.fingerprint})", "a DOE run directory of this study")
+
+
+def find_resumable(reports_root: Path, name: str) -> Path:
+    """The newest run directory of study ``name`` (finished or interrupted ``.partial``)."""
+    base = Path(reports_root) / name
+    found = [p for p in base.glob("*") if p.is_dir() and (p / MANIFEST).is_file()] if base.is_dir() else []
+    if not found:
+        raise StudyError("--resume", f"no earlier DOE run of '{name}' under {base}", "run it once without --resume")
+    stamp = lambda p: p.name.lstrip(".").split(".")[0]  # noqa: E731 - .<ts>.<pid>.partial or <ts>[-k]
+    return max(found, key=lambda p: (stamp(p), p.stat().st_mtime))
+
+
+def _fresh_dir(reports_root: Path, name: str) -> Path:
+    from lvmdo.reports.rundir import _timestamp
+
+    base = Path(reports_root) / name
+    base.mkdir(parents=True, exist_ok=True)
+    path = base / f".{_timestamp()}.{os.getpid()}.partial"
+    path.mkdir()
+    return path
+
+
+def _finish_dir(path: Path) -> Path:
+    """``.<ts>.<pid>.partial`` → ``<ts>`` (``<ts>-k`` if taken); a finished directory stays."""
+    if not (path.name.startswith(".") and path.name.endswith(".partial")):
+        return path
+    stamp = path.name[1:].split(".")[0]
+    final, k = path.parent / stamp, 1
+    while final.exists():
+        final, k = path.parent / f"{stamp}-{k}", k + 1
+    path.rename(final)
+    return final
+
+
+def _default_case_reports(design, spec) -> bool:
+    return spec.case_reports if spec.case_reports is not None else design.base_kind != "staging"
+
+
+def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = False, progress: bool = False,
+            solve_hook=None) -> DoeOutcome:
+    """Run (or resume) the DOE ``study``; ``run_dir`` forces the directory (the pipeline's).
+
+    ``resume``: False (fresh directory), True (the newest run of this study under
+    ``reports_root``) or a directory. Under ``mpirun`` every rank calls this; rank 0 owns the
+    directory, the table and the report."""
+    from lvmdo.doe.runner import mpi_comm, run_cases
+
+    design = design_of(study)
+    comm = mpi_comm()
+    rank, size = (comm.rank, comm.size) if comm is not None else (0, 1)
+    t0 = time.perf_counter()
+    error = None
+    if rank == 0:
+        try:
+            if run_dir is not None:
+                path = Path(run_dir)
+            elif resume:
+                path = find_resumable(reports_root, design.name) if resume is True else Path(resume)
+                _check_manifest(path, design)
+            else:
+                path = _fresh_dir(reports_root, design.name)
+            path.mkdir(parents=True, exist_ok=True)
+            (path / RECORDS).mkdir(exist_ok=True)
+            if not (path / MANIFEST).is_file():
+                (path / MANIFEST).write_text(json.dumps(_manifest(design), indent=2) + "\n", encoding="utf-8")
+            done = set(read_records(path))
+            attempt = max([int(p.name[7:10]) for p in record_files(path)] or [0]) + 1
+        except StudyError as exc:
+            error, path, done, attempt = exc, None, set(), 0
+    if comm is not None:
+        error, path, done, attempt = comm.bcast((error, path, done, attempt), root=0)
+    if error is not None:
+        raise error
+    todo = [c for c in design.cases if c.index not in done]
+    mine = todo[rank::size]
+    db = path / RECORDS / (f"attempt{attempt:03d}_r{rank}.db" if size > 1 else f"attempt{attempt:03d}.db")
+    case_reports = _default_case_reports(design, study.doe)
+    bar = _progress_bar(len(mine), len(done), len(design.cases), rank, size) if progress else None
+    try:
+        run_cases(mine, path, db, case_reports, on_case=bar.update if bar else None, solve_hook=solve_hook,
+                  problem_name=f"doe_{design.name}_{attempt}_{rank}_{os.getpid()}")
+    finally:
+        if bar is not None:
+            bar.close()
+    if comm is not None:
+        comm.Barrier()
+    outcome = None
+    if rank == 0:
+        outcome = _conclude(study, design, path, time.perf_counter() - t0, len(todo), size, run_dir is None)
+    if comm is not None:
+        outcome = comm.bcast(outcome, root=0)
+    return outcome
+
+
+def _conclude(study, design, path: Path, wall: float, n_run: int, ranks: int, owns_dir: bool) -> DoeOutcome:
+    records = read_records(path)
+    complete = len(records) == len(design.cases)
+    if complete and owns_dir:  # every case recorded: the directory gets its final name
+        path = _finish_dir(path)
+    files = write_table(design, records, path)
+    n_failed = sum(1 for r in records.values() if r["status"] not in ("optimal", "acceptable"))
+    status = "optimal" if complete and n_failed == 0 else "not_converged"
+    summary = {"status": status, "study": design.name, "kind": "doe", "base": str(design.base_path),
+               "base_kind": design.base_kind, "method": study.doe.method, "n_cases": len(design.cases),
+               "n_recorded": len(records), "n_failed": n_failed, "n_run_now": n_run, "ranks": ranks,
+               "wall_time": wall, "case_table": str(files[0]),
+               "case_table_xlsx": str(files[1]) if len(files) > 1 else None,
+               "fingerprint": design.fingerprint, "run_dir": str(path),
+               "statuses": {s: sum(1 for r in records.values() if r["status"] == s)
+                            for s in sorted({r["status"] for r in records.values()})}}
+    result = Result("doe", status, summary, {"design": design, "records": records})
+    from lvmdo.reports.doe_report import write_report
+
+    write_report(result, study, path)
+    return DoeOutcome(result, path)
+
+
+def solve(study, run_dir, progress=None) -> Result:
+    """Pipeline entry (``lvmdo run DOE.toml``): the whole sweep inside the pipeline's directory."""
+    return run_doe(study, run_dir=run_dir, progress=False).result
+
+
+class _progress_bar:
+    """cases done / failed / ETA on stderr (rich); under MPI each rank shows its own share."""
+
+    def __init__(self, total: int, already: int, n_cases: int, rank: int, size: int):
+        from rich.console import Console
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+        self.failed = 0
+        label = f"rank {rank}/{size}" if size > 1 else "cases"
+        self.progress = Progress(TextColumn(f"[bold]{label}[/bold]"), BarColumn(), MofNCompleteColumn(),
+                                 TextColumn("failed {task.fields[failed]}"), TextColumn("ETA"),
+                                 TimeRemainingColumn(), console=Console(stderr=True), transient=False)
+        self.progress.start()
+        self.task = self.progress.add_task("doe", total=total, failed=0)
+        if already:
+            self.progress.console.print(f"resuming: {already} of {n_cases} cases already recorded")
+
+    def update(self, record: dict) -> None:
+        if record["status"] not in ("optimal", "acceptable"):
+            self.failed += 1
+        self.progress.update(self.task, advance=1, failed=self.failed)
+
+    def close(self) -> None:
+        self.progress.stop()

@@ -1,0 +1,95 @@
+"""One DOE case: a complete run of the base study, turned into a JSON record.
+
+A case never raises: an exception, a failed validation or a non-converged optimizer becomes a
+record with its status and message, so the sweep goes on (failures are data). Staging cases run
+in-process without a report (microseconds each); other kinds write the base study's full report
+into ``cases/case_NNNN/`` unless ``[doe] case_reports`` says otherwise.
+"""
+from __future__ import annotations
+
+import importlib
+import math
+import os
+import shutil
+import time
+import traceback
+from pathlib import Path
+
+from lvmdo.reports.writers import _jsonable
+from lvmdo.result import STATUSES
+
+#: numeric outputs recorded for every case (NaN where a kind does not have them)
+NUMERIC = ("objective", "glom", "payload_mass", "final_mass", "iterations")
+STATUS_CODE = {s: float(k) for k, s in enumerate(STATUSES)}
+
+
+def case_dir_name(index: int) -> str:
+    return f"case_{index:04d}"
+
+
+def _number(x) -> float:
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return math.nan
+    return v if math.isfinite(v) else math.nan
+
+
+def _numbers(kind: str, summary: dict) -> dict:
+    out = {k: math.nan for k in NUMERIC}
+    if kind == "staging":
+        out["objective"] = _number(summary.get("glom"))
+        out["glom"] = _number(summary.get("glom"))
+        out["payload_mass"] = _number(summary.get("payload_mass"))
+    else:
+        for k in ("objective", "glom", "payload_mass", "final_mass"):
+            out[k] = _number(summary.get(k))
+        out["iterations"] = _number((summary.get("nlp") or {}).get("iterations"))
+    return out
+
+
+def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None) -> dict:
+    """Run ``case`` (a :class:`lvmdo.doe.design.Case`); returns its record (JSON-able dict).
+
+    ``solve_hook(case, study, run_dir)`` replaces the approach's solve (tests inject failures)."""
+    from lvmdo.pipeline import APPROACHES
+
+    study = case.study
+    kind = study.study.kind
+    t0 = time.perf_counter()
+    status, message, summary, rel_dir = "failed", "", {}, None
+    cases_root = Path(doe_dir) / "cases"
+    final = cases_root / case_dir_name(case.index)
+    work = None
+    try:
+        approach_name, report_name = APPROACHES[kind]
+        solve = solve_hook or (lambda c, s, d: importlib.import_module(approach_name).solve(s, d, progress=None))
+        if kind == "staging" and not case_reports:
+            result = solve(case, study, None)
+        else:
+            work = cases_root / f".{case_dir_name(case.index)}.{os.getpid()}.partial"
+            shutil.rmtree(work, ignore_errors=True)
+            work.mkdir(parents=True)
+            result = solve(case, study, work)
+            if case_reports:
+                importlib.import_module(report_name).write_report(result, study, work)
+                shutil.rmtree(final, ignore_errors=True)  # left by an attempt killed before its record
+                os.replace(work, final)
+                rel_dir = str(final.relative_to(doe_dir))
+                work = None
+        status, summary = result.status, result.summary
+        if status not in ("optimal", "acceptable"):
+            message = str((summary.get("nlp") or {}).get("message") or status)
+    except Exception as exc:  # noqa: BLE001 - every failure of a case is recorded, the sweep goes on
+        status = "failed"
+        message = f"{type(exc).__name__}: {exc}".splitlines()[0][:500]
+        summary = {"traceback": traceback.format_exc(limit=8)}
+    finally:
+        if work is not None:
+            shutil.rmtree(work, ignore_errors=True)
+    record = {"case": case.index, "status": status, "message": message,
+              "wall_time": time.perf_counter() - t0, "factors": case.factors, "overrides": case.overrides,
+              "run_dir": rel_dir}
+    record.update(_numbers(kind, summary))
+    record["summary"] = summary
+    return _jsonable(record)

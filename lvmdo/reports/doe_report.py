@@ -1,0 +1,169 @@
+"""Report of a DOE / trade study: summary.json, report.md and trade plots from the case table.
+
+Plots (``plots/``): with two numeric factors x, y a contour map of z (default: the objective;
+GLOM for staging) per value of an optional panel factor — the trade-study view of thesis Figs
+3.6-3.8 over two technology parameters; with one numeric factor, z against it, one curve per
+value of the other factors. ``[doe.plot]`` names x, y, z and panels (factor keys or case-table
+numbers); only converged cases are plotted.
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from lvmdo.reports.writers import md_table, write_json
+
+OK = ("optimal", "acceptable")
+
+
+def _numeric(value):
+    if isinstance(value, list) and len(value) == 2 and isinstance(value[1], str):
+        value = value[0]
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    return float(value) if math.isfinite(value) else None
+
+
+def _axis_label(design, key: str) -> str:
+    units = dict(design.columns())
+    unit = units.get(key)
+    return f"{key} [{unit}]" if unit else key
+
+
+def _value(rec: dict, key: str):
+    if key in rec["factors"]:
+        return _numeric(rec["factors"][key])
+    return _numeric(rec.get(key))
+
+
+def plot_spec(design, spec: dict, base_kind: str) -> dict | None:
+    """x, y (or None), z, panels (or None) of the trade plot, from ``[doe.plot]`` or the factors."""
+    records = list(design.cases)
+    numeric = [k for k, _ in design.columns()
+               if all(_numeric(c.factors.get(k)) is not None for c in records)
+               and len({_numeric(c.factors.get(k)) for c in records}) > 1]
+    others = [k for k, _ in design.columns() if k not in numeric]
+    z = spec.get("z") or ("glom" if base_kind == "staging" else "objective")
+    if spec.get("x"):
+        return {"x": spec["x"], "y": spec.get("y"), "z": z, "panels": spec.get("panels")}
+    if not numeric:
+        return None
+    if len(numeric) >= 2:
+        rest = numeric[2:] + others
+        return {"x": numeric[0], "y": numeric[1], "z": z, "panels": rest[0] if rest else None}
+    return {"x": numeric[0], "y": None, "z": z, "panels": others[0] if others else None}
+
+
+def write_plots(design, records: dict, plot: dict, out_dir: Path) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    ok = [r for r in records.values() if r["status"] in OK]
+    if not ok:
+        return []
+    out_dir.mkdir(parents=True, exist_ok=True)
+    pkey = plot["panels"]
+    panel_values = sorted({json.dumps(r["factors"].get(pkey)) for r in ok}) if pkey else ["null"]
+    files = []
+    if plot["y"] is None:  # z(x), one curve per panel value
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        for pv in panel_values:
+            pts = sorted((_value(r, plot["x"]), _value(r, plot["z"])) for r in ok
+                         if not pkey or json.dumps(r["factors"].get(pkey)) == pv)
+            pts = [p for p in pts if None not in p]
+            if pts:
+                ax.plot(*zip(*pts), marker="o", label=f"{pkey} = {json.loads(pv)}" if pkey else None)
+        ax.set_xlabel(_axis_label(design, plot["x"]))
+        ax.set_ylabel(plot["z"])
+        ax.grid(True, alpha=0.3)
+        if pkey:
+            ax.legend()
+        path = out_dir / f"{plot['z']}_vs_x.png"
+        fig.tight_layout()
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        return [path]
+    allz = np.array([v for v in (_value(r, plot["z"]) for r in ok) if v is not None], dtype=float)
+    log = bool(allz.size) and bool(np.all(allz > 0))
+    if not allz.size:
+        return []
+    # one colour scale and one set of iso-lines for every panel, so panels compare directly
+    fill_levels = np.linspace(*(np.log10([allz.min(), allz.max()]) if log else (allz.min(), allz.max())), 15)
+    line_levels = _nice_levels(allz)
+    n = len(panel_values)
+    fig, axes = plt.subplots(1, n, figsize=(4.6 * n + 0.8, 4.4), squeeze=False, sharey=True)
+    for ax, pv in zip(axes[0], panel_values):
+        pts = [(_value(r, plot["x"]), _value(r, plot["y"]), _value(r, plot["z"])) for r in ok
+               if not pkey or json.dumps(r["factors"].get(pkey)) == pv]
+        pts = np.array([p for p in pts if None not in p], dtype=float).reshape(-1, 3)
+        if len(pts) >= 3 and len(set(pts[:, 0])) > 1 and len(set(pts[:, 1])) > 1:
+            cs = ax.tricontourf(pts[:, 0], pts[:, 1], np.log10(pts[:, 2]) if log else pts[:, 2],
+                                levels=fill_levels, cmap="viridis")
+            lines = ax.tricontour(pts[:, 0], pts[:, 1], pts[:, 2], levels=line_levels, colors="k", linewidths=0.6)
+            ax.clabel(lines, fmt="%.4g", fontsize=7)
+        ax.plot(pts[:, 0], pts[:, 1], "k.", ms=2)
+        ax.set_xlabel(_axis_label(design, plot["x"]))
+        ax.set_title(f"{pkey} = {json.loads(pv)}" if pkey else plot["z"], fontsize=10)
+    axes[0][0].set_ylabel(_axis_label(design, plot["y"]))
+    if "cs" in locals():
+        fig.colorbar(cs, ax=list(axes[0]), label=f"log10 {plot['z']}" if log else plot["z"])
+    fig.suptitle(f"{design.name}: {plot['z']}", fontsize=11)
+    path = out_dir / f"{plot['z']}_contours.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    files.append(path)
+    return files
+
+
+def _nice_levels(z):
+    import numpy as np
+
+    lo, hi = float(np.min(z)), float(np.max(z))
+    if not (hi > lo > 0):
+        return 8
+    return list(np.geomspace(lo, hi, 9)[1:-1])
+
+
+def write_report(result, study, run_dir) -> list[Path]:
+    run_dir = Path(run_dir)
+    s, design, records = result.summary, result.data["design"], result.data["records"]
+    files = [write_json(run_dir / "summary.json", s)]
+    plot = plot_spec(design, dict(study.doe.plot), design.base_kind)
+    plot_files, plot_error = [], None
+    if plot is not None:
+        try:
+            plot_files = write_plots(design, records, plot, run_dir / "plots")
+        except Exception as exc:  # noqa: BLE001 - the report must still be written; the failure is shown
+            plot_error = f"{type(exc).__name__}: {exc}"
+    files += plot_files
+    lines = [f"# DOE `{design.name}`", ""]
+    if s["status"] not in OK:
+        lines += [f"**NOT COMPLETE / NOT ALL CONVERGED** — {s['n_recorded']} of {s['n_cases']} cases recorded, "
+                  f"{s['n_failed']} failed or not converged", ""]
+    if study.study.description:
+        lines += [study.study.description, ""]
+    lines += ["## Design", "",
+              f"- base study: `{design.base_path}` ({design.base_kind})",
+              f"- method: {study.doe.method}, {s['n_cases']} cases, factors: "
+              + ", ".join(f"`{k}`" for k in design.factor_keys),
+              f"- common overrides: {', '.join(f'`{k}`' for k in study.doe.set) or 'none'}",
+              f"- wall time of this run: {s['wall_time']:.3g} s on {s['ranks']} rank(s), {s['n_run_now']} cases run",
+              f"- case table: `cases.csv`" + (", `cases.xlsx`" if s.get("case_table_xlsx") else ""), "",
+              "## Status", "", md_table(["status", "cases"], [[k, v] for k, v in s["statuses"].items()]), ""]
+    failed = [r for r in records.values() if r["status"] not in OK]
+    if failed:
+        lines += ["### Failed or not converged", "",
+                  md_table(["case", "status", "message"], [[r["case"], r["status"], r["message"]] for r in failed[:50]]),
+                  ""]
+    if plot_files:
+        lines += ["## Plots", ""] + [f"![{p.stem}](plots/{p.name})" for p in plot_files] + [""]
+    if plot_error:
+        lines += [f"Plots failed: {plot_error}", ""]
+    path = run_dir / "report.md"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    files.append(path)
+    return files
