@@ -20,6 +20,7 @@ from lvmdo.errors import StudyError
 from lvmdo.result import Result
 
 MANIFEST = "doe.json"
+_RUNS = iter(range(1, 1 << 30))  # OpenMDAO problem names must be unique within a process
 
 
 @dataclass
@@ -93,13 +94,13 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
     ``resume``: False (fresh directory), True (the newest run of this study under
     ``reports_root``) or a directory. Under ``mpirun`` every rank calls this; rank 0 owns the
     directory, the table and the report."""
-    from lvmdo.doe.runner import mpi_comm, run_cases
+    from lvmdo.doe.runner import mpi_comm
 
     design = design_of(study)
     comm = mpi_comm()
     rank, size = (comm.rank, comm.size) if comm is not None else (0, 1)
     t0 = time.perf_counter()
-    error = None
+    error, path, done, attempt = None, None, set(), 0
     if rank == 0:
         try:
             if run_dir is not None:
@@ -121,6 +122,21 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
         error, path, done, attempt = comm.bcast((error, path, done, attempt), root=0)
     if error is not None:
         raise error
+    try:
+        return _run_share(study, design, path, done, attempt, comm, rank, size, progress, solve_hook,
+                          t0, run_dir is None)
+    except BaseException:
+        if comm is not None:  # one rank failing must not leave the others waiting at a barrier
+            import traceback
+
+            traceback.print_exc()
+            comm.Abort(1)
+        raise
+
+
+def _run_share(study, design, path, done, attempt, comm, rank, size, progress, solve_hook, t0, owns_dir):
+    from lvmdo.doe.runner import run_cases
+
     todo = [c for c in design.cases if c.index not in done]
     mine = todo[rank::size]
     db = path / RECORDS / (f"attempt{attempt:03d}_r{rank}.db" if size > 1 else f"attempt{attempt:03d}.db")
@@ -128,7 +144,7 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
     bar = _progress_bar(len(mine), len(done), len(design.cases), rank, size) if progress else None
     try:
         run_cases(mine, path, db, case_reports, on_case=bar.update if bar else None, solve_hook=solve_hook,
-                  problem_name=f"doe_{design.name}_{attempt}_{rank}_{os.getpid()}")
+                  problem_name=f"doe_{design.name}_{attempt}_{rank}_{next(_RUNS)}")
     finally:
         if bar is not None:
             bar.close()
@@ -136,7 +152,7 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
         comm.Barrier()
     outcome = None
     if rank == 0:
-        outcome = _conclude(study, design, path, time.perf_counter() - t0, len(todo), size, run_dir is None)
+        outcome = _conclude(study, design, path, time.perf_counter() - t0, len(todo), size, owns_dir)
     if comm is not None:
         outcome = comm.bcast(outcome, root=0)
     return outcome

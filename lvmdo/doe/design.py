@@ -48,12 +48,13 @@ class Design:
     fingerprint: str
 
     def columns(self) -> list[tuple[str, str | None]]:
-        """(factor key, unit or None) of the case table's factor columns, in factor order."""
-        out: dict[str, str | None] = {}
+        """(factor key, unit or None) of the case table's factor columns, in factor order; a key
+        given in two units (``[4164, "kg"]`` and ``[4.5, "t"]``) has a column per unit."""
+        out: dict[tuple, None] = {}
         for case in self.cases:
             for key, value in case.factors.items():
-                out.setdefault(key, _unit_of(value))
-        return list(out.items())
+                out.setdefault((key, _unit_of(value)), None)
+        return list(out)
 
 
 # ----------------------------------------------------------------------------- TOML values

@@ -45,8 +45,12 @@ def read_records(doe_dir: Path) -> dict[int, dict]:
 
 
 def _cell(value, unit):
-    if unit is not None and isinstance(value, list) and len(value) == 2:
-        return value[0]
+    """The value in the column of ``unit`` (None when the case gives the key in another unit)."""
+    pair = isinstance(value, list) and len(value) == 2 and isinstance(value[1], str)
+    if unit is not None:
+        return value[0] if pair and value[1] == unit else None
+    if pair:
+        return None
     if isinstance(value, (list, dict)):
         return json.dumps(value)
     return value

@@ -26,9 +26,8 @@ def _numeric(value):
 
 
 def _axis_label(design, key: str) -> str:
-    units = dict(design.columns())
-    unit = units.get(key)
-    return f"{key} [{unit}]" if unit else key
+    units = [u for k, u in design.columns() if k == key]
+    return f"{key} [{units[0]}]" if len(units) == 1 and units[0] else key
 
 
 def _value(rec: dict, key: str):
@@ -40,10 +39,11 @@ def _value(rec: dict, key: str):
 def plot_spec(design, spec: dict, base_kind: str) -> dict | None:
     """x, y (or None), z, panels (or None) of the trade plot, from ``[doe.plot]`` or the factors."""
     records = list(design.cases)
-    numeric = [k for k, _ in design.columns()
+    keys = list(dict.fromkeys(k for k, _ in design.columns()))
+    numeric = [k for k in keys
                if all(_numeric(c.factors.get(k)) is not None for c in records)
                and len({_numeric(c.factors.get(k)) for c in records}) > 1]
-    others = [k for k, _ in design.columns() if k not in numeric]
+    others = [k for k in keys if k not in numeric]
     z = spec.get("z") or ("glom" if base_kind == "staging" else "objective")
     if spec.get("x"):
         return {"x": spec["x"], "y": spec.get("y"), "z": z, "panels": spec.get("panels")}
