@@ -282,28 +282,48 @@ unset = ["staging.sweeps"]
     assert all(10 <= c.study.staging.sweeps.points <= 40 for c in a.cases)
 
 
-@pytest.mark.slow
-def test_trajectory_case_on_a_coarse_mesh(tmp_path, capsys):
-    """One Delta III case (thesis Sec 4.2) on a coarse mesh, with its own full report."""
-    path = write_doe(tmp_path, '''
+COARSE_D3 = '''
 [doe]
 base = "delta3_gto.toml"     # the shipped example (lvmdo/data)
 method = "list"
+warm_start = WARM
+case_reports = REPORTS
 [doe.set]
 "phases.0.segments" = 4
 "phases.1.segments" = 4
 "phases.2.segments" = 4
 "phases.3.segments" = 6
-[[doe.cases]]
-"vehicle.payload_mass" = [4164, "kg"]
-''', name="doe_d3")
-    code, out = run(tmp_path, path, capsys=capsys)
+CASES'''
+CASE_4164 = '[[doe.cases]]\n"vehicle.payload_mass" = [4164, "kg"]\n'
+CASE_4300 = '[[doe.cases]]\n"vehicle.payload_mass" = [4300, "kg"]\n'
+
+
+def _coarse(tmp_path, name, warm, reports, cases):
+    body = COARSE_D3.replace("WARM", warm).replace("REPORTS", reports).replace("CASES", cases)
+    return write_doe(tmp_path, body, name=name)
+
+
+@pytest.mark.slow
+def test_trajectory_cases_on_a_coarse_mesh_with_a_warm_start(tmp_path, capsys):
+    """Delta III (thesis Sec 4.2) on a coarse mesh: case 0 from the guess with its own full report,
+    case 1 warm-started from case 0, and case 1 again from the guess alone."""
+    code, out = run(tmp_path, _coarse(tmp_path, "doe_d3", "true", "true", CASE_4164 + CASE_4300), capsys=capsys)
     assert code == 0, out.err
     s = json.loads(out.out)
     rows = table(s["case_table"])
-    assert rows[0]["status"] == "optimal"
+    assert [r["status"] for r in rows] == ["optimal", "optimal"]
     # SOCS optimum 7529.712 kg (thesis Sec 4.2); the coarse mesh (18 segments) is within 1 kg
     assert float(rows[0]["final_mass"]) == pytest.approx(7529.712, abs=1.0)
     case_dir = Path(s["run_dir"], rows[0]["run_dir"])
-    assert json.loads((case_dir / "summary.json").read_text())["status"] == "optimal"
+    summary0 = json.loads((case_dir / "summary.json").read_text())
+    assert summary0["status"] == "optimal" and "warm_start" not in summary0
     assert (case_dir / "report.md").is_file()
+    warm = json.loads(Path(s["run_dir"], rows[1]["run_dir"], "summary.json").read_text())
+    assert warm["warm_start"]["from_case"] == 0 and not warm["warm_start"]["fallback"]
+    code, out = run(tmp_path, _coarse(tmp_path, "doe_d3_cold", "false", "false", CASE_4300), capsys=capsys)
+    assert code == 0, out.err
+    cold = table(json.loads(out.out)["case_table"])[0]
+    # the warm start changes where IPOPT starts, not the optimum it finds (tol 1e-6 on ~7.5e3 kg)
+    assert float(rows[1]["final_mass"]) == pytest.approx(float(cold["final_mass"]), abs=0.05)
+    # measured 26 -> 17 iterations (coarse mesh, +136 kg payload)
+    assert float(rows[1]["iterations"]) < float(cold["iterations"])

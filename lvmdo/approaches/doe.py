@@ -83,6 +83,14 @@ def _finish_dir(path: Path) -> Path:
     return final
 
 
+def _warm_starts(study, design):
+    from lvmdo.doe.warm import WarmStarts, usable
+
+    if study.doe.warm_start and design.cases and usable(design.cases[0].study):
+        return WarmStarts(design)
+    return None
+
+
 def _default_case_reports(design, spec) -> bool:
     return spec.case_reports if spec.case_reports is not None else design.base_kind != "staging"
 
@@ -144,7 +152,7 @@ def _run_share(study, design, path, done, attempt, comm, rank, size, progress, s
     bar = _progress_bar(len(mine), len(done), len(design.cases), rank, size) if progress else None
     try:
         run_cases(mine, path, db, case_reports, on_case=bar.update if bar else None, solve_hook=solve_hook,
-                  problem_name=f"doe_{design.name}_{attempt}_{rank}_{next(_RUNS)}")
+                  problem_name=f"doe_{design.name}_{attempt}_{rank}_{next(_RUNS)}", warm=_warm_starts(study, design))
     finally:
         if bar is not None:
             bar.close()

@@ -63,7 +63,8 @@ def _nlp_size(driver) -> tuple[int, int]:
     return n, m
 
 
-def solve(study, run_dir, progress=None) -> Result:
+def solve(study, run_dir, progress=None, initial=None) -> Result:
+    """``initial(tp)``, if given, runs after the guess (a DOE's warm start, lvmdo.doe.warm)."""
     from openmdao.api import SqliteRecorder
 
     from lvmdo.drivers import coloring_cache
@@ -87,6 +88,8 @@ def solve(study, run_dir, progress=None) -> Result:
         timing["setup"] = time.perf_counter() - t0
         t1 = time.perf_counter()
         apply_guess(study, tp)
+        if initial is not None:
+            initial(tp)
         timing["guess"] = time.perf_counter() - t1
         t2 = time.perf_counter()
         out = run_strategy(study, tp)

@@ -48,10 +48,11 @@ def _numbers(kind: str, summary: dict) -> dict:
     return out
 
 
-def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None) -> dict:
+def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None) -> dict:
     """Run ``case`` (a :class:`lvmdo.doe.design.Case`); returns its record (JSON-able dict).
 
-    ``solve_hook(case, study, run_dir)`` replaces the approach's solve (tests inject failures)."""
+    ``solve_hook(case, study, run_dir)`` replaces the approach's solve (tests inject failures);
+    ``warm`` (:class:`lvmdo.doe.warm.WarmStarts`) starts trajectory cases from a solved neighbour."""
     from lvmdo.pipeline import APPROACHES
 
     study = case.study
@@ -70,7 +71,25 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None) -> dict:
             work = cases_root / f".{case_dir_name(case.index)}.{os.getpid()}.partial"
             shutil.rmtree(work, ignore_errors=True)
             work.mkdir(parents=True)
-            result = solve(case, study, work)
+            result = None
+            source = warm.neighbour(case) if warm is not None and solve_hook is None else None
+            if source is not None:
+                from lvmdo.doe.warm import initializer
+
+                result = importlib.import_module(approach_name).solve(study, work, progress=None,
+                                                                      initial=initializer(source[1]))
+                warm_info = {"from_case": source[0].index, "iterations": _numbers(kind, result.summary)["iterations"],
+                             "status": result.status, "fallback": not result.converged}
+                if not result.converged:  # fall back to the automatic guess, in a clean directory
+                    shutil.rmtree(work, ignore_errors=True)
+                    work.mkdir(parents=True)
+                    result = None
+            if result is None:
+                result = solve(case, study, work)
+            if source is not None:
+                result.summary["warm_start"] = warm_info
+            if warm is not None and result.converged:
+                warm.remember(case, result)
             if case_reports:
                 importlib.import_module(report_name).write_report(result, study, work)
                 shutil.rmtree(final, ignore_errors=True)  # left by an attempt killed before its record
@@ -91,5 +110,6 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None) -> dict:
               "wall_time": time.perf_counter() - t0, "factors": case.factors, "overrides": case.overrides,
               "run_dir": rel_dir}
     record.update(_numbers(kind, summary))
+    record["warm_start"] = summary.get("warm_start")
     record["summary"] = summary
     return _jsonable(record)

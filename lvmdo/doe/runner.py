@@ -47,6 +47,8 @@ def _case_runner_class():
             self.options.declare("case_reports", types=bool)
             self.options.declare("on_case", default=None, allow_none=True, recordable=False, desc="callback(record)")
             self.options.declare("solve_hook", default=None, allow_none=True, recordable=False)
+            self.options.declare("warm", default=None, allow_none=True, recordable=False,
+                                 desc="lvmdo.doe.warm.WarmStarts, or None for the guess alone")
 
         def setup(self):
             self.add_input("case_index", 0.0)
@@ -59,7 +61,7 @@ def _case_runner_class():
         def compute(self, inputs, outputs, discrete_inputs, discrete_outputs):
             case = self.options["cases"][int(round(float(inputs["case_index"][0])))]
             rec = run_case(case, Path(self.options["doe_dir"]), self.options["case_reports"],
-                           self.options["solve_hook"])
+                           self.options["solve_hook"], self.options["warm"])
             outputs["status_code"] = STATUS_CODE[rec["status"]]
             outputs["wall_time"] = rec["wall_time"]
             for name in NUMERIC:
@@ -89,7 +91,7 @@ def _recorder(path: Path):
 
 
 def run_cases(cases: list, doe_dir: Path, db_path: Path, case_reports: bool, on_case=None,
-              solve_hook=None, problem_name: str = "doe") -> int:
+              solve_hook=None, problem_name: str = "doe", warm=None) -> int:
     """Run ``cases`` in order through a DOEDriver recording into ``db_path``; returns the count."""
     if not cases:
         return 0
@@ -103,7 +105,8 @@ def run_cases(cases: list, doe_dir: Path, db_path: Path, case_reports: bool, on_
         prob = om.Problem(name=problem_name, reports=None)
         prob.model.add_subsystem("ivc", om.IndepVarComp("case_index", 0.0), promotes=["*"])
         runner = _case_runner_class()(cases={c.index: c for c in cases}, doe_dir=str(doe_dir),
-                                      case_reports=case_reports, on_case=on_case, solve_hook=solve_hook)
+                                      case_reports=case_reports, on_case=on_case, solve_hook=solve_hook,
+                                      warm=warm)
         prob.model.add_subsystem("runner", runner, promotes=["*"])
         prob.model.add_design_var("case_index")
         prob.model.add_objective("objective")

@@ -265,6 +265,10 @@ class DoeSpec(StrictModel):
                                    "(dotted key -> value, as --set)")
     unset: list[str] = Field(default_factory=list, description="dotted keys of the base study removed before "
                              "the overrides (e.g. staging.sweeps: a trade study needs only the optimum)")
+    warm_start: bool = Field(False, description="start each trajectory case from the nearest solved case's "
+                             "solution (strategy direct, no refinement; falls back to the guess). Off by default: "
+                             "with it a case's start depends on the cases solved before it, so serial and MPI "
+                             "tables agree to the optimizer tolerance instead of exactly")
     case_reports: bool | None = Field(None, description="write a full report per case (default: "
                                       "trajectory studies yes, staging no)")
     plot: dict[str, str] = Field(default_factory=dict, description="trade plot: x, y, z (columns of the "
