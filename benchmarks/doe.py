@@ -5,11 +5,12 @@ Every measurement is a whole process as a user runs it, with an empty coloring c
   - ``doe_serial``       ``lvmdo doe`` (a report per case, as ``lvmdo run`` writes one)
   - ``doe_serial_lean``  the same with ``[doe] case_reports = false`` (the table only)
   - ``doe_mpi2``         ``mpirun -n 2 lvmdo doe`` with ``case_reports = false``
+  - ``doe_serial_lean_warm``  ``case_reports = false`` and ``warm_start = true``
   - ``cold_single``      N separate ``lvmdo run studies/delta3_gto.toml --set vehicle.payload_mass=...``
     each with its own empty cache (what N what-ifs cost without the DOE)
 plus the 363-case staging trade study. Results: benchmarks/results/doe.json.
 
-    python benchmarks/doe.py [--cases 8] [--skip-mpi]
+    python benchmarks/doe.py [--cases 8] [--skip-mpi] [--parts lean,warm --merge]
 """
 import argparse
 import json
@@ -27,15 +28,16 @@ from _common import write_results  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _doe_file(tmp: Path, n: int, case_reports: bool) -> Path:
+def _doe_file(tmp: Path, n: int, case_reports: bool, warm: bool = False) -> Path:
     masses = ", ".join(str(4000 + 60 * k) for k in range(n))
-    path = tmp / f"bench_doe_{'reports' if case_reports else 'lean'}.toml"
+    path = tmp / f"bench_doe_{'reports' if case_reports else 'lean'}{'_warm' if warm else ''}.toml"
     path.write_text(f'''[study]
 name = "bench_doe"
 kind = "doe"
 [doe]
 base = "{ROOT / 'studies' / 'delta3_gto.toml'}"
 case_reports = {"true" if case_reports else "false"}
+warm_start = {"true" if warm else "false"}
 [doe.factors]
 "vehicle.payload_mass" = [[{masses}], "kg"]
 ''', encoding="utf-8")
@@ -97,32 +99,61 @@ def staging_trade(tmp: Path) -> dict:
     return {"wall_s": wall, "doe_wall_time_s": s["wall_time"], "n_cases": s["n_cases"], "n_failed": s["n_failed"]}
 
 
+PARTS = ("trade", "lean", "mpi2", "warm", "reports", "cold")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cases", type=int, default=8)
     ap.add_argument("--skip-mpi", action="store_true")
+    ap.add_argument("--parts", default=",".join(PARTS), help=f"comma-separated subset of {PARTS}")
+    ap.add_argument("--merge", action="store_true", help="update benchmarks/results/doe.json instead of replacing it")
     args = ap.parse_args()
-    n = args.cases
-    out = {"cases": n, "load_average_start": os.getloadavg()}
+    n, parts = args.cases, set(args.parts.split(","))
+    if args.skip_mpi:
+        parts.discard("mpi2")
+    from _common import RESULTS_DIR
+
+    old = RESULTS_DIR / "doe.json"
+    out = json.loads(old.read_text()) if args.merge and old.is_file() else {}
+    for k in ("benchmark", "timestamp", "machine"):
+        out.pop(k, None)
+    out.update({"cases": n, f"load_average_start_{'_'.join(sorted(parts))}": os.getloadavg()})
     with tempfile.TemporaryDirectory(prefix="lvmdo-bench-doe-") as tmpname:
         tmp = Path(tmpname)
-        out["staging_trade"] = staging_trade(tmp)
-        print("staging trade", out["staging_trade"], flush=True)
-        out["doe_serial_lean"] = run_doe(tmp, _doe_file(tmp, n, False), "lean")
-        print("doe serial lean", out["doe_serial_lean"]["wall_s"], flush=True)
-        if not args.skip_mpi:
+        if "trade" in parts:
+            out["staging_trade"] = staging_trade(tmp)
+            print("staging trade", out["staging_trade"], flush=True)
+        if "lean" in parts:
+            out["doe_serial_lean"] = run_doe(tmp, _doe_file(tmp, n, False), "lean")
+            print("doe serial lean", out["doe_serial_lean"]["wall_s"], flush=True)
+        if "mpi2" in parts:
             out["doe_mpi2"] = run_doe(tmp, _doe_file(tmp, n, False), "mpi2", mpi=2)
             print("doe mpi2", out["doe_mpi2"]["wall_s"], flush=True)
-            out["speedup_mpi2"] = out["doe_serial_lean"]["wall_s"] / out["doe_mpi2"]["wall_s"]
-            out["same_results_mpi2"] = out["doe_mpi2"]["final_mass"] == out["doe_serial_lean"]["final_mass"]
-        out["doe_serial"] = run_doe(tmp, _doe_file(tmp, n, True), "reports")
-        print("doe serial", out["doe_serial"]["wall_s"], flush=True)
-        out["cold_single"] = cold_singles(tmp, n)
-        print("cold singles", out["cold_single"]["wall_s"], flush=True)
-    cold = out["cold_single"]["wall_s"]
-    out["ratio_doe_to_cold"] = out["doe_serial"]["wall_s"] / cold
-    out["ratio_doe_lean_to_cold"] = out["doe_serial_lean"]["wall_s"] / cold
-    out["load_average_end"] = os.getloadavg()
+        if "warm" in parts:
+            out["doe_serial_lean_warm"] = run_doe(tmp, _doe_file(tmp, n, False, warm=True), "warm")
+            print("doe serial lean warm", out["doe_serial_lean_warm"]["wall_s"], flush=True)
+        if "reports" in parts:
+            out["doe_serial"] = run_doe(tmp, _doe_file(tmp, n, True), "reports")
+            print("doe serial", out["doe_serial"]["wall_s"], flush=True)
+        if "cold" in parts:
+            out["cold_single"] = cold_singles(tmp, n)
+            print("cold singles", out["cold_single"]["wall_s"], flush=True)
+    if "doe_mpi2" in out and "doe_serial_lean" in out:
+        out["speedup_mpi2"] = out["doe_serial_lean"]["wall_s"] / out["doe_mpi2"]["wall_s"]
+        out["same_results_mpi2"] = out["doe_mpi2"]["final_mass"] == out["doe_serial_lean"]["final_mass"]
+    if "cold_single" in out:
+        cold = out["cold_single"]["wall_s"]
+        for key, name in (("doe_serial", "ratio_doe_to_cold"), ("doe_serial_lean", "ratio_doe_lean_to_cold"),
+                          ("doe_serial_lean_warm", "ratio_doe_lean_warm_to_cold")):
+            if key in out:
+                out[name] = out[key]["wall_s"] / cold
+    if "doe_serial_lean_warm" in out and "doe_serial_lean" in out:
+        w, c = out["doe_serial_lean_warm"], out["doe_serial_lean"]
+        out["warm_iterations_total"] = sum(w["iterations"])
+        out["cold_iterations_total"] = sum(c["iterations"])
+        out["warm_max_final_mass_difference_kg"] = max(abs(a - b) for a, b in zip(w["final_mass"], c["final_mass"]))
+    out[f"load_average_end_{'_'.join(sorted(parts))}"] = os.getloadavg()
     out["notes"] = ("whole processes, one repeat each (each measurement costs minutes on the shared machine); "
                     "empty coloring cache per measurement; goal: ratio_doe_to_cold <= 0.5, speedup_mpi2 >= 1.8")
     path = write_results("doe", out)

@@ -191,7 +191,12 @@ def _conclude(study, design, path: Path, wall: float, n_run: int, ranks: int, ow
 
 def solve(study, run_dir, progress=None) -> Result:
     """Pipeline entry (``lvmdo run DOE.toml``): the whole sweep inside the pipeline's directory."""
-    return run_doe(study, run_dir=run_dir, progress=False).result
+    result = run_doe(study, run_dir=run_dir, progress=False).result
+    # the pipeline renames run_dir afterwards: name the tables relative to it
+    for key in ("case_table", "case_table_xlsx"):
+        if result.summary.get(key):
+            result.summary[key] = Path(result.summary[key]).name
+    return result
 
 
 class _progress_bar:
