@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -122,6 +123,8 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
             (path / RECORDS).mkdir(exist_ok=True)
             if not (path / MANIFEST).is_file():
                 (path / MANIFEST).write_text(json.dumps(_manifest(design), indent=2) + "\n", encoding="utf-8")
+            for stale in (path / "cases").glob(".case_*.partial"):  # cases in flight when a run was killed
+                shutil.rmtree(stale, ignore_errors=True)
             done = set(read_records(path))
             attempt = max([int(p.name[7:10]) for p in record_files(path)] or [0]) + 1
         except StudyError as exc:
