@@ -327,3 +327,15 @@ def test_trajectory_cases_on_a_coarse_mesh_with_a_warm_start(tmp_path, capsys):
     assert float(rows[1]["final_mass"]) == pytest.approx(float(cold["final_mass"]), abs=0.05)
     # measured 26 -> 17 iterations (coarse mesh, +136 kg payload)
     assert float(rows[1]["iterations"]) < float(cold["iterations"])
+
+
+def test_lvmdo_run_dispatches_a_doe_study(tmp_path, capsys):
+    """``lvmdo run DOE.toml`` goes through the pipeline (kind doe) into a renamed run directory."""
+    path = write_doe(tmp_path, TABLE_3_2_CASES)
+    code = main(["run", str(path), "--out", str(tmp_path / "reports"), "--quiet", "--json"])
+    s = json.loads(capsys.readouterr().out)
+    assert code == 0 and s["kind"] == "doe" and s["n_cases"] == 4
+    run_dir = Path(s["run_dir"])
+    assert not run_dir.name.startswith(".")
+    rows = table(run_dir / s["case_table"])
+    assert float(rows[1]["glom"]) == pytest.approx(5356.81, abs=0.01)  # thesis Table 3.2, 3 stages, 150 kg
