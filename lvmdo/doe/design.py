@@ -254,6 +254,9 @@ def build_design(study, doe_file: str | Path) -> Design:
             failures.append((case, exc))
             continue
         cases.append(case)
+    if failures and len(failures) == len(sets) and len({e.one_line() for _, e in failures}) == 1:
+        exc = failures[0][1]  # a key that fails whatever its value: misspelt, or not in the base
+        raise StudyError(f"doe key {exc.field}", f"{exc.problem} (every case; base {base_path.name})", exc.allowed)
     if failures:
         case, exc = failures[0]
         more = f"; {len(failures) - 1} more failing case(s): {', '.join(str(c.index) for c, _ in failures[1:6])}" \
