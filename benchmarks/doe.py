@@ -139,6 +139,12 @@ def main():
         if "cold" in parts:
             out["cold_single"] = cold_singles(tmp, n)
             print("cold singles", out["cold_single"]["wall_s"], flush=True)
+    # ratios only between measurements of this invocation (taken back to back, same machine load)
+    fresh = {"staging_trade": "trade", "doe_serial_lean": "lean", "doe_mpi2": "mpi2", "doe_serial_lean_warm": "warm",
+             "doe_serial": "reports", "cold_single": "cold"}
+    for key, part in fresh.items():
+        if part not in parts and f"{key}" in out:
+            out.setdefault("earlier", {})[key] = out.pop(key)
     if "doe_mpi2" in out and "doe_serial_lean" in out:
         out["speedup_mpi2"] = out["doe_serial_lean"]["wall_s"] / out["doe_mpi2"]["wall_s"]
         out["same_results_mpi2"] = out["doe_mpi2"]["final_mass"] == out["doe_serial_lean"]["final_mass"]
