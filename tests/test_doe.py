@@ -234,6 +234,7 @@ BASE = f'base = "{STUDIES / "table3_2_2stage_150kg.toml"}"'
     (f'[doe]\n{BASE}\n[doe.factors]\n"staging.payload_mass" = []\n', "no levels"),
     (f'[doe]\nbase = "nowhere.toml"\n[doe.factors]\n"staging.payload_mass" = [1, 2]\n', "doe.base"),
     (f'[doe]\n{BASE}\nmethod = "sobol"\n', "doe.method"),
+    (f'[doe]\n{BASE}\n[doe.factors]\n"staging.payload_mass" = [1, 2]\n[doe.plot]\nx = "payload"\n', "doe.plot.x"),
 ])
 def test_bad_input_is_one_line_exit_2_nothing_written(tmp_path, capsys, body, expected):
     path = write_doe(tmp_path, body)

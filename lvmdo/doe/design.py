@@ -264,10 +264,22 @@ def build_design(study, doe_file: str | Path) -> Design:
         raise StudyError(f"doe case {case.index} ({case.label()}) -> {base_path.name}:{exc.field}",
                          exc.problem + more, exc.allowed)
     keys = list(dict.fromkeys(k for c in cases for k in c.factors))
+    _check_plot(spec.plot, keys)
     fingerprint = hashlib.sha256(json.dumps({"base": base, "set": {k: to_toml(v) for k, v in spec.set.items()},
                                              "cases": [c.overrides for c in cases]},
                                             sort_keys=True, default=str).encode()).hexdigest()[:24]
     return Design(study.study.name, base_path, kind, cases, keys, fingerprint)
+
+
+def _check_plot(plot: dict, columns: list[str]) -> None:
+    from lvmdo.doe.cases import NUMERIC
+
+    for name, value in plot.items():
+        allowed = {"x": columns, "y": columns, "panels": columns, "z": list(NUMERIC) + columns}.get(name)
+        if allowed is None:
+            raise StudyError(f"doe.plot.{name}", "unknown field", "x, y, z, panels")
+        if value not in allowed:
+            raise StudyError(f"doe.plot.{name}", f"'{value}' is not a column of the case table", ", ".join(allowed))
 
 
 def attach_design(study, doe_file) -> None:
