@@ -29,6 +29,7 @@ APPROACHES = {
     "staging": ("lvmdo.approaches.staging_study", "lvmdo.reports.staging_report"),
     "trajectory": ("lvmdo.approaches.trajectory_study", "lvmdo.reports.trajectory_report"),
     "design": ("lvmdo.approaches.design_study", "lvmdo.reports.design_report"),
+    "doe": ("lvmdo.approaches.doe", "lvmdo.reports.doe_report"),
 }
 
 

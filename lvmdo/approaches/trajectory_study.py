@@ -51,18 +51,19 @@ def _nlp_size(driver) -> tuple[int, int]:
     return n, m
 
 
-def solve(study, run_dir, progress=None) -> Result:
+def solve(study, run_dir, progress=None, initial=None) -> Result:
+    """``initial(tp)``, if given, runs after the guess (a DOE's warm start, lvmdo.doe.warm)."""
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.strategy import run_strategy
 
     run = solve_nlp(study, run_dir, lambda driver: build_trajectory_problem(study, driver=driver),
-                    run_strategy, progress)
+                    run_strategy, progress, initial=initial)
     return summarize(study, run)
 
 
-def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True) -> dict:
-    """Driver → ``build(driver)`` (a TrajectoryProblem) → cached coloring → guess → ``strategy(study, tp)``
-    inside the run directory; returns what :func:`summarize` needs."""
+def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initial=None) -> dict:
+    """Driver → ``build(driver)`` (a TrajectoryProblem) → cached coloring → guess (then ``initial(tp)``,
+    a warm start) → ``strategy(study, tp)`` inside the run directory; returns what :func:`summarize` needs."""
     from openmdao.api import SqliteRecorder
 
     from lvmdo.drivers import coloring_cache
@@ -81,6 +82,8 @@ def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True) -> dic
         t1 = time.perf_counter()
         if guess:
             apply_guess(study, tp)
+        if initial is not None:
+            initial(tp)
         timing["guess"] = time.perf_counter() - t1
         t2 = time.perf_counter()
         out = strategy(study, tp)

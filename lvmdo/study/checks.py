@@ -38,6 +38,9 @@ def check_study(study) -> None:
         from lvmdo.study.driver_checks import check_driver
 
         check_driver(study.driver)
+    elif kind == "doe":
+        if study.doe is None:
+            raise StudyError("doe", "missing section for a doe study", "[doe] table")
 
 
 # --------------------------------------------------------------------------- staging
