@@ -12,7 +12,6 @@ import itertools
 import json
 import math
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 
 from lvmdo.errors import StudyError
@@ -222,13 +221,15 @@ def _unset(data: dict, key: str) -> None:
 
 
 def resolve_base(base: str, doe_file: Path) -> Path:
-    """``[doe] base`` relative to the DOE file, else a study shipped in the package (lvmdo/data)."""
+    """``[doe] base`` relative to the DOE file, else a shipped example study (the catalog)."""
+    from lvmdo.catalog import resolve_study
+
     here = (Path(doe_file).parent / base).resolve()
     if here.is_file():
         return here
-    shipped = Path(str(resources.files("lvmdo") / "data" / Path(base).name))
-    if shipped.is_file():
-        return shipped
+    shipped = resolve_study(Path(base).stem)
+    if shipped is not None and Path(shipped).is_file():
+        return Path(shipped)
     raise StudyError("doe.base", f"'{base}' not found", "a study file relative to this DOE file, or a shipped example")
 
 
