@@ -4,6 +4,7 @@ import os
 import platform
 import resource
 import statistics
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -15,6 +16,24 @@ def peak_rss_mb():
     """Peak resident set size of this process so far, MiB (ru_maxrss is KiB on Linux)."""
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return rss / (1024.0 * 1024.0) if sys.platform == 'darwin' else rss / 1024.0
+
+
+def timed_process(cmd, env=None, cwd=None):
+    """Run cmd; (wall seconds, peak RSS MiB of that child alone (wait4), exit code, stdout)."""
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    out = proc.stdout.read()
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t0
+    return wall, usage.ru_maxrss / 1024.0, os.waitstatus_to_exitcode(status), out
+
+
+def load_average():
+    """The 1, 5 and 15 minute load averages (how busy the shared machine was)."""
+    try:
+        return list(os.getloadavg())
+    except OSError:
+        return None
 
 
 def machine_info():
@@ -31,12 +50,13 @@ def machine_info():
     except OSError:
         pass
     versions = {}
-    for mod in ('numpy', 'scipy', 'openmdao', 'dymos', 'cyipopt'):
+    for mod in ('numpy', 'scipy', 'openmdao', 'dymos', 'cyipopt', 'casadi'):
         try:
             versions[mod] = __import__(mod).__version__
         except Exception:  # not installed or no __version__
             versions[mod] = None
     info['versions'] = versions
+    info['load_average'] = load_average()
     return info
 
 

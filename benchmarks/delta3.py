@@ -12,26 +12,15 @@ import argparse
 import json
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import write_results  # noqa: E402
+from _common import timed_process, write_results  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = "studies/delta3_gto.toml"
-
-
-def _timed_process(cmd, env):
-    t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-    out = proc.stdout.read()
-    _, status, usage = os.wait4(proc.pid, 0)
-    wall = time.perf_counter() - t0
-    return wall, usage.ru_maxrss / 1024.0, os.waitstatus_to_exitcode(status), out
 
 
 def run_once(cache_dir, reports, *overrides):
@@ -39,7 +28,7 @@ def run_once(cache_dir, reports, *overrides):
     cmd = [sys.executable, "-m", "lvmdo", "run", STUDY, "--json", "--quiet", "--out", str(reports)]
     for o in overrides:
         cmd += ["--set", o]
-    wall, rss, code, out = _timed_process(cmd, env)
+    wall, rss, code, out = timed_process(cmd, env, ROOT)
     s = json.loads(out)
     t = s["nlp"]["timing"]
     return {"wall_s": wall, "peak_rss_mb": rss, "exit_code": code, "iterations": s["nlp"]["iterations"],
@@ -50,7 +39,7 @@ def run_once(cache_dir, reports, *overrides):
 
 def baseline_once():
     env = dict(os.environ, OPENMDAO_USE_MPI="0")
-    wall, rss, code, _ = _timed_process([sys.executable, "-c", "import openmdao.api, dymos"], env)
+    wall, rss, code, _ = timed_process([sys.executable, "-c", "import openmdao.api, dymos"], env, ROOT)
     return {"wall_s": wall, "peak_rss_mb": rss, "exit_code": code}
 
 

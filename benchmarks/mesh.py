@@ -1,0 +1,75 @@
+"""Mesh scaling of the Delta III GTO problem: lvmdo vs the CasADi + IPOPT reference.
+
+For each mesh size N (segments per phase), one whole `lvmdo run studies/delta3_gto.toml` with
+`--set phases.K.segments=N` for its four phases (Dymos Radau, order 3: 3 LGR nodes per segment)
+and one whole `python benchmarks/casadi_delta3.py --intervals N` (4 LGR points per interval),
+with an empty coloring cache (the first run on a new mesh; --warm fills it first) and a baseline
+process (`import openmdao.api, dymos`) beside each. Reports wall time, IPOPT iterations, status,
+final mass and peak RSS, and the growth t(N)/t(10) of each. Issue 11's goal: lvmdo's growth at
+40 segments <= 2.5x, optimal at 80, final masses within 1 kg.
+Results: benchmarks/results/mesh.json.
+
+    python benchmarks/mesh.py [--sizes 10 20 40 80] [--warm] [--skip-reference-above N]
+"""
+import argparse
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import load_average, write_results  # noqa: E402
+from delta3 import baseline_once, run_once  # noqa: E402
+from reference import casadi_once  # noqa: E402
+
+PHASES = 4   # studies/delta3_gto.toml: boost6, boost3, core, upper
+
+KEYS = ("wall_s", "peak_rss_mb", "iterations", "status", "final_mass", "final_time", "exit_code")
+
+
+def lvmdo_mesh(n, tmp, warm):
+    sets = [f"phases.{k}.segments={n}" for k in range(PHASES)]
+    cache = tmp / f"cache{n}"
+    if warm:
+        run_once(cache, tmp / "reports", *sets)
+    r = run_once(cache, tmp / "reports", *sets)
+    return {k: r.get(k) for k in KEYS + ("setup_s", "guess_s", "solve_s", "resimulation_s", "coloring_cached")}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[10, 20, 40, 80])
+    ap.add_argument("--warm", action="store_true", help="warm coloring cache (one unmeasured run per mesh)")
+    ap.add_argument("--skip-reference-above", type=int, default=None,
+                    help="do not run the reference on meshes finer than this")
+    ap.add_argument("--reference-max-iter", type=int, default=500)
+    args = ap.parse_args(argv)
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        for n in args.sizes:
+            row = {"segments": n, "load_average_1min": load_average()[0]}
+            row["lvmdo"] = lvmdo_mesh(n, tmp, args.warm)
+            if args.skip_reference_above is None or n <= args.skip_reference_above:
+                ref = casadi_once(n, max_iter=args.reference_max_iter)
+                row["casadi_reference"] = {k: ref.get(k) for k in KEYS + ("nlp_variables", "build_s", "solve_s")}
+            row["baseline"] = baseline_once()
+            row["final_mass_difference_kg"] = (row["lvmdo"]["final_mass"] - row["casadi_reference"]["final_mass"]
+                                               if "casadi_reference" in row else None)
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+    first = rows[0]
+    growth = {}
+    for who in ("lvmdo", "casadi_reference", "baseline"):
+        if who in first:
+            growth[who] = {str(r["segments"]): r[who]["wall_s"] / first[who]["wall_s"] for r in rows if who in r}
+    summary = {"coloring_cache": "warm" if args.warm else "cold", "rows": rows,
+               f"growth_wall_vs_{first['segments']}_segments": growth,
+               "goal": "lvmdo t(40)/t(10) <= 2.5, optimal at 80, final masses within 1 kg"}
+    path = write_results("mesh", summary)
+    print(json.dumps({k: summary[k] for k in summary if k != "rows"}, indent=2))
+    print(f"written: {path}")
+
+
+if __name__ == "__main__":
+    main()
