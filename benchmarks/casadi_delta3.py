@@ -21,13 +21,14 @@ Formulation (thesis Eqs 4.41-4.73, App C.3):
   * Direct collocation on Legendre-Gauss-Radau points as in GPOPS-II: per phase N intervals of
     equal length, K LGR points per interval (including its start, tau = -1), the state a degree-K
     polynomial through those K points and the interval's end; controls at the collocation points.
-    10 x 4 gives 1636 NLP variables with the phase times (thesis Sec 4.2.5: 1636 variables).
+    10 x 4 gives 1629 NLP variables (one free time); with GPOPS-II's 8 phase start and end times
+    as variables that is the thesis's 1636 (Sec 4.2.5).
   * IPOPT through CasADi (exact Hessian by algorithmic differentiation, MUMPS), tol 1e-6 as the
     study's driver; nondimensional variables (R_e, sqrt(R_e^3/mu), initial mass).
   * Initial guess of thesis Sec 4.2.4: constant r0, v0 in phases 1-2, the target orbit's perigee
     state (Eqs 4.77-4.78) in phases 3-4, mass linear between the known phase bounds, u = [0 1 0].
 
-    python benchmarks/casadi_delta3.py [--intervals 10] [--points 4] [--json] [--verbose]
+    python benchmarks/casadi_delta3.py [--intervals 10] [--points 4] [--json] [--verbose] [--check]
 
 Published optimum (studies/delta3_gto.toml): final mass 7529.712 kg (SOCS), t_f 924.1413 s (PSOPT).
 """
@@ -42,6 +43,8 @@ _T_START = time.perf_counter()
 
 import casadi as ca  # noqa: E402
 import numpy as np  # noqa: E402
+
+_T_IMPORTED = time.perf_counter()
 
 # ---- Constants: thesis Table 4.1 (WGS-84), the values of lvmdo/constants.py -------------------
 G0 = 9.80665              # m/s^2
@@ -67,6 +70,8 @@ TARGET = dict(a=24361140.0, e=0.7308, inc=math.radians(28.5), raan=math.radians(
 # Published optimum the reference is validated against (studies/delta3_gto.toml header).
 PUBLISHED_FINAL_MASS = 7529.712   # kg, Betts / SOCS
 PUBLISHED_FINAL_TIME = 924.1413   # s, PSOPT
+CHECK_TOL_KG = 1.0                # --check: the reference must reproduce them within these
+CHECK_TOL_S = 0.1
 
 # Nondimensional units: length R_e, time sqrt(R_e^3 / mu), mass = lift-off mass.
 L_U = R_E
@@ -307,9 +312,6 @@ def solve(intervals=10, points=4, tol=1e-6, max_iter=500, verbose=False):
     }
 
 
-_T_IMPORTED = time.perf_counter()
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--intervals", type=int, default=10, help="mesh intervals per phase (default 10)")
@@ -318,6 +320,9 @@ def main(argv=None):
     ap.add_argument("--max-iter", type=int, default=500)
     ap.add_argument("--json", action="store_true", help="print the result as JSON")
     ap.add_argument("--verbose", action="store_true", help="IPOPT's iteration log")
+    ap.add_argument("--check", action="store_true",
+                    help=f"exit 1 unless optimal with the final mass within {CHECK_TOL_KG} kg of SOCS's "
+                         f"{PUBLISHED_FINAL_MASS} kg and t_f within {CHECK_TOL_S} s of PSOPT's")
     args = ap.parse_args(argv)
     res = solve(args.intervals, args.points, args.tol, args.max_iter, args.verbose)
     res["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
@@ -332,7 +337,16 @@ def main(argv=None):
         print(f"NLP {res['nlp_variables']} variables, {res['nlp_constraints']} constraints; "
               f"build {res['timing']['build_s']:.2f} s, solve {res['timing']['solve_s']:.2f} s, "
               f"peak RSS {res['peak_rss_mb']:.0f} MB")
-    return 0 if res["success"] else 1
+    if not res["success"]:
+        return 1
+    if args.check:
+        dm = res["final_mass_kg"] - PUBLISHED_FINAL_MASS
+        dt = res["final_time_s"] - PUBLISHED_FINAL_TIME
+        ok = abs(dm) <= CHECK_TOL_KG and abs(dt) <= CHECK_TOL_S
+        print(f"check {'passed' if ok else 'FAILED'}: final mass {dm:+.3f} kg, t_f {dt:+.3f} s from the published optimum",
+              file=sys.stderr)
+        return 0 if ok else 1
+    return 0
 
 
 if __name__ == "__main__":

@@ -7,7 +7,7 @@ with an empty coloring cache (the first run on a new mesh; --warm fills it first
 process (`import openmdao.api, dymos`) beside each. Reports wall time, IPOPT iterations, status,
 final mass and peak RSS, and the growth t(N)/t(10) of each. Issue 11's goal: lvmdo's growth at
 40 segments <= 2.5x, optimal at 80, final masses within 1 kg.
-Results: benchmarks/results/mesh.json.
+Results: benchmarks/results/mesh.json (mesh_warm.json with --warm).
 
     python benchmarks/mesh.py [--sizes 10 20 40 80] [--warm] [--skip-reference-above N]
 """
@@ -66,7 +66,7 @@ def main(argv=None):
     summary = {"coloring_cache": "warm" if args.warm else "cold", "rows": rows,
                f"growth_wall_vs_{first['segments']}_segments": growth,
                "goal": "lvmdo t(40)/t(10) <= 2.5, optimal at 80, final masses within 1 kg"}
-    path = write_results("mesh", summary)
+    path = write_results("mesh_warm" if args.warm else "mesh", summary)
     print(json.dumps({k: summary[k] for k in summary if k != "rows"}, indent=2))
     print(f"written: {path}")
 
