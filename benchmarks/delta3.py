@@ -70,7 +70,7 @@ def main(argv=None):
         "warm_coloring_cache": {k: _median(warm, k) for k in keys},
         "final_mass": cold[-1]["final_mass"], "final_time": cold[-1]["final_time"],
         "runs": {"cold": cold, "warm": warm, "baseline": base},
-        "reference": {"casadi_ipopt_exact_hessian_whole_process_s": 5.8, "source": "issue 4 (measured on this machine)"},
+        "reference": "benchmarks/reference.py times the CasADi + IPOPT reference beside this run",
     }
     if args.compare_guesses:
         with tempfile.TemporaryDirectory() as tmp:
