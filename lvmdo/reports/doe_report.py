@@ -77,10 +77,13 @@ def write_plots(design, records: dict, plot: dict, out_dir: Path) -> list[Path]:
             pts = [p for p in pts if None not in p]
             if pts:
                 ax.plot(*zip(*pts), marker="o", label=f"{pkey} = {json.loads(pv)}" if pkey else None)
+        for mx, mz, label in plot.get("marks", ()):  # published optima (a user's manual, the thesis)
+            ax.plot([mx], [mz], "k*", ms=11, zorder=5)
+            ax.annotate(label, (mx, mz), textcoords="offset points", xytext=(6, 6), fontsize=8)
         ax.set_xlabel(_axis_label(design, plot["x"]))
         ax.set_ylabel(plot["z"])
         ax.grid(True, alpha=0.3)
-        if pkey:
+        if pkey or plot.get("marks"):
             ax.legend()
         path = out_dir / f"{plot['z']}_vs_x.png"
         fig.tight_layout()
@@ -133,6 +136,8 @@ def write_report(result, study, run_dir) -> list[Path]:
     s, design, records = result.summary, result.data["design"], result.data["records"]
     files = [write_json(run_dir / "summary.json", s)]
     plot = plot_spec(design, dict(study.doe.plot), design.base_kind)
+    if plot is not None:
+        plot["marks"] = [tuple(m) for m in study.doe.marks]
     plot_files, plot_error = [], None
     if plot is not None:
         try:

@@ -276,6 +276,8 @@ class DoeSpec(StrictModel):
                                       "trajectory studies yes, staging no)")
     plot: dict[str, str] = Field(default_factory=dict, description="trade plot: x, y, z (columns of the "
                                  "case table), panels (optional column: one panel per value)")
+    marks: list[tuple[float, float, str]] = Field(default_factory=list, description="published points drawn on "
+                                                  "the z(x) curves: [x, z, label] in the table's units (SI)")
     #: the expanded, validated design (lvmdo.doe.design.Design), attached by the loader
     _design: object = PrivateAttr(None)
 
