@@ -104,7 +104,7 @@ def cmd_run(args, required_kind: str | None = None) -> int:
         print(f"error: report incomplete: {err}", file=sys.stderr)
     if not args.quiet:
         print(f"report: {outcome.run_dir}", file=sys.stderr)
-    elif outcome.exit_code != EXIT_OK:  # quiet: silent on success only
+    elif not outcome.result.converged:  # quiet: one line when not converged (a report error: its line)
         label = outcome.result.status.upper().replace("_", " ")
         print(f"{study.study.name}: {label}, report: {outcome.run_dir}", file=sys.stderr)
     return outcome.exit_code
