@@ -50,6 +50,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("runs", nargs="+", help="run directories (reports/<study>/<timestamp>) or study TOML files")
     p.add_argument("--out", default=None, help="reports root (default: ./reports or $LVMDO_REPORTS)")
     p.add_argument("--json", action="store_true", help="print the comparison (compare.json) on stdout")
+    p = sub.add_parser("sens", help="sensitivities dJ*/dp of a study's optimum ([sensitivity] table)")
+    _add_common(p)
+    _add_run_options(p)
+    p.add_argument("--check", action="store_true", help="also re-optimize at p +- h: central finite differences")
     p = sub.add_parser("n2", help="write the N2 diagram of a study's OpenMDAO model")
     _add_common(p)
     p.add_argument("--out", default=None, help="reports root")
@@ -68,8 +72,10 @@ def cmd_check(args) -> int:
     return EXIT_OK
 
 
-def cmd_run(args, required_kind: str | None = None) -> int:
+def cmd_run(args, required_kind: str | None = None, sens: bool = False) -> int:
     study = _load(args)
+    if sens and study.sensitivity is None:
+        raise StudyError("sensitivity", "missing section for lvmdo sens", "[sensitivity] table").with_file(args.study)
     if required_kind and study.study.kind != required_kind:
         raise StudyError("study.kind", f"is '{study.study.kind}', this command runs '{required_kind}' studies",
                          required_kind).with_file(args.study or "default study")
@@ -81,7 +87,9 @@ def cmd_run(args, required_kind: str | None = None) -> int:
     progress = None if args.quiet else console.progress_printer()
     # stdout carries only --json; whatever OpenMDAO/Dymos print goes to stderr
     with contextlib.redirect_stdout(sys.stderr):
-        outcome = run_study(study, args.out or default_reports_root(), progress=progress)
+        extra = dict(modules=("lvmdo.approaches.sensitivity_study", "lvmdo.reports.sensitivity_report"),
+                     check=args.check) if sens else {}
+        outcome = run_study(study, args.out or default_reports_root(), progress=progress, **extra)
     if not args.quiet:
         console.print_summary(outcome.result)
     if args.json:
@@ -122,6 +130,7 @@ COMMANDS = {
     "run": cmd_run,
     "staging": lambda a: cmd_run(a, "staging"),
     "compare": cmd_compare,
+    "sens": lambda a: cmd_run(a, "trajectory", sens=True),
     "n2": cmd_n2,
 }
 

@@ -29,12 +29,15 @@ class Outcome:
         return 0 if self.result.converged else 1
 
 
-def run_study(study, reports_root: str | Path, progress=None) -> Outcome:
-    approach_name, report_name = APPROACHES[study.study.kind]
+def run_study(study, reports_root: str | Path, progress=None, modules: tuple[str, str] | None = None,
+              **options) -> Outcome:
+    """``modules`` (approach, report) replaces the kind's pair (``lvmdo sens``); ``options`` go to
+    the approach's ``solve``."""
+    approach_name, report_name = modules or APPROACHES[study.study.kind]
     approach = importlib.import_module(approach_name)
     report = importlib.import_module(report_name)
     with run_directory(reports_root, study.study.name) as rd:
-        result = approach.solve(study, rd.path, progress=progress)
+        result = approach.solve(study, rd.path, progress=progress, **options)
         result.summary.setdefault("study", study.study.name)
         result.summary.setdefault("kind", study.study.kind)
         report.write_report(result, study, rd.path)

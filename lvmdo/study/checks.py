@@ -32,6 +32,10 @@ def check_study(study) -> None:
         stages = designed_stages(resolved)
         check_trajectory(trajectory_study(resolved, stages, reference_design(resolved, stages)), final_orbit=True)
         check_design(resolved)
+    if study.sensitivity is not None:  # lvmdo sens: the [sensitivity] names against phases/stages
+        from lvmdo.study.sensitivity_spec import check_sensitivity
+
+        check_sensitivity(study)
 
 
 # --------------------------------------------------------------------------- staging

@@ -12,6 +12,7 @@ from pydantic import Field, model_validator
 
 from lvmdo.study.design_spec import DesignSpec
 from lvmdo.study.fields import Quantity, QuantityList, StrictModel
+from lvmdo.study.sensitivity_spec import SensitivitySpec
 
 StudyKind = Literal["staging", "trajectory", "design"]
 
@@ -259,4 +260,5 @@ class Study(StrictModel):
     guess: GuessSpec = Field(default_factory=GuessSpec)
     solve: SolveSpec = Field(default_factory=SolveSpec)
     design: DesignSpec | None = None
+    sensitivity: SensitivitySpec | None = None
     reference: dict[str, ReferenceSpec] = Field(default_factory=dict, description="summary key -> published value")

@@ -1,0 +1,42 @@
+"""Files of ``lvmdo sens``: sensitivity.json, sensitivity.csv, tornado.png, beside the trajectory report."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from lvmdo.reports.writers import md_table, write_csv, write_json
+
+
+def rows(sens: dict) -> list[list]:
+    out = []
+    for p in sens["parameters"]:
+        fd = p.get("fd") or {}
+        deriv = fd.get("derivative")
+        rel = abs(p["derivative"] - deriv) / max(abs(deriv), 1e-300) if deriv is not None else None
+        out.append([p["name"], p["unit"], p["value"], p["derivative"], p["elasticity"], fd.get("step"), deriv, rel,
+                    fd.get("converged")])
+    return out
+
+
+COLUMNS = ["parameter", "unit", "value", "dJ/dp (multipliers)", "elasticity", "fd step", "dJ/dp (central FD)",
+           "relative difference", "fd converged"]
+
+
+def write_report(result, study, run_dir) -> list[Path]:
+    from lvmdo.reports import trajectory_report
+    from lvmdo.reports.sensitivity_plots import plot_tornado
+
+    run_dir = Path(run_dir)
+    paths = trajectory_report.write_report(result, study, run_dir)
+    sens = result.summary["sensitivity"]
+    paths.append(write_json(run_dir / "sensitivity.json", sens))
+    paths.append(write_csv(run_dir / "sensitivity.csv", COLUMNS, rows(sens)))
+    k = sens["kkt"]
+    md = (f"\n## Sensitivities of the optimum (lvmdo sens)\n\nJ* = {sens['objective_value']:.8g} "
+          f"({sens['objective']}); KKT residual {k['residual']:.2e}, active rows {k['active']}, "
+          f"inequality multipliers of the wrong sign: {k['sign_violations']}.\n\n" + md_table(COLUMNS, rows(sens))
+          + "\n\n![tornado](tornado.png)\n")
+    with (run_dir / "report.md").open("a", encoding="utf-8") as fh:
+        fh.write(md)
+    paths.append(plot_tornado(sens, run_dir / "tornado.png", title=f"{study.study.name}: J* = "
+                              f"{sens['objective_value']:.6g} kg, ±{100 * sens['swing']:g} % per parameter"))
+    return paths

@@ -1,0 +1,152 @@
+"""Post-optimality sensitivities (lvmdo.post.sensitivity, ``lvmdo sens``) against central finite
+differences of re-optimizations: Delta III on a coarse mesh in the default run, Vega PEO
+(studies/sens_vega_peo.toml) under ``-m validation``."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+DELTA3 = "lvmdo/data/delta3_gto.toml"
+#: coarse Delta III mesh (study: 10 segments per phase) with an ADDED dynamic-pressure limit of
+#: 55 kPa in the first phase; unconstrained, this mesh's optimum reaches 61.4 kPa there
+DELTA3_SENS = [f"phases.{k}.segments={n}" for k, n in enumerate((4, 4, 4, 6))] + [
+    'phases.0.constraints.q_max=[55, "kPa"]',
+    'sensitivity.parameters=["isp:upper", "q_max:boost6", "target.a", "structural_mass:stage2", "cd_scale"]',
+    'sensitivity.check=["isp:upper", "q_max:boost6"]',
+    'sensitivity.steps={"q_max:boost6" = 200.0}',
+]
+
+
+def lvmdo(*args, timeout=900):
+    env = dict(os.environ, OPENMDAO_USE_MPI="0", OMP_NUM_THREADS="1")
+    return subprocess.run([sys.executable, "-m", "lvmdo", *args], cwd=ROOT, capture_output=True, text=True,
+                          env=env, timeout=timeout)
+
+
+def _sets(overrides):
+    return [a for o in overrides for a in ("--set", o)]
+
+
+@pytest.fixture(scope="module")
+def delta3_sens(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sens")
+    p = lvmdo("sens", DELTA3, "--check", "--json", "--quiet", "--out", str(out), *_sets(DELTA3_SENS))
+    assert p.returncode == 0, p.stderr[-3000:]
+    return json.loads(p.stdout)
+
+
+def _param(summary, name):
+    return next(p for p in summary["sensitivity"]["parameters"] if p["name"] == name)
+
+
+def test_kkt_residual_and_active_set(delta3_sens):
+    k = delta3_sens["sensitivity"]["kkt"]
+    # stationarity grad J = A^T lambda solved by least squares: measured residual 4.6e-8 (scaled, relative)
+    assert k["residual"] < 1e-6
+    assert k["sign_violations"] == 0
+    assert k["active"]["inequality"] >= 1  # the added q limit touches at the first phase's max-q node
+
+
+def test_isp_sensitivity_matches_reoptimizations(delta3_sens):
+    p = _param(delta3_sens, "isp:upper")
+    fd = p["fd"]
+    assert fd["converged"]
+    # measured: 18.17327 kg/s from the multipliers, 18.17328 by central FD (h = 0.467 s); < 1 %
+    assert p["derivative"] == pytest.approx(fd["derivative"], rel=1e-2)
+    assert 15.0 < p["derivative"] < 25.0
+
+
+def test_q_max_bound_sensitivity_sign_and_value(delta3_sens):
+    p = _param(delta3_sens, "q_max:boost6")
+    fd = p["fd"]
+    assert fd["converged"]
+    # raising an active upper limit of a maximised objective raises it: dJ*/dq_max = lambda >= 0;
+    # measured 1.6324e-3 kg/Pa (multiplier) vs 1.6327e-3 (central FD, h = 200 Pa)
+    assert p["derivative"] > 0
+    assert p["derivative"] == pytest.approx(fd["derivative"], rel=3e-2)
+    assert fd["plus"]["objective"] > delta3_sens["final_mass"] > fd["minus"]["objective"]
+
+
+def test_multipliers_agree_with_ipopts_own(delta3_sens):
+    # an independent value: IPOPT's multipliers of the terminal-orbit constraints (its convention
+    # L = f_s + lam^T g_s in the driver's scaling, converted to dJ*/dc in physical units) against
+    # the least-squares KKT solve from OpenMDAO totals
+    pairs = delta3_sens["sensitivity"]["driver_multipliers"]
+    for name in ("orbit.a", "orbit.e", "orbit.inc", "traj.boost6.timeseries.q"):
+        ours, ipopt = pairs[name]
+        assert ours == pytest.approx(ipopt, rel=1e-3, abs=1e-9 * max(1.0, abs(ipopt))), name
+    # and the FD magnitude measured on this mesh: -4.1084e-4 kg/m (central FD, 1 km step)
+    assert _param(delta3_sens, "target.a")["derivative"] == pytest.approx(-4.1084e-4, rel=2e-2)
+
+
+def test_run_directory_files(delta3_sens):
+    run = Path(delta3_sens["run_dir"])
+    for name in ("summary.json", "report.md", "sensitivity.json", "sensitivity.csv", "tornado.png"):
+        assert (run / name).is_file(), name
+    s = json.loads((run / "sensitivity.json").read_text())
+    assert [p["name"] for p in s["parameters"]] == ["isp:upper", "q_max:boost6", "target.a",
+                                                    "structural_mass:stage2", "cd_scale"]
+    rows = (run / "sensitivity.csv").read_text().splitlines()
+    assert len(rows) == 6 and rows[0].startswith("parameter,unit,value")
+    assert "Sensitivities of the optimum" in (run / "report.md").read_text()
+
+
+def test_tornado_bars_order_and_size():
+    from lvmdo.reports.sensitivity_plots import tornado_bars
+
+    sens = {"swing": 0.01, "parameters": [
+        {"name": "a", "unit": "s", "value": 400.0, "derivative": 2.0},     # ±8 kg
+        {"name": "b", "unit": "kg", "value": 1000.0, "derivative": -0.1},  # ∓1 kg
+    ]}
+    bars = tornado_bars(sens)
+    assert [b[0].split()[0] for b in bars] == ["b", "a"]  # largest last (top of the chart)
+    assert bars[1][1:] == pytest.approx((-8.0, 8.0))  # dJ/dθ · 1 % · θ = 2 × 4
+    assert bars[0][1:] == pytest.approx((1.0, -1.0))  # -0.1 × 10
+
+
+@pytest.mark.parametrize("override,field", [
+    ('sensitivity.parameters=["isp:nope"]', "sensitivity.parameters.0"),
+    ('sensitivity.parameters=["q_max:boost6"]', "sensitivity.parameters.0"),  # no q_max in boost6
+    ('sensitivity.parameters=["bogus"]', "sensitivity.parameters.0"),
+    ('sensitivity.check=["isp:upper"]', "sensitivity.check"),  # not in parameters
+])
+def test_bad_sensitivity_input_exit_2(tmp_path, override, field):
+    base = 'sensitivity.parameters=["target.a"]'
+    p = lvmdo("sens", DELTA3, "--set", base, "--set", override, "--out", str(tmp_path / "r"))
+    assert p.returncode == 2, p.stderr
+    line = p.stderr.strip().splitlines()
+    assert len(line) == 1 and line[0].startswith(f"error: {DELTA3}:{field}:"), p.stderr
+    assert not (tmp_path / "r").exists()
+
+
+def test_sens_needs_a_sensitivity_table(tmp_path):
+    p = lvmdo("sens", DELTA3, "--out", str(tmp_path / "r"))
+    assert p.returncode == 2 and "sensitivity: missing section" in p.stderr
+    assert not (tmp_path / "r").exists()
+
+
+@pytest.mark.validation
+def test_vega_peo_sensitivities_vs_finite_differences(tmp_path):
+    """studies/sens_vega_peo.toml: the payload's sensitivities; the checked ones (AVUM Isp, the
+    added q_max of the P80 phase, the target altitude) agree with central FD of re-optimizations."""
+    p = lvmdo("sens", "studies/sens_vega_peo.toml", "--check", "--json", "--quiet", "--out", str(tmp_path),
+              timeout=5400)
+    assert p.returncode == 0, p.stderr[-3000:]
+    s = json.loads(p.stdout)
+    k = s["sensitivity"]["kkt"]
+    assert k["residual"] < 1e-5
+    checked = [q for q in s["sensitivity"]["parameters"] if "fd" in q]
+    assert {q["name"] for q in checked} == {"isp:AVUM", "q_max:p80", "target.altitude"}
+    for q in checked:
+        assert q["fd"]["converged"], q["name"]
+        assert q["derivative"] == pytest.approx(q["fd"]["derivative"], rel=5e-2), q["name"]
+    # signs a designer expects: more AVUM Isp, a looser q limit -> more payload; higher orbit -> less
+    assert _param(s, "isp:AVUM")["derivative"] > 0
+    assert _param(s, "q_max:p80")["derivative"] > 0
+    assert _param(s, "target.altitude")["derivative"] < 0
+    assert np.isfinite([q["derivative"] for q in s["sensitivity"]["parameters"]]).all()
