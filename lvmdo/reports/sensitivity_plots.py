@@ -16,7 +16,8 @@ def tornado_bars(sens: dict) -> list[tuple[str, float, float]]:
     bars = []
     for p in sens["parameters"]:
         d = p["derivative"] * sw * abs(p["value"])
-        bars.append((f"{p['name']} ({p['value']:.4g} {p['unit']})", -d, d))
+        unit = "" if p["unit"] == "1" else f" {p['unit']}"
+        bars.append((f"{p['name']} ({p['value']:.4g}{unit})", -d, d))
     return sorted(bars, key=lambda b: abs(b[2]))
 
 
@@ -28,7 +29,9 @@ def plot_tornado(sens: dict, path: Path, title: str = "") -> Path:
     ax.barh(y, [b[2] for b in bars], color="tab:orange", label=f"parameter +{100 * sens['swing']:g} %")
     ax.set_yticks(list(y), [b[0] for b in bars], fontsize=8)
     ax.axvline(0.0, color="k", lw=0.8)
-    ax.set_xlabel(f"change of {sens['objective_kind'].replace('_', ' ')} (kg), linear from dJ*/dθ")
+    what = {"max_payload": "the maximum payload", "max_final_mass": "the maximum final mass"}.get(
+        sens["objective_kind"], "the optimum")
+    ax.set_xlabel(f"change of {what} (kg), linear: dJ*/dθ · Δθ")
     ax.set_title(title or f"sensitivity of the optimum ({sens['objective_value']:.6g} kg)", fontsize=10)
     ax.legend(fontsize=8, loc="lower right")
     ax.grid(axis="x", alpha=0.3)
