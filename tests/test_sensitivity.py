@@ -130,6 +130,17 @@ def test_sens_needs_a_sensitivity_table(tmp_path):
     assert not (tmp_path / "r").exists()
 
 
+def test_not_converged_exit_1_and_no_checks(tmp_path):
+    p = lvmdo("sens", DELTA3, "--check", "--json", "--quiet", "--out", str(tmp_path),
+              *_sets([f"phases.{k}.segments={n}" for k, n in enumerate((4, 4, 4, 6))]
+                     + ["driver.max_iter=3", 'sensitivity.parameters=["isp:upper"]']))
+    assert p.returncode == 1, p.stderr[-2000:]
+    s = json.loads(p.stdout)["sensitivity"]
+    assert s["at_optimum"] is False
+    assert "fd" not in s["parameters"][0]  # no re-optimizations around a point that is not an optimum
+    assert "NOT CONVERGED" in (Path(json.loads(p.stdout)["run_dir"]) / "report.md").read_text()
+
+
 @pytest.mark.validation
 def test_vega_peo_sensitivities_vs_finite_differences(tmp_path):
     """studies/sens_vega_peo.toml: the payload's sensitivities; the checked ones (AVUM Isp, the

@@ -34,7 +34,8 @@ def solve(study, run_dir, progress=None, check: bool = False) -> Result:
     run = solve_nlp(study, run_dir, lambda driver: build_trajectory_problem(study, driver=driver), strategy, progress)
     result = summarize(study, run)
     kkt = found["kkt"]
-    sens = {"objective": kkt.objective, "objective_kind": study.objective.kind,
+    # at a point that is not a converged optimum the multipliers are not those of an optimum
+    sens = {"at_optimum": result.converged, "objective": kkt.objective, "objective_kind": study.objective.kind,
             "objective_value": kkt.objective_value,
             "kkt": {"residual": kkt.residual, "active": kkt.n_active, "sign_violations": kkt.sign_violations,
                     "active_tol": spec.active_tol},

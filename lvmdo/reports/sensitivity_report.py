@@ -31,7 +31,8 @@ def write_report(result, study, run_dir) -> list[Path]:
     paths.append(write_json(run_dir / "sensitivity.json", sens))
     paths.append(write_csv(run_dir / "sensitivity.csv", COLUMNS, rows(sens)))
     k = sens["kkt"]
-    md = (f"\n## Sensitivities of the optimum (lvmdo sens)\n\nJ* = {sens['objective_value']:.8g} "
+    warn = "" if sens.get("at_optimum", True) else "**NOT CONVERGED: these are not the optimum's sensitivities.** "
+    md = (f"\n## Sensitivities of the optimum (lvmdo sens)\n\n{warn}J* = {sens['objective_value']:.8g} "
           f"({sens['objective']}); KKT residual {k['residual']:.2e}, active rows {k['active']}, "
           f"inequality multipliers of the wrong sign: {k['sign_violations']}.\n\n" + md_table(COLUMNS, rows(sens))
           + "\n\n![tornado](tornado.png)\n")
