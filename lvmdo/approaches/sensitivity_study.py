@@ -38,7 +38,7 @@ def solve(study, run_dir, progress=None, check: bool = False) -> Result:
     sens = {"at_optimum": result.converged, "objective": kkt.objective, "objective_kind": study.objective.kind,
             "objective_value": kkt.objective_value,
             "kkt": {"residual": kkt.residual, "active": kkt.n_active, "sign_violations": kkt.sign_violations,
-                    "active_tol": spec.active_tol},
+                    "active_tol": kkt.active_tol, "residual_by_tol": kkt.residuals},
             "driver_multipliers": found["driver"], "swing": spec.swing, "wall_time": found["time"], "parameters": []}
     for item in found["items"]:
         d = item.as_dict()

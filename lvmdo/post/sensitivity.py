@@ -104,6 +104,8 @@ class KKT:
     of: list[str] = field(default_factory=list)   # objective + constraints (order of the Jacobian rows)
     con_index: dict = field(default_factory=dict)  # constraint name -> slice of its rows in the total Jacobian
     wrt: list[str] = field(default_factory=list)
+    active_tol: float = 0.0                # the slack threshold used
+    residuals: dict = field(default_factory=dict)  # threshold -> residual (automatic choice)
 
     def multipliers(self, name: str) -> list[tuple[int, str, float]]:
         """(index, bound kind, λ) of every active row of constraint or design variable ``name``."""
@@ -125,25 +127,34 @@ def _bounds(meta, size):
 
 
 def _active_rows(value, lo, up, eq, scaler, tol):
-    """[(index, kind)] of the rows at a bound: |slack| · scaler ≤ tol (equality rows always)."""
+    """[(index, kind, scaled slack)] of the rows within ``tol`` of a bound (equality rows always, slack 0)."""
     out = []
     if eq is not None:
-        return [(i, "eq") for i in range(value.size)]
+        return [(i, "eq", 0.0) for i in range(value.size)]
     for i in range(value.size):
-        if up is not None and up[i] < 1e29 and abs(value[i] - up[i]) * scaler[i] <= tol:
-            out.append((i, "upper"))
-        elif lo is not None and lo[i] > -1e29 and abs(value[i] - lo[i]) * scaler[i] <= tol:
-            out.append((i, "lower"))
+        su = abs(value[i] - up[i]) * abs(scaler[i]) if up is not None and up[i] < 1e29 else np.inf
+        sl = abs(value[i] - lo[i]) * abs(scaler[i]) if lo is not None and lo[i] > -1e29 else np.inf
+        if min(su, sl) <= tol:
+            out.append((i, "upper", su) if su <= sl else (i, "lower", sl))
     return out
 
 
-def kkt_multipliers(prob, active_tol: float = 1.0e-7) -> KKT:
+#: slack thresholds tried by the automatic active set (``active_tol=None``)
+AUTO_TOLS = (1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4)
+
+
+def kkt_multipliers(prob, active_tol: float | None = None) -> KKT:
     """The active set and its multipliers at the problem's current point (a solved optimum).
 
-    Rows are active when their scaled slack (driver ref/scaler) is ≤ ``active_tol``: 1e-7, as
-    IPOPT meets active bounds to ~1e-9 while the mass-state bounds (Eqs 4.75-4.78) sit 1 kg =
-    1e-5 scaled off a fixed-duration burn's end mass (at 1e-5 they counted as active on Delta III
-    and the structural-mass sensitivity was −0.011 instead of the re-optimizations' 0.139). λ solves the
+    Rows are active when their scaled slack (driver ref/scaler) is ≤ a threshold: ``active_tol``,
+    or (None) the tightest of :data:`AUTO_TOLS` whose stationarity residual is within 10× of the
+    least over all of them. A fixed threshold does not fit every mission: on Delta III the
+    mass-state bounds (Eqs 4.75-4.78) sit 1 kg = 1e-5 scaled off a fixed-duration burn's end mass
+    (at 1e-5 they counted as active and the structural-mass sensitivity was −0.011 instead of the
+    re-optimizations' 0.139), while on Vega PEO the eccentricity polygon's active rows (e = e_max)
+    have slacks above 1e-7 (at 1e-7 the residual was 1.7e-2 and the AVUM Isp sensitivity 0.18
+    instead of 2.0 kg/s). Extra rows that are not needed do not lower the residual, so the
+    tightest threshold that reaches the least residual leaves them out. λ solves the
     least-squares stationarity system in the driver's scaling (dense ``lstsq``: these problems
     have a few thousand variables), then is converted to physical units.
     """
@@ -169,8 +180,10 @@ def kkt_multipliers(prob, active_tol: float = 1.0e-7) -> KKT:
         x_val[k:k + size] = np.asarray(dv_values[name], float).ravel()
         k += size
     con_values = driver.get_constraint_values(driver_scaling=False)
-    rows, A_rows, c_scale, con_index = [], [], [], {}
-    n_active = {"equality": 0, "inequality": 0, "bound": 0}
+    # candidate rows: every equality, and every inequality row / design variable within the
+    # loosest threshold of a bound, with its scaled slack
+    loosest = max(AUTO_TOLS) if active_tol is None else active_tol
+    cand, con_index = [], {}   # (name, index, kind, slack_s, Jacobian row, scaler, group)
     r = 1
     for name in cons:
         meta = driver._cons[name]
@@ -179,40 +192,52 @@ def kkt_multipliers(prob, active_tol: float = 1.0e-7) -> KKT:
         value = np.asarray(con_values[name], float).ravel()
         sc = _scalers(meta, size)
         lo, up, eq = _bounds(meta, size)
-        for i, kind in _active_rows(value, lo, up, eq, sc, active_tol):
-            rows.append((name, i, kind))
-            A_rows.append(J[r + i])
-            c_scale.append(sc[i])
-            n_active["equality" if kind == "eq" else "inequality"] += 1
+        for i, kind, slack in _active_rows(value, lo, up, eq, sc, loosest):
+            cand.append((name, i, kind, slack, J[r + i], sc[i], "equality" if kind == "eq" else "inequality"))
         r += size
     for name in dvs:
         meta = driver._designvars[name]
         sl = dv_slices[name]
         size = sl.stop - sl.start
         lo, up, _ = _bounds(meta, size)
-        for i, kind in _active_rows(x_val[sl], lo, up, None, x_scale[sl], active_tol):
+        for i, kind, slack in _active_rows(x_val[sl], lo, up, None, x_scale[sl], loosest):
             e = np.zeros(n)
             e[sl.start + i] = 1.0
-            rows.append((name, i, kind))
-            A_rows.append(e)
-            c_scale.append(x_scale[sl.start + i])
-            n_active["bound"] += 1
-    A = np.array(A_rows) if A_rows else np.zeros((0, n))
-    c_scale = np.asarray(c_scale)
-    # scaled system: ∇J_s = (f_s/x_s) ∇J,  A_s = diag(c_s) A diag(1/x_s);  λ = c_s λ_s / f_s
+            cand.append((name, i, kind, slack, e, x_scale[sl.start + i], "bound"))
     g_s = f_scale * grad / x_scale
-    A_s = (c_scale[:, None] * A) / x_scale[None, :]
-    lam_s, *_ = np.linalg.lstsq(A_s.T, g_s, rcond=None)
-    res = float(np.max(np.abs(g_s - A_s.T @ lam_s)) / max(np.max(np.abs(g_s)), 1e-300))
-    lam = c_scale * lam_s / f_scale
-    # KKT sign: at an active upper bound raising the bound must not lower a maximised J...; for
-    # J maximised (f_scale < 0) λ_upper ≥ 0 and λ_lower ≤ 0, the reverse for a minimised J
+
+    def solve_with(tol):
+        sel = [c for c in cand if c[3] <= tol]
+        A = np.array([c[4] for c in sel]) if sel else np.zeros((0, n))
+        cs = np.array([c[5] for c in sel])
+        # scaled system: ∇J_s = (f_s/x_s) ∇J,  A_s = diag(c_s) A diag(1/x_s);  λ = c_s λ_s / f_s
+        A_s = (cs[:, None] * A) / x_scale[None, :]
+        lam_s, *_ = np.linalg.lstsq(A_s.T, g_s, rcond=None)
+        res = float(np.max(np.abs(g_s - A_s.T @ lam_s)) / max(np.max(np.abs(g_s)), 1e-300))
+        return sel, cs, lam_s, res
+
+    if active_tol is None:  # the tightest threshold whose residual is within 10x of the least one
+        trials = {t: solve_with(t) for t in sorted(AUTO_TOLS)}
+        best = min(v[3] for v in trials.values())
+        tol = next(t for t, v in trials.items() if v[3] <= 10.0 * best)
+        residuals = {f"{t:.0e}": v[3] for t, v in trials.items()}
+        sel, cs, lam_s, res = trials[tol]
+    else:
+        tol = active_tol
+        sel, cs, lam_s, res = solve_with(tol)
+        residuals = {f"{tol:.0e}": res}
+    rows = [(c[0], c[1], c[2]) for c in sel]
+    n_active = {"equality": 0, "inequality": 0, "bound": 0}
+    for c in sel:
+        n_active[c[6]] += 1
+    lam = cs * lam_s / f_scale
+    # KKT sign: for J maximised (f_scale < 0) λ_upper ≥ 0 and λ_lower ≤ 0, the reverse for a minimised J
     maximised = f_scale < 0
     tiny = 1e-4 * (np.max(np.abs(lam_s)) if lam_s.size else 0.0)
     viol = sum(1 for (_, _, kind), l in zip(rows, lam_s) if kind != "eq"
                and (1.0 if kind == "upper" else -1.0) * (1.0 if maximised else -1.0) * l < -tiny)
     j_opt = float(np.asarray(driver.get_objective_values(driver_scaling=False)[obj_name]).ravel()[0])
-    return KKT(obj_name, j_opt, grad, rows, lam, res, n_active, viol, of, con_index, dvs)
+    return KKT(obj_name, j_opt, grad, rows, lam, res, n_active, viol, of, con_index, dvs, tol, residuals)
 
 
 def driver_multipliers(prob, kkt: KKT) -> dict:

@@ -19,7 +19,8 @@ class SensitivitySpec(StrictModel):
     steps: dict[str, float] = Field(default_factory=dict, description="finite-difference step per parameter, SI "
                                     "(default 0.1 % of the value, 1 km for the target)")
     swing: Quantity(None, gt=0, lt=1, description="relative change of each parameter in the tornado chart") = 0.01
-    active_tol: Quantity(None, gt=0, lt=1, description="scaled slack below which an inequality is active") = 1.0e-7
+    active_tol: Quantity(None, gt=0, lt=1, description="scaled slack below which an inequality is active "
+                         "(default: automatic, lvmdo.post.sensitivity.kkt_multipliers)") | None = None
 
 
 def check_sensitivity(study) -> None:
