@@ -392,6 +392,10 @@ def named_sensitivity(study, tp, kkt: KKT, ref: ParamRef) -> Sensitivity:
             phases = _isp_phases(study, tp, ref)
             inputs = [(f"traj.{p}.parameters:isp", None, 1.0) for p in phases]
             value = float(prob.get_val(inputs[0][0], units="s")[0])
+            plans = _phase_plans(tp)
+            if any(plans[p].duration is not None for p in phases):
+                desc += ("; a fixed-duration burn: the propellant a higher Isp saves stays on board as dead "
+                         "mass (for a solid motor this is not the Isp of a motor with the same propellant load)")
         elif ref.kind == "cd_scale":  # C_D·S_ref scaled by k at k = 1: dJ/dk = Σ S_ref ∂J*/∂S_ref
             inputs = [(f"traj.{p}.parameters:s_ref", None, float(prob.get_val(f"traj.{p}.parameters:s_ref")[0]))
                       for p, spec in zip(tp.phase_names, study.phases) if spec.aero]
