@@ -355,7 +355,7 @@ def _has_var(prob, name: str) -> bool:
     return True
 
 
-def structural_mass_inputs(study, tp, stage_name: str) -> tuple[list[tuple[str, int | None, float]], list[tuple[str, float]]]:
+def structural_mass_inputs(study, tp, stage_name: str) -> tuple[list, list]:
     """Where one unit's structural mass enters the built problem: model inputs ``(name, index,
     ∂input/∂m_s)`` and equality bounds of linkage constraints ``(name, ∂drop/∂m_s)``."""
     stage = next(s for s in study.vehicle.stages if s.name == stage_name)
@@ -432,10 +432,9 @@ def named_sensitivity(study, tp, kkt: KKT, ref: ParamRef) -> Sensitivity:
             terms = _bound_terms(kkt, "orbit.a", 1.0, -1.0)
         else:
             value = float(t.a if ref.kind == "target.a" else _target_altitude(t))
-            for con in ("orbit.a", "orbit.r_p", "orbit.r_a", "orbit_apsides.r_poly"):
+            for con in ("orbit.a", "orbit.r_p", "orbit.r_a", "orbit_apsides.r_poly"):  # bounds move 1:1
                 if con in kkt.con_index:
-                    f = 1.0 if con != "orbit.a" or t.perigee_altitude is None else 1.0
-                    terms += _bound_terms(kkt, con, f, f)
+                    terms += _bound_terms(kkt, con, 1.0, 1.0)
             for k, spec in enumerate(study.phases[:-1]):  # transfer orbit whose apogee is the target's
                 if spec.orbit is not None and spec.orbit.apogee_at_target:
                     e = t.e if (t.e is not None and t.perigee_altitude is None) else 0.0
