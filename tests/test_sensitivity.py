@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-DELTA3 = "lvmdo/data/delta3_gto.toml"
+DELTA3 = "studies/delta3_gto.toml"
 #: coarse Delta III mesh (study: 10 segments per phase) with an ADDED dynamic-pressure limit of
 #: 55 kPa in the first phase; unconstrained, this mesh's optimum reaches 61.4 kPa there
 DELTA3_SENS = [f"phases.{k}.segments={n}" for k, n in enumerate((4, 4, 4, 6))] + [

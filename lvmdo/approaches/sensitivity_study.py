@@ -68,7 +68,8 @@ def copy_optimum(src_prob, dst_prob) -> None:
 def reoptimize(study, base_tp, ref, delta: float) -> dict:
     """Optimum of the study with θ + delta: built afresh, guess, then the base optimum's design
     values, then one direct solve (the run directory is the OpenMDAO workdir)."""
-    from lvmdo.approaches.trajectory_study import _status, make_study_driver
+    from lvmdo.approaches.trajectory_study import _status
+    from lvmdo.drivers.study_driver import make_study_driver
     from lvmdo.drivers import coloring_cache
     from lvmdo.post.sensitivity import apply_model_perturbation, perturbed_study
     from lvmdo.trajectory.builder import build_trajectory_problem

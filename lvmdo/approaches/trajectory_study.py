@@ -25,18 +25,6 @@ def openmdao_workdir(path: Path):
             os.environ["OPENMDAO_WORKDIR"] = old
 
 
-def make_study_driver(spec, progress=None):
-    from lvmdo.drivers import make_driver
-
-    settings = dict(tol=spec.tol, max_iter=spec.max_iter, print_level=spec.print_level)
-    if spec.name.lower() in ("ipopt", "cyipopt", "lvmdo:ipopt"):
-        settings["print_results"] = False
-        if progress is not None:
-            settings["iter_callback"] = progress
-    settings.update(spec.settings)
-    return make_driver(spec.name, **settings)
-
-
 def _status(driver, failed_flag) -> tuple[str, dict]:
     res = getattr(driver, "result", None)
     status = getattr(res, "status", None)
@@ -78,6 +66,7 @@ def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True) -> dic
     from openmdao.api import SqliteRecorder
 
     from lvmdo.drivers import coloring_cache
+    from lvmdo.drivers.study_driver import make_study_driver
     from lvmdo.trajectory.guess import apply_guess
 
     timing = {}

@@ -6,6 +6,8 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
+from lvmdo.reports.trajectory_report import PLOT_MODULES  # noqa: F401  (the plot workers' imports)
+
 
 def write_report(result, study, run_dir) -> list[Path]:
     from lvmdo.reports import trajectory_report
@@ -26,7 +28,20 @@ def write_report(result, study, run_dir) -> list[Path]:
         head, sep, rest = text.partition("## Results")
         figs = [f"![{p.stem}](plots/{p.name})" for p in thrust_plots] + [""]
         md.write_text(head + "\n".join(design_section(result.summary) + figs) + "\n" + sep + rest, encoding="utf-8")
+        from lvmdo.reports.html import write_html_report
+
+        write_html_report(run_dir, result.summary)  # again: report.html is built from report.md
     return files
+
+
+def load_result(run_dir, summary: dict, study=None):
+    """The design run's Result from its run directory (``lvmdo report``): the trajectory of the
+    optimal vehicle as :func:`lvmdo.reports.trajectory_report.load_result` reads it."""
+    from lvmdo.reports.trajectory_report import load_result as trajectory_result
+    from lvmdo.result import Result
+
+    res = trajectory_result(run_dir, summary, study)
+    return Result("design", res.status, res.summary, res.data)
 
 
 def _write_design_csv(design: dict, path: Path) -> Path:

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from lvmdo.reports.trajectory_report import PLOT_MODULES  # noqa: F401  (the pipeline's plot workers)
 from lvmdo.reports.writers import md_table, write_csv, write_json
 
 
@@ -22,22 +23,26 @@ COLUMNS = ["parameter", "unit", "value", "dJ/dp (multipliers)", "elasticity", "f
 
 
 def write_report(result, study, run_dir) -> list[Path]:
+    """The sensitivity files first, then the trajectory report, then its report.md section (also
+    when a plot of the trajectory report failed)."""
     from lvmdo.reports import trajectory_report
     from lvmdo.reports.sensitivity_plots import plot_tornado
 
     run_dir = Path(run_dir)
-    paths = trajectory_report.write_report(result, study, run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
     sens = result.summary["sensitivity"]
-    paths.append(write_json(run_dir / "sensitivity.json", sens))
-    paths.append(write_csv(run_dir / "sensitivity.csv", COLUMNS, rows(sens)))
-    k = sens["kkt"]
-    warn = "" if sens.get("at_optimum", True) else "**NOT CONVERGED: these are not the optimum's sensitivities.** "
-    md = (f"\n## Sensitivities of the optimum (lvmdo sens)\n\n{warn}J* = {sens['objective_value']:.8g} "
-          f"({sens['objective']}); KKT residual {k['residual']:.2e}, active rows {k['active']}, "
-          f"inequality multipliers of the wrong sign: {k['sign_violations']}.\n\n" + md_table(COLUMNS, rows(sens))
-          + "\n\n![tornado](tornado.png)\n")
-    with (run_dir / "report.md").open("a", encoding="utf-8") as fh:
-        fh.write(md)
-    paths.append(plot_tornado(sens, run_dir / "tornado.png", title=f"{study.study.name}: J* = "
-                              f"{sens['objective_value']:.6g} kg, ±{100 * sens['swing']:g} % per parameter"))
+    paths = [write_json(run_dir / "sensitivity.json", sens), write_csv(run_dir / "sensitivity.csv", COLUMNS, rows(sens)),
+             plot_tornado(sens, run_dir / "tornado.png", title=f"{study.study.name}: J* = "
+                          f"{sens['objective_value']:.6g} kg, ±{100 * sens['swing']:g} % per parameter")]
+    try:
+        paths += trajectory_report.write_report(result, study, run_dir)
+    finally:
+        k = sens["kkt"]
+        warn = "" if sens.get("at_optimum", True) else "**NOT CONVERGED: these are not the optimum's sensitivities.** "
+        md = (f"\n## Sensitivities of the optimum (lvmdo sens)\n\n{warn}J* = {sens['objective_value']:.8g} "
+              f"({sens['objective']}); KKT residual {k['residual']:.2e}, active rows {k['active']}, "
+              f"inequality multipliers of the wrong sign: {k['sign_violations']}.\n\n" + md_table(COLUMNS, rows(sens))
+              + "\n\n![tornado](tornado.png)\n")
+        with (run_dir / "report.md").open("a", encoding="utf-8") as fh:
+            fh.write(md)
     return paths

@@ -21,6 +21,9 @@ def check_study(study) -> None:
             if getattr(study, name) is None:
                 raise StudyError(name, "missing section for a trajectory study", f"[{name}] table")
         check_trajectory(study)
+        from lvmdo.study.driver_checks import check_driver
+
+        check_driver(study.driver)
     elif kind == "design":
         for name in ("vehicle", "launch", "phases", "target", "design"):
             if getattr(study, name) is None:
@@ -32,6 +35,9 @@ def check_study(study) -> None:
         stages = designed_stages(resolved)
         check_trajectory(trajectory_study(resolved, stages, reference_design(resolved, stages)), final_orbit=True)
         check_design(resolved)
+        from lvmdo.study.driver_checks import check_driver
+
+        check_driver(study.driver)
     if study.sensitivity is not None:  # lvmdo sens: the [sensitivity] names against phases/stages
         from lvmdo.study.sensitivity_spec import check_sensitivity
 
@@ -71,11 +77,6 @@ def check_staging(spec) -> None:
                              f"{spec.delta_v:.1f} m/s cannot be delivered by these stages, whose maximum is "
                              f"sum C_k ln(1/eps_k) = {dv_max:.1f} m/s; increase Isp, or decrease epsilon or payload mass",
                              f"< {dv_max:.1f} m/s")
-    if spec.sweeps is not None:
-        for fld in ("delta_v_range", "payload_range"):
-            rng = getattr(spec.sweeps, fld)
-            if rng is not None and not (len(rng) == 2 and rng[0] < rng[1]):
-                raise StudyError(f"staging.sweeps.{fld}", "must be [low, high] with low < high", "two increasing values")
 
 
 # --------------------------------------------------------------------------- trajectory
@@ -118,11 +119,6 @@ def check_trajectory(study, final_orbit: bool = False) -> None:
         if (ph.duration is None) == (ph.duration_bounds is None):
             raise StudyError(f"{where}.duration", "give either duration or duration_bounds",
                              "exactly one of duration, duration_bounds")
-        if ph.duration_bounds is not None:
-            lo, hi = ph.duration_bounds[0], ph.duration_bounds[-1]
-            if len(ph.duration_bounds) != 2 or not hi > lo:
-                raise StudyError(f"{where}.duration_bounds", "must be [low, high] with low < high",
-                                 "two increasing durations")
         for table in ("burn", "jettison"):
             for name, n in getattr(ph, table).items():
                 if name not in stages:
@@ -180,14 +176,6 @@ def _check_mission_structure(study, stages, final_orbit: bool = False) -> None:
         if ph.orbit is not None and ph.orbit.apogee_at_target and ph.orbit.apogee_altitude is not None:
             raise StudyError(f"phases[{k}].orbit.apogee_at_target", "excludes apogee_altitude",
                              "either apogee_altitude or apogee_at_target = true")
-        if ph.cd_table is not None:
-            from lvmdo.aero.cd_table import AERO_DIR
-            from lvmdo.vehicle.motors import resolve_component
-            try:
-                resolve_component(ph.cd_table, AERO_DIR)
-            except ValueError as exc:
-                raise StudyError(f"phases[{k}].cd_table", str(exc).split(" (allowed")[0],
-                                 "a file under components/aero") from None
     fairing = [k for k, ph in enumerate(phases) if ph.jettison_fairing]
     if len(fairing) > 1:
         raise StudyError(f"phases[{fairing[1]}].jettison_fairing", "the fairing is already jettisoned",

@@ -19,7 +19,7 @@ from typing import Literal
 
 from pydantic import Field
 
-from lvmdo.study.fields import Quantity, QuantityList, StrictModel
+from lvmdo.study.fields import OrderedPair, Quantity, StrictModel
 
 
 class StructuralMERSpec(StrictModel):
@@ -44,13 +44,13 @@ class DesignStageSpec(StrictModel):
     burn_time: Quantity("s", gt=0, description="fixed burn time (constant thrust: Sec 5.2.2.1)") | None = None
     thrust: Quantity("N", gt=0, description="decoupled: fixed vacuum thrust, the burn time follows as "
                      "t_b = Isp g0 m_p / T (ṁ fixed, Sec 5.1.1; Delta III, Table 5.2)") | None = None
-    burn_time_bounds: QuantityList("s", min_length=2, gt=0) | None = Field(
+    burn_time_bounds: OrderedPair("s", gt=0) | None = Field(
         None, description="free burn time within [low, high] (Sec 5.2.2.2 item 3)")
-    thrust_bounds: QuantityList("N", min_length=2, gt=0) | None = Field(
+    thrust_bounds: OrderedPair("N", gt=0) | None = Field(
         None, description="vacuum thrust (constant) or every knot (shaped) within [low, high]")
     thrust_max: Quantity("N", gt=0, description="T_max of the thrust shape (Eqs 5.5, 5.8)") | None = None
     thrust_ratio_max: Quantity(None, ge=1, description="T_max/T_min ≤ TR (Eq 5.3)") | None = None
-    slope_bounds: QuantityList("1/s", min_length=2) = Field(
+    slope_bounds: OrderedPair("1/s", allow_equal=True) = Field(
         default_factory=lambda: [-0.02, 0.005],
         description="dT/dt within [low, high] × T_max per second (Eqs 5.4, 5.7: -2 %/s ... +0.5 %/s)")
 
@@ -58,7 +58,7 @@ class DesignStageSpec(StrictModel):
 class DecoupledSpec(StrictModel):
     """The decoupled loop (Sec 5.1): ΔV_mission of the designed stages solved for payload = desired."""
 
-    delta_v_bracket: QuantityList("m/s", min_length=2, gt=0) | None = Field(
+    delta_v_bracket: OrderedPair("m/s", gt=0) | None = Field(
         None, description="hard limits of the ΔV searched (default ±30 % of the reference ΔV)")
     payload_tolerance: Quantity("kg", gt=0) = 1.0
     max_iter: int = Field(12, ge=1, le=50)

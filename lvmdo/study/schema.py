@@ -11,7 +11,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from lvmdo.study.design_spec import DesignSpec
-from lvmdo.study.fields import Quantity, QuantityList, StrictModel
+from lvmdo.study.fields import ComponentRef, DriverName, OrderedPair, Quantity, QuantityList, StrictModel
 from lvmdo.study.sensitivity_spec import SensitivitySpec
 
 StudyKind = Literal["staging", "trajectory", "design"]
@@ -55,8 +55,8 @@ class SweepSpec(StrictModel):
     """GLOM sweeps as thesis Figs 3.6–3.8."""
 
     max_stages: int = Field(6, ge=1, le=10, description="Fig 3.6 sweep; stages beyond those given repeat the last one")
-    delta_v_range: QuantityList("m/s", min_length=2, gt=0) | None = None
-    payload_range: QuantityList("kg", min_length=2, gt=0) | None = None
+    delta_v_range: OrderedPair("m/s", gt=0) | None = None
+    payload_range: OrderedPair("kg", gt=0) | None = None
     points: int = Field(25, ge=2, le=1000)
 
 
@@ -76,10 +76,10 @@ class StageSpec(StrictModel):
 
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_]+$")
     count: int = Field(1, ge=1, le=32, description="identical units (e.g. 9 strap-on boosters)")
-    motor: str | None = Field(None, description="motor file (components/motors/*.toml, path relative to the "
-                              "repository or a motor name): fills propellant_mass, structural_mass, isp, burn_time, "
-                              "exit_area (and thrust of a liquid engine) unless given; a solid motor's thrust table "
-                              "T_vac(t) replaces the constant thrust")
+    motor: ComponentRef("motor") | None = Field(
+        None, description="motor name (`lvmdo list`) or file (components/motors/*.toml, relative to the study "
+        "file or the repository): fills propellant_mass, structural_mass, isp, burn_time, exit_area (and thrust "
+        "of a liquid engine) unless given; a solid motor's thrust table T_vac(t) replaces the constant thrust")
     propellant_mass: Quantity("kg", ge=0) | None = None
     structural_mass: Quantity("kg", ge=0) | None = None
     # any two of isp, thrust, burn_time define the unit (Eqs 4.42–4.43); with all three, isp must agree
@@ -87,8 +87,8 @@ class StageSpec(StrictModel):
     thrust: Quantity("N", gt=0, description="vacuum thrust of one unit") | None = None
     burn_time: Quantity("s", gt=0, description="burn time at full thrust: mdot = m_p / t_b (Eq 4.42)") | None = None
     exit_area: Quantity("m**2", ge=0) | None = None
-    descent_cd_table: str | None = Field(None, description="C_D(Mach) file of the separated stage for its "
-                                         "impact point (components/aero/*.toml); none: vacuum descent")
+    descent_cd_table: ComponentRef("aero") | None = Field(None, description="C_D(Mach) table name or file of the "
+                                                          "separated stage for its impact point; none: vacuum descent")
 
     @model_validator(mode="after")
     def _fill_from_motor(self):
@@ -175,12 +175,12 @@ class PhaseSpec(StrictModel):
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_]+$")
     burn: dict[str, int] = Field(default_factory=dict, description="stage name -> number of units burning (empty: coast)")
     duration: Quantity("s", gt=0) | None = None
-    duration_bounds: QuantityList("s", min_length=2, ge=0) | None = None
+    duration_bounds: OrderedPair("s", ge=0) | None = None
     jettison: dict[str, int] = Field(default_factory=dict, description="stage name -> units whose dry mass drops at phase end")
     jettison_fairing: bool = Field(False, description="the payload fairing drops at the end of this phase")
     aero: bool = True
-    cd_table: str | None = Field(None, description="C_D(Mach) file (components/aero/*.toml, relative to the "
-                                 "repository, or a table name); its diameter sets S_ref")
+    cd_table: ComponentRef("aero") | None = Field(None, description="C_D(Mach) table name (`lvmdo list`) or file "
+                                                  "(components/aero/*.toml); its diameter sets S_ref")
     constraints: PathConstraintSpec = Field(default_factory=PathConstraintSpec)
     orbit: PhaseOrbitSpec | None = Field(None, description="orbit constraints at the end of this (not last) phase")
     segments: int = Field(10, ge=2, le=200)
@@ -209,11 +209,11 @@ class ObjectiveSpec(StrictModel):
     so the lift-off mass changes with it."""
 
     kind: Literal["max_final_mass", "max_payload"] = "max_final_mass"
-    plsf_bounds: QuantityList(None, min_length=2, gt=0) = Field(default_factory=lambda: [0.01, 3.0])
+    plsf_bounds: OrderedPair(None, gt=0) = Field(default_factory=lambda: [0.01, 3.0])
 
 
 class DriverSpec(StrictModel):
-    name: str = "ipopt"
+    name: DriverName() = Field("ipopt", description="optimizer (lvmdo.drivers.DRIVER_NAMES)")
     tol: Quantity(None, gt=0, lt=1) = 1e-6
     max_iter: int = Field(500, ge=1, le=100000)
     print_level: int = Field(0, ge=0, le=12)

@@ -17,7 +17,7 @@ import numpy as np
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.orbits.elements import rv_to_elements
-from lvmdo.trajectory.dynamics import (density_function, phase_forces, pressure_function, relative_velocity,
+from lvmdo.trajectory.dynamics import (altitude_function, density_function, phase_forces, relative_velocity,
                                       state_derivative, vacuum_thrust)
 from lvmdo.trajectory.targets import target_elements, transfer_radii
 
@@ -140,11 +140,11 @@ def _radial_guidance(r, v, m, thrust, mdot, isp_g0, r_target, target):
     tgo = max(m / mdot * (1.0 - math.exp(-dv / isp_g0)), 10.0) if mdot > 0 else 10.0
     a_kin = (6.0 * (r_target - rn) - 4.0 * v_r * tgo) / tgo**2
     a_r = a_kin + MU_EARTH / rn**2 - v_h**2 / rn
-    s = float(np.clip(a_r / max(thrust / m, 1e-9), -1.0, 1.0))
+    s = min(max(a_r / max(thrust / m, 1e-9), -1.0), 1.0)
     return s * up + math.sqrt(1 - s * s) * horiz
 
 
-def _limit_alpha(u, y, limits, density):
+def _limit_alpha(u, y, limits, density, height):
     """Turn u toward the air-relative velocity so that α ≤ α_max and q α ≤ (q α)_max (the
     phase's path constraints, Eqs 4.81–4.83), so the guess starts feasible in them."""
     if limits is None or (limits.alpha_max is None and limits.q_alpha_max is None):
@@ -157,11 +157,11 @@ def _limit_alpha(u, y, limits, density):
     e_v = v_rel / speed
     alpha_lim = limits.alpha_max if limits.alpha_max is not None else math.pi
     if limits.q_alpha_max is not None:
-        q = 0.5 * float(density(np.linalg.norm(r) - R_EQUATOR)) * speed * speed
+        q = 0.5 * float(density(height(r))) * speed * speed
         if q > 0:
             alpha_lim = min(alpha_lim, limits.q_alpha_max / q)
     alpha_lim *= 0.9  # inside the bound
-    cos_a = float(np.clip(np.dot(u, e_v), -1.0, 1.0))
+    cos_a = min(max(float(np.dot(u, e_v)), -1.0), 1.0)
     alpha = math.acos(cos_a)
     if alpha <= alpha_lim:
         return u
@@ -172,10 +172,11 @@ def _limit_alpha(u, y, limits, density):
     return math.cos(alpha_lim) * e_v + math.sin(alpha_lim) * perp / n
 
 
-def heat_flux(y, density) -> float:
-    """Free-molecular heat flux q v_rel = ρ v_rel³ / 2 (W/m², Eq 4.39) at state ``y``."""
+def heat_flux(y, density, height) -> float:
+    """Free-molecular heat flux q v_rel = ρ v_rel³ / 2 (W/m², Eq 4.39) at state ``y``, ρ at the
+    altitude ``height(r)`` over the study's Earth model."""
     speed = float(np.linalg.norm(relative_velocity(y[:3], y[3:6])))
-    return 0.5 * float(density(np.linalg.norm(y[:3]) - R_EQUATOR)) * speed**3
+    return 0.5 * float(density(height(y[:3]))) * speed**3
 
 
 def _rk4(f, y, dt):
@@ -213,8 +214,8 @@ def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
     target = TargetOrbit(study, tp.r0)
     targets = phase_targets(study, target)
     density = density_function(study.environment, study.launch)
-    pressure = pressure_function(study.environment, study.launch)
-    forces = phase_forces(study, tp.plan)
+    height = altitude_function(study)
+    forces = phase_forces(study, tp)
     out, reached = [], False
     last = len(tp.plan.phases) - 1
     r_ground = np.linalg.norm(tp.r0) - 1.0  # below the pad: crashed (the pad may sit below R_e)
@@ -249,7 +250,7 @@ def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
             if pitch_over:
                 # fly at the α limit (_limit_alpha clips this to 0.9 α_max) until the air-relative
                 # flight path is ``kick`` from vertical, then the gravity turn (α = 0)
-                if math.acos(float(np.clip(e_v @ up, -1.0, 1.0))) < kick:
+                if math.acos(min(max(float(e_v @ up), -1.0), 1.0)) < kick:
                     return _unit(e_v + target.downrange(r))
                 return e_v
             if tt < VERTICAL_TIME + KICK_TIME:
@@ -258,7 +259,7 @@ def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
             return e_v
 
         def steer(tt, yy, limits=spec.constraints, steer_free=steer_free):
-            return _limit_alpha(steer_free(tt, yy), yy, limits, density)
+            return _limit_alpha(steer_free(tt, yy), yy, limits, density, height)
 
         ts, ys, us = [t], [y.copy()], [steer(t, y)]
         dt_phase = DT if spec.aero else DT_VACUUM
@@ -271,8 +272,7 @@ def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
 
             def f(yy, tau, t0=t0, fk=fk, steer=steer, t_start=t_start):
                 u = steer(t0, yy)  # steering held over the step (as before), thrust table read at t
-                rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u, fk, density, pressure,
-                                              t_phase=t0 + tau - t_start)
+                rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u, fk, t_phase=t0 + tau - t_start)
                 return np.concatenate([rd, vd, [md]])
 
             y = _rk4(f, y, dt)
@@ -280,7 +280,7 @@ def fly_phases(study, tp, y, t: float, k_first: int, kick: float = 0.0,
             ts.append(t), ys.append(y.copy()), us.append(steer(t, y))
             if apogee_stop and t - t_start >= plan.duration_bounds[0] and np.dot(y[:3], y[3:6]) <= 0.0:
                 break
-            if heat_stop and t - t_start >= plan.duration_bounds[0] and heat_flux(y, density) <= q_fair:
+            if heat_stop and t - t_start >= plan.duration_bounds[0] and heat_flux(y, density, height) <= q_fair:
                 break
             if energy_stop:
                 energy = 0.5 * np.dot(y[3:6], y[3:6]) - MU_EARTH / np.linalg.norm(y[:3])
@@ -319,12 +319,13 @@ def guided_ascent(study, tp) -> list[PhaseHistory]:
     q_fair = study.vehicle.fairing_heat_flux_max
     k_fair = next((k for k, ph in enumerate(study.phases) if ph.jettison_fairing), None)
     density = density_function(study.environment, study.launch)
+    height = altitude_function(study)
 
     def heat_excess(hist):
         if q_fair is None or k_fair is None or len(hist) <= k_fair:
             return 0.0
         h = hist[k_fair]
-        return max(heat_flux(np.concatenate([h.r[-1], h.v[-1]]), density) / q_fair - 1.0, 0.0)
+        return max(heat_flux(np.concatenate([h.r[-1], h.v[-1]]), density, height) / q_fair - 1.0, 0.0)
 
     def score(kick):
         hist, m_final, reached = simulate_guided_ascent(study, tp, kick, pitch_over)
