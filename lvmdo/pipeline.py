@@ -94,11 +94,14 @@ def _run_log(path: Path):
         log.close()
 
 
-def run_study(study, reports_root: str | Path, progress=None) -> Outcome:
+def run_study(study, reports_root: str | Path, progress=None, modules: tuple[str, str] | None = None,
+              **options) -> Outcome:
+    """``modules`` (approach, report) replaces the kind's pair (``lvmdo sens``); ``options`` go to
+    the approach's ``solve``."""
     from lvmdo.reports import render
     from lvmdo.reports.study_file import write_study_file
 
-    approach_name, report_name = APPROACHES[study.study.kind]
+    approach_name, report_name = modules or APPROACHES[study.study.kind]
     report = importlib.import_module(report_name)
     errors = []
     # the plot workers start (and import matplotlib) now, while the solve runs
@@ -108,7 +111,7 @@ def run_study(study, reports_root: str | Path, progress=None) -> Outcome:
             study_file = write_study_file(study, rd.path)
             try:
                 with _run_log(Path(rd.path) / RUN_LOG):
-                    result = approach.solve(study, rd.path, progress=progress)
+                    result = approach.solve(study, rd.path, progress=progress, **options)
             except StudyError:  # bad input found by the solve: nothing written (exit 2)
                 study_file.unlink(missing_ok=True)
                 raise

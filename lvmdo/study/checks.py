@@ -41,6 +41,10 @@ def check_study(study) -> None:
     elif kind == "doe":
         if study.doe is None:
             raise StudyError("doe", "missing section for a doe study", "[doe] table")
+    if study.sensitivity is not None:  # lvmdo sens: the [sensitivity] names against phases/stages
+        from lvmdo.study.sensitivity_spec import check_sensitivity
+
+        check_sensitivity(study)
 
 
 # --------------------------------------------------------------------------- staging
