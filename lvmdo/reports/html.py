@@ -29,10 +29,11 @@ from __future__ import annotations
 
 import base64
 import html
-import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
+
+from lvmdo.reports.writers import finite_number as _num
 
 __all__ = ["Section", "markdown_sections", "status_section", "inputs_section", "files_section",
            "table_section", "render_page", "write_html_report"]
@@ -91,14 +92,6 @@ def markdown_sections(md_text: str, base_dir) -> tuple[str, list[Section]]:
     return header, sections
 
 
-def _num(x):
-    if isinstance(x, bool) or x is None:
-        return None
-    try:
-        v = float(x)
-    except (TypeError, ValueError):
-        return None
-    return v if math.isfinite(v) else None
 
 
 def status_section(summary: dict) -> Section:

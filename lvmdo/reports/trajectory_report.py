@@ -16,7 +16,7 @@ import numpy as np
 
 from lvmdo.constants import G0
 from lvmdo.reports.trajectory_figures import PLOT_NAMES, plot_groups
-from lvmdo.reports.writers import md_table, write_json
+from lvmdo.reports.writers import finite_number, md_table, write_json
 
 __all__ = ["write_report", "summary_tables", "orbit_rows", "ORBIT_ELEMENTS", "PLOT_MODULES", "RESIMULATION_FILE"]
 
@@ -38,15 +38,7 @@ ORBIT_ELEMENTS = [
 
 
 # ------------------------------------------------------------------ small helpers
-def _num(x):
-    """float(x) if x is a finite real number, else None."""
-    if isinstance(x, bool) or x is None:
-        return None
-    try:
-        v = float(x)
-    except (TypeError, ValueError):
-        return None
-    return v if math.isfinite(v) else None
+_num = finite_number  # float(x) if x is a finite real number, else None
 
 
 def _fmt(x, fmt=".6g", unit=""):

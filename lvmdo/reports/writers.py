@@ -59,3 +59,16 @@ def md_table(columns: list[str], rows: list[list], fmt: str = ".6g") -> str:
     lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
     lines += ["| " + " | ".join(cell(v) for v in row) + " |" for row in rows]
     return "\n".join(lines)
+
+
+def finite_number(x):
+    """float(x) if x is a finite real number, else None (bools and None are not numbers)."""
+    import math
+
+    if isinstance(x, bool) or x is None:
+        return None
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
