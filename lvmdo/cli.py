@@ -109,7 +109,10 @@ def cmd_run(args, required_kind: str | None = None, sens: bool = False) -> int:
     # stdout carries only --json; what OpenMDAO/Dymos print goes to run.log (lvmdo.pipeline)
     extra = dict(modules=("lvmdo.approaches.sensitivity_study", "lvmdo.reports.sensitivity_report"),
                  check=args.check) if sens else {}
-    outcome = run_study(study, args.out or default_reports_root(), progress=progress, **extra)
+    try:
+        outcome = run_study(study, args.out or default_reports_root(), progress=progress, **extra)
+    except StudyError as exc:  # bad input found while solving (e.g. a design's unreachable payload)
+        raise (exc if exc.file else exc.with_file(args.study or "default study")) from None
     if not args.quiet:
         console.print_summary(outcome.result)
     if args.json:

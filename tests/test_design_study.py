@@ -187,3 +187,23 @@ def test_design_n2_shows_the_disciplines(tmp_path):
     assert [s.name for s in outer.model._subsystems_myproc if s.name != "_auto_ivc"] == ["staging", "inner", "balance"]
     path = write_n2(study, tmp_path)
     assert path.is_file() and path.stat().st_size > 10_000
+
+
+def test_decoupled_payload_out_of_reach_is_one_line_exit_2(tmp_path):
+    """A desired payload the decoupled loop cannot reach inside its dV limits: one line naming
+    design.payload_mass with the bracket and the largest payload found, exit 2, nothing written."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "reports"
+    over = [f"phases.{k}.segments=3" for k in range(4)] + [
+        "design.payload_mass=[6000, \"kg\"]", "design.reference_delta_v=11000",
+        "design.decoupled.delta_v_bracket=[10900, 11100]", "design.decoupled.max_iter=3"]
+    cmd = [sys.executable, "-m", "lvmdo", "run", str(STUDIES / "design_delta3_2slv_decoupled.toml"), "--quiet",
+           "--out", str(out)] + [a for o in over for a in ("--set", o)]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "design_delta3_2slv_decoupled.toml:design.payload_mass" in lines[0], lines
+    assert "largest payload found" in lines[0] and "[10900.0, 11100.0] m/s" in lines[0], lines
+    assert not any(out.rglob("summary.json"))

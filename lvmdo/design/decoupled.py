@@ -154,7 +154,7 @@ class BracketedSecantSolver(NonlinearSolver):
             if abs(fb) <= atol:
                 return
             if self._iter_count >= maxiter or b in (lo, hi):
-                raise BracketError(a, b, fa, fb)
+                raise BracketError(lo, hi, fa, fb)
             c = b - fb * (b - a) / (fb - fa) if fb != fa else b * (1.0 - frac * np.sign(fb))
             c = float(np.clip(c, max(b * (1.0 - frac), lo), min(b * (1.0 + frac), hi)))
             a, fa, b, fb = b, fb, c, self._evaluate(c)
@@ -183,10 +183,12 @@ class BracketedSecantSolver(NonlinearSolver):
 
 
 class BracketError(om.AnalysisError):
-    def __init__(self, a, b, fa, fb):
-        self.bracket = (a, b)
-        self.residuals = (fa, fb)
-        super().__init__(f"max payload - desired is {fa:+.1f} kg at dV {a:.1f} m/s and {fb:+.1f} kg at {b:.1f} m/s")
+    """No sign change of the residual within the state's limits (or the evaluations allowed)."""
+
+    def __init__(self, lo, hi, fa, fb):
+        self.bracket = (lo, hi)
+        self.residuals = (fa, fb)  # of the last two evaluations
+        super().__init__(f"no root in [{lo:.1f}, {hi:.1f}]: last residuals {fa:+.1f}, {fb:+.1f}")
 
 
 def build_outer_problem(study, stages, run_dir, progress=None, bracket=None):
@@ -246,9 +248,9 @@ def solve_decoupled(study, run_dir, progress=None, equivalent=None):
             best = max((h["payload_max"] for h in inner.history), default=float("nan"))
             raise StudyError("design.payload_mass",
                              f"{study.design.payload_mass:.1f} kg is outside what the decoupled loop reaches in the "
-                             f"delta-V bracket [{err.bracket[0]:.1f}, {err.bracket[1]:.1f}] m/s "
-                             f"(max payload - desired {err.residuals[0]:+.1f} / {err.residuals[1]:+.1f} kg; "
-                             f"largest payload found {best:.1f} kg)",
+                             f"delta-V limits [{err.bracket[0]:.1f}, {err.bracket[1]:.1f}] m/s "
+                             f"(max payload - desired at the last two evaluations {err.residuals[0]:+.1f} / "
+                             f"{err.residuals[1]:+.1f} kg; largest payload found {best:.1f} kg)",
                              "a payload inside the bracket, or a wider design.decoupled.delta_v_bracket") from None
         except om.AnalysisError as err:
             failure = str(err)
