@@ -343,10 +343,13 @@ def guided_ascent(study, tp) -> list[PhaseHistory]:
     lo, hi = math.radians(0.5), math.radians(45.0)
     grid = np.linspace(lo, hi, 9)
     scored = [(*score(x), x) for x in grid]
-    if max(s[0] for s in scored) < 1e12:
-        # no kick up to 45° reaches the orbit energy: a high-T/W vehicle with short burns and no
-        # coasts (the designed Vega of thesis Sec 5.1.3 lofts to ~500 km at 45°) needs a flatter
-        # ascent; scan on up to 80°
+    top = max(scored, key=lambda z: z[0])
+    if top[0] < 1e12 and np.linalg.norm(top[1][-1].r[-1]) < np.linalg.norm(tp.r0):
+        # no kick up to 45° reaches the orbit energy and the best falls back to the ground: a
+        # high-T/W vehicle with short burns and no coasts (the designed Vega of thesis Sec 5.1.3
+        # lofts to ~500 km at 45°) needs a flatter ascent; scan on up to 80°. (Taurus reaches no
+        # energy either but ends ~1700 km up: its guess is left as it was, 52 IPOPT iterations
+        # against 71 from the extended scan)
         extra = np.linspace(math.radians(50.0), math.radians(80.0), 7)
         grid = np.concatenate([grid, extra])
         scored += [(*score(x), x) for x in extra]
