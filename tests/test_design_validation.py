@@ -85,3 +85,26 @@ def test_delta3_2slv_decoupled(tmp_path):
     # the parallel vehicle has the serial one's mass (conversion with fixed unit mass flows)
     assert par["glom"] == pytest.approx(d["glom"], rel=1e-9)
     assert next(s for s in par["stages"] if s["name"] == "booster")["count"] == 9
+
+
+def test_coupled_vs_decoupled_sweep(tmp_path):
+    """studies/doe_coupled_vs_decoupled.toml: at every desired payload the coupled design is lighter
+    than the decoupled one (thesis Sec 5.1.4: the decoupled loop ignores how the losses split among
+    the stages), by under 1 % (thesis at 1488 kg: 0.60 %), and at 1488 kg both GLOMs are within
+    2 % of Tables 5.3 / 5.5."""
+    import csv
+    import json
+    import subprocess
+    import sys
+
+    p = subprocess.run([sys.executable, "-m", "lvmdo", "doe", str(STUDIES / "doe_coupled_vs_decoupled.toml"),
+                        "--quiet", "--json", "--out", str(tmp_path)], capture_output=True, text=True, timeout=3000)
+    assert p.returncode == 0, p.stderr
+    table = json.loads(p.stdout)["case_table"]
+    with open(table, newline="") as f:
+        rows = list(csv.DictReader(f))
+    glom = {(r["design.approach"], round(float(r["design.payload_mass [kg]"]))): float(r["glom"]) for r in rows}
+    for m in (1200, 1488, 1800):
+        assert 0.0 < glom[("decoupled", m)] / glom[("coupled", m)] - 1.0 < 0.01
+    assert glom[("coupled", 1488)] == pytest.approx(127245.0, rel=0.02)
+    assert glom[("decoupled", 1488)] == pytest.approx(128013.0, rel=0.02)
