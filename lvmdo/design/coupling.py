@@ -10,8 +10,8 @@ It adds, before the trajectory, one group per designed stage::
     design.glom            GlomComp: GLOM = Σ stage masses + fixed items (undesigned stages,
                            fairing, payload: Table 5.12's bookkeeping)
 
-and connects them into the trajectory: the knots (or the constant thrust) to the burning phase's
-thrust parameter, the burn time to that phase's duration (``input_duration``), the structural
+and connects them into the trajectory: the knots (two equal ones for a constant thrust) to the
+burning phase's ``thrust_knots`` parameter, the burn time to that phase's duration (``input_duration``), the structural
 masses to the separations (:class:`lvmdo.mass.separation.SeparationMassComp`: m_f − m_0,next =
 dropped mass), the GLOM to the first phase's initial mass. The objective is min GLOM.
 """
@@ -22,8 +22,9 @@ import math
 import numpy as np
 import openmdao.api as om
 
-from lvmdo.design.vehicle import DesignValues, fixed_items, fixed_upper_mass
+from lvmdo.design.vehicle import DesignValues, fixed_items, glom
 from lvmdo.mass.separation import SeparationMassComp
+from lvmdo.trajectory.builder import mass_ref
 
 
 class DesignCoupling:
@@ -36,15 +37,13 @@ class DesignCoupling:
         self.stages = stages
         self.values = values
         self.by_phase = {d.phase: d for d in stages}
+        self.by_name = {d.name: d for d in stages}
         self.drops = {}
         for d in stages:  # a stage dropped at the end of the last phase (or never) links nothing
             if d.drop_phase < len(study.phases) - 1:
                 self.drops.setdefault(d.drop_phase, []).append(d.name)
-        self.glom_ref = 10.0 ** math.floor(math.log10(max(self._glom_guess(), 1.0)))
-
-    def _glom_guess(self) -> float:
-        return fixed_upper_mass(self.study, self.stages) + sum(
-            self.values.m_p[d.name] + d.structural_mass(self.values.m_p[d.name]) for d in self.stages)
+        self.glom_guess = glom(study, stages, values)  # of the reference vehicle
+        self.glom_ref = 10.0 ** math.floor(math.log10(max(self.glom_guess, 1.0)))
 
     # ---------------------------------------------------------------- builder hooks
     def adjust_plan(self, plan):
@@ -54,7 +53,7 @@ class DesignCoupling:
 
     def mass_bounds(self, plan):
         """Every phase's mass within (1 kg, 3 × the reference GLOM): the masses are designed."""
-        hi = 3.0 * self._glom_guess()
+        hi = 3.0 * self.glom_guess
         return [(1.0, hi) for _ in plan.phases]
 
     def designed_drop(self, k: int) -> bool:
@@ -76,10 +75,8 @@ class DesignCoupling:
             knots = np.asarray(self.values.knots[d.name], dtype=float)
             t_b = self.values.t_b[d.name]
             ivc.add_output("thrust_initial", val=float(knots[0]), units="N")
-            if d.segments:
-                n = d.segments
-                slopes = np.diff(knots) / (t_b / n) if knots.size == n + 1 else np.zeros(n)
-                ivc.add_output("slopes", val=slopes, units="N/s")
+            if d.segments:  # the knots are evenly spaced: slope k = ΔT_k / (t_b / n)
+                ivc.add_output("slopes", val=np.diff(knots) / (t_b / d.segments), units="N/s")
             ivc.add_output("burn_time", val=t_b, units="s")
             g.add_subsystem("shape", ThrustShapeComp(
                 n_segments=d.segments, t_max_design=d.thrust_max,
@@ -104,7 +101,7 @@ class DesignCoupling:
             design.set_input_defaults(f"glom.mass_{item}", value, units="kg")
 
     def add_post(self, model, names, plan) -> None:
-        lo_t, hi_t = 0.0, 0.0
+        ref_m = mass_ref(plan)
         for d in self.stages:
             phase = names[d.phase]
             src = f"design.{d.name}"
@@ -130,28 +127,19 @@ class DesignCoupling:
                 model.connect(f"design.{st}.dv.burn_time", f"{name}.burn_time_{st}")
             model.add_constraint(f"{name}.burn_time_difference", equals=0.0, ref=10.0)
         seps = [(names[k], plan.phases[k].drop_mass - sum(
-            self.stages_by_name[s].structural_mass(self.values.m_p[s]) for s in dropped), dropped)
+            self.by_name[s].structural_mass(self.values.m_p[s]) for s in dropped), dropped)
             for k, dropped in sorted(self.drops.items())]
         model.add_subsystem("separation", SeparationMassComp(separations=seps, stages=[d.name for d in self.stages]))
         for k, dropped in sorted(self.drops.items()):
             model.connect(f"traj.{names[k]}.timeseries.m", f"separation.m_final:{names[k]}", src_indices=[-1])
             model.connect(f"traj.{names[k + 1]}.timeseries.m", f"separation.m_initial:{names[k]}", src_indices=[0])
-            model.add_constraint(f"separation.c:{names[k]}", equals=0.0, ref=self.mass_ref(plan))
-        for d in self.stages:
-            model.connect("design.mass.structural_mass", f"separation.m_s:{d.name}", src_indices=[self.stages.index(d)])
+            model.add_constraint(f"separation.c:{names[k]}", equals=0.0, ref=ref_m)
+        for i, d in enumerate(self.stages):
+            model.connect("design.mass.structural_mass", f"separation.m_s:{d.name}", src_indices=[i])
         model.connect(f"traj.{names[0]}.timeseries.m", "separation.m_liftoff", src_indices=[0])
         model.connect("design.glom.glom", "separation.glom")
-        model.add_constraint("separation.liftoff", equals=0.0, ref=self.mass_ref(plan))
+        model.add_constraint("separation.liftoff", equals=0.0, ref=ref_m)
         model.add_objective("design.glom.glom", ref=self.glom_ref)
-
-    @property
-    def stages_by_name(self):
-        return {d.name: d for d in self.stages}
-
-    def mass_ref(self, plan) -> float:
-        from lvmdo.trajectory.builder import mass_ref
-
-        return mass_ref(plan)
 
 
 def design_plan(plan, stages, values: DesignValues):
@@ -163,8 +151,6 @@ def design_plan(plan, stages, values: DesignValues):
     phases = list(plan.phases)
     for d in stages:
         k = np.asarray(values.knots[d.name], dtype=float)
-        if k.size == 1:
-            k = np.array([k[0], k[0]])
         ph = phases[d.phase]
         phases[d.phase] = replace(ph, thrust_shape=PiecewiseLinearThrust(k, values.t_b[d.name]), isp=d.isp,
                                   duration=values.t_b[d.name])

@@ -51,7 +51,8 @@ class InnerTrajectoryComp(om.ExplicitComponent):
         self.options.declare("run_dir", types=(str, Path))
         self.options.declare("progress", default=None, allow_none=True)
         self.history: list[dict] = []
-        self._last = None
+        #: the last converged inner optimization: the run (see solve_nlp) plus its "study" and "m_p"
+        self.last = None
 
     def setup(self):
         n = len(self.options["stages"])
@@ -71,7 +72,7 @@ class InnerTrajectoryComp(om.ExplicitComponent):
         from lvmdo.approaches.trajectory_study import solve_nlp
         from lvmdo.trajectory.builder import build_trajectory_problem
         m_p = np.array(inputs["propellant_mass"], dtype=float)
-        if self._last is not None and np.array_equal(m_p, self._m_p):  # the same vehicle: its optimum
+        if self.last is not None and np.array_equal(m_p, self.last["m_p"]):  # the same vehicle: its optimum
             outputs["payload_max"] = self.history[-1]["payload_max"]
             return
         tstudy = self.inner_study(m_p)
@@ -93,7 +94,7 @@ class InnerTrajectoryComp(om.ExplicitComponent):
         if run["status"] not in ("optimal", "acceptable"):
             raise InnerSolveFailed(f"inner trajectory optimization {k} ended '{run['status']}' "
                                    f"(max violation {run['info']['max_violation']:.3g})")
-        self._last, self._run, self._study, self._m_p = tp, run, tstudy, m_p
+        self.last = dict(run, study=tstudy, m_p=m_p)
         outputs["payload_max"] = payload
 
 
@@ -255,14 +256,12 @@ def solve_decoupled(study, run_dir, progress=None, equivalent=None):
         except om.AnalysisError as err:
             failure = str(err)
         _write_n2(prob, run_dir / "n2_outer.html")
-        if inner._last is not None:
-            _write_n2(inner._last.prob, run_dir / "n2_inner.html")
-    if inner._last is None:
+        if inner.last is not None:
+            _write_n2(inner.last["tp"].prob, run_dir / "n2_inner.html")
+    if inner.last is None:
         raise om.AnalysisError(failure or "decoupled loop: no inner optimization converged")
-    m_p = inner._m_p  # the last converged inner optimization's vehicle
-    run = inner._run
-    values = constant_thrust_values(stages, m_p)
-    run["study"] = inner._study
+    run = inner.last  # the last converged inner optimization's vehicle and trajectory
+    values = constant_thrust_values(stages, run["m_p"])
     if failure is not None:
         run["status"] = "not_converged"
         run["info"]["message"] = failure
@@ -286,7 +285,7 @@ def constant_thrust_values(stages, m_p) -> "DesignValues":
 
     m = {d.name: float(x) for d, x in zip(stages, m_p)}
     return DesignValues(m, {d.name: d.burn_time_of(m[d.name]) for d in stages},
-                        {d.name: [d.thrust_of(m[d.name])] for d in stages})
+                        {d.name: [d.thrust_of(m[d.name])] * 2 for d in stages})
 
 
 def parallel_summary(equivalent, values, stages) -> dict:

@@ -22,8 +22,6 @@ class DesignedStage:
     """A designed stage resolved against the vehicle and the phases (SI units)."""
 
     name: str
-    index: int  # position in vehicle.stages
-    spec_index: int  # position in design.stages
     phase: int  # the phase that burns it (alone, its whole propellant)
     drop_phase: int  # the phase at whose end its dry mass drops (len(phases) if never)
     isp: float
@@ -59,7 +57,8 @@ class DesignedStage:
 class DesignValues:
     """One design: per designed stage the propellant, the burn time and the thrust knots (N).
 
-    A constant-thrust stage has one knot; a shaped one ``segments + 1`` evenly spaced over t_b."""
+    ``max(segments, 1) + 1`` knots evenly spaced over t_b, as :class:`ThrustShapeComp` outputs
+    them (a constant thrust: two equal knots)."""
 
     m_p: dict[str, float]
     t_b: dict[str, float]
@@ -67,8 +66,6 @@ class DesignValues:
 
     def average_thrust(self, name: str) -> float:
         k = self.knots[name]
-        if len(k) == 1:
-            return float(k[0])
         n = len(k) - 1  # trapezoid over evenly spaced knots
         return float((0.5 * k[0] + sum(k[1:-1]) + 0.5 * k[-1]) / n)
 
@@ -107,17 +104,17 @@ def resolve_design_study(study):
 def designed_stages(study) -> list[DesignedStage]:
     """Resolve ``[design] stages`` against ``vehicle.stages`` and ``phases``; raises StudyError."""
     spec = study.design
-    vstages = {s.name: (k, s) for k, s in enumerate(study.vehicle.stages)}
+    vstages = {s.name: s for s in study.vehicle.stages}
     out = []
     seen = set()
-    for j, ds in enumerate(spec.stages):
+    for j, ds in enumerate(spec.stages):  # pairs are ordered by the schema (OrderedPair)
         where = f"design.stages[{j}]"
         if ds.name not in vstages:
             raise StudyError(f"{where}.name", f"'{ds.name}' is not a stage of the vehicle", ", ".join(vstages))
         if ds.name in seen:
             raise StudyError(f"{where}.name", f"stage '{ds.name}' designed twice", "each stage once")
         seen.add(ds.name)
-        k, st = vstages[ds.name]
+        st = vstages[ds.name]
         if st.count != 1:
             raise StudyError(f"{where}.name", f"stage '{ds.name}' has {st.count} units", "a single-unit stage")
         burns = [i for i, ph in enumerate(study.phases) if ds.name in ph.burn]
@@ -139,7 +136,7 @@ def designed_stages(study) -> list[DesignedStage]:
                              "one of burn_time, burn_time_bounds")
         bounds = None
         if ds.burn_time_bounds is not None:
-            bounds = _pair(ds.burn_time_bounds, f"{where}.burn_time_bounds", "s")
+            bounds = tuple(ds.burn_time_bounds)
         t_b = ds.burn_time if ds.burn_time is not None else (
             min(max(DEFAULT_BURN_TIME, bounds[0]), bounds[1]) if bounds else DEFAULT_BURN_TIME)
         eps = ds.structural_ratio
@@ -155,7 +152,7 @@ def designed_stages(study) -> list[DesignedStage]:
         if shaped and ds.thrust_max is None:
             raise StudyError(f"{where}.thrust_max", "a shaped thrust needs T_max (Eqs 5.5, 5.8)", "> 0 N")
         if ds.thrust_bounds is not None:
-            tb = _pair(ds.thrust_bounds, f"{where}.thrust_bounds", "N")
+            tb = tuple(ds.thrust_bounds)
         elif shaped:
             tr = ds.thrust_ratio_max or 2.0
             tb = (ds.thrust_max / (2.0 * tr), ds.thrust_max)
@@ -167,7 +164,7 @@ def designed_stages(study) -> list[DesignedStage]:
         if ds.thrust_max is not None and tb[1] > ds.thrust_max * (1 + 1e-12):
             raise StudyError(f"{where}.thrust_bounds", f"upper bound {tb[1]:g} N exceeds thrust_max",
                              f"<= {ds.thrust_max:g} N")
-        slopes = _pair(ds.slope_bounds, f"{where}.slope_bounds", "1/s", strict=False)
+        slopes = tuple(ds.slope_bounds)
         if not slopes[0] <= 0.0 <= slopes[1]:
             raise StudyError(f"{where}.slope_bounds", "must contain 0 (a constant thrust is always allowed)",
                              "[low <= 0, high >= 0] per second")
@@ -182,18 +179,12 @@ def designed_stages(study) -> list[DesignedStage]:
 
         mer = ds.structural_mer
         model = StructuralRatio(eps) if mer is None else PowerLawMER(mer.a, mer.b, mer.c, source="study file")
-        out.append(DesignedStage(ds.name, k, j, burns[0], drop, isp, eps, ds.thrust_model,
+        out.append(DesignedStage(ds.name, burns[0], drop, isp, eps, ds.thrust_model,
                                  ds.segments if shaped else 0, t_b, bounds, tb, ds.thrust_max,
                                  ds.thrust_ratio_max, slopes, model, st.exit_area, fixed_thrust))
     out.sort(key=lambda d: d.phase)
     _check_equal_groups(spec.equal_burn_times, {d.name: d for d in out})
     return out
-
-
-def _pair(values, where: str, unit: str, strict: bool = True) -> tuple[float, float]:
-    if len(values) != 2 or not (values[0] < values[1] if strict else values[0] <= values[1]):
-        raise StudyError(where, f"must be [low, high] with low < high, got {list(values)}", f"two increasing values ({unit})")
-    return float(values[0]), float(values[1])
 
 
 def _check_equal_groups(groups, by_name):
@@ -224,15 +215,19 @@ def fixed_upper_mass(study, stages: list[DesignedStage]) -> float:
     return sum(fixed_items(study, stages).values())
 
 
+def _serial_delta_v(study, stages: list[DesignedStage], m_p, m_s) -> float:
+    """Σ ideal ΔV (rocket equation) of the designed stages with these masses under the fixed items."""
+    from lvmdo.staging.parallel import evaluate_serial
+
+    return float(evaluate_serial([d.isp for d in stages], m_s, m_p, fixed_upper_mass(study, stages)).delta_v)
+
+
 def base_delta_v(study, stages: list[DesignedStage]) -> float:
     """Ideal ΔV of the base vehicle's designed stages with the desired payload (rocket equation,
     Table 5.9's 'Δv' of Vega: 8865.4 m/s), the default reference ΔV of the staging."""
-    from lvmdo.staging.parallel import evaluate_serial
-
     vs = {s.name: s for s in study.vehicle.stages}
-    ev = evaluate_serial([d.isp for d in stages], [vs[d.name].structural_mass for d in stages],
-                         [vs[d.name].propellant_mass for d in stages], fixed_upper_mass(study, stages))
-    return float(ev.delta_v)
+    return _serial_delta_v(study, stages, [vs[d.name].propellant_mass for d in stages],
+                           [vs[d.name].structural_mass for d in stages])
 
 
 def reference_design(study, stages: list[DesignedStage], delta_v: float | None = None) -> DesignValues:
@@ -247,7 +242,7 @@ def reference_design(study, stages: list[DesignedStage], delta_v: float | None =
     for d, mp in zip(stages, res.propellant_mass):
         t_b[d.name] = d.burn_time_of(float(mp))
         thrust = min(max(d.thrust_of(float(mp)), d.thrust_bounds[0]), d.thrust_bounds[1])
-        knots[d.name] = [thrust] * (d.segments + 1 if d.segments else 1)
+        knots[d.name] = [thrust] * (max(d.segments, 1) + 1)
         m_p[d.name] = thrust * t_b[d.name] / (d.isp * G0)  # consistent with the clipped thrust
     return DesignValues(m_p, t_b, knots)
 
@@ -256,11 +251,8 @@ def achieved_delta_v(study, stages: list[DesignedStage], values: DesignValues) -
     """Σ ideal ΔV of the designed stages of a design (rocket equation), for the re-staging of the
     thesis's initialization (Sec 5.2.2.2: 'staging optimization again considering the amount of
     velocity change attained by the vehicle')."""
-    from lvmdo.staging.parallel import evaluate_serial
-
-    ev = evaluate_serial([d.isp for d in stages], [d.structural_mass(values.m_p[d.name]) for d in stages],
-                         [values.m_p[d.name] for d in stages], fixed_upper_mass(study, stages))
-    return float(ev.delta_v)
+    return _serial_delta_v(study, stages, [values.m_p[d.name] for d in stages],
+                           [d.structural_mass(values.m_p[d.name]) for d in stages])
 
 
 def glom(study, stages: list[DesignedStage], values: DesignValues) -> float:
@@ -294,9 +286,9 @@ def trajectory_study(study, stages: list[DesignedStage], values: DesignValues, *
     return study.model_copy(update={"vehicle": vehicle, "phases": phases, "study": meta, "objective": objective})
 
 
-def check_design(study) -> None:
-    """Cross-field checks of a design study (after the trajectory checks of its reference vehicle)."""
-    stages = designed_stages(study)
+def check_design(study, stages: list[DesignedStage], ref: DesignValues) -> None:
+    """Cross-field checks of a design study (after the trajectory checks of its reference vehicle
+    ``ref``, :func:`reference_design`)."""
     first = study.phases[0]
     designed = {d.name: d for d in stages}
     # T/W at lift-off with the largest allowed thrust of the stages burning at lift-off
@@ -309,7 +301,6 @@ def check_design(study) -> None:
 
             st = next(s for s in study.vehicle.stages if s.name == name)
             thrust += n * unit_thrust_and_mdot(st)[0]
-    ref = reference_design(study, stages)
     m0 = glom(study, stages, ref)
     if thrust < m0 * G0:
         raise StudyError("design.stages", f"lift-off T/W = {thrust / (m0 * G0):.3f} < 1 with the largest allowed "

@@ -33,8 +33,9 @@ def check_study(study) -> None:
 
         resolved, _ = resolve_design_study(study)
         stages = designed_stages(resolved)
-        check_trajectory(trajectory_study(resolved, stages, reference_design(resolved, stages)), final_orbit=True)
-        check_design(resolved)
+        ref = reference_design(resolved, stages)
+        check_trajectory(trajectory_study(resolved, stages, ref), final_orbit=True)
+        check_design(resolved, stages, ref)
         from lvmdo.study.driver_checks import check_driver
 
         check_driver(study.driver)
