@@ -129,7 +129,9 @@ def design_summary(study, stages, values) -> dict:
         out["stages"].append({"name": d.name, "m_p": mp, "m_s": ms, "m_stage": mp + ms, "isp": d.isp,
                               "extra_drop": extra, "m_stage_table_5_12": mp + ms + extra,
                               "reference_motor": motors.get(d.name),
-                              "thrust_bounds": list(d.thrust_bounds), "thrust_max_design": d.thrust_max,
+                              # a decoupled stage sized by the staging has no thrust bounds (0, inf)
+                              "thrust_bounds": list(d.thrust_bounds) if np.isfinite(d.thrust_bounds[1]) else None,
+                              "thrust_max_design": d.thrust_max,
                               "burn_time_bounds": list(d.t_b_bounds) if d.t_b_bounds else None,
                               "structural_ratio": ms / (mp + ms), "thrust_model": d.thrust_model,
                               "segments": d.segments, "t_b": values.t_b[d.name],

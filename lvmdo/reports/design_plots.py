@@ -63,14 +63,18 @@ def plot_thrust_profiles(designs: list[tuple[str, dict]], out_dir: Path, prefix:
         ax.set_xlabel("time since ignition [s]")
         ax.set_ylabel("vacuum thrust [kN]")
         ax.set_title(f"Thrust profile of stage {name}")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        path = out_dir / f"{prefix}_{name}.png"
-        fig.tight_layout()
-        fig.savefig(path, dpi=_DPI)
-        plt.close(fig)
-        paths.append(path)
+        paths.append(_finish(fig, ax, out_dir / f"{prefix}_{name}.png"))
     return paths
+
+
+def _finish(fig, ax, path: Path) -> Path:
+    """Grid, legend, tight layout; write the PNG and free the figure."""
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=_DPI)
+    plt.close(fig)
+    return path
 
 
 OVERLAYS = (("axial acceleration [m/s^2]", "axial acceleration [m/s²]", 1.0, "accel"),
@@ -97,11 +101,5 @@ def plot_overlays(runs: list[tuple[str, dict]], out_dir: Path) -> list[Path]:
             continue
         ax.set_xlabel("time [s]")
         ax.set_ylabel(ylabel)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        path = out_dir / f"overlay_{stem}.png"
-        fig.tight_layout()
-        fig.savefig(path, dpi=_DPI)
-        plt.close(fig)
-        paths.append(path)
+        paths.append(_finish(fig, ax, out_dir / f"overlay_{stem}.png"))
     return paths

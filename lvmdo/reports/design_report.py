@@ -12,25 +12,18 @@ from lvmdo.reports.trajectory_report import PLOT_MODULES  # noqa: F401  (the plo
 def write_report(result, study, run_dir) -> list[Path]:
     from lvmdo.reports import trajectory_report
 
-    run_dir = Path(run_dir)
-    flown = result.data.get("study") or study
-    files = trajectory_report.write_report(result, flown, run_dir)
-    result.data["tables"] = [design_table(result.summary["design"])] + result.data.get("tables", [])
-    files.append(_write_design_csv(result.summary["design"], run_dir / "design.csv"))
-    from lvmdo.reports.design_plots import plot_thrust_profiles
+    design = result.summary["design"]
 
-    thrust_plots = plot_thrust_profiles([(result.summary.get("study", "design"), result.summary["design"])],
-                                        run_dir / "plots", prefix="design_thrust")
-    files += thrust_plots
-    md = run_dir / "report.md"
-    if md.exists():
-        text = md.read_text(encoding="utf-8")
-        head, sep, rest = text.partition("## Results")
-        figs = [f"![{p.stem}](plots/{p.name})" for p in thrust_plots] + [""]
-        md.write_text(head + "\n".join(design_section(result.summary) + figs) + "\n" + sep + rest, encoding="utf-8")
-        from lvmdo.reports.html import write_html_report
+    def design_part(run_dir: Path):
+        from lvmdo.reports.design_plots import plot_thrust_profiles
 
-        write_html_report(run_dir, result.summary)  # again: report.html is built from report.md
+        plots = plot_thrust_profiles([(result.summary.get("study", "design"), design)], run_dir / "plots",
+                                     prefix="design_thrust")
+        figs = [f"![{p.stem}](plots/{p.name})" for p in plots] + [""]
+        return design_section(result.summary) + figs, [_write_design_csv(design, run_dir / "design.csv"), *plots]
+
+    files = trajectory_report.write_report(result, result.data.get("study") or study, Path(run_dir), extra=design_part)
+    result.data["tables"] = [design_table(design)] + result.data.get("tables", [])
     return files
 
 

@@ -461,8 +461,11 @@ def submit_plots(derived, run_dir: Path, target=None, impact_points=None) -> lis
             for group in plot_groups(render.workers() if render.active() else 1)]
 
 
-def write_report(result, study, run_dir) -> list[Path]:
+def write_report(result, study, run_dir, extra=None) -> list[Path]:
     """Write the trajectory report into ``run_dir``; returns the files written.
+
+    ``extra(run_dir) -> (markdown lines, files)``, if given, adds a kind's own section (a design's
+    vehicle tables and thrust plots) before the results of ``report.md`` and so of ``report.html``.
 
     ``summary.json`` first (so it survives anything that fails later); the plots are submitted
     to the plot workers (:mod:`lvmdo.reports.render`) as soon as the derived histories exist,
@@ -508,14 +511,16 @@ def write_report(result, study, run_dir) -> list[Path]:
         result.summary["report_errors"] = [f"plots failed: {plot_error}"]
         write_json(run_dir / "summary.json", result.summary)
 
-    files.append(_write_markdown(result, study, run_dir, derived, plot_paths, plot_error))
+    extra_lines, extra_files = extra(run_dir) if extra is not None else ([], [])
+    files += extra_files
+    files.append(_write_markdown(result, study, run_dir, derived, plot_paths, plot_error, extra_lines))
     files.append(write_html_report(run_dir, result.summary))
     if plot_error is not None:
         raise plot_error
     return files
 
 
-def _write_markdown(result, study, run_dir, derived, plot_paths, plot_error) -> Path:
+def _write_markdown(result, study, run_dir, derived, plot_paths, plot_error, extra_lines=()) -> Path:
     name = study.study.name if study is not None else result.summary.get("study", "trajectory")
     lines = []
     if not result.converged:
@@ -527,6 +532,7 @@ def _write_markdown(result, study, run_dir, derived, plot_paths, plot_error) -> 
         lines += [desc, ""]
     lines += _inputs_section(study)
     lines += _method_section(result, study)
+    lines += list(extra_lines)
     lines += ["## Results", ""]
     if derived is None:
         lines += ["No trajectory solution available (no time histories, tables or plots).", ""]
