@@ -396,3 +396,37 @@ def test_study_driver_lives_with_the_drivers():
         above = {m for m in _lvmdo_imports(path)
                  if (m.split('.') + [''])[1] in ('approaches', 'trajectory', 'study', 'pipeline', 'cli')}
         assert not above, (path.name, above)
+
+
+@pytest.mark.parametrize("study_name", ["delta3_gto", "design_vega_peo_coupled_const"])
+def test_study_coloring_one_jacobian_gives_the_full_sparsity(study_name):
+    """STUDY_COLORING computes the total sparsity from one Jacobian of random positive partials
+    instead of OpenMDAO's three: for lvmdo's explicit (feed-forward) trajectory and coupled-design
+    models the two patterns must be identical, entry for entry (independent calculation: the
+    union of three Jacobians with fresh random partials)."""
+    from openmdao.utils.coloring import _get_total_jac_sparsity
+
+    from lvmdo.drivers.study_driver import STUDY_COLORING
+    from lvmdo.study import load_study, default_study_path
+
+    study = load_study(default_study_path().parent / f"{study_name}.toml")
+    from lvmdo.trajectory.builder import build_trajectory_problem
+
+    extension = None
+    if study.study.kind == "design":
+        from lvmdo.design.coupling import DesignCoupling
+        from lvmdo.design.vehicle import designed_stages, reference_design, trajectory_study
+
+        stages = designed_stages(study)
+        values = reference_design(study, stages)
+        extension = DesignCoupling(study, stages, values)
+        study = trajectory_study(study, stages, values)
+    tp = build_trajectory_problem(study, make_study_driver(study.driver), extension=extension)
+    prob = tp.prob
+    prob.final_setup()
+    assert prob.driver._coloring_info.num_full_jacs == STUDY_COLORING["num_full_jacs"] == 1
+    prob.run_model()
+    one = _get_total_jac_sparsity(prob, num_full_jacs=1)[0].toarray()
+    three = _get_total_jac_sparsity(prob, num_full_jacs=3)[0].toarray()
+    assert one.sum() > 0
+    assert np.array_equal(one, three)

@@ -37,6 +37,15 @@ STUDY_IPOPT_SETTINGS = {
 STUDY_DRIVER_OPTIONS = {'best_feasible_tol': 1e-6, 'print_results': False}
 
 
+#: total coloring of a study's NLP: the sparsity from ONE total Jacobian instead of OpenMDAO's
+#: three. While the sparsity is computed OpenMDAO fills every partial with random numbers in
+#: [1, 2); a trajectory model is explicit (feed-forward, no solver inverses), so a total derivative
+#: is a sum of products of positive numbers and is non-zero exactly where a path exists: the
+#: sparsity of one Jacobian is the sparsity of three (checked equal on Delta III, Vega PEO and
+#: Taurus SSO) at a third of the cost (Delta III: 1.27 -> 0.40 s).
+STUDY_COLORING = {'num_full_jacs': 1}
+
+
 def make_study_driver(spec, progress=None):
     """The driver of a study's ``[driver]`` table (a :class:`~lvmdo.study.schema.DriverSpec`).
 
@@ -51,4 +60,6 @@ def make_study_driver(spec, progress=None):
         if progress is not None:
             settings['iter_callback'] = progress
     settings.update(spec.settings)
-    return make_driver(spec.name, **settings)
+    driver = make_driver(spec.name, **settings)
+    driver.declare_coloring(**STUDY_COLORING)
+    return driver

@@ -221,7 +221,9 @@ def _use_dynamic_coloring(driver):
     info = getattr(driver, "_coloring_info", None)
     if info is not None and (info.static is not None or info.dynamic):
         info.static = None
-        driver.declare_coloring()  # dynamic, and forgets the previous grid's coloring
+        from lvmdo.drivers.study_driver import STUDY_COLORING
+
+        driver.declare_coloring(**STUDY_COLORING)  # dynamic, and forgets the previous grid's coloring
 
 
 def _computed_coloring(driver) -> bool:
