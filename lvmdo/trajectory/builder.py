@@ -404,6 +404,9 @@ def build_trajectory_problem(study, driver=None, extension=None) -> TrajectoryPr
     prob = om.Problem(model, name=study.study.name, reports=None)
     if driver is not None:
         prob.driver = driver
-    prob.setup(force_alloc_complex=False)
+    # forward mode: a trajectory NLP has more constraints than variables and its total coloring
+    # is forward on every mission (PEO: 18 forward solves either way); in 'auto' mode OpenMDAO
+    # also tries a bidirectional and a reverse coloring first (PEO: 4.75 s of coloring -> 0.48 s)
+    prob.setup(mode="fwd", force_alloc_complex=False)
     return TrajectoryProblem(prob, traj, plan, names, np.asarray(r0), np.asarray(v0),
                              settings={"payload_free": payload_is_free(study)}, constraints=constraints)
