@@ -44,6 +44,8 @@ def growth(rows):
     raw, per_baseline = {}, {}
     for who in ("lvmdo", "casadi_reference", "baseline"):
         rs = [r for r in rows if who in r]
+        if who not in first:  # the reference skipped at this size (--skip-reference-above)
+            continue
         raw[who] = {str(r["segments"]): r[who]["wall_s"] / first[who]["wall_s"] for r in rs}
         if who != "baseline":
             b0 = first[who]["wall_s"] / first["baseline"]["wall_s"]
