@@ -365,12 +365,23 @@ class AscentODEComp(om.ExplicitComponent):
         return {name: inputs[name] for name in self._inputs}
 
     def compute(self, inputs, outputs):
-        q = evaluate(self.options["model"], self._x(inputs), jac=False)
+        # IPOPT linearizes (almost) every point it evaluates (Vega PEO: 1754 of 1862 ODE runs), so
+        # the values are computed with their Jacobians and these are kept for compute_partials at
+        # the same inputs: one evaluation per point instead of two (not under complex step)
+        x = self._x(inputs)
+        real = not any(np.iscomplexobj(val) for val in x.values())
+        q = evaluate(self.options["model"], x, jac=real)
+        self._last = ({k: np.array(v) for k, v in x.items()}, q) if real else None
         for name in self._outputs:
             outputs[name] = q[name].val.reshape(outputs[name].shape)
 
     def compute_partials(self, inputs, partials):
-        q = evaluate(self.options["model"], self._x(inputs), jac=True)
+        x = self._x(inputs)
+        last = getattr(self, "_last", None)
+        if last is not None and all(np.array_equal(last[0][k], v) for k, v in x.items()):
+            q = last[1]
+        else:
+            q = evaluate(self.options["model"], x, jac=True)
         for (out, wrt), (a, b) in self._pattern.items():
             partials[out, wrt] = q[out].d[wrt][:, a, b].ravel()
 
