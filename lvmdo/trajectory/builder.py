@@ -13,6 +13,7 @@ objective: max final mass (Eq 4.73)
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field, replace
 
 import dymos as dm
@@ -29,6 +30,11 @@ from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
 from lvmdo.trajectory.targets import (phase_orbit_constraints, plane_constraints, target_elements,
                                       terminal_constraints, transfer_radii)
 from lvmdo.vehicle.sequence import FlightPlan, flight_plan
+
+# the problems are set up in forward mode (colored: 17-18 solves, against ~210 in reverse); before
+# the coloring exists OpenMDAO counts the design variables and warns whenever they outnumber the
+# constraints (Delta III: 1225 > 1102), which says nothing about a colored forward Jacobian
+warnings.filterwarnings("ignore", message="Inefficient choice of derivative mode", category=om.DerivativesWarning)
 
 
 @dataclass
@@ -319,6 +325,9 @@ def build_trajectory_problem(study, driver=None, extension=None) -> TrajectoryPr
     (``designed_drop(k)``), and add its own subsystems before (``add_pre(model)``) and after
     (``add_post(model, names, plan)``) the trajectory, including the objective.
     """
+    from lvmdo.trajectory.dymos_speedups import install
+
+    install()  # Dymos's control interpolation without its per-linearization kron rebuild
     plan = flight_plan(study.vehicle, study.phases)
     if extension is not None:
         plan = extension.adjust_plan(plan)
