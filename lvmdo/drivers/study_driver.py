@@ -62,4 +62,7 @@ def make_study_driver(spec, progress=None):
     settings.update(spec.settings)
     driver = make_driver(spec.name, **settings)
     driver.declare_coloring(**STUDY_COLORING)
+    from lvmdo.drivers.totals_speedups import install
+
+    install()  # colored total derivatives scattered into the Jacobian one color at a time
     return driver
