@@ -93,13 +93,14 @@ def cmd_check(args) -> int:
     return EXIT_OK
 
 
-def cmd_run(args, required_kind: str | None = None, sens: bool = False) -> int:
+def cmd_run(args, required_kind: str | tuple[str, ...] | None = None, sens: bool = False) -> int:
     study = _load(args)
     if sens and study.sensitivity is None:
         raise StudyError("sensitivity", "missing section for lvmdo sens", "[sensitivity] table").with_file(args.study)
-    if required_kind and study.study.kind != required_kind:
-        raise StudyError("study.kind", f"is '{study.study.kind}', this command runs '{required_kind}' studies",
-                         required_kind).with_file(args.study or "default study")
+    kinds = (required_kind,) if isinstance(required_kind, str) else required_kind
+    if kinds and study.study.kind not in kinds:
+        raise StudyError("study.kind", f"is '{study.study.kind}', this command runs "
+                         f"{' / '.join(repr(k) for k in kinds)} studies", ", ".join(kinds)).with_file(args.study or "default study")
     from lvmdo.pipeline import run_study
     from lvmdo.reports import console
     from lvmdo.reports.rundir import default_reports_root
@@ -213,7 +214,7 @@ COMMANDS = {
     "run": cmd_run,
     "staging": lambda a: cmd_run(a, "staging"),
     "compare": cmd_compare,
-    "sens": lambda a: cmd_run(a, "trajectory", sens=True),
+    "sens": lambda a: cmd_run(a, ("trajectory", "design"), sens=True),
     "report": cmd_report,
 
 

@@ -52,7 +52,9 @@ def constant_step_study(study):
         update={"name": study.study.name + "_constant"})})
 
 
-def solve_coupled(study, run_dir, progress=None) -> Result:
+def solve_coupled(study, run_dir, progress=None, strategy=None) -> Result:
+    """``strategy(tstudy, tp, values)`` (default: ``run_driver``) solves the final NLP, built from
+    the design ``values`` (``lvmdo sens`` computes its sensitivities there, before the cleanup)."""
     from lvmdo.design.vehicle import achieved_delta_v, designed_stages, reference_design
 
     t_start = time.perf_counter()
@@ -69,7 +71,7 @@ def solve_coupled(study, run_dir, progress=None) -> Result:
         steps.append({"name": "constant_thrust", "status": run1["status"], "iterations": run1["info"]["iterations"],
                       "wall_time": run1["timing"]["solve"], "glom": _glom_of(run1), "delta_v": dv_ref})
     values = reference_design(study, stages, delta_v=dv_ref)
-    run, final = solve_design_nlp(study, stages, values, run_dir, progress)
+    run, final = solve_design_nlp(study, stages, values, run_dir, progress, strategy=strategy)
     if steps:
         steps.append({"name": "design", "status": run["status"], "iterations": run["info"]["iterations"],
                       "wall_time": run["timing"]["solve"], "glom": _glom_of(run)})
@@ -80,7 +82,7 @@ def _glom_of(run) -> float:
     return float(run["tp"].prob.get_val("design.glom.glom", units="kg")[0])
 
 
-def solve_design_nlp(study, stages, values, run_dir, progress=None):
+def solve_design_nlp(study, stages, values, run_dir, progress=None, strategy=None):
     """Build the coupled problem from ``values`` (the guess flies that vehicle), solve it; returns
     the run (see :func:`lvmdo.approaches.trajectory_study.solve_nlp`) and the optimal design values,
     with the problem's flight plan replaced by the optimal vehicle's (for the re-simulation,
@@ -94,7 +96,7 @@ def solve_design_nlp(study, stages, values, run_dir, progress=None):
     tstudy = trajectory_study(study, stages, values)
     coupling = DesignCoupling(study, stages, values)
     run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv, extension=coupling),
-                    lambda s, tp: tp.prob.run_driver(), progress)
+                    lambda s, tp: tp.prob.run_driver() if strategy is None else strategy(s, tp, values), progress)
     final = design_values(run["tp"].prob, stages)
     fstudy = trajectory_study(study, stages, final)
     run["tp"].plan = design_plan(flight_plan(fstudy.vehicle, fstudy.phases), stages, final)

@@ -1,6 +1,7 @@
-"""``lvmdo sens``: solve a trajectory study once, then dJ*/dθ of its optimum for every
-``[sensitivity]`` name (:mod:`lvmdo.post.sensitivity`), optionally checked by central finite
-differences of re-optimizations at θ ± h (each warm-started from the optimum's design values)."""
+"""``lvmdo sens``: solve a trajectory or coupled design study once, then dJ*/dθ of its optimum
+for every ``[sensitivity]`` name (:mod:`lvmdo.post.sensitivity`; a design's dGLOM*/dθ:
+:mod:`lvmdo.post.design_sensitivity`), optionally checked by central finite differences of
+re-optimizations at θ ± h (each warm-started from the optimum's design values)."""
 from __future__ import annotations
 
 import time
@@ -11,9 +12,11 @@ from lvmdo.result import Result
 
 
 def solve(study, run_dir, progress=None, check: bool = False) -> Result:
-    """The trajectory result with ``summary["sensitivity"]`` (KKT quality, one entry per name)."""
+    """The study's result with ``summary["sensitivity"]`` (KKT quality, one entry per name)."""
+    if study.study.kind == "design":
+        return solve_design(study, run_dir, progress, check)
     from lvmdo.approaches.trajectory_study import solve_nlp, summarize
-    from lvmdo.post.sensitivity import driver_multipliers, kkt_multipliers, named_sensitivity, parse_parameter
+    from lvmdo.post.sensitivity import named_sensitivity, parse_parameter
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.strategy import run_strategy
 
@@ -23,19 +26,37 @@ def solve(study, run_dir, progress=None, check: bool = False) -> Result:
 
     def strategy(st, tp):
         out = run_strategy(st, tp)
-        t0 = time.perf_counter()  # at the optimum, before the driver cleans up
-        kkt = kkt_multipliers(tp.prob, active_tol=spec.active_tol)
-        found["kkt"] = kkt
-        found["items"] = [named_sensitivity(st, tp, kkt, r) for r in refs]
-        found["driver"] = driver_multipliers(tp.prob, kkt)
-        found["time"] = time.perf_counter() - t0
+        _at_optimum(found, tp, spec, lambda kkt: [named_sensitivity(st, tp, kkt, r) for r in refs])
         return out
 
     run = solve_nlp(study, run_dir, lambda driver: build_trajectory_problem(study, driver=driver), strategy, progress)
     result = summarize(study, run)
+    sens = _sensitivity_summary(study.objective.kind, spec, found, result.converged)
+    if check and result.converged:
+        names = spec.check if spec.check is not None else spec.parameters
+        for d, ref in zip(sens["parameters"], refs):
+            if ref.name in names:
+                d["fd"] = fd_check(study, run["tp"], ref, d["value"], run_dir, spec.steps.get(ref.name))
+    result.summary["sensitivity"] = sens
+    return result
+
+
+def _at_optimum(found: dict, tp, spec, items) -> None:
+    """KKT multipliers and the named sensitivities at the solved point, before the driver cleans up."""
+    from lvmdo.post.sensitivity import driver_multipliers, kkt_multipliers
+
+    t0 = time.perf_counter()
+    kkt = kkt_multipliers(tp.prob, active_tol=spec.active_tol)
+    found["kkt"] = kkt
+    found["items"] = items(kkt)
+    found["driver"] = driver_multipliers(tp.prob, kkt)
+    found["time"] = time.perf_counter() - t0
+
+
+def _sensitivity_summary(objective_kind: str, spec, found: dict, converged: bool) -> dict:
     kkt = found["kkt"]
     # at a point that is not a converged optimum the multipliers are not those of an optimum
-    sens = {"at_optimum": result.converged, "objective": kkt.objective, "objective_kind": study.objective.kind,
+    sens = {"at_optimum": converged, "objective": kkt.objective, "objective_kind": objective_kind,
             "objective_value": kkt.objective_value,
             "kkt": {"residual": kkt.residual, "active": kkt.n_active, "sign_violations": kkt.sign_violations,
                     "active_tol": kkt.active_tol, "residual_by_tol": kkt.residuals},
@@ -44,11 +65,38 @@ def solve(study, run_dir, progress=None, check: bool = False) -> Result:
         d = item.as_dict()
         d["elasticity"] = item.derivative * item.value / kkt.objective_value if kkt.objective_value else float("nan")
         sens["parameters"].append(d)
+    return sens
+
+
+def solve_design(study, run_dir, progress=None, check: bool = False) -> Result:
+    """A coupled design: the design result with dGLOM*/dθ in ``summary["sensitivity"]``; the
+    checks re-optimize the design problem built from the same design values as the solved one."""
+    from lvmdo.approaches.design_study import solve_coupled
+    from lvmdo.design.vehicle import designed_stages, resolve_design_study
+    from lvmdo.post.design_sensitivity import design_named_sensitivity
+    from lvmdo.post.sensitivity import parse_parameter
+
+    study, _ = resolve_design_study(study)  # check_sensitivity refused serial_equivalent
+    spec = study.sensitivity
+    refs = [parse_parameter(n, study) for n in spec.parameters]
+    found = {}
+
+    def strategy(tstudy, tp, values):
+        out = tp.prob.run_driver()
+        stages = designed_stages(study)
+        found.update(tp=tp, values=values)
+        _at_optimum(found, tp, spec, lambda kkt: [design_named_sensitivity(study, tstudy, stages, values, tp, kkt, r)
+                                                  for r in refs])
+        return out
+
+    result = solve_coupled(study, run_dir, progress, strategy=strategy)
+    sens = _sensitivity_summary("min_glom", spec, found, result.converged)
     if check and result.converged:
         names = spec.check if spec.check is not None else spec.parameters
         for d, ref in zip(sens["parameters"], refs):
             if ref.name in names:
-                d["fd"] = fd_check(study, run["tp"], ref, d["value"], run_dir, spec.steps.get(ref.name))
+                d["fd"] = fd_check(study, found["tp"], ref, d["value"], run_dir, spec.steps.get(ref.name),
+                                   values=found["values"])
     result.summary["sensitivity"] = sens
     return result
 
@@ -65,24 +113,47 @@ def copy_optimum(src_prob, dst_prob) -> None:
         dst_prob.set_val(name, dst)
 
 
-def reoptimize(study, base_tp, ref, delta: float) -> dict:
+def _build_perturbed(study, ref, delta: float, drv, values=None):
+    """(trajectory study, problem) of the study with θ + delta, model parameters not yet set;
+    a design (``values``: the design values the solved problem was built from) is built from the
+    same values, so that the problem's constants (mass scaling, reserve) differ only by θ."""
+    from lvmdo.trajectory.builder import build_trajectory_problem
+
+    if values is None:
+        from lvmdo.post.sensitivity import perturbed_study
+
+        st = perturbed_study(study, ref, delta)
+        return st, build_trajectory_problem(st, driver=drv), lambda tp: None
+    from lvmdo.design.coupling import DesignCoupling
+    from lvmdo.design.vehicle import designed_stages, trajectory_study
+    from lvmdo.post.design_sensitivity import apply_design_perturbation, perturbed_design_study
+
+    ds = perturbed_design_study(study, ref, delta)
+    stages = designed_stages(ds)
+    st = trajectory_study(ds, stages, values)
+    tp = build_trajectory_problem(st, drv, extension=DesignCoupling(ds, stages, values))
+    return st, tp, lambda tp: apply_design_perturbation(ds, stages, tp, ref, delta)
+
+
+def reoptimize(study, base_tp, ref, delta: float, values=None) -> dict:
     """Optimum of the study with θ + delta: built afresh, guess, then the base optimum's design
     values, then one direct solve (the run directory is the OpenMDAO workdir)."""
     from lvmdo.approaches.trajectory_study import _status
     from lvmdo.drivers.study_driver import make_study_driver
     from lvmdo.drivers import coloring_cache
-    from lvmdo.post.sensitivity import apply_model_perturbation, perturbed_study
-    from lvmdo.trajectory.builder import build_trajectory_problem
+    from lvmdo.post.sensitivity import apply_model_perturbation
     from lvmdo.trajectory.guess import apply_guess
 
     t0 = time.perf_counter()
-    st = perturbed_study(study, ref, delta)
-    drv = make_study_driver(st.driver)
-    tp = build_trajectory_problem(st, driver=drv)
+    drv = make_study_driver(study.driver)
+    st, tp, perturb_design = _build_perturbed(study, ref, delta, drv, values)
     coloring_cache.use_cached(tp.prob)
     apply_guess(st, tp)
     copy_optimum(base_tp.prob, tp.prob)
-    apply_model_perturbation(st, tp, ref, delta)
+    if values is None:
+        apply_model_perturbation(st, tp, ref, delta)
+    else:
+        perturb_design(tp)
     failed = tp.prob.run_driver()
     status, info = _status(drv, failed if isinstance(failed, bool) else not failed.success)
     obj = next(iter(drv._objs))
@@ -92,15 +163,15 @@ def reoptimize(study, base_tp, ref, delta: float) -> dict:
             "wall_time": time.perf_counter() - t0}
 
 
-def fd_check(study, base_tp, ref, value: float, run_dir, step: float | None = None) -> dict:
-    """Central difference (J*(θ + h) − J*(θ − h)) / 2h of two re-optimizations."""
+def fd_check(study, base_tp, ref, value: float, run_dir, step: float | None = None, values=None) -> dict:
+    """Central difference (J*(θ + h) − J*(θ − h)) / 2h of two re-optimizations (``values``: of a design)."""
     from lvmdo.approaches.trajectory_study import openmdao_workdir
     from lvmdo.post.sensitivity import default_step
 
     h = step if step is not None else default_step(study, ref, value)
     with openmdao_workdir(run_dir):
-        plus = reoptimize(study, base_tp, ref, h)
-        minus = reoptimize(study, base_tp, ref, -h)
+        plus = reoptimize(study, base_tp, ref, h, values)
+        minus = reoptimize(study, base_tp, ref, -h, values)
     ok = all(r["status"] in ("optimal", "acceptable") for r in (plus, minus))
     return {"step": h, "plus": plus, "minus": minus, "converged": ok,
             "derivative": (plus["objective"] - minus["objective"]) / (2.0 * h)}

@@ -17,7 +17,9 @@ active set (cₐ(x*(p), p) = bₐ(p)):
 The vocabulary of named quantities (:func:`parse_parameter`) is what a ``[sensitivity]`` table
 lists: ``isp:<phase|stage>``, ``cd_scale``, ``structural_mass:<stage>``, ``q_max:<phase>``,
 ``axial_accel_max:<phase>``, ``heat_flux_max[:<phase>]``, ``alpha_max:<phase>``,
-``q_alpha_max:<phase>``, ``target.a``, ``target.altitude``, ``target.a_tolerance``.
+``q_alpha_max:<phase>``, ``target.a``, ``target.altitude``, ``target.a_tolerance``; a design
+study adds ``structural_ratio:<designed stage>`` and ``payload_mass``
+(:mod:`lvmdo.post.design_sensitivity`).
 """
 from __future__ import annotations
 
@@ -55,12 +57,16 @@ class ParamRef:
 
 def parse_parameter(text: str, study, field_name: str = "sensitivity.parameters") -> ParamRef:
     """``"isp:upper"`` → ParamRef; a one-line StudyError naming the field if unknown."""
+    from lvmdo.post.design_sensitivity import DESIGN_VOCABULARY, check_design_parameter
+
     kind, _, arg = text.partition(":")
     arg = arg or None
-    if kind not in VOCABULARY:
+    design = study.study.kind == "design"
+    vocab = {**VOCABULARY, **DESIGN_VOCABULARY} if design else VOCABULARY
+    if kind not in vocab:
         raise StudyError(field_name, f"unknown parameter '{text}'", ", ".join(f"{k}[:...]" if v[0] else k
-                                                                           for k, v in VOCABULARY.items()))
-    need = VOCABULARY[kind][0]
+                                                                           for k, v in vocab.items()))
+    need = vocab[kind][0]
     phases = [p.name for p in study.phases or []]
     stages = [s.name for s in (study.vehicle.stages if study.vehicle else [])]
     if need is None and arg is not None:
@@ -85,7 +91,10 @@ def parse_parameter(text: str, study, field_name: str = "sensitivity.parameters"
         raise StudyError(field_name, f"'{text}': the target has no a", "target.altitude")
     if kind == "cd_scale" and not any(p.aero for p in study.phases):
         raise StudyError(field_name, f"'{text}': no phase has aero", "studies with aerodynamic phases")
-    return ParamRef(text, kind, arg)
+    ref = ParamRef(text, kind, arg)
+    if design:
+        check_design_parameter(ref, study, field_name)
+    return ref
 
 
 # --------------------------------------------------------------------------- KKT multipliers
@@ -502,7 +511,10 @@ def apply_model_perturbation(study, tp, ref: ParamRef, delta: float) -> None:
 
 def default_step(study, ref: ParamRef, value: float) -> float:
     """Central-difference step for θ: 0.1 % of |θ| (1e-3 for cd_scale), at least a small absolute."""
-    floor = {"m": 100.0, "kg": 1.0, "s": 0.01, "rad": 1e-4}.get(VOCABULARY[ref.kind][1], 1e-6)
+    from lvmdo.post.design_sensitivity import DESIGN_VOCABULARY
+
+    unit = {**VOCABULARY, **DESIGN_VOCABULARY}[ref.kind][1]
+    floor = {"m": 100.0, "kg": 1.0, "s": 0.01, "rad": 1e-4}.get(unit, 1e-6)
     if ref.kind in ("target.a", "target.altitude"):
         return 1000.0  # 1 km: the orbit constraints are met to ~1e-6 relative
     return max(1e-3 * abs(value), floor)

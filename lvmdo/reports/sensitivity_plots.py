@@ -29,7 +29,8 @@ def plot_tornado(sens: dict, path: Path, title: str = "") -> Path:
     ax.barh(y, [b[2] for b in bars], color="tab:orange", label=f"parameter +{100 * sens['swing']:g} %")
     ax.set_yticks(list(y), [b[0] for b in bars], fontsize=8)
     ax.axvline(0.0, color="k", lw=0.8)
-    what = {"max_payload": "the maximum payload", "max_final_mass": "the maximum final mass"}.get(
+    what = {"max_payload": "the maximum payload", "max_final_mass": "the maximum final mass",
+            "min_glom": "the minimum GLOM"}.get(
         sens["objective_kind"], "the optimum")
     ax.set_xlabel(f"change of {what} (kg), linear: dJ*/dθ · Δθ")
     ax.set_title(title or f"sensitivity of the optimum ({sens['objective_value']:.6g} kg)", fontsize=10)

@@ -1,4 +1,4 @@
-"""Files of ``lvmdo sens``: sensitivity.json, sensitivity.csv, tornado.png, beside the trajectory report."""
+"""Files of ``lvmdo sens``: sensitivity.json, sensitivity.csv, tornado.png, beside the trajectory (design) report."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -23,9 +23,10 @@ COLUMNS = ["parameter", "unit", "value", "dJ/dp (multipliers)", "elasticity", "f
 
 
 def write_report(result, study, run_dir) -> list[Path]:
-    """The sensitivity files first, then the trajectory report, then its report.md section (also
-    when a plot of the trajectory report failed)."""
-    from lvmdo.reports import trajectory_report
+    """The sensitivity files first, then the trajectory (or design) report, then its report.md
+    section and report.html again with it (also when a plot of the trajectory report failed)."""
+    from lvmdo.reports import design_report, trajectory_report
+    from lvmdo.reports.html import write_html_report
     from lvmdo.reports.sensitivity_plots import plot_tornado
 
     run_dir = Path(run_dir)
@@ -34,8 +35,9 @@ def write_report(result, study, run_dir) -> list[Path]:
     paths = [write_json(run_dir / "sensitivity.json", sens), write_csv(run_dir / "sensitivity.csv", COLUMNS, rows(sens)),
              plot_tornado(sens, run_dir / "tornado.png", title=f"{study.study.name}: J* = "
                           f"{sens['objective_value']:.6g} kg, ±{100 * sens['swing']:g} % per parameter")]
+    base = design_report if result.kind == "design" else trajectory_report
     try:
-        paths += trajectory_report.write_report(result, study, run_dir)
+        paths += base.write_report(result, study, run_dir)
     finally:
         k = sens["kkt"]
         warn = "" if sens.get("at_optimum", True) else "**NOT CONVERGED: these are not the optimum's sensitivities.** "
@@ -45,4 +47,5 @@ def write_report(result, study, run_dir) -> list[Path]:
               + "\n\n![tornado](tornado.png)\n")
         with (run_dir / "report.md").open("a", encoding="utf-8") as fh:
             fh.write(md)
+        write_html_report(run_dir, result.summary)
     return paths

@@ -1,4 +1,5 @@
-"""The ``[sensitivity]`` table: post-optimality sensitivities of a trajectory study's optimum.
+"""The ``[sensitivity]`` table: post-optimality sensitivities of a trajectory or coupled design
+study's optimum (dJ*/dθ of the payload / final mass, dGLOM*/dθ of a design).
 
 ``lvmdo sens STUDY.toml`` solves the study once and computes dJ*/dθ of the objective for every
 named quantity θ in ``parameters`` (vocabulary: :data:`lvmdo.post.sensitivity.VOCABULARY`) from
@@ -29,8 +30,12 @@ def check_sensitivity(study) -> None:
     from lvmdo.post.sensitivity import parse_parameter
 
     spec = study.sensitivity
-    if study.study.kind != "trajectory":
-        raise StudyError("sensitivity", f"not available for '{study.study.kind}' studies", "trajectory")
+    if study.study.kind not in ("trajectory", "design"):
+        raise StudyError("sensitivity", f"not available for '{study.study.kind}' studies", "trajectory, design")
+    if study.study.kind == "design" and (study.design.approach != "coupled" or study.design.serial_equivalent):
+        raise StudyError("sensitivity", "a design's sensitivities need the coupled approach (one NLP whose "
+                         "multipliers give dGLOM/dp), without serial_equivalent",
+                         "[design] approach = 'coupled'")
     for k, name in enumerate(spec.parameters):
         parse_parameter(name, study, f"sensitivity.parameters.{k}")
     for key, names in (("check", spec.check or []), ("steps", list(spec.steps))):

@@ -1,0 +1,174 @@
+"""Post-optimality sensitivities dGLOM*/dθ of a coupled design study (no plotting here).
+
+The coupled design (thesis Sec 5.2, :class:`lvmdo.design.coupling.DesignCoupling`) is one
+OpenMDAO model whose objective is min GLOM, so :func:`lvmdo.post.sensitivity.kkt_multipliers`
+gives its active set and multipliers as for a trajectory and dJ*/dθ = ∂L/∂θ follows in the same
+way. What differs is where a named quantity enters the model:
+
+* ``isp:<designed stage>`` — the Isp of a designed solid stage moves two inputs one for one:
+  ``design.<stage>.shape.isp`` (m_p = ∫T dt / (Isp g0), Eq 5.4) and the phase's ``isp`` parameter
+  (ṁ = T / (Isp g0)); an undesigned stage's (AVUM) is the phase parameter alone, as for a trajectory;
+* ``structural_ratio:<designed stage>`` — ε of Eq 3.12 (m_s = ε/(1 − ε) m_p) is an option of
+  :class:`lvmdo.design.sizing.StageMassComp`, not an input: ε moves its outputs ``structural_mass``
+  (to the separations) and ``stage_mass`` (to the GLOM) by ∂m_s/∂ε = m_p/(1 − ε)² at fixed m_p,
+  and the totals are taken with respect to those outputs (OpenMDAO seeds an explicit output's
+  residual: the derivative with respect to an additive change of the output);
+* ``payload_mass`` — the desired payload (``[design] payload_mass``): the GLOM item
+  ``design.glom.mass_payload`` and the trajectory's payload input (``remaining.m_payload`` of a
+  design flown to its transfer orbit, ``budget.m_payload`` with the full budget);
+* ``structural_mass:<undesigned stage>`` — the loaded stage in the GLOM (``design.glom.mass_<stage>``)
+  and, while attached, the final dry mass (``remaining.m_dry`` / ``budget.m_dry``), drops as bounds;
+* everything else (``cd_scale``, ``q_max``, ``axial_accel_max``, ``alpha_max``, the target, an
+  undesigned stage's Isp) as in :func:`lvmdo.post.sensitivity.named_sensitivity`.
+
+A design flown to its transfer orbit holds back the upper-stage propellant still needed after it
+(``remaining.m_dry`` includes the reserve of Eqs 4.10-4.14, a constant of the built problem:
+:func:`lvmdo.trajectory.builder.transfer_reserve`). The reserve depends on the payload and on the
+study's masses, so for a study field θ (payload, ε, a structural mass, the target) the term
+``∂reserve/∂θ · dGLOM*/d(remaining.m_dry)`` is added, with ∂reserve/∂θ a central difference of
+that closed-form function over the perturbed study (the re-optimizations rebuild it the same way).
+The Isp and C_D scale are set on the built problem: the reserve is held, in both.
+"""
+from __future__ import annotations
+
+from lvmdo.errors import StudyError
+from lvmdo.post.sensitivity import (VOCABULARY, KKT, ParamRef, Sensitivity, apply_model_perturbation, named_sensitivity,
+                                    parameter_sensitivities, perturbed_study, structural_mass_inputs)
+
+#: quantities of design studies only (name -> (argument, unit, description)), merged into VOCABULARY
+DESIGN_VOCABULARY = {
+    "structural_ratio": ("designed stage", "1", "structural ratio eps = m_s/(m_s + m_p) of a designed stage (Eq 3.12)"),
+    "payload_mass": (None, "kg", "desired payload of the design"),
+}
+#: kinds not available in a design study (a designed stage's structural mass is its ε)
+DESIGN_ONLY = tuple(DESIGN_VOCABULARY)
+
+
+def check_design_parameter(ref: ParamRef, study, field_name: str) -> None:
+    """Design-specific checks of a parsed name (after the common ones of ``parse_parameter``)."""
+    designed = {d.name: d for d in study.design.stages}
+    if ref.kind == "structural_ratio":
+        if ref.arg not in designed:
+            raise StudyError(field_name, f"'{ref.name}': no such designed stage",
+                             ", ".join(f"structural_ratio:{n}" for n in designed))
+        if designed[ref.arg].structural_mer is not None:
+            raise StudyError(field_name, f"'{ref.name}': stage {ref.arg} is sized by a structural MER, not eps",
+                             "designed stages sized by a structural ratio")
+    if ref.kind == "structural_mass" and ref.arg in designed:
+        raise StudyError(field_name, f"'{ref.name}': the structural mass of a designed stage follows from its "
+                         "propellant", f"structural_ratio:{ref.arg}")
+
+
+def _designed(stages, name):
+    return next((i, d) for i, d in enumerate(stages) if d.name == name)
+
+
+def reserve_of(study, stages_fn, values) -> float | None:
+    """The transfer reserve (kg) the problem of this design study and these build values holds
+    (:func:`lvmdo.trajectory.builder.transfer_reserve`), or None when the problem has none."""
+    from lvmdo.design.coupling import design_plan
+    from lvmdo.design.vehicle import trajectory_study
+    from lvmdo.trajectory.builder import transfer_reserve
+    from lvmdo.vehicle.sequence import flight_plan
+
+    if study.phases[-1].orbit is None or study.vehicle.budget is None:
+        return None
+    stages = stages_fn(study)
+    ts = trajectory_study(study, stages, values)
+    plan = design_plan(flight_plan(ts.vehicle, ts.phases), stages, values)
+    return float(transfer_reserve(ts, plan))
+
+
+def perturbed_design_study(study, ref: ParamRef, delta: float):
+    """The design study with θ + delta (study fields); the same study for model parameters."""
+    if ref.kind in ("isp", "cd_scale"):
+        return study
+    if ref.kind == "payload_mass":
+        return study.model_copy(update={"design": study.design.model_copy(
+            update={"payload_mass": study.design.payload_mass + delta})})
+    if ref.kind == "structural_ratio":
+        from lvmdo.design.vehicle import designed_stages
+
+        eps = _designed(designed_stages(study), ref.arg)[1].eps
+        stages = [s.model_copy(update={"structural_ratio": eps + delta}) if s.name == ref.arg else s
+                  for s in study.design.stages]
+        return study.model_copy(update={"design": study.design.model_copy(update={"stages": stages})})
+    return perturbed_study(study, ref, delta)
+
+
+def apply_design_perturbation(study, stages, tp, ref: ParamRef, delta: float) -> None:
+    """Set a model parameter θ + delta on a built design problem (isp, cd_scale); no-op otherwise."""
+    apply_model_perturbation(study, tp, ref, delta)  # the phase isp / s_ref
+    if ref.kind == "isp" and any(d.name == ref.arg for d in stages):
+        name = f"design.{ref.arg}.shape.isp"
+        tp.prob.set_val(name, tp.prob.get_val(name, units="s") + delta, units="s")
+
+
+def _has(prob, name):
+    from lvmdo.post.sensitivity import _has_var
+
+    return _has_var(prob, name)
+
+
+def reserve_term(study, stages_fn, values, tp, kkt: KKT, ref: ParamRef, value: float) -> list[dict]:
+    """``∂reserve/∂θ · dGLOM*/d(remaining.m_dry)`` for a study field θ (see the module docstring)."""
+    from lvmdo.post.sensitivity import default_step
+
+    if ref.kind in ("isp", "cd_scale") or not _has(tp.prob, "remaining.m_dry"):
+        return []
+    if reserve_of(study, stages_fn, values) is None:
+        return []
+    h = default_step(study, ref, value) if ref.kind != "structural_ratio" else 1e-4
+    up = reserve_of(perturbed_design_study(study, ref, h), stages_fn, values)
+    dn = reserve_of(perturbed_design_study(study, ref, -h), stages_fn, values)
+    d_res = (up - dn) / (2.0 * h)
+    if d_res == 0.0:
+        return []
+    d = parameter_sensitivities(tp.prob, kkt, [("remaining.m_dry", None)])[("remaining.m_dry", None)]
+    return [{"kind": "input", "name": "remaining.m_dry (transfer reserve)", "factor": d_res, "value": d_res * d}]
+
+
+def design_named_sensitivity(study, tstudy, stages, values, tp, kkt: KKT, ref: ParamRef) -> Sensitivity:
+    """dGLOM*/dθ of one name at the optimum of the coupled design problem ``tp``.
+
+    ``study``: the design study; ``tstudy``: the trajectory study the problem was built from;
+    ``stages``: its designed stages; ``values``: the design values it was built with."""
+    from lvmdo.design.vehicle import designed_stages
+
+    prob = tp.prob
+    unit, desc = {**VOCABULARY, **DESIGN_VOCABULARY}[ref.kind][1:]
+    designed = {d.name for d in stages}
+    if ref.kind == "isp" and ref.arg in designed:
+        i, d = _designed(stages, ref.arg)
+        phase = tp.phase_names[d.phase]
+        inputs = [(f"design.{d.name}.shape.isp", None, 1.0), (f"traj.{phase}.parameters:isp", None, 1.0)]
+        value = float(d.isp)
+        desc = "vacuum Isp of a designed stage: its propellant mass for the designed impulse (Eq 5.4) and mass flow"
+    elif ref.kind == "structural_ratio":
+        i, d = _designed(stages, ref.arg)
+        value = float(d.eps)
+        m_p = float(prob.get_val("design.mass.propellant_mass", units="kg")[i])
+        dms = m_p / (1.0 - value) ** 2  # ∂m_s/∂ε at fixed m_p (Eq 3.12)
+        inputs = [("design.mass.structural_mass", i, dms), ("design.mass.stage_mass", i, dms)]
+    elif ref.kind == "payload_mass":
+        value = float(study.design.payload_mass)
+        inputs = [("design.glom.mass_payload", None, 1.0)] + [
+            (n, None, 1.0) for n in ("remaining.m_payload", "budget.m_payload") if _has(prob, n)]
+    elif ref.kind == "structural_mass":
+        stage = next(s for s in tstudy.vehicle.stages if s.name == ref.arg)
+        value = float(stage.structural_mass)
+        more, bounds = structural_mass_inputs(tstudy, tp, ref.arg)
+        # the first entry is the lift-off mass of a trajectory; in a design the loaded stage is a GLOM item
+        inputs = [(f"design.glom.mass_{ref.arg}", None, float(stage.count))] + more[1:]
+        if bounds:
+            raise StudyError("sensitivity.parameters", f"'{ref.name}': stage {ref.arg} drops before the end",
+                             "an undesigned stage attached to the end (e.g. the upper stage)")
+    else:
+        s = named_sensitivity(tstudy, tp, kkt, ref)
+        terms = s.terms + reserve_term(study, designed_stages, values, tp, kkt, ref, s.value)
+        return Sensitivity(ref.name, s.unit, s.value, float(sum(t["value"] for t in terms)), terms, s.description)
+    d = parameter_sensitivities(prob, kkt, [(n, i) for n, i, _ in inputs])
+    terms = [{"kind": "input", "name": n if i is None else f"{n}[{i}]", "factor": f, "value": f * d[(n, i)]}
+             for n, i, f in inputs]
+    terms += reserve_term(study, designed_stages, values, tp, kkt, ref, value)
+    return Sensitivity(ref.name, unit, value, float(sum(t["value"] for t in terms)), terms, desc)

@@ -1,0 +1,164 @@
+"""dGLOM*/dθ of a coupled design (lvmdo.post.design_sensitivity, ``lvmdo sens`` on a design study)
+against central finite differences of re-optimizations and against the ideal-rocket / Lagrange
+staging growth factor of thesis Ch. 3: studies/sens_design_vega_const.toml on a coarse mesh in the
+default run (one FD check), the shipped mesh with all its checks under ``-m validation``."""
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDY = "studies/sens_design_vega_const.toml"
+#: coarse mesh (study: 8 / 6 / 6 / 8 segments) and one checked parameter
+COARSE = [f"phases.{k}.segments={n}" for k, n in enumerate((4, 3, 3, 4))] + ['sensitivity.check=["payload_mass"]']
+
+
+def lvmdo(*args, timeout=1800):
+    env = dict(os.environ, OPENMDAO_USE_MPI="0", OMP_NUM_THREADS="1")
+    return subprocess.run([sys.executable, "-m", "lvmdo", *args], cwd=ROOT, capture_output=True, text=True,
+                          env=env, timeout=timeout)
+
+
+def _sets(overrides):
+    return [a for o in overrides for a in ("--set", o)]
+
+
+def _param(summary, name):
+    return next(p for p in summary["sensitivity"]["parameters"] if p["name"] == name)
+
+
+@pytest.fixture(scope="module")
+def coarse(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sens_design")
+    p = lvmdo("sens", STUDY, "--check", "--json", "--quiet", "--out", str(out), *_sets(COARSE))
+    assert p.returncode == 0, p.stderr[-3000:]
+    return json.loads(p.stdout)
+
+
+def ideal_payload_growth(summary) -> float:
+    """dGLOM/dm_pl of the ideal-rocket model of the design (thesis Ch. 3), independent of the NLP.
+
+    The three designed stages are a minimum-GLOM serial staging (Lagrange, Eqs 3.28-3.49,
+    ``lvmdo.staging.optimal_staging``) under the fixed items m_up (AVUM loaded, fairing, payload)
+    for the ideal ΔV they give at the optimum (rocket equation, Eq 3.4). With ΔV fixed every stage
+    mass is proportional to m_up (Eqs 3.45-3.46), so ∂GLOM/∂m_up = GLOM/m_up — the growth factor.
+    A payload kilogram also rides on the AVUM, whose ideal ΔV c_A ln(m_A0/m_f) (m_A0 = m_pl + AVUM
+    loaded; m_f from the held-back propellant, (1 − k) m_f = m_pl + m_dry + reserve, Eqs A.14-A.15)
+    falls; the designed stages make up that ΔV at ∂GLOM/∂ΔV (central difference of the staging)."""
+    from lvmdo.constants import G0
+    from lvmdo.staging import optimal_staging
+    from lvmdo.study import load_study
+    from lvmdo.trajectory.builder import circularisation_fraction
+
+    d = summary["design"]
+    st = d["stages"]
+    isp, eps = [s["isp"] for s in st], [s["structural_ratio"] for s in st]
+    m_up = sum(d["fixed_items"].values())
+    m, dv = m_up, 0.0
+    for s in reversed(st):
+        m0 = m + s["m_p"] + s["m_s"]
+        dv += G0 * s["isp"] * math.log(m0 / (m0 - s["m_p"]))
+        m = m0
+
+    def glom(mu, v):
+        return mu + float(sum(optimal_staging(isp, eps, mu, v).stage_mass))
+
+    g = glom(m_up, dv)
+    dg_dv = (glom(m_up, dv + 1.0) - glom(m_up, dv - 1.0)) / 2.0
+    avum = summary["phases"][-1]
+    k = circularisation_fraction(load_study(ROOT / STUDY))
+    d_res = _param(summary, "payload_mass")["terms"][-1]["factor"]  # ∂reserve/∂m_pl of Eqs 4.10-4.14 (0.011)
+    c_a = G0 * 314.6  # AVUM Isp, components/motors/AVUM.toml
+    d_dv_avum = c_a * (1.0 / avum["m0"] - (1.0 + d_res) / (1.0 - k) / avum["mf"])
+    return g / m_up - dg_dv * d_dv_avum
+
+
+def test_kkt_of_the_design_optimum(coarse):
+    s = coarse["sensitivity"]
+    assert s["at_optimum"] and s["objective_kind"] == "min_glom"
+    # stationarity solved by least squares: measured residual 2.7e-6 (scaled, relative), the q and a
+    # limits added to the P80 phase active (4 inequality rows)
+    assert s["kkt"]["residual"] < 1e-4 and s["kkt"]["sign_violations"] == 0
+    assert s["kkt"]["active"]["inequality"] >= 2
+    assert s["objective_value"] == pytest.approx(coarse["glom"], rel=1e-9)
+    # an independent value: IPOPT's own multipliers of the separations and the lift-off constraint
+    for name, (ours, ipopt) in s["driver_multipliers"].items():
+        if name.startswith("separation") or name in ("remaining.m", "traj.p80.timeseries.q"):
+            assert ours == pytest.approx(ipopt, rel=1e-3), name
+
+
+def test_payload_sensitivity_matches_reoptimizations_and_the_ideal_rocket(coarse):
+    p = _param(coarse, "payload_mass")
+    fd = p["fd"]
+    assert fd["converged"]
+    # measured on this mesh: 51.1479 kg/kg (multipliers) vs 51.1481 (central FD, h = 1.488 kg): 4e-6
+    assert p["derivative"] == pytest.approx(fd["derivative"], rel=1e-3)
+    assert fd["plus"]["objective"] > coarse["glom"] > fd["minus"]["objective"]
+    # the ideal-rocket / Lagrange model (thesis Ch. 3, see ideal_payload_growth): measured 53.4 vs the
+    # NLP's 51.1 (-4.5 %; the rest is trajectory: losses, the fairing dropped in stage 2); 8 % allowed
+    ideal = ideal_payload_growth(coarse)
+    assert p["derivative"] == pytest.approx(ideal, rel=0.08)
+    # and well above the bare growth factor GLOM/m_up = 38.8 that ignores the AVUM's ΔV loss
+    assert p["derivative"] > 1.2 * coarse["glom"] / sum(coarse["design"]["fixed_items"].values())
+
+
+def test_signs_a_designer_expects(coarse):
+    # more Isp or a lighter structure -> a lighter vehicle; a tighter q / a limit -> heavier
+    for n in ("isp:P80", "isp:Z23", "isp:Z9", "isp:AVUM", "q_max:p80", "axial_accel_max:p80"):
+        assert _param(coarse, n)["derivative"] < 0, n
+    for n in ("structural_ratio:P80", "structural_ratio:Z23", "structural_ratio:Z9", "structural_mass:AVUM",
+              "payload_mass", "cd_scale", "target.altitude"):
+        assert _param(coarse, n)["derivative"] > 0, n
+    # a designed stage's Isp moves two inputs (propellant for the impulse, mass flow): both terms listed
+    terms = {t["name"] for t in _param(coarse, "isp:P80")["terms"]}
+    assert terms == {"design.P80.shape.isp", "traj.p80.parameters:isp"}
+
+
+def test_design_run_directory(coarse):
+    run = Path(coarse["run_dir"])
+    for name in ("sensitivity.json", "sensitivity.csv", "tornado.png", "design.csv", "report.md", "report.html"):
+        assert (run / name).is_file(), name
+    assert "Sensitivities of the optimum" in (run / "report.html").read_text()
+    assert "Designed vehicle" in (run / "report.md").read_text()
+
+
+@pytest.mark.parametrize("override,problem", [
+    ('sensitivity.parameters=["structural_ratio:AVUM"]', "no such designed stage"),
+    ('sensitivity.parameters=["structural_mass:P80"]', "follows from its propellant"),
+    ('design.approach="decoupled"', "coupled approach"),
+])
+def test_bad_design_sensitivity_input_exit_2(tmp_path, override, problem):
+    p = lvmdo("sens", STUDY, "--set", override, "--out", str(tmp_path / "r"), timeout=120)
+    assert p.returncode == 2, p.stderr
+    line = p.stderr.strip().splitlines()
+    assert len(line) == 1 and line[0].startswith(f"error: {STUDY}:") and problem in line[0], p.stderr
+    assert not (tmp_path / "r").exists()
+
+
+def test_payload_mass_is_only_a_design_parameter(tmp_path):
+    p = lvmdo("sens", "studies/delta3_gto.toml", "--set", 'sensitivity.parameters=["payload_mass"]',
+              "--out", str(tmp_path / "r"), timeout=120)
+    assert p.returncode == 2 and "unknown parameter 'payload_mass'" in p.stderr, p.stderr
+
+
+@pytest.mark.validation
+def test_vega_design_sensitivities_vs_finite_differences(tmp_path):
+    """The shipped study: every checked dGLOM*/dθ within 0.5 % of central FD of re-optimizations
+    (measured 2026-12-15, 13 parameters in 6.7 s from one optimum; FD 10 re-optimizations):
+    isp:P80 -647.59 vs -647.59 kg/s, structural_ratio:Z23 296,239 vs 296,238 kg, payload_mass
+    50.963 vs 50.963, q_max:p80 -0.060582 vs -0.060582 kg/Pa (all < 4e-6), axial_accel_max:p80
+    -58.24 vs -58.21 kg/(m/s^2) (5.9e-4)."""
+    p = lvmdo("sens", STUDY, "--check", "--json", "--quiet", "--out", str(tmp_path), timeout=5400)
+    assert p.returncode == 0, p.stderr[-3000:]
+    s = json.loads(p.stdout)
+    checked = [q for q in s["sensitivity"]["parameters"] if "fd" in q]
+    assert {q["name"] for q in checked} == {"isp:P80", "structural_ratio:Z23", "payload_mass", "q_max:p80",
+                                           "axial_accel_max:p80"}
+    for q in checked:
+        assert q["fd"]["converged"], q["name"]
+        assert q["derivative"] == pytest.approx(q["fd"]["derivative"], rel=5e-3), q["name"]
+    assert _param(s, "payload_mass")["derivative"] == pytest.approx(ideal_payload_growth(s), rel=0.08)
