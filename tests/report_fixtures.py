@@ -11,6 +11,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).parent))
 from test_post_derived import GTO, keplerian_solution  # noqa: E402
 
+import pytest  # noqa: E402
+
 from lvmdo.result import Result  # noqa: E402
 
 DEG = math.pi / 180.0
@@ -63,3 +65,30 @@ def run_chromium(url_or_path, *, screenshot=None, dump_dom=False, size=(1200, 30
         return subprocess.run(args + [url], capture_output=True, text=True, timeout=timeout)
     finally:
         shutil.rmtree(profile, ignore_errors=True)
+
+
+PROBE = """<script>
+window.addEventListener('load', () => {
+  const imgs = Array.from(document.images);
+  document.body.setAttribute('data-probe', JSON.stringify({
+    n: imgs.length, complete: imgs.every(i => i.complete),
+    sizes: imgs.map(i => [i.naturalWidth, i.naturalHeight]),
+    missing: document.querySelectorAll('.missing').length}));
+});
+</script>"""
+
+
+@pytest.fixture(scope="module")
+def have_chromium():
+    if chromium() is None:
+        subprocess.run("command -v chromium >/dev/null || (apt-get update -qq && apt-get install -y -qq chromium)",
+                       shell=True, capture_output=True, timeout=900)
+    if chromium() is None:
+        pytest.skip("chromium is not installed and could not be installed (apt-get install chromium)")
+    return chromium()
+
+
+def page_errors(stderr: str) -> list[str]:
+    """Chromium's log lines that mean the page did not load cleanly (script error, failed load)."""
+    return [ln for ln in stderr.splitlines() if "CONSOLE" in ln or "Failed to load" in ln
+            or "Uncaught" in ln or "net::ERR" in ln]

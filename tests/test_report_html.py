@@ -3,7 +3,6 @@ rendered by headless Chromium without errors and with its figures; study.toml ro
 import base64
 import json
 import re
-import subprocess
 import sys
 from pathlib import Path
 
@@ -16,7 +15,8 @@ from lvmdo.reports.trajectory_report import write_report
 from lvmdo.study import load_study
 
 sys.path.insert(0, str(Path(__file__).parent))
-from report_fixtures import ROOT, STUDY, chromium, run_chromium, synthetic_result  # noqa: E402
+from report_fixtures import (PROBE, ROOT, STUDY, have_chromium, page_errors, run_chromium,  # noqa: E402,F401
+                             synthetic_result)
 
 
 @pytest.mark.parametrize("path", sorted((ROOT / "studies").glob("*.toml")), ids=lambda p: p.stem)
@@ -89,32 +89,11 @@ def test_extra_sections_for_other_kinds(tmp_path):
     assert status_section({"status": "failed"}).html.count("FAILED") == 1
 
 
-_PROBE = """<script>
-window.addEventListener('load', () => {
-  const imgs = Array.from(document.images);
-  document.body.setAttribute('data-probe', JSON.stringify({
-    n: imgs.length, complete: imgs.every(i => i.complete),
-    sizes: imgs.map(i => [i.naturalWidth, i.naturalHeight]),
-    missing: document.querySelectorAll('.missing').length}));
-});
-</script>"""
-
-
-@pytest.fixture(scope="module")
-def have_chromium():
-    if chromium() is None:
-        subprocess.run("command -v chromium >/dev/null || (apt-get update -qq && apt-get install -y -qq chromium)",
-                       shell=True, capture_output=True, timeout=900)
-    if chromium() is None:
-        pytest.skip("chromium is not installed and could not be installed (apt-get install chromium)")
-    return chromium()
-
-
 def test_chromium_renders_report_with_figures(tmp_path, have_chromium):
     page = _converged_report(tmp_path)
     # the page as written, with a probe script that records what the browser loaded
     probe = tmp_path / "probe.html"
-    probe.write_text(page.read_text().replace("</body>", _PROBE + "</body>"))
+    probe.write_text(page.read_text().replace("</body>", PROBE + "</body>"))
     p = run_chromium(probe, dump_dom=True)
     assert p.returncode == 0, p.stderr[-3000:]
     m = re.search(r'data-probe="([^"]+)"', p.stdout)
@@ -124,8 +103,7 @@ def test_chromium_renders_report_with_figures(tmp_path, have_chromium):
     # every figure decoded at the size it was drawn (700 x 420 px single plots, 1100 x 540 grid)
     assert all(w >= 600 and h >= 400 for w, h in info["sizes"]), info["sizes"]
     # no page error: nothing failed to load, no script error
-    errors = [ln for ln in p.stderr.splitlines() if "CONSOLE" in ln or "Failed to load" in ln
-              or "Uncaught" in ln or "net::ERR" in ln]
+    errors = page_errors(p.stderr)
     assert not errors, errors
 
     shot = tmp_path / "report.png"

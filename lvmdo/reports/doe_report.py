@@ -1,4 +1,11 @@
-"""Report of a DOE / trade study: summary.json, report.md and trade plots from the case table.
+"""Report of a DOE / trade study: summary.json, report.md, report.html and trade plots from the
+case table; ``lvmdo report DOE_RUN_DIR`` rebuilds them from the records (:func:`load_result`).
+
+``report.html`` (:func:`write_doe_html`, through :func:`lvmdo.reports.html.write_html_report`):
+the status banner, report.md's sections with the plots embedded, the factors and their levels,
+the case table (every recorded case with its status, numbers and solver message; failed or not
+converged rows highlighted; a link to ``cases/case_NNNN/report.html`` where the case wrote one),
+the recorded study (``study.toml``, its base as an absolute path) and the run's files.
 
 Plots (``plots/``): with two numeric factors x, y a contour map of z (default: the objective;
 GLOM for staging) per value of an optional panel factor — the trade-study view of thesis Figs
@@ -171,4 +178,110 @@ def write_report(result, study, run_dir) -> list[Path]:
     path = run_dir / "report.md"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     files.append(path)
+    files.append(_write_study(study, design, run_dir))
+    files.append(write_doe_html(result, study, run_dir))
     return files
+
+
+def _write_study(study, design, run_dir: Path) -> Path:
+    """``study.toml``: the DOE study with its base as an absolute path, so that ``lvmdo report``
+    expands the same design from the run directory (the manifest's fingerprint checks that)."""
+    from lvmdo.reports.study_file import write_study_file
+
+    doe = study.doe.model_copy(update={"base": str(design.base_path)})
+    return write_study_file(study.model_copy(update={"doe": doe}), run_dir)
+
+
+def load_result(run_dir, summary: dict, study=None):
+    """The DOE result from its run directory (``lvmdo report``): the design expanded again from
+    ``study.toml`` and the case records read from ``records/*.db``; a base study edited since the
+    run (another design fingerprint than ``doe.json``'s) is refused."""
+    from lvmdo.doe.design import design_of
+    from lvmdo.doe.table import read_records
+    from lvmdo.errors import StudyError
+    from lvmdo.result import Result
+
+    run_dir = Path(run_dir)
+    if study is None:
+        raise StudyError("study.toml", "missing; a DOE report needs its study", file=str(run_dir))
+    design = design_of(study)
+    manifest = json.loads((run_dir / "doe.json").read_text(encoding="utf-8")) if (run_dir / "doe.json").is_file() else {}
+    if manifest.get("fingerprint") not in (None, design.fingerprint):
+        raise StudyError("doe.json", f"design {manifest.get('fingerprint')} of this run differs from the study's "
+                         f"{design.fingerprint} (base {design.base_path} edited since?)", file=str(run_dir))
+    return Result("doe", summary.get("status", "unknown"), summary, {"design": design, "records": read_records(run_dir)})
+
+
+# --------------------------------------------------------------------------- report.html
+_CASE_CSS = ("<style>tr.failed td{background:#fdecea;color:#b71c1c}tr.failed td:first-child{font-weight:bold}"
+             "td.msg{text-align:left;max-width:28em;font-size:.85em}</style>")
+
+
+def _fmt(v) -> str:
+    if isinstance(v, float):
+        return "" if not math.isfinite(v) else format(v, ".6g")
+    return "" if v is None else str(v)
+
+
+def _levels_of(design, key: str) -> list[str]:
+    return list(dict.fromkeys(json.dumps(c.factors.get(key)) for c in design.cases))
+
+
+def factors_section(result, study):
+    """The design's inputs: base study, method, each factor's levels, the common overrides."""
+    import html
+
+    from lvmdo.reports.html import Section
+
+    design, s = result.data["design"], result.summary
+    rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{len(_levels_of(design, k))}</td>"
+                   f"<td>{html.escape(', '.join(_levels_of(design, k)))}</td></tr>" for k in design.factor_keys)
+    common = "".join(f"<li><code>{html.escape(k)} = {html.escape(json.dumps(v, default=str))}</code></li>"
+                     for k, v in study.doe.set.items()) or "<li>none</li>"
+    body = (f"<table class=\"kv\"><tr><th>base study</th><td>{html.escape(str(design.base_path))} "
+            f"({html.escape(design.base_kind)})</td></tr><tr><th>method</th><td>{html.escape(study.doe.method)}, "
+            f"{s['n_cases']} cases</td></tr></table><h3>Factors</h3><table><thead><tr><th>key</th><th>levels</th>"
+            f"<th>values</th></tr></thead><tbody>{rows}</tbody></table><h3>Common overrides</h3><ul>{common}</ul>")
+    return Section("Factors", body, id="factors")
+
+
+def cases_section(result, run_dir: Path):
+    """Every recorded case: factors, status (failed / not converged rows highlighted), numbers, the
+    solver message and a link to the case's own report.html when the case wrote one."""
+    import html
+
+    from lvmdo.doe.table import table_rows
+    from lvmdo.reports.html import Section
+
+    design, records = result.data["design"], result.data["records"]
+    columns, rows = table_rows(design, records)
+    keep = [i for i, c in enumerate(columns) if c not in ("overrides", "run_dir")]
+    msg = columns.index("message")
+    head = "".join(f"<th>{html.escape(columns[i])}</th>" for i in keep) + "<th>report</th>"
+    body = []
+    for row, rec in zip(rows, records.values()):
+        cls = "" if rec["status"] in OK else ' class="failed"'
+        cells = "".join(f'<td class="msg">{html.escape(_fmt(row[i]))}</td>' if i == msg else
+                        f"<td>{html.escape(_fmt(row[i]))}</td>" for i in keep)
+        rel = rec.get("run_dir")
+        link = (f'<a href="{html.escape(rel)}/report.html">{html.escape(rel)}</a>'
+                if rel and (run_dir / rel / "report.html").is_file() else "")
+        body.append(f"<tr{cls}>{cells}<td>{link}</td></tr>")
+    missing = [c.index for c in design.cases if c.index not in records]
+    note = (f"<p>{len(records)} of {len(design.cases)} cases recorded"
+            + (f"; not run yet: {', '.join(map(str, missing[:40]))}{' ...' if len(missing) > 40 else ''}" if missing else "")
+            + f"; {sum(1 for r in records.values() if r['status'] not in OK)} failed or not converged (highlighted). "
+            "The same table: <a href=\"cases.csv\">cases.csv</a>.</p>")
+    table = (f"<div style=\"overflow-x:auto\"><table id=\"case-table\"><thead><tr>{head}</tr></thead>"
+             f"<tbody>{''.join(body)}</tbody></table></div>")
+    return Section("Case table", _CASE_CSS + note + table, id="case-table-section")
+
+
+def write_doe_html(result, study, run_dir) -> Path:
+    """``report.html`` of the DOE: report.md's sections (design, statuses, plots embedded), the
+    factors, the case table and the recorded inputs, one self-contained file."""
+    from lvmdo.reports.html import write_html_report
+
+    run_dir = Path(run_dir)
+    return write_html_report(run_dir, result.summary, [factors_section(result, study), cases_section(result, run_dir)],
+                             title=f"lvmdo DOE {result.data['design'].name}")
