@@ -124,6 +124,15 @@ def test_design_run_directory(coarse):
         assert (run / name).is_file(), name
     assert "Sensitivities of the optimum" in (run / "report.html").read_text()
     assert "Designed vehicle" in (run / "report.md").read_text()
+    # lvmdo report rebuilds the sens run with its sensitivity section and tornado chart
+    for name in ("report.html", "tornado.png"):
+        (run / name).unlink()
+    p = lvmdo("report", str(run), timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert (run / "tornado.png").is_file()
+    page = (run / "report.html").read_text()
+    assert "Sensitivities of the optimum" in page and "Designed vehicle" in page
+    assert (run / "report.md").read_text().count("## Sensitivities of the optimum") == 1
 
 
 @pytest.mark.parametrize("override,problem", [

@@ -7,6 +7,7 @@ kind and calls ``write_report`` on what ``load_result`` gives, with the plot wor
 """
 from __future__ import annotations
 
+import importlib
 import json
 from pathlib import Path
 
@@ -49,5 +50,7 @@ def rebuild_report(run_dir) -> list[Path]:
     summary.pop("report_errors", None)
     summary.pop("run_dir", None)
     result = report.load_result(run_dir, summary, study)
+    if "sensitivity" in summary:  # a run of lvmdo sens: its sensitivity files and section as well
+        report = importlib.import_module("lvmdo.reports.sensitivity_report")
     with render.plot_pool(getattr(report, "PLOT_MODULES", ())):
         return report.write_report(result, study, run_dir)
