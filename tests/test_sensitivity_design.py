@@ -71,7 +71,8 @@ def ideal_payload_growth(summary) -> float:
     dg_dv = (glom(m_up, dv + 1.0) - glom(m_up, dv - 1.0)) / 2.0
     avum = summary["phases"][-1]
     k = circularisation_fraction(load_study(ROOT / STUDY))
-    d_res = _param(summary, "payload_mass")["terms"][-1]["factor"]  # ∂reserve/∂m_pl of Eqs 4.10-4.14 (0.011)
+    d_res = next(t["factor"] for t in _param(summary, "payload_mass")["terms"]  # ∂reserve/∂m_pl, Eqs 4.10-4.14
+                 if "transfer reserve" in t["name"])                                 # (0.011)
     c_a = G0 * 314.6  # AVUM Isp, components/motors/AVUM.toml
     d_dv_avum = c_a * (1.0 / avum["m0"] - (1.0 + d_res) / (1.0 - k) / avum["mf"])
     return g / m_up - dg_dv * d_dv_avum
@@ -104,6 +105,18 @@ def test_payload_sensitivity_matches_reoptimizations_and_the_ideal_rocket(coarse
     assert p["derivative"] == pytest.approx(ideal, rel=0.08)
     # and well above the bare growth factor GLOM/m_up = 38.8 that ignores the AVUM's ΔV loss
     assert p["derivative"] > 1.2 * coarse["glom"] / sum(coarse["design"]["fixed_items"].values())
+
+
+def test_unchecked_sensitivities_against_recorded_finite_differences(coarse):
+    # central FD of re-optimizations on this mesh, measured 2026-12-15 (lvmdo sens --check with
+    # check = these names; multipliers then: -495.964, -78.0744, 57.4350, 9578.02, 0.0331298): each
+    # maps θ onto the design model differently (designed-stage Isp: two inputs; AVUM Isp: the phase
+    # parameter; AVUM structure: GLOM item + final dry mass + reserve; C_D: s_ref; the target: the
+    # transfer apogee bound + reserve + circularisation fraction)
+    recorded = {"isp:Z9": -495.96370, "isp:AVUM": -78.074607, "structural_mass:AVUM": 57.434840,
+                "cd_scale": 9578.0041, "target.altitude": 0.033129673}
+    for name, fd in recorded.items():
+        assert _param(coarse, name)["derivative"] == pytest.approx(fd, rel=1e-3), name
 
 
 def test_signs_a_designer_expects(coarse):

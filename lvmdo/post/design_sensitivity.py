@@ -21,13 +21,14 @@ way. What differs is where a named quantity enters the model:
 * everything else (``cd_scale``, ``q_max``, ``axial_accel_max``, ``alpha_max``, the target, an
   undesigned stage's Isp) as in :func:`lvmdo.post.sensitivity.named_sensitivity`.
 
-A design flown to its transfer orbit holds back the upper-stage propellant still needed after it
-(``remaining.m_dry`` includes the reserve of Eqs 4.10-4.14, a constant of the built problem:
-:func:`lvmdo.trajectory.builder.transfer_reserve`). The reserve depends on the payload and on the
-study's masses, so for a study field θ (payload, ε, a structural mass, the target) the term
-``∂reserve/∂θ · dGLOM*/d(remaining.m_dry)`` is added, with ∂reserve/∂θ a central difference of
-that closed-form function over the perturbed study (the re-optimizations rebuild it the same way).
-The Isp and C_D scale are set on the built problem: the reserve is held, in both.
+A design flown to its transfer orbit holds back the upper-stage propellant still needed after it:
+``remaining.m_dry`` includes the reserve of Eqs 4.10-4.14 and ``remaining.k`` is the
+circularisation fraction of Eqs A.14-A.15, constants of the built problem
+(:func:`lvmdo.trajectory.builder.transfer_reserve`, ``circularisation_fraction``). They depend on
+the payload, the study's masses and the target, so for a study field θ the terms
+``∂c/∂θ · dGLOM*/dc`` are added, with ∂c/∂θ a central difference of those closed-form functions
+over the perturbed study (the re-optimizations rebuild them the same way). The Isp and C_D scale
+are set on the built problem: the constants are held, in both.
 """
 from __future__ import annotations
 
@@ -57,26 +58,31 @@ def check_design_parameter(ref: ParamRef, study, field_name: str) -> None:
     if ref.kind == "structural_mass" and ref.arg in designed:
         raise StudyError(field_name, f"'{ref.name}': the structural mass of a designed stage follows from its "
                          "propellant", f"structural_ratio:{ref.arg}")
+    if ref.kind == "structural_mass" and any(ph.jettison.get(ref.arg) for ph in study.phases[:-1]):
+        raise StudyError(field_name, f"'{ref.name}': undesigned stage {ref.arg} drops before the end",
+                         "an undesigned stage attached to the end (e.g. the upper stage)")
 
 
 def _designed(stages, name):
     return next((i, d) for i, d in enumerate(stages) if d.name == name)
 
 
-def reserve_of(study, stages_fn, values) -> float | None:
-    """The transfer reserve (kg) the problem of this design study and these build values holds
-    (:func:`lvmdo.trajectory.builder.transfer_reserve`), or None when the problem has none."""
+def held_constants(study, values) -> dict[str, float] | None:
+    """The constants of a design flown to its transfer orbit that the built problem holds and a
+    study field moves: ``remaining.m_dry``'s transfer reserve (kg) and ``remaining.k``, the
+    circularisation fraction (Eqs A.14-A.15), from the design study and the build values; None
+    when the problem has none (:func:`lvmdo.trajectory.builder.transfer_reserve`)."""
     from lvmdo.design.coupling import design_plan
-    from lvmdo.design.vehicle import trajectory_study
-    from lvmdo.trajectory.builder import transfer_reserve
+    from lvmdo.design.vehicle import designed_stages, trajectory_study
+    from lvmdo.trajectory.builder import circularisation_fraction, transfer_reserve
     from lvmdo.vehicle.sequence import flight_plan
 
     if study.phases[-1].orbit is None or study.vehicle.budget is None:
         return None
-    stages = stages_fn(study)
+    stages = designed_stages(study)
     ts = trajectory_study(study, stages, values)
     plan = design_plan(flight_plan(ts.vehicle, ts.phases), stages, values)
-    return float(transfer_reserve(ts, plan))
+    return {"remaining.m_dry": float(transfer_reserve(ts, plan)), "remaining.k": float(circularisation_fraction(ts))}
 
 
 def perturbed_design_study(study, ref: ParamRef, delta: float):
@@ -110,22 +116,23 @@ def _has(prob, name):
     return _has_var(prob, name)
 
 
-def reserve_term(study, stages_fn, values, tp, kkt: KKT, ref: ParamRef, value: float) -> list[dict]:
-    """``∂reserve/∂θ · dGLOM*/d(remaining.m_dry)`` for a study field θ (see the module docstring)."""
+def held_terms(study, values, tp, kkt: KKT, ref: ParamRef, value: float) -> list[dict]:
+    """``Σ ∂c/∂θ · dGLOM*/dc`` over the held constants c (:func:`held_constants`) for a study field θ."""
     from lvmdo.post.sensitivity import default_step
 
     if ref.kind in ("isp", "cd_scale") or not _has(tp.prob, "remaining.m_dry"):
         return []
-    if reserve_of(study, stages_fn, values) is None:
+    if held_constants(study, values) is None:
         return []
     h = default_step(study, ref, value) if ref.kind != "structural_ratio" else 1e-4
-    up = reserve_of(perturbed_design_study(study, ref, h), stages_fn, values)
-    dn = reserve_of(perturbed_design_study(study, ref, -h), stages_fn, values)
-    d_res = (up - dn) / (2.0 * h)
-    if d_res == 0.0:
+    up = held_constants(perturbed_design_study(study, ref, h), values)
+    dn = held_constants(perturbed_design_study(study, ref, -h), values)
+    moved = {c: (up[c] - dn[c]) / (2.0 * h) for c in up if up[c] != dn[c]}
+    if not moved:
         return []
-    d = parameter_sensitivities(tp.prob, kkt, [("remaining.m_dry", None)])[("remaining.m_dry", None)]
-    return [{"kind": "input", "name": "remaining.m_dry (transfer reserve)", "factor": d_res, "value": d_res * d}]
+    d = parameter_sensitivities(tp.prob, kkt, [(c, None) for c in moved])
+    label = {"remaining.m_dry": "remaining.m_dry (transfer reserve)", "remaining.k": "remaining.k (circularisation)"}
+    return [{"kind": "input", "name": label[c], "factor": f, "value": f * d[(c, None)]} for c, f in moved.items()]
 
 
 def design_named_sensitivity(study, tstudy, stages, values, tp, kkt: KKT, ref: ParamRef) -> Sensitivity:
@@ -133,8 +140,6 @@ def design_named_sensitivity(study, tstudy, stages, values, tp, kkt: KKT, ref: P
 
     ``study``: the design study; ``tstudy``: the trajectory study the problem was built from;
     ``stages``: its designed stages; ``values``: the design values it was built with."""
-    from lvmdo.design.vehicle import designed_stages
-
     prob = tp.prob
     unit, desc = {**VOCABULARY, **DESIGN_VOCABULARY}[ref.kind][1:]
     designed = {d.name for d in stages}
@@ -160,15 +165,13 @@ def design_named_sensitivity(study, tstudy, stages, values, tp, kkt: KKT, ref: P
         more, bounds = structural_mass_inputs(tstudy, tp, ref.arg)
         # the first entry is the lift-off mass of a trajectory; in a design the loaded stage is a GLOM item
         inputs = [(f"design.glom.mass_{ref.arg}", None, float(stage.count))] + more[1:]
-        if bounds:
-            raise StudyError("sensitivity.parameters", f"'{ref.name}': stage {ref.arg} drops before the end",
-                             "an undesigned stage attached to the end (e.g. the upper stage)")
+        assert not bounds, "check_design_parameter refuses a stage that drops before the end"
     else:
         s = named_sensitivity(tstudy, tp, kkt, ref)
-        terms = s.terms + reserve_term(study, designed_stages, values, tp, kkt, ref, s.value)
+        terms = s.terms + held_terms(study, values, tp, kkt, ref, s.value)
         return Sensitivity(ref.name, s.unit, s.value, float(sum(t["value"] for t in terms)), terms, s.description)
     d = parameter_sensitivities(prob, kkt, [(n, i) for n, i, _ in inputs])
     terms = [{"kind": "input", "name": n if i is None else f"{n}[{i}]", "factor": f, "value": f * d[(n, i)]}
              for n, i, f in inputs]
-    terms += reserve_term(study, designed_stages, values, tp, kkt, ref, value)
+    terms += held_terms(study, values, tp, kkt, ref, value)
     return Sensitivity(ref.name, unit, value, float(sum(t["value"] for t in terms)), terms, desc)

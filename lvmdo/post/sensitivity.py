@@ -441,13 +441,17 @@ def named_sensitivity(study, tp, kkt: KKT, ref: ParamRef) -> Sensitivity:
             terms = _bound_terms(kkt, "orbit.a", 1.0, -1.0)
         else:
             value = float(t.a if ref.kind == "target.a" else _target_altitude(t))
-            for con in ("orbit.a", "orbit.r_p", "orbit.r_a", "orbit_apsides.r_poly"):  # bounds move 1:1
-                if con in kkt.con_index:
-                    terms += _bound_terms(kkt, con, 1.0, 1.0)
+            e = t.e if (t.e is not None and t.perigee_altitude is None) else 0.0
+            f = 1.0 + e if t.perigee_altitude is None else 1.0  # ∂(target apoapsis)/∂θ
+            last = study.phases[-1].orbit
+            if last is None:
+                for con in ("orbit.a", "orbit.r_p", "orbit.r_a", "orbit_apsides.r_poly"):  # bounds move 1:1
+                    if con in kkt.con_index:
+                        terms += _bound_terms(kkt, con, 1.0, 1.0)
+            elif last.apogee_at_target:  # flown to its transfer orbit: only the apogee is the target's,
+                terms += _bound_terms(kkt, "orbit.r_a", f, f)  # the perigee bound is the orbit's own
             for k, spec in enumerate(study.phases[:-1]):  # transfer orbit whose apogee is the target's
                 if spec.orbit is not None and spec.orbit.apogee_at_target:
-                    e = t.e if (t.e is not None and t.perigee_altitude is None) else 0.0
-                    f = 1.0 + e if t.perigee_altitude is None else 1.0
                     terms += _bound_terms(kkt, f"orbit_{spec.name}.r_a", f, f)
     else:  # pragma: no cover - parse_parameter rejects it
         raise ValueError(ref.kind)
