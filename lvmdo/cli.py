@@ -223,8 +223,21 @@ COMMANDS = {
 }
 
 
+def _without_openmdao_report_plugins() -> None:
+    """Every lvmdo Problem is made with ``reports=None``, but OpenMDAO's ``Problem()`` first
+    imports all its report plugins (the optimizer report imports matplotlib.pyplot, the N2
+    viewer ...): 0.2 s CPU of every run, and matplotlib.pyplot in the main process.  Marked as
+    loaded, they are not imported (``lvmdo n2`` imports the N2 viewer itself)."""
+    from openmdao.utils import reports_system
+
+    if hasattr(reports_system, "_plugins_loaded"):
+        reports_system._plugins_loaded = True
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.command not in ("list", "check"):
+        _without_openmdao_report_plugins()
     try:
         return COMMANDS[args.command](args)
     except StudyError as exc:

@@ -75,10 +75,15 @@ def test_xlsx_sheets_per_phase_and_summary(synthetic, tmp_path):
     assert coast[1][0] == pytest.approx(d.phase_data("coast")["time"][0])
 
 
-def test_xlsx_skipped_without_openpyxl(synthetic, tmp_path, monkeypatch):
+def test_xlsx_written_without_openpyxl(synthetic, tmp_path, monkeypatch):
+    # lvmdo.reports.xlsx writes the workbook on the standard library: no openpyxl needed
     monkeypatch.setitem(sys.modules, "openpyxl", None)  # import raises ImportError
-    assert write_trajectory_xlsx(synthetic[1], tmp_path / "t.xlsx") is None
-    assert not (tmp_path / "t.xlsx").exists()
+    path = write_trajectory_xlsx(synthetic[1], tmp_path / "t.xlsx")
+    import zipfile
+
+    with zipfile.ZipFile(path) as zf:
+        names = set(zf.namelist())
+    assert {"xl/workbook.xml", "xl/worksheets/sheet1.xml", "xl/worksheets/sheet3.xml"} <= names
 
 
 def test_converged_report_writes_everything(synthetic, tmp_path):

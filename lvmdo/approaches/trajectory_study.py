@@ -64,9 +64,8 @@ def solve(study, run_dir, progress=None, initial=None) -> Result:
 def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initial=None) -> dict:
     """Driver → ``build(driver)`` (a TrajectoryProblem) → cached coloring → guess (then ``initial(tp)``,
     a warm start) → ``strategy(study, tp)`` inside the run directory; returns what :func:`summarize` needs."""
-    from openmdao.api import SqliteRecorder
-
     from lvmdo.drivers import coloring_cache
+    from lvmdo.drivers.recorder import history_recorder
     from lvmdo.drivers.study_driver import make_study_driver
     from lvmdo.trajectory.guess import apply_guess
 
@@ -74,7 +73,7 @@ def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initia
     with openmdao_workdir(run_dir):
         t0 = time.perf_counter()
         driver = make_study_driver(study.driver, progress)
-        driver.add_recorder(SqliteRecorder(str(Path(run_dir) / "cases.db")))
+        driver.add_recorder(history_recorder(Path(run_dir) / "cases.db"))
         tp = build(driver)
         prob = tp.prob
         key, coloring_hit = coloring_cache.use_cached(prob)

@@ -5,8 +5,8 @@ r, dlong, delta, vrel, chi, gamma, alt, v_i, long, range, rho, q, Q, thrust angl
 acceleration, orbit elements), plus geodetic quantities.  Units are in the headers
 (``time [s]``); angles are written in degrees, everything else in SI.
 
-``trajectory.xlsx`` (only when :mod:`openpyxl` is importable, otherwise skipped silently) has
-one sheet per phase and a ``summary`` sheet (key/value rows).
+``trajectory.xlsx`` (written by :mod:`lvmdo.reports.xlsx`, no openpyxl needed) has one sheet
+per phase and a ``summary`` sheet (key/value rows).
 """
 from __future__ import annotations
 
@@ -136,24 +136,13 @@ def _sheet_name(name: str, used: set) -> str:
     return out
 
 
-def write_trajectory_xlsx(derived, path: Path, summary: dict | None = None) -> Path | None:
-    """Workbook with a ``summary`` sheet and one sheet per phase; ``None`` without openpyxl."""
-    try:
-        from openpyxl import Workbook
-    except ImportError:
-        return None
-    wb = Workbook(write_only=True)
+def write_trajectory_xlsx(derived, path: Path, summary: dict | None = None) -> Path:
+    """Workbook with a ``summary`` sheet and one sheet per phase (:mod:`lvmdo.reports.xlsx`)."""
+    from lvmdo.reports.xlsx import write_xlsx
+
     used = {"summary"}
-    ws = wb.create_sheet("summary")
-    ws.append(["key", "value"])
-    for k, v in summary_rows(summary or {}):
-        ws.append([k, _cell(v)])
+    sheets = [("summary", [["key", "value"], *([k, _cell(v)] for k, v in summary_rows(summary or {}))])]
     for name in derived.phase_names:
         headers, matrix = history_table(derived, name)
-        ws = wb.create_sheet(_sheet_name(name, used))
-        ws.append(headers)
-        for row in matrix.tolist():
-            ws.append([x if math.isfinite(x) else None for x in row])
-    path = Path(path)
-    wb.save(path)
-    return path
+        sheets.append((_sheet_name(name, used), [headers, *matrix.tolist()]))
+    return write_xlsx(path, sheets)

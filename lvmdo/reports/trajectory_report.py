@@ -469,7 +469,7 @@ def write_report(result, study, run_dir, extra=None) -> list[Path]:
 
     ``summary.json`` first (so it survives anything that fails later); the plots are submitted
     to the plot workers (:mod:`lvmdo.reports.render`) as soon as the derived histories exist,
-    and drawn while ``trajectory.csv`` (+ ``trajectory.xlsx`` with openpyxl) and
+    and drawn while ``trajectory.csv``, ``trajectory.xlsx`` and
     ``resimulation.json`` are written; then ``report.md`` and ``report.html``, which embed them.
     A failed plot job is shown in both reports and then raised as
     :class:`lvmdo.reports.render.PlotError` (every other file is written by then).
@@ -494,9 +494,7 @@ def write_report(result, study, run_dir, extra=None) -> list[Path]:
         jobs = submit_plots(derived, run_dir, target=_target_orbit(result.summary, study),
                             impact_points=result.summary.get("impact_points"))
         files.append(write_trajectory_csv(derived, run_dir / "trajectory.csv"))
-        xlsx = write_trajectory_xlsx(derived, run_dir / "trajectory.xlsx", result.summary)
-        if xlsx is not None:
-            files.append(xlsx)
+        files.append(write_trajectory_xlsx(derived, run_dir / "trajectory.xlsx", result.summary))
     resim = result.data.get("resimulation")
     if isinstance(resim, dict) and resim:  # what lvmdo report needs to rebuild this report
         files.append(write_json(run_dir / RESIMULATION_FILE, {k: v for k, v in resim.items() if k != "histories"}))
@@ -550,8 +548,7 @@ def _write_markdown(result, study, run_dir, derived, plot_paths, plot_error, ext
         lines += ["## Files", "", "- `summary.json`: the result summary (SI units, angles in degrees)",
                   "- `trajectory.csv`: time histories at the collocation nodes of every phase "
                   "(units in the headers, angles in degrees)",
-                  "- `trajectory.xlsx`: the same, one sheet per phase plus a summary sheet "
-                  "(when openpyxl is installed)", ""]
+                  "- `trajectory.xlsx`: the same, one sheet per phase plus a summary sheet", ""]
     lines += _plots_section(plot_paths, run_dir, plot_error)
     path = run_dir / "report.md"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")

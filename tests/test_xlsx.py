@@ -1,0 +1,53 @@
+"""lvmdo.reports.xlsx: the standard-library xlsx writer, read back by an independent reader
+(openpyxl, when installed) and by parsing the package's XML directly."""
+import math
+import zipfile
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from lvmdo.reports.xlsx import column_letter, write_xlsx
+
+NS = {"m": "http://schemas.openxmlformats.org/spreadsheetml/2006/main"}
+ROWS = [["key", "value", "flag"],
+        ["final_mass", 7529.702985421534, True],
+        ["iterations", 28, False],
+        ["tiny", 1.0e-300, None],
+        ["nan is empty", math.nan, "a <b> & \"c\""],
+        [None, -0.1, "ünïcode θ"]]
+
+
+def test_column_letters():
+    # ECMA-376 cell references: bijective base 26
+    assert [column_letter(k) for k in (0, 25, 26, 51, 52, 701, 702)] == ["A", "Z", "AA", "AZ", "BA", "ZZ", "AAA"]
+
+
+def test_read_back_with_openpyxl(tmp_path):
+    openpyxl = pytest.importorskip("openpyxl")
+    path = write_xlsx(tmp_path / "t.xlsx", [("summary", ROWS), ("phase_2", [["t [s]"], [0.5], [1.5]])])
+    wb = openpyxl.load_workbook(path)
+    assert wb.sheetnames == ["summary", "phase_2"]
+    got = [list(r) for r in wb["summary"].iter_rows(values_only=True)]
+    want = [[None if isinstance(v, float) and math.isnan(v) else v for v in r] for r in ROWS]
+    assert got == want  # floats round-trip exactly (repr), booleans stay booleans
+    assert [r[0] for r in wb["phase_2"].iter_rows(values_only=True)] == ["t [s]", 0.5, 1.5]
+
+
+def test_package_xml(tmp_path):
+    path = write_xlsx(tmp_path / "t.xlsx", [("a", ROWS)])
+    with zipfile.ZipFile(path) as zf:
+        assert zf.testzip() is None
+        sheet = ET.fromstring(zf.read("xl/worksheets/sheet1.xml"))
+        wb = ET.fromstring(zf.read("xl/workbook.xml"))
+    assert [s.get("name") for s in wb.find("m:sheets", NS)] == ["a"]
+    cells = {c.get("r"): c for c in sheet.iter(f"{{{NS['m']}}}c")}
+    assert float(cells["B2"].find("m:v", NS).text) == 7529.702985421534
+    assert cells["C2"].get("t") == "b" and cells["C2"].find("m:v", NS).text == "1"
+    assert "C4" not in cells and "B5" not in cells  # None and NaN: no cell
+    assert cells["C5"].find("m:is/m:t", NS).text == 'a <b> & "c"'
+
+
+def test_bad_sheet_names(tmp_path):
+    for sheets in ([], [("a/b", [])], [("x" * 32, [])], [("s", []), ("S", [])]):
+        with pytest.raises(ValueError):
+            write_xlsx(tmp_path / "t.xlsx", sheets)
