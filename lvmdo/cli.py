@@ -235,6 +235,22 @@ def _without_openmdao_report_plugins() -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``argv`` None: the process's own command line (``lvmdo``, ``python -m lvmdo``)."""
+    try:
+        return _main(argv)
+    finally:
+        if argv is None:
+            # The process ends now: without this, the interpreter's last garbage collections
+            # walk the whole heap of the run (the OpenMDAO problem, Dymos, the solution) only to
+            # free memory the exit frees anyway: 0.8 of 0.9 s between the end of main and the end
+            # of a Delta III process, measured at load ~7 (0.14 s with it).  Frozen objects are
+            # still freed by reference counting; files are closed by then.
+            import gc
+
+            gc.freeze()
+
+
+def _main(argv: list[str] | None) -> int:
     args = build_parser().parse_args(argv)
     if args.command not in ("list", "check"):
         _without_openmdao_report_plugins()

@@ -94,6 +94,16 @@ def _run_log(path: Path):
         log.close()
 
 
+def _early_plots(approach, report, study, run_dir):
+    """The report's ``EarlyPlots(study, run_dir)`` hook when the approach's ``solve`` takes an
+    ``on_solution`` callback (a trajectory study), else None."""
+    import inspect
+
+    if not hasattr(report, "EarlyPlots") or "on_solution" not in inspect.signature(approach.solve).parameters:
+        return None
+    return report.EarlyPlots(study, run_dir)
+
+
 def run_study(study, reports_root: str | Path, progress=None, modules: tuple[str, str] | None = None,
               **options) -> Outcome:
     """``modules`` (approach, report) replaces the kind's pair (``lvmdo sens``); ``options`` go to
@@ -109,6 +119,9 @@ def run_study(study, reports_root: str | Path, progress=None, modules: tuple[str
         approach = importlib.import_module(approach_name)
         with run_directory(reports_root, study.study.name) as rd:
             study_file = write_study_file(study, rd.path)
+            early = _early_plots(approach, report, study, rd.path)
+            if early is not None:  # plots submitted as soon as the solution exists
+                options = {**options, "on_solution": early}
             try:
                 with _run_log(Path(rd.path) / RUN_LOG):
                     result = approach.solve(study, rd.path, progress=progress, **options)
@@ -119,7 +132,7 @@ def run_study(study, reports_root: str | Path, progress=None, modules: tuple[str
             result.summary.setdefault("kind", study.study.kind)
             t0 = time.perf_counter()
             try:
-                report.write_report(result, study, rd.path)
+                report.write_report(result, study, rd.path, **({"early": early} if early is not None else {}))
             except render.PlotError as exc:  # every other file is written; say what is missing
                 errors.append(f"plots failed: {exc}")
             result.summary["report_time"] = time.perf_counter() - t0

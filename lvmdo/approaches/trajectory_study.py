@@ -51,14 +51,15 @@ def _nlp_size(driver) -> tuple[int, int]:
     return n, m
 
 
-def solve(study, run_dir, progress=None, initial=None) -> Result:
-    """``initial(tp)``, if given, runs after the guess (a DOE's warm start, lvmdo.doe.warm)."""
+def solve(study, run_dir, progress=None, initial=None, on_solution=None) -> Result:
+    """``initial(tp)``, if given, runs after the guess (a DOE's warm start, lvmdo.doe.warm);
+    ``on_solution``: see :func:`summarize`."""
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.strategy import run_strategy
 
     run = solve_nlp(study, run_dir, lambda driver: build_trajectory_problem(study, driver=driver),
                     run_strategy, progress, initial=initial)
-    return summarize(study, run)
+    return summarize(study, run, on_solution=on_solution)
 
 
 def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initial=None) -> dict:
@@ -96,8 +97,14 @@ def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initia
             "coloring_hit": coloring_hit}
 
 
-def summarize(study, run: dict) -> Result:
-    """Post-process a solved trajectory: solution, re-simulation, orbit, budget, impacts, summary."""
+def summarize(study, run: dict, on_solution=None) -> Result:
+    """Post-process a solved trajectory: solution, re-simulation, orbit, budget, impacts, summary.
+
+    ``on_solution(solution, summary)``, if given, is called as soon as the solution and the
+    separated stages' impact points exist, before the re-simulation (``summary`` has
+    ``target`` and ``impact_points`` so far): the pipeline starts the report's plots there
+    (:class:`lvmdo.reports.trajectory_report.EarlyPlots`), so that they are drawn while the
+    re-simulation runs."""
     from lvmdo.orbits.elements import rv_to_elements
     from lvmdo.post.resimulate import resimulate
     from lvmdo.post.solution import extract_solution
@@ -108,6 +115,9 @@ def summarize(study, run: dict) -> Result:
     coloring_hit = run["coloring_hit"]
     solution = extract_solution(tp)
     solution.payload_mass = tp.payload_mass()  # the design variable with objective max_payload
+    impacts = stage_impacts(study, tp, solution) if any(ph.jettison for ph in study.phases) else None
+    if on_solution is not None:
+        on_solution(solution, {"target": _target_summary(study.target), "impact_points": impacts})
     t3 = time.perf_counter()
     resim = resimulate(study, tp, solution)
     timing["resimulation"] = time.perf_counter() - t3
@@ -144,8 +154,8 @@ def summarize(study, run: dict) -> Result:
     budget = budget_summary(tp)
     if budget is not None:
         summary["budget"] = budget
-    if any(ph.jettison for ph in study.phases):
-        summary["impact_points"] = stage_impacts(study, tp, solution)
+    if impacts is not None:
+        summary["impact_points"] = impacts
     summary["path_extremes"] = _path_extremes(solution)
     summary["heat_load"] = heat_load_summary(study, tp, solution)  # Eq 4.40, J/m^2
     if study.reference:

@@ -18,7 +18,7 @@ from lvmdo.constants import G0
 from lvmdo.reports.trajectory_figures import PLOT_NAMES, plot_groups
 from lvmdo.reports.writers import finite_number, md_table, write_json
 
-__all__ = ["write_report", "summary_tables", "orbit_rows", "ORBIT_ELEMENTS", "PLOT_MODULES", "RESIMULATION_FILE"]
+__all__ = ["write_report", "EarlyPlots", "summary_tables", "orbit_rows", "ORBIT_ELEMENTS", "PLOT_MODULES", "RESIMULATION_FILE"]
 
 #: the re-simulation's result (without its histories), for ``lvmdo report``
 RESIMULATION_FILE = "resimulation.json"
@@ -461,7 +461,35 @@ def submit_plots(derived, run_dir: Path, target=None, impact_points=None) -> lis
             for group in plot_groups(render.workers() if render.active() else 1)]
 
 
-def write_report(result, study, run_dir, extra=None) -> list[Path]:
+def _launch_longitude(study, solution) -> float:
+    launch = getattr(study, "launch", None) if study is not None else None
+    return launch.longitude if launch is not None else solution.meta.get("launch_longitude", 0.0)
+
+
+class EarlyPlots:
+    """The plots of a run submitted as soon as its solution exists, before the re-simulation:
+    the ``on_solution`` hook of :func:`lvmdo.approaches.trajectory_study.summarize`, given by the
+    pipeline, then handed to :func:`write_report` (``early``), which collects the jobs instead of
+    submitting them again.  With plot workers the figures are drawn while the main process
+    re-simulates and writes the tables; without, they are drawn here, in the same order."""
+
+    def __init__(self, study, run_dir):
+        self.study, self.run_dir = study, Path(run_dir)
+        self.solution = self.derived = None
+        self.jobs: list = []
+
+    def __call__(self, solution, summary: dict) -> None:
+        if solution is None or not solution.phases:
+            return
+        from lvmdo.post.derived import derive
+
+        derived = derive(solution, _launch_longitude(self.study, solution))
+        self.jobs = submit_plots(derived, self.run_dir, target=_target_orbit(summary, self.study),
+                                 impact_points=summary.get("impact_points"))
+        self.solution, self.derived = solution, derived
+
+
+def write_report(result, study, run_dir, extra=None, early: EarlyPlots | None = None) -> list[Path]:
     """Write the trajectory report into ``run_dir``; returns the files written.
 
     ``extra(run_dir) -> (markdown lines, files)``, if given, adds a kind's own section (a design's
@@ -473,6 +501,7 @@ def write_report(result, study, run_dir, extra=None) -> list[Path]:
     ``resimulation.json`` are written; then ``report.md`` and ``report.html``, which embed them.
     A failed plot job is shown in both reports and then raised as
     :class:`lvmdo.reports.render.PlotError` (every other file is written by then).
+    ``early``: the plots already submitted for this result's solution (:class:`EarlyPlots`).
     """
     from lvmdo.reports import render
     from lvmdo.reports.html import write_html_report
@@ -488,11 +517,12 @@ def write_report(result, study, run_dir, extra=None) -> list[Path]:
         from lvmdo.post.derived import derive
         from lvmdo.reports.tables import write_trajectory_csv, write_trajectory_xlsx
 
-        launch = getattr(study, "launch", None) if study is not None else None
-        lon = launch.longitude if launch is not None else solution.meta.get("launch_longitude", 0.0)
-        derived = derive(solution, lon)
-        jobs = submit_plots(derived, run_dir, target=_target_orbit(result.summary, study),
-                            impact_points=result.summary.get("impact_points"))
+        if early is not None and early.solution is solution and Path(early.run_dir) == run_dir:
+            derived, jobs = early.derived, early.jobs
+        else:
+            derived = derive(solution, _launch_longitude(study, solution))
+            jobs = submit_plots(derived, run_dir, target=_target_orbit(result.summary, study),
+                                impact_points=result.summary.get("impact_points"))
         files.append(write_trajectory_csv(derived, run_dir / "trajectory.csv"))
         files.append(write_trajectory_xlsx(derived, run_dir / "trajectory.xlsx", result.summary))
     resim = result.data.get("resimulation")
