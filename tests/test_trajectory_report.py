@@ -223,3 +223,32 @@ def test_report_has_mesh_refinement_table(synthetic, tmp_path):
     row = next(line for line in text.splitlines() if line.startswith("| burn") and "→" in line)
     assert "3 → 5" in row and "12 → 35" in row and "0.00212" in row and "6.48e-08" in row and "yes" in row
     assert json.loads((tmp_path / "summary.json").read_text())["refinement"][1]["phases"][0]["segments"] == 5
+
+
+def test_early_plots_are_collected_not_drawn_again(synthetic, tmp_path, monkeypatch):
+    """EarlyPlots (the pipeline's on_solution hook) submits the figure set once; write_report
+    with ``early`` collects those jobs: the same report, no second drawing."""
+    from lvmdo import pipeline
+    from lvmdo.approaches import design_study, trajectory_study
+    from lvmdo.reports import design_report, render, trajectory_report
+    from lvmdo.study import load_study
+
+    calls = []
+    submit = render.submit
+    monkeypatch.setattr(render, "submit", lambda *a, **k: calls.append(a[0]) or submit(*a, **k))
+    sol, _ = synthetic
+    study = load_study(STUDY)
+    early = pipeline._early_plots(trajectory_study, trajectory_report, study, tmp_path)
+    assert isinstance(early, trajectory_report.EarlyPlots)
+    assert pipeline._early_plots(design_study, design_report, study, tmp_path) is None  # no hook there
+    summary = _summary(sol)
+    early(sol, summary)
+    assert len(calls) == 1 and len(list(tmp_path.glob("plots/*.png"))) >= 15  # no pool: drawn at once
+    result = Result("trajectory", "optimal", summary, {"solution": sol})
+    files = write_report(result, study, tmp_path, early=early)
+    assert len(calls) == 1  # collected, not submitted again
+    assert {p.stem for p in files if p.suffix == ".png"} == {p.stem for p in tmp_path.glob("plots/*.png")}
+    assert "![ground track](plots/ground_track.png)" in (tmp_path / "report.md").read_text()
+    other = Result("trajectory", "optimal", summary, {"solution": keplerian_solution(n=21)[0]})
+    write_report(other, study, tmp_path / "other", early=early)  # another solution: drawn anew
+    assert len(calls) == 2

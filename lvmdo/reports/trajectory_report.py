@@ -477,16 +477,22 @@ class EarlyPlots:
         self.study, self.run_dir = study, Path(run_dir)
         self.solution = self.derived = None
         self.jobs: list = []
+        #: time this process spent here (all of the drawing when there are no plot workers)
+        self.seconds = 0.0
 
     def __call__(self, solution, summary: dict) -> None:
         if solution is None or not solution.phases:
             return
+        import time
+
         from lvmdo.post.derived import derive
 
+        t0 = time.perf_counter()
         derived = derive(solution, _launch_longitude(self.study, solution))
         self.jobs = submit_plots(derived, self.run_dir, target=_target_orbit(summary, self.study),
                                  impact_points=summary.get("impact_points"))
         self.solution, self.derived = solution, derived
+        self.seconds = time.perf_counter() - t0
 
 
 def write_report(result, study, run_dir, extra=None, early: EarlyPlots | None = None) -> list[Path]:
