@@ -5,6 +5,9 @@ and a *report* module with ``write_report(result, study, run_dir) -> list[Path]`
 optionally ``PLOT_MODULES``, the modules its plot workers import while the solve runs, see
 :mod:`lvmdo.reports.render`).  The run directory also records the resolved study
 (``study.toml``), so that ``lvmdo report RUN_DIR`` can rebuild the report without re-running.
+A report module may also define ``EarlyPlots(study, run_dir)``: when the approach's ``solve``
+takes ``on_solution``, the pipeline passes it, so that the plots are submitted as soon as the
+solution exists (before the re-simulation), and hands it to ``write_report`` (``early``).
 
 
 What OpenMDAO and Dymos print during a run (the total-coloring report, driver messages) and
