@@ -218,3 +218,80 @@ def test_vega_two_burn_payload(tmp_path, name, payload, avum1, avum2):
     el = rv_to_elements(sol.phases[k]["r"][-1], sol.phases[k]["v"][-1])
     assert el.a * (1 - el.e) - R_EQUATOR >= 150e3 * (1 - 1e-3)
     assert s["budget"]["margin"] > -1e-2
+
+
+def test_transfer_injection_by_perigee_constrains_step_one_only():
+    """``[solve] transfer_injection = "by_perigee"`` (doe_vega_perfmap's 300 km cases): step 1 ends
+    at or before the transfer orbit's perigee, sin γ_i = r·v / (|r| |v|) <= 0 on its last node; the
+    whole mission has no such constraint."""
+    from lvmdo.trajectory.builder import build_trajectory_problem
+    from lvmdo.trajectory.strategy import transfer_study
+
+    st = _study("vega_peo", 'target.a=[6678.137, "km"]', 'solve.transfer_injection="by_perigee"')
+    check_study(st)
+    first, _ = transfer_study(st)
+    tp = build_trajectory_problem(first)
+    tp.prob.final_setup()
+    meta = tp.prob.model.get_constraints()["transfer_end.sin_fpa"]
+    assert meta["upper"] == pytest.approx(0.0) and (meta["lower"] is None or meta["lower"] < -1e20)
+    whole = build_trajectory_problem(st)
+    whole.prob.final_setup()
+    assert "transfer_end.sin_fpa" not in whole.prob.model.get_constraints()
+
+
+def test_flight_path_sine_comp_matches_the_orbit_flight_path_angle():
+    """sin γ_i at points of the 150 x 300 km ellipse at true anomalies ν against
+    tan γ = e sin ν / (1 + e cos ν) (Vallado Eq 2-96): descending before perigee (ν = 350 deg),
+    climbing at ν = 84 deg (where the unconverged 300 km step 1 ended), descending at 200 deg;
+    the analytic partials by check_partials (3 nodes: vectorized, sparse)."""
+    import openmdao.api as om
+
+    from lvmdo.orbits.components import FlightPathSineComp
+
+    r_p, r_a = R_EQUATOR + 150e3, R_EQUATOR + 300e3
+    a, e = 0.5 * (r_p + r_a), (r_a - r_p) / (r_a + r_p)
+    nu = np.radians([350.0, 84.0, 200.0])
+    p = a * (1 - e * e)
+    r = p / (1 + e * np.cos(nu))
+    rv = np.stack([r * np.cos(nu), r * np.sin(nu), 0.0 * nu], axis=1)
+    vv = math.sqrt(MU_EARTH / p) * np.stack([-np.sin(nu), e + np.cos(nu), 0.0 * nu], axis=1)
+    prob = om.Problem(reports=None)
+    prob.model.add_subsystem("c", FlightPathSineComp(num_nodes=3))
+    prob.setup(force_alloc_complex=True)
+    prob.set_val("c.r", rv, units="m")
+    prob.set_val("c.v", vv, units="m/s")
+    prob.run_model()
+    gamma = np.arctan(e * np.sin(nu) / (1 + e * np.cos(nu)))
+    assert prob.get_val("c.sin_fpa") == pytest.approx(np.sin(gamma), rel=1e-9)
+    assert list(np.sign(gamma)) == [-1.0, 1.0, -1.0]
+    data = prob.check_partials(method="cs", out_stream=None)
+    for key, d in data["c"].items():
+        assert d["abs error"].forward < 1e-12 + 1e-8 * np.abs(d["J_fwd"]).max(), key
+
+
+def test_transfer_injection_needs_transfer_first():
+    with pytest.raises(StudyError, match="is for strategy transfer_first") as err:
+        check_study(_study("vega_peo", 'solve.transfer_injection="by_perigee"', 'solve.strategy="direct"'))
+    assert err.value.field == "solve.transfer_injection"
+
+
+def test_to_perigee_arc_matches_kepler():
+    """The two-body arc that heads the coast guess after a by-perigee step 1 ends at the perigee of
+    the 150 x 300 km ellipse (r = r_p) after Kepler's time from ν = 350 deg (eccentric anomaly E,
+    M = E − e sin E, t = (2π − M) / n)."""
+    from lvmdo.trajectory.strategy import _to_perigee
+
+    r_p, r_a = R_EQUATOR + 150e3, R_EQUATOR + 300e3
+    a, e = 0.5 * (r_p + r_a), (r_a - r_p) / (r_a + r_p)
+    nu = math.radians(350.0)
+    p = a * (1 - e * e)
+    r = p / (1 + e * math.cos(nu))
+    y = np.array([r * math.cos(nu), r * math.sin(nu), 0.0,
+                  *(math.sqrt(MU_EARTH / p) * np.array([-math.sin(nu), e + math.cos(nu), 0.0])), 3000.0])
+    ts, ys = _to_perigee(y, 100.0)
+    big_e = 2 * math.atan(math.sqrt((1 - e) / (1 + e)) * math.tan(nu / 2))  # in (-π, 0): before perigee
+    m_anom = big_e - e * math.sin(big_e)
+    t_kepler = -m_anom / math.sqrt(MU_EARTH / a ** 3)
+    assert ts[0] == 100.0 and ts[-1] - ts[0] == pytest.approx(t_kepler, rel=1e-6)
+    assert np.linalg.norm(ys[-1, :3]) == pytest.approx(r_p, abs=1.0)
+    assert np.all(ys[:, 6] == 3000.0)

@@ -42,7 +42,7 @@ from lvmdo.constants import MU_EARTH
 from lvmdo.ode._geometry import (POLYGON_SIDES, blocks_of_3, declare_sides, inscribed_factor,
                                   polygon_directions, skew)
 
-__all__ = ["ApsisPolygonComp", "EccentricityPolygonComp", "OrbitElementsComp"]
+__all__ = ["ApsisPolygonComp", "EccentricityPolygonComp", "FlightPathSineComp", "OrbitElementsComp"]
 
 _SCALARS = {
     "a": "m",
@@ -318,3 +318,32 @@ class ApsisPolygonComp(om.ExplicitComponent):
         partials["r_poly", "a"] = np.concatenate([1.0 + p, 1.0 - p], axis=1).ravel()
         one = np.ones_like(p)
         partials["r_poly", "e_proj"] = np.concatenate([a * one, -a * one], axis=1).ravel() / self._c
+
+
+class FlightPathSineComp(om.ExplicitComponent):
+    """sin of the inertial flight-path angle, ``sin_fpa = r·v / (|r| |v|)`` per node: < 0 before a
+    periapsis, > 0 after it, smooth wherever r, v ≠ 0 (unlike ``ta`` near e = 0 or its wrap at 0)."""
+
+    def initialize(self):
+        self.options.declare("num_nodes", types=int, default=1, desc="number of nodes")
+
+    def setup(self):
+        nn = self.options["num_nodes"]
+        self.add_input("r", val=np.tile([7.0e6, 0.0, 0.0], (nn, 1)), shape=(nn, 3), units="m", desc="ECI position")
+        self.add_input("v", val=np.tile([0.0, 7.5e3, 0.0], (nn, 1)), shape=(nn, 3), units="m/s",
+                       desc="ECI inertial velocity")
+        self.add_output("sin_fpa", shape=(nn,), units=None, desc="sin of the inertial flight-path angle")
+        rows, cols = np.repeat(np.arange(nn), 3), np.arange(3 * nn)
+        for wrt in ("r", "v"):
+            self.declare_partials("sin_fpa", wrt, rows=rows, cols=cols)
+
+    def compute(self, inputs, outputs):
+        r, v = inputs["r"], inputs["v"]
+        outputs["sin_fpa"] = np.einsum("ni,ni->n", r, v) / (_norm(r) * _norm(v))
+
+    def compute_partials(self, inputs, partials):
+        r, v = inputs["r"], inputs["v"]
+        rn, vn = _norm(r)[:, None], _norm(v)[:, None]
+        s = np.einsum("ni,ni->n", r, v)[:, None] / (rn * vn)
+        partials["sin_fpa", "r"] = (v / (rn * vn) - s * r / rn ** 2).ravel()
+        partials["sin_fpa", "v"] = (r / (rn * vn) - s * v / vn ** 2).ravel()

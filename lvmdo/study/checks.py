@@ -152,6 +152,9 @@ def check_trajectory(study, final_orbit: bool = False) -> None:
     if study.solve.strategy == "transfer_first" and not any(ph.orbit is not None for ph in phases[:-1]):
         raise StudyError("solve.strategy", "transfer_first needs a phase that ends on a transfer orbit",
                          "an intermediate [[phases]] with orbit = {...}, or strategy direct / relax_then_constrain")
+    if study.solve.transfer_injection != "free" and study.solve.strategy != "transfer_first":
+        raise StudyError("solve.transfer_injection", f"is for strategy transfer_first, not {study.solve.strategy}",
+                         "strategy = \"transfer_first\", or transfer_injection = \"free\"")
     launch = study.launch
     target = study.target
     _check_target(target, launch)

@@ -236,6 +236,10 @@ class SolveSpec(StrictModel):
         "constraints, re-staging with the ΔV each stage achieved, then the full design problem")
     refine_iterations: int = Field(0, ge=0, le=10, description="Dymos grid-refinement passes after the solve")
     refine_tolerance: Quantity(None, gt=0) = 1.0e-3
+    transfer_injection: Literal["free", "by_perigee"] = Field(
+        "free", description="transfer_first only: where step 1's burn may end on the transfer orbit; "
+        "by_perigee: at or before its perigee (radial velocity <= 0), a shaping of the guess only, "
+        "the whole mission is free (low targets, lvmdo.trajectory.strategy)")
 
 
 class ReferenceSpec(StrictModel):

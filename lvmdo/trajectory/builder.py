@@ -21,7 +21,7 @@ import openmdao.api as om
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.earth.frames import launch_state
-from lvmdo.orbits.components import ApsisPolygonComp, EccentricityPolygonComp, OrbitElementsComp
+from lvmdo.orbits.components import ApsisPolygonComp, EccentricityPolygonComp, FlightPathSineComp, OrbitElementsComp
 from lvmdo.trajectory.dynamics import altitude_model
 from lvmdo.trajectory.heat_load import add_heat_load
 from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, make_phase
@@ -273,6 +273,16 @@ def _add_remaining(model, plan: FlightPlan, last: str, reserve: float = 0.0, k: 
     model.add_constraint("remaining.m", lower=0.0, ref=10.0)
 
 
+def _add_by_perigee(model, last: str):
+    """Step 1 of ``transfer_first`` with ``[solve] transfer_injection = "by_perigee"``: the burn ends
+    at or before the transfer orbit's perigee, sin γ_i = r·v / (|r| |v|) ≤ 0 at its end (ref 0.01:
+    0.57 deg of inertial flight-path angle)."""
+    model.add_subsystem("transfer_end", FlightPathSineComp(num_nodes=1))
+    for x in ("r", "v"):
+        model.connect(f"traj.{last}.timeseries.{x}", f"transfer_end.{x}", src_indices=om.slicer[-1:, :])
+    model.add_constraint("transfer_end.sin_fpa", upper=0.0, ref=1.0e-2)
+
+
 def _add_budget(model, study, plan: FlightPlan, names: list[str]):
     """Upper-stage propellant budget (Eqs 4.10–4.14, 4.91): margin ≥ 0 on the final orbit."""
     from lvmdo.mass.budget import UpperStageBudgetComp
@@ -395,6 +405,8 @@ def build_trajectory_problem(study, driver=None, extension=None) -> TrajectoryPr
         _add_remaining(model, plan, last, reserve=transfer_reserve(study, plan) if has_budget else 0.0,
                        k=circularisation_fraction(study) if has_budget else 0.0,
                        payload_free=payload_is_free(study))
+        if study.solve.transfer_injection == "by_perigee":
+            _add_by_perigee(model, last)
     elif study.vehicle.budget is not None:
         _add_budget(model, study, plan, names)
     elif payload_is_free(study) and plan.phases[-1].duration is None:

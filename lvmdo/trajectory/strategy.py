@@ -13,7 +13,14 @@
   ``builder.transfer_reserve``) must be left at its end. Step 2 is the whole mission:
   step 1's solution for those phases (same names and grids), and the rest (the coast along the
   transfer orbit to its apogee, the circularisation burn) flown by the guess's guidance from
-  step 1's final state.
+  step 1's final state. ``[solve] transfer_injection = "by_perigee"`` makes step 1's burn end at
+  or before the transfer orbit's perigee (:func:`lvmdo.trajectory.builder._add_by_perigee`; step 1
+  only, the whole mission stays free) and its coast guess starts with the arc to that perigee
+  (:func:`_fly_after_transfer`). For a low target this picks the right basin: Vega to 300 km,
+  step 1 free ends on the 150 x 300 km transfer orbit on the way up (true anomaly ~84 deg), and
+  the whole mission started there crawls along a flat valley (500 iterations, not converged,
+  best 2462 / 1970 / 1656 kg at 5.4 / 70 / 98.5 deg); its optimum burns through the perigee and
+  coasts ~2800-3000 s (70 deg: optimal in 78 iterations, 1984.9 kg).
 
 ``[solve] refine_iterations`` > 0 runs Dymos hp grid refinement (:mod:`lvmdo.trajectory.refine`,
 ``refine_tolerance``) after the strategy's solve; the error estimate of every phase and pass is
@@ -21,6 +28,7 @@ kept for the report.
 """
 from __future__ import annotations
 
+import math
 import os
 import time
 from pathlib import Path
@@ -106,7 +114,7 @@ def _solve_step(study, name: str):
 def _transfer_first(study, tp):
     import numpy as np
 
-    from lvmdo.trajectory.guess import fly_phases, set_phase_guess
+    from lvmdo.trajectory.guess import set_phase_guess
 
     first_study, j = transfer_study(study)
     # step 1 only makes the guess: a looser tolerance and at most STEP1_MAX_ITER iterations
@@ -123,7 +131,7 @@ def _transfer_first(study, tp):
                         get(f"traj.{name}.timeseries.m", units="kg")[-1] - tp.plan.phases[j].drop_mass])
     t_end = float(get(f"traj.{name}.timeseries.time", units="s")[-1, 0])
     first.prob.cleanup()
-    hists, _ = fly_phases(study, tp, y, t_end, j + 1)
+    hists = _fly_after_transfer(study, tp, y, t_end, j + 1)
     for k, hist in enumerate(hists, start=j + 1):
         set_phase_guess(tp, k, hist)
     t1 = time.perf_counter()
@@ -131,6 +139,51 @@ def _transfer_first(study, tp):
     tp.settings["strategy_steps"] = [info, dict(_step_info(tp.prob.driver, time.perf_counter() - t1),
                                                 name="whole_mission")]
     return out
+
+
+def _to_perigee(y, t: float):
+    """Two-body arc from a descending state ``y = (r, v, m)`` at ``t`` to the periapsis (r·v = 0
+    from below); returns (times, states (n, 7))."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    from lvmdo.constants import MU_EARTH
+
+    def f(_, x):
+        r = x[:3]
+        return np.concatenate([x[3:6], -MU_EARTH * r / np.linalg.norm(r) ** 3, [0.0]])
+
+    def perigee(_, x):
+        return float(np.dot(x[:3], x[3:6]))
+
+    perigee.terminal, perigee.direction = True, 1.0
+    r, v = y[:3], y[3:6]
+    period = 2.0 * np.pi * math.sqrt(max(1.0 / (2.0 / np.linalg.norm(r) - v @ v / MU_EARTH), 1.0) ** 3 / MU_EARTH)
+    sol = solve_ivp(f, (t, t + period), y, events=perigee, rtol=1e-9, atol=1e-6, max_step=period / 200.0)
+    return sol.t, sol.y.T
+
+
+def _fly_after_transfer(study, tp, y, t: float, k_first: int):
+    """The guess of the phases after step 1 of ``transfer_first`` (the guess's guidance,
+    :func:`lvmdo.trajectory.guess.fly_phases`). A step 1 that ends before the transfer orbit's
+    perigee (``transfer_injection = "by_perigee"``) is first coasted to that perigee along a
+    two-body arc, which heads the coast's history: the guess's coast stops at the first r·v <= 0
+    after its shortest duration, which for a descending start is that shortest duration (100 s)
+    instead of the apogee half an orbit later."""
+    import numpy as np
+
+    from lvmdo.trajectory.guess import PhaseHistory, fly_phases
+
+    if not (tp.plan.phases[k_first].is_coast and float(np.dot(y[:3], y[3:6])) < 0.0):
+        return fly_phases(study, tp, y, t, k_first)[0]
+    ts, ys = _to_perigee(y, t)
+    hists, _ = fly_phases(study, tp, ys[-1].copy(), float(ts[-1]), k_first)
+    c = hists[0]
+    u = ys[:, 3:6] / np.linalg.norm(ys[:, 3:6], axis=1, keepdims=True)
+    hists[0] = PhaseHistory(np.concatenate([ts[:-1], c.t]), np.concatenate([ys[:-1, :3], c.r]),
+                            np.concatenate([ys[:-1, 3:6], c.v]), np.concatenate([ys[:-1, 6], c.m]),
+                            np.concatenate([u[:-1], c.u]))
+    return hists
 
 
 def run_strategy(study, tp):
