@@ -295,3 +295,41 @@ def test_to_perigee_arc_matches_kepler():
     assert ts[0] == 100.0 and ts[-1] - ts[0] == pytest.approx(t_kepler, rel=1e-6)
     assert np.linalg.norm(ys[-1, :3]) == pytest.approx(r_p, abs=1.0)
     assert np.all(ys[:, 6] == 3000.0)
+
+
+@pytest.mark.validation
+def test_vega_300km_two_burn_converges_by_perigee(tmp_path):
+    """doe_vega_perfmap's 300 km / 70 deg case with ``transfer_injection = "by_perigee"``: optimal,
+    the transfer orbit's perigee on its 150 km bound (Eq 4.100), the coast about half the transfer
+    orbit (the burn through its perigee), and the payload checked against independent numbers:
+    above the map's 600 km / 70 deg optimum 1776.3 kg (payload falls with altitude) and the
+    1970.3 kg best feasible iterate of the free step 1 (the same NLP, not converged in 500
+    iterations), and within 2 % of the extrapolation of the map's payload-vs-ΔV slope
+    (600 -> 900 km: (1776.3 - 1564.3) kg over the Hohmann ΔV) by the 300 -> 600 km Hohmann ΔV.
+
+    Measured (2 shared cores, load ~7, Dec 2026): optimal, step 1 62 + step 2 78 iterations,
+    ~80 s, 1984.9 kg, coast 2966 s (free step 1: coast 1489 s, not converged)."""
+    from lvmdo.approaches.trajectory_study import solve
+    from lvmdo.orbits.elements import rv_to_elements
+
+    def hohmann(h1, h2):
+        r1, r2 = R_EQUATOR + h1, R_EQUATOR + h2
+        return (math.sqrt(MU_EARTH / r1) * (math.sqrt(2 * r2 / (r1 + r2)) - 1)
+                + math.sqrt(MU_EARTH / r2) * (1 - math.sqrt(2 * r1 / (r1 + r2))))
+
+    st = _study("vega_peo", 'target.a=[6678.137, "km"]', 'target.inc=[70, "deg"]',
+                'solve.transfer_injection="by_perigee"')
+    res = solve(st, tmp_path)
+    s = res.summary
+    assert s["status"] == "optimal", s["nlp"]["message"]
+    assert s["nlp"]["max_violation"] < 1e-6
+    slope = (1776.3 - 1564.3) / hohmann(600e3, 900e3)   # kg per m/s, the map at 70 deg
+    assert s["payload_mass"] > 1970.3 and s["payload_mass"] > 1776.3
+    assert s["payload_mass"] == pytest.approx(1776.3 + slope * hohmann(300e3, 600e3), rel=0.02)
+    sol = res.data["solution"]
+    k = [p.name for p in sol.phases].index("avum1")
+    el = rv_to_elements(sol.phases[k]["r"][-1], sol.phases[k]["v"][-1])
+    assert el.a * (1 - el.e) - R_EQUATOR == pytest.approx(150e3, abs=150.0)
+    ph = {p["name"]: p for p in s["phases"]}
+    half_period = math.pi * math.sqrt(el.a ** 3 / MU_EARTH)
+    assert ph["coast3"]["tf"] - ph["coast3"]["t0"] > 0.9 * half_period
