@@ -282,7 +282,8 @@ class DoeSpec(StrictModel):
     plot: dict[str, str] = Field(default_factory=dict, description="trade plot: x, y, z (columns of the "
                                  "case table), panels (optional column: one panel per value)")
     marks: list[tuple[float, float, str]] = Field(default_factory=list, description="published points drawn on "
-                                                  "the z(x) curves: [x, z, label] in the table's units (SI)")
+                                                  "the z(x) curves: [x, z, label] in the case table's units "
+                                                  "(a factor's unit as written, e.g. km)")
     #: the expanded, validated design (lvmdo.doe.design.Design), attached by the loader
     _design: object = PrivateAttr(None)
 

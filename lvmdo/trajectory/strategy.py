@@ -166,7 +166,7 @@ def _to_perigee(y, t: float):
 def _fly_after_transfer(study, tp, y, t: float, k_first: int):
     """The guess of the phases after step 1 of ``transfer_first`` (the guess's guidance,
     :func:`lvmdo.trajectory.guess.fly_phases`). A step 1 that ends before the transfer orbit's
-    perigee (``transfer_injection = "by_perigee"``) is first coasted to that perigee along a
+    perigee (as ``transfer_injection = "by_perigee"`` lets it) is first coasted to that perigee along a
     two-body arc, which heads the coast's history: the guess's coast stops at the first r·v <= 0
     after its shortest duration, which for a descending start is that shortest duration (100 s)
     instead of the apogee half an orbit later."""
