@@ -292,14 +292,29 @@ def _vacuum_thrust(model: AscentModel, x: dict, n: int, jac: bool) -> Jet:
 def rates(model: AscentModel, r, v, m, u, isp, thrust_vac=None, t_phase=0.0, **params):
     """(v̇ (3,), ṁ) of one state for explicit integration (guess, re-simulation): the same
     :func:`evaluate` at one node, no derivatives, pressure-corrected thrust floored at 0."""
-    x = {"r": np.reshape(r, (1, 3)), "v": np.reshape(v, (1, 3)), "u": np.reshape(u, (1, 3)),
-         "m": np.array([m], float), "isp": np.array([isp], float), "t_phase": np.array([t_phase], float)}
-    if thrust_vac is not None:
-        x["thrust_vac"] = np.array([thrust_vac], float)
+    v_dot, m_dot = rates_nodes(model, np.reshape(r, (1, 3)), np.reshape(v, (1, 3)), m, np.reshape(u, (1, 3)), isp,
+                               thrust_vac, t_phase, **params)
+    return v_dot[0], float(m_dot[0])
+
+
+def rates_nodes(model: AscentModel, r, v, m, u, isp, thrust_vac=None, t_phase=0.0, **params):
+    """(v̇ (n, 3), ṁ (n,)) of n states r, v, u (n, 3) at once (the guess flies its candidate kicks
+    together): :func:`evaluate` at n nodes, no derivatives, pressure-corrected thrust floored at 0.
+    Scalars and (1,) node inputs (m, isp, thrust_vac, t_phase, exit_area, cd, s_ref) are spread over
+    the n nodes; the static inputs (thrust_knots, t_duration, ignition_time) are passed as they are."""
+    n = r.shape[0]
+    x = {"r": r, "v": v, "u": u}
+    node = {"m": m, "isp": isp, "t_phase": t_phase, **({} if thrust_vac is None else {"thrust_vac": thrust_vac})}
     for k, val in params.items():
-        x[k] = val if isinstance(val, np.ndarray) and val.ndim == 1 else np.reshape(np.asarray(val, float), (-1,))
+        if k in STATIC_INPUTS:
+            x[k] = val if isinstance(val, np.ndarray) and val.ndim == 1 else np.reshape(np.asarray(val, float), (-1,))
+        else:
+            node[k] = val
+    for k, val in node.items():
+        val = np.asarray(val, float)
+        x[k] = val if val.shape == (n,) else np.broadcast_to(np.reshape(val, (-1,)), (n,))
     out = evaluate(model, x, jac=False, floor_thrust=True, rates_only=True)
-    return out["v_dot"].val[0], float(out["m_dot"].val[0, 0])
+    return out["v_dot"].val, out["m_dot"].val[:, 0]
 
 
 class AscentODEComp(om.ExplicitComponent):

@@ -40,11 +40,18 @@ def altitude_model(study) -> str:
 
 
 def altitude_function(study):
-    """h(r) (m) of one position (3,) over the study's Earth model (:func:`altitude_model`)."""
+    """h(r) (m) over the study's Earth model (:func:`altitude_model`): a float for one position
+    (3,), an array (n,) for positions (n, 3)."""
     from lvmdo.ode.earth_relative import altitude
 
     model = altitude_model(study)
-    return lambda r: float(altitude(np.reshape(r, (1, 3)), model, jac=False)[0][0])
+
+    def height(r):
+        if np.ndim(r) == 2:
+            return altitude(r, model, jac=False)[0]
+        return float(altitude(np.reshape(r, (1, 3)), model, jac=False)[0][0])
+
+    return height
 
 
 def atmosphere_model(environment, launch=None):
@@ -139,19 +146,26 @@ class PhaseForces:
         return {k: np.reshape(np.asarray(v, float), (-1,)) for k, v in out.items()}
 
 
-def vacuum_thrust(forces: PhaseForces, t_phase: float) -> tuple[float, float]:
+def vacuum_thrust(forces: PhaseForces, t_phase):
     """(T_vac, ṁ) of a phase ``t_phase`` s after its start: its thrust table, its piecewise-linear
-    thrust (Sec 5.2.1) or constants (Eq 4.9)."""
+    thrust (Sec 5.2.1) or constants (Eq 4.9); floats for a float ``t_phase``, arrays for an array."""
     m = forces.model
     if m.thrust_table is not None:
-        thrust = m.thrust_units * float(m.thrust_table(t_phase))
+        thrust = m.thrust_units * m.thrust_table(t_phase)
     elif m.thrust_knots is not None:
         from lvmdo.propulsion.thrust_shape import piecewise_linear_thrust
 
-        thrust = float(piecewise_linear_thrust(t_phase, forces.burn_time, forces.knots)[0])
+        thrust = piecewise_linear_thrust(t_phase, forces.burn_time, forces.knots)[0]
     else:
         return forces.thrust_vac, forces.mdot
+    thrust = float(thrust) if np.ndim(t_phase) == 0 else np.asarray(thrust, float)
     return thrust, thrust / (forces.isp * G0)
+
+
+def _thrust_input(forces: PhaseForces):
+    """The constant T_vac input of the phase's model, or None (thrust table or knots at t_phase)."""
+    m = forces.model
+    return None if m.thrust_table is not None or m.thrust_knots is not None else forces.thrust_vac
 
 
 def state_derivative(r, v, m, u, forces: PhaseForces, t_phase=0.0):
@@ -160,10 +174,18 @@ def state_derivative(r, v, m, u, forces: PhaseForces, t_phase=0.0):
     reads a thrust table or the thrust knots."""
     from lvmdo.ode.fused import rates
 
-    thrust = None if forces.model.thrust_table is not None or forces.model.thrust_knots is not None \
-        else forces.thrust_vac
-    v_dot, m_dot = rates(forces.model, r, v, m, u, forces.isp, thrust, t_phase, **forces.params)
+    v_dot, m_dot = rates(forces.model, r, v, m, u, forces.isp, _thrust_input(forces), t_phase, **forces.params)
     return v, v_dot, m_dot
+
+
+def state_derivatives(y, u, forces: PhaseForces, t_phase=0.0):
+    """ẏ (n, 7) of n states y = (r, v, m) (n, 7) with thrust directions u (n, 3) at once: the same
+    :func:`lvmdo.ode.fused.evaluate` at n nodes (:func:`lvmdo.ode.fused.rates_nodes`)."""
+    from lvmdo.ode.fused import rates_nodes
+
+    v_dot, m_dot = rates_nodes(forces.model, y[:, :3], y[:, 3:6], y[:, 6], u, forces.isp, _thrust_input(forces),
+                               t_phase, **forces.params)
+    return np.concatenate([y[:, 3:6], v_dot, m_dot[:, None]], axis=1)
 
 
 def phase_forces(study, tp) -> list[PhaseForces]:
