@@ -97,3 +97,33 @@ def test_phase_outputs_only_without_extras():
     p = _problem({}, extra=False)
     names = {n for n, _ in p.model.ode.ode.list_outputs(out_stream=None)}
     assert "v_dot" in names and "alpha_proj" in names and "drag" not in names and "g" not in names
+
+
+@pytest.mark.parametrize("name, opts", list(OPTIONS.items()) + [
+    ("vacuum_pressure_nrlmsis", {"aero": False, "thrust_model": "pressure_corrected", "atmosphere": "nrlmsis",
+                                 "atmosphere_table": NRL, "thrust_table": P80}),
+    ("vacuum_pressure_us76", {"aero": False, "thrust_model": "pressure_corrected", "atmosphere": "us76"}),
+    ("vacuum_pressure_exponential", {"aero": False, "thrust_model": "pressure_corrected"})])
+def test_rates_only_equal_full_evaluation(name, opts):
+    """The numpy right-hand side (evaluate with rates_only, and rates_nodes) skips what the rates do
+    not read (a phase without aerodynamics evaluates only the pressure of the atmosphere): v̇ and ṁ
+    are bit for bit those of the full evaluation, and the pressure-only atmosphere
+    (lvmdo.atmosphere.pressure_function) equals the full model's p, dp/dh."""
+    from lvmdo.atmosphere import atmosphere_function, pressure_function
+    from lvmdo.ode.fused import AscentModel, evaluate, rates_nodes
+
+    model = AscentModel(**opts)
+    x = _inputs(opts)
+    full = evaluate(model, x, jac=False)
+    lean = evaluate(model, x, jac=False, rates_only=True)
+    for key in ("v_dot", "m_dot"):
+        np.testing.assert_array_equal(lean[key].val, full[key].val)
+    kw = {k: v for k, v in x.items() if k not in ("r", "v", "m", "u", "isp", "thrust_vac", "t_phase")}
+    v_dot, m_dot = rates_nodes(model, x["r"], x["v"], x["m"], x["u"], x["isp"], x.get("thrust_vac"),
+                               x.get("t_phase", 0.0), **kw)
+    np.testing.assert_allclose(v_dot, full["v_dot"].val, rtol=1e-15, atol=0)  # floor only for T < 0
+    h = np.linspace(-1.0e3, 1.1e6, 301)
+    args = (model.atmosphere, model.atmosphere_table, model.exp_rho0, model.exp_scale_height)
+    ref, got = atmosphere_function(*args)(h), pressure_function(*args)(h)
+    np.testing.assert_array_equal(got[0], ref[1])
+    np.testing.assert_array_equal(got[1], ref[5])

@@ -17,7 +17,7 @@ import importlib
 
 from lvmdo.atmosphere.us76 import US76AtmosphereComp
 
-__all__ = ["US76AtmosphereComp", "make_atmosphere", "atmosphere_function", "ATMOSPHERE_MODELS"]
+__all__ = ["US76AtmosphereComp", "make_atmosphere", "atmosphere_function", "pressure_function", "ATMOSPHERE_MODELS"]
 
 #: name -> (module, class) of the available atmosphere components.
 ATMOSPHERE_MODELS = {
@@ -64,6 +64,26 @@ def atmosphere_function(name, table=None, rho0=None, scale_height=None):
         return partial(exponential_atmosphere, rho0=RHO0_SEA_LEVEL if rho0 is None else rho0,
                        scale_height=EXP_SCALE_HEIGHT if scale_height is None else scale_height)
     raise ValueError(f"unknown atmosphere model {name!r}; choose from {sorted(ATMOSPHERE_MODELS)}")
+
+
+def pressure_function(name, table=None, rho0=None, scale_height=None):
+    """``h -> (p, dp/dh)`` of the model ``name``: the pressure of :func:`atmosphere_function` alone,
+    the same values, for the rates of a phase without aerodynamics (the pressure-corrected thrust,
+    Eq 4.7, reads nothing else of the atmosphere)."""
+    key = str(name).lower()
+    if key in ("us76", "nrlmsis"):
+        if key == "nrlmsis" and table is None:
+            raise ValueError("atmosphere 'nrlmsis' needs its table")
+        from lvmdo.atmosphere.us76 import us76_pressure  # NRLMSISE-00 tables take US76's pressure
+
+        return us76_pressure
+    full = atmosphere_function(name, table, rho0, scale_height)
+
+    def pressure(h):
+        out = full(h)
+        return out[1], out[5]
+
+    return pressure
 
 
 def __getattr__(name):

@@ -12,7 +12,7 @@ cubic splines of ``ln rho`` and ``T`` in altitude (one pymsis call, a few ms).
   day), F10.7a (81-day centred mean) and daily Ap: pymsis would otherwise download a
   space-weather file.  The 7-element ap array is filled with the daily Ap (pymsis uses only
   element 0 unless storm-time mode is switched on).  pymsis altitudes are geodetic km.
-* ``p``: :func:`lvmdo.atmosphere.us76.us76_with_derivatives` (the project's smooth US76).
+* ``p``: :func:`lvmdo.atmosphere.us76.us76_pressure` (the project's smooth US76).
 * ``sos = sqrt(gamma R T)`` with MSIS's kinetic temperature, thesis Eq. 4.18 (air constants);
   above ~90 km, where the mean molar mass drops, this is the thesis's continuation, not a
   physical speed of sound -- it only feeds the Mach number, irrelevant there.
@@ -33,7 +33,7 @@ import numpy as np
 import openmdao.api as om
 from scipy.interpolate import CubicSpline
 
-from lvmdo.atmosphere.us76 import us76_with_derivatives
+from lvmdo.atmosphere.us76 import us76_pressure
 from lvmdo.constants import GAMMA_AIR, R_AIR
 from lvmdo.propulsion.thrust_table import PiecewiseCubic
 
@@ -93,7 +93,7 @@ class NRLMSISTable:
         dlr = np.where(below, 0.0, dlr)
         rho = np.exp(lr)
         t, dt = self._t.evaluate(h)
-        _, p, _, _, _, dp, _, _ = us76_with_derivatives(h)
+        p, dp = us76_pressure(h)
         sos = np.sqrt(GAMMA_AIR * R_AIR * t)
         return rho, p, t, sos, rho * dlr, dp, dt, 0.5 * sos * dt / t
 

@@ -50,6 +50,7 @@ __all__ = [
     "US76AtmosphereComp",
     "us76",
     "us76_with_derivatives",
+    "us76_pressure",
     "us76_reference",
     "geopotential_altitude",
     "Z_TOP",
@@ -189,15 +190,35 @@ def _smooth_tables():
     return grid, out
 
 
-def _eval_pp(coef, grid, z):
-    """Evaluate piecewise cubic and its derivative at z (complex-step safe)."""
-    n_int = coef.shape[1]
+def _eval_pp(coefs, grid, z):
+    """Value and derivative of each piecewise cubic of ``coefs`` (on the same uniform grid) at z
+    (complex-step safe); the interval and offset are found once for all of them."""
+    n_int = coefs[0].shape[1]
     idx = np.minimum(np.maximum(np.floor(np.real(z) / _DZ_GRID).astype(int), 0), n_int - 1)
     dx = z - grid[idx]
-    c3, c2, c1, c0 = coef[0, idx], coef[1, idx], coef[2, idx], coef[3, idx]
-    val = ((c3 * dx + c2) * dx + c1) * dx + c0
-    der = (3.0 * c3 * dx + 2.0 * c2) * dx + c1
-    return val, der
+    out = []
+    for coef in coefs:
+        c3, c2, c1, c0 = coef[:, idx]
+        out.append((((c3 * dx + c2) * dx + c1) * dx + c0, (3.0 * c3 * dx + 2.0 * c2) * dx + c1))
+    return out
+
+
+def _smooth(h, which):
+    """(y, dy/dh) of the smooth tables ``which`` (indices into ln rho, ln p, T) at geometric altitude
+    h (m): flat clamp below 0 (zero slope), linear continuation above the top."""
+    h = np.asarray(h)
+    if not np.iscomplexobj(h):
+        h = h.astype(float)
+    grid, tables = _smooth_tables()
+    hr = np.real(h)
+    below = hr < 0.0
+    above = hr > Z_TOP
+    z = np.where(below, 0.0, np.where(above, Z_TOP, h))
+    ext = np.where(above, h - Z_TOP, 0.0)
+    out = []
+    for y, d in _eval_pp([tables[k] for k in which], grid, z):
+        out.append((y + d * ext, np.where(below, np.zeros_like(d), d)))
+    return out
 
 
 def us76_with_derivatives(h):
@@ -206,28 +227,19 @@ def us76_with_derivatives(h):
     Returns ``(rho, p, T, sos, drho_dh, dp_dh, dT_dh, dsos_dh)`` in SI units.
     Complex inputs are supported (complex step).
     """
-    h = np.asarray(h)
-    if not np.iscomplexobj(h):
-        h = h.astype(float)
-    grid, (c_lr, c_lp, c_t) = _smooth_tables()
-    hr = np.real(h)
-    below = hr < 0.0
-    above = hr > Z_TOP
-    z = np.where(below, 0.0, np.where(above, Z_TOP, h))
-    lr, dlr = _eval_pp(c_lr, grid, z)
-    lp, dlp = _eval_pp(c_lp, grid, z)
-    t, dt = _eval_pp(c_t, grid, z)
-    # linear continuation above the top; flat clamp below 0
-    ext = np.where(above, h - Z_TOP, 0.0)
-    lr = lr + dlr * ext
-    lp = lp + dlp * ext
-    t = t + dt * ext
-    zero = np.zeros_like(dlr)
-    dlr, dlp, dt = (np.where(below, zero, d) for d in (dlr, dlp, dt))
+    (lr, dlr), (lp, dlp), (t, dt) = _smooth(h, (0, 1, 2))
     rho = np.exp(lr)
     p = np.exp(lp)
     sos = np.sqrt(GAMMA_AIR * p / rho)
     return rho, p, t, sos, rho * dlr, p * dlp, dt, 0.5 * sos * (dlp - dlr)
+
+
+def us76_pressure(h):
+    """``(p, dp_dh)`` of :func:`us76_with_derivatives` alone (the pressure of the NRLMSISE-00
+    table), without evaluating the density and temperature tables."""
+    ((lp, dlp),) = _smooth(h, (1,))
+    p = np.exp(lp)
+    return p, p * dlp
 
 
 def us76(h):

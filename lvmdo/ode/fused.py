@@ -26,7 +26,7 @@ import openmdao.api as om
 from lvmdo.aero.drag import drag_force
 from lvmdo.aero.dynamic_pressure import dynamic_pressure
 from lvmdo.aero.flight_conditions import heat_flux, mach_number
-from lvmdo.atmosphere import atmosphere_function
+from lvmdo.atmosphere import atmosphere_function, pressure_function
 from lvmdo.constants import ALPHA_EPS_VREL, EXP_SCALE_HEIGHT, OMEGA_EARTH, R_EQUATOR, RHO0_SEA_LEVEL
 from lvmdo.ode._chain import Jet, block_pattern, independent, lin, static
 from lvmdo.ode._geometry import POLYGON_SIDES, polygon_directions
@@ -106,6 +106,7 @@ class AscentModel:
     polygon_sides: int = POLYGON_SIDES
     blend_speed: float = 10.0
     _atm: object = field(init=False, repr=False, compare=False)
+    _pressure: object = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         if self.thrust_table is not None and self.thrust_knots is not None:
@@ -122,6 +123,8 @@ class AscentModel:
             object.__setattr__(self, "cd_table", CdTable(*cd))
         object.__setattr__(self, "_atm", atmosphere_function(self.atmosphere, self.atmosphere_table,
                                                              self.exp_rho0, self.exp_scale_height))
+        object.__setattr__(self, "_pressure", pressure_function(self.atmosphere, self.atmosphere_table,
+                                                                self.exp_rho0, self.exp_scale_height))
 
     @property
     def pressure_corrected(self) -> bool:
@@ -180,27 +183,34 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
 
     h, dh_dr = altitude(r, model.altitude, model.earth_radius, jac)
     q_["h"] = H = lin(h, (dh_dr[:, None, :] if jac else None, R))
-    v_rel = relative_velocity(r, v, model.omega_earth)
-    q_["v_rel"] = VREL = lin(v_rel, (one, V), (rotation_matrix(model.omega_earth)[None], R)) if jac else Jet(v_rel)
-    vm, dvm = vector_norm(v_rel, jac)
-    q_["v_rel_mag"] = VM = lin(vm, (dvm[:, None, :] if jac else None, VREL))
     g, dg = gravity_acceleration(r, model.gravity, jac=jac)
     q_["g"] = G = lin(g, (dg, R))
+    if rates_only and not model.aero:
+        # the rates without aerodynamics read no air-relative velocity, and of the atmosphere only
+        # the pressure of the pressure-corrected thrust (Eq 4.7): the same values, fewer evaluations
+        if model.pressure_corrected:
+            p, dp = model._pressure(h)
+            q_["p"] = P = lin(p, (dp, H))
+    else:
+        v_rel = relative_velocity(r, v, model.omega_earth)
+        q_["v_rel"] = VREL = lin(v_rel, (one, V), (rotation_matrix(model.omega_earth)[None], R)) if jac else Jet(v_rel)
+        vm, dvm = vector_norm(v_rel, jac)
+        q_["v_rel_mag"] = VM = lin(vm, (dvm[:, None, :] if jac else None, VREL))
 
-    rho, p, temp, sos, drho, dp, dtemp, dsos = model._atm(h)
-    q_["rho"] = RHO = lin(rho, (drho, H))
-    q_["p"] = P = lin(p, (dp, H))
-    if not rates_only:
-        q_["T"] = lin(temp, (dtemp, H))
-    q_["sos"] = SOS = lin(sos, (dsos, H))
-    if not rates_only:
-        q, dq_drho, dq_dvm = dynamic_pressure(rho, vm)
-        q_["q"] = Q = lin(q, (dq_drho, RHO), (dq_dvm, VM))
-        qdot, dqd_dq, dqd_dvm = heat_flux(q, vm)
-        q_["heat_flux"] = lin(qdot, (dqd_dq, Q), (dqd_dvm, VM))
-    if not rates_only or model.cd_table is not None:
-        mach, dm_dvm, dm_dsos = mach_number(vm, sos)
-        q_["mach"] = MACH = lin(mach, (dm_dvm, VM), (dm_dsos, SOS))
+        rho, p, temp, sos, drho, dp, dtemp, dsos = model._atm(h)
+        q_["rho"] = RHO = lin(rho, (drho, H))
+        q_["p"] = P = lin(p, (dp, H))
+        if not rates_only:
+            q_["T"] = lin(temp, (dtemp, H))
+        q_["sos"] = SOS = lin(sos, (dsos, H))
+        if not rates_only:
+            q, dq_drho, dq_dvm = dynamic_pressure(rho, vm)
+            q_["q"] = Q = lin(q, (dq_drho, RHO), (dq_dvm, VM))
+            qdot, dqd_dq, dqd_dvm = heat_flux(q, vm)
+            q_["heat_flux"] = lin(qdot, (dqd_dq, Q), (dqd_dvm, VM))
+        if not rates_only or model.cd_table is not None:  # C_D(M)
+            mach, dm_dvm, dm_dsos = mach_number(vm, sos)
+            q_["mach"] = MACH = lin(mach, (dm_dvm, VM), (dm_dsos, SOS))
 
     drag = DRAG = DMAG = drag_mag = None
     if model.aero:
@@ -311,8 +321,8 @@ def rates_nodes(model: AscentModel, r, v, m, u, isp, thrust_vac=None, t_phase=0.
         else:
             node[k] = val
     for k, val in node.items():
-        val = np.asarray(val, float)
-        x[k] = val if val.shape == (n,) else np.broadcast_to(np.reshape(val, (-1,)), (n,))
+        val = np.reshape(np.asarray(val, float), (-1,))
+        x[k] = val if len(val) == n else np.broadcast_to(val, (n,))
     out = evaluate(model, x, jac=False, floor_thrust=True, rates_only=True)
     return out["v_dot"].val, out["m_dot"].val[:, 0]
 

@@ -8,32 +8,43 @@ satisfies the equations of motion (Eqs 4.1, 4.2, 4.9).
 """
 from __future__ import annotations
 
+import bisect
+import math
+
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.interpolate import BarycentricInterpolator
 
 from lvmdo.orbits.elements import rv_to_elements
 from lvmdo.trajectory.dynamics import phase_forces, state_derivative
 
 
-def _segment_interpolants(t, u, segment_indices):
-    out = []
-    for i0, i1 in segment_indices:
-        ts, us = t[i0:i1], u[i0:i1]
-        out.append((ts[0], ts[-1], BarycentricInterpolator(ts, us, axis=0)))
-    return out
+class SegmentControls:
+    """u(t) of a phase for the integrator: on each Radau segment the Lagrange polynomial through the
+    segment's nodes (what the collocation used), normalised to |u| = 1. The polynomial is
+    precomputed once per segment as its power series in the local time s = (t − t_mid) / (Δt / 2)
+    ∈ [−1, 1] (the Vandermonde solve of the 3-4 nodes of a segment) and evaluated by Horner's
+    rule, a few µs per call where an interpolator object costs ~50."""
 
+    def __init__(self, t, u, segment_indices):
+        self.starts, self.mid, self.half, self.coef = [], [], [], []
+        for i0, i1 in segment_indices:
+            ts, us = np.asarray(t[i0:i1], float), np.asarray(u[i0:i1], float)
+            mid, half = 0.5 * (ts[0] + ts[-1]), 0.5 * (ts[-1] - ts[0])
+            half = half if half > 0 else 1.0
+            self.starts.append(float(ts[0]))
+            self.mid.append(mid)
+            self.half.append(half)
+            self.coef.append(np.linalg.solve(np.vander((ts - mid) / half), us))  # highest power first
 
-def _control_function(segments):
-    starts = np.array([s[0] for s in segments])
-
-    def u_of(t):
-        k = min(max(int(np.searchsorted(starts, t, side="right")) - 1, 0), len(segments) - 1)
-        u = segments[k][2](t)
-        n = np.linalg.norm(u)
+    def __call__(self, t):
+        k = min(max(bisect.bisect_right(self.starts, t) - 1, 0), len(self.starts) - 1)
+        s = (t - self.mid[k]) / self.half[k]
+        c = self.coef[k]
+        u = c[0]
+        for row in c[1:]:
+            u = u * s + row
+        n = math.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
         return u / n if n > 0 else u
-
-    return u_of
 
 
 def resimulate(study, tp, solution, rtol=1e-10, atol=1e-8) -> dict:
@@ -47,8 +58,7 @@ def resimulate(study, tp, solution, rtol=1e-10, atol=1e-8) -> dict:
         if plan.is_coast:
             u_of = lambda tt: np.array([1.0, 0.0, 0.0])  # noqa: E731  (no thrust: direction irrelevant)
         else:
-            seg_idx = tp.phase(name).options["transcription"].grid_data.segment_indices
-            u_of = _control_function(_segment_interpolants(t, ph_sol["u"], seg_idx))
+            u_of = SegmentControls(t, ph_sol["u"], tp.phase(name).options["transcription"].grid_data.segment_indices)
 
         def rhs(tt, yy, t0=t[0], forces=forces, u_of=u_of):
             rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u_of(tt), forces, t_phase=tt - t0)

@@ -65,11 +65,11 @@ class PiecewiseCubic:
         x = self.x
         i = np.minimum(np.maximum(np.searchsorted(x, xr, side="right") - 1, 0), len(x) - 2)  # np.clip is ~10x slower on small arrays
         dx = xq - x[i]
-        c0, c1, c2, c3 = (self.coef[k, i] for k in range(4))
+        c0, c1, c2, c3 = self.coef[:, i]  # one gather of the four coefficients
         val = ((c0 * dx + c1) * dx + c2) * dx + c3
         der = (3.0 * c0 * dx + 2.0 * c1) * dx + c2
         below, above = xr < x[0], xr > x[-1]
-        if np.any(below) or np.any(above):
+        if (below | above).any():
             if self.extrapolate == "zero":
                 val = np.where(below | above, 0.0, val)
                 der = np.where(below | above, 0.0, der)
