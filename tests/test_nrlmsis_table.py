@@ -6,7 +6,7 @@ from openmdao.utils.assert_utils import assert_check_partials
 
 pytest.importorskip("pymsis")
 
-from lvmdo.atmosphere.nrlmsis_table import (NRLMSISTableAtmosphereComp, build_nrlmsis_table,
+from lvmdo.atmosphere.nrlmsis_table import (NRLMSISTable, NRLMSISTableAtmosphereComp, build_nrlmsis_table,
                                             msis00_direct)
 from lvmdo.atmosphere.us76 import us76
 from lvmdo.constants import GAMMA_AIR, R_AIR
@@ -56,3 +56,21 @@ def test_component_partials(table):
     np.testing.assert_allclose(p.get_val("rho"), table(h)[0], rtol=1e-14)
     assert p.get_val("rho")[0] == pytest.approx(table.rho[0])  # held below 0 m
     assert_check_partials(p.check_partials(method="cs", out_stream=None), atol=1e-12, rtol=1e-7)
+
+
+def test_last_call_kept_and_never_stale():
+    """NRLMSISTable.evaluate keeps its last call's result: a repeated call returns it, a call at
+    other altitudes (or the same values in another shape / dtype) evaluates afresh, and the kept
+    arrays are read-only (a caller cannot corrupt them); every value equals a fresh table's."""
+    h_grid = np.arange(0.0, 200.0e3 + 1.0, 2.0e3)
+    args = (h_grid, 1.2 * np.exp(-h_grid / 7.5e3), 288.0 - 60.0 * np.sin(h_grid / 4.0e4) ** 2,
+            "2026-01-01T00:00", 5.2, -52.8, 150.0, 150.0, 15.0)
+    tab = NRLMSISTable(*args)
+    a, b = np.array([1.0e3, 5.0e4, 1.5e5]), np.array([2.0e3, 6.0e4, 1.6e5])
+    for h in (a, a, b, a, a.copy(), a[:2], a.astype(complex), b):
+        got = tab.evaluate(h)
+        ref = NRLMSISTable(*args).evaluate(h)  # a fresh table: no kept call
+        for x, y in zip(got, ref):
+            np.testing.assert_array_equal(x, y)
+            assert not x.flags.writeable
+    assert tab.evaluate(b) is tab.evaluate(b.copy())  # same altitudes: the kept result

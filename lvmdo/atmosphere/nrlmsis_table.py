@@ -75,16 +75,34 @@ class NRLMSISTable:
     build_seconds: float = 0.0
     _lr: PiecewiseCubic = field(init=False, repr=False, compare=False)
     _t: PiecewiseCubic = field(init=False, repr=False, compare=False)
+    #: [altitudes, result] of the last :meth:`evaluate`
+    _last: list = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
+        object.__setattr__(self, "_last", [None, None])
         object.__setattr__(self, "_lr", PiecewiseCubic.from_ppoly(
             CubicSpline(self.h, np.log(self.rho), bc_type="not-a-knot"), extrapolate="linear"))
         object.__setattr__(self, "_t", PiecewiseCubic.from_ppoly(
             CubicSpline(self.h, self.T, bc_type="not-a-knot"), extrapolate="clamp"))
 
     def evaluate(self, h):
-        """(rho, p, T, sos, drho/dh, dp/dh, dT/dh, dsos/dh) at altitudes ``h`` (m)."""
+        """(rho, p, T, sos, drho/dh, dp/dh, dT/dh, dsos/dh) at altitudes ``h`` (m), read-only arrays.
+
+        The last call's altitudes and result are kept: the guess's α / qα steering and its ODE
+        evaluation ask for the same altitudes in turn (as do an ODE component's compute and
+        compute_partials), and a table evaluation costs ~50 µs against ~2 µs for the comparison.
+        """
         h = np.asarray(h)
+        last_h, last = self._last
+        if last_h is not None and last_h.shape == h.shape and last_h.dtype == h.dtype and np.array_equal(last_h, h):
+            return last
+        out = self._evaluate(h)
+        for a in out:
+            a.setflags(write=False)
+        self._last[:] = [h.copy(), out]
+        return out
+
+    def _evaluate(self, h):
         hr = np.real(h)
         lr, dlr = self._lr.evaluate(h)
         below = hr < self.h[0]

@@ -321,8 +321,8 @@ def rates_nodes(model: AscentModel, r, v, m, u, isp, thrust_vac=None, t_phase=0.
         else:
             node[k] = val
     for k, val in node.items():
-        val = np.reshape(np.asarray(val, float), (-1,))
-        x[k] = val if len(val) == n else np.broadcast_to(val, (n,))
+        val = np.asarray(val, float)
+        x[k] = val if val.shape == (n,) else np.full(n, val.flat[0])
     out = evaluate(model, x, jac=False, floor_thrust=True, rates_only=True)
     return out["v_dot"].val, out["m_dot"].val[:, 0]
 

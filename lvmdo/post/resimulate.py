@@ -2,7 +2,9 @@
 
 The controls of each Radau segment are the Lagrange polynomial through the segment's nodes
 (what the collocation used); the states are integrated by scipy's DOP853 from the launch
-state through every phase, with the mass drops between phases. The difference between this
+state through every phase, with the mass drops between phases, one integration per control
+segment (the control's rate jumps at the segment boundaries: integrated across them, DOP853
+rejected about half of its steps there). The difference between this
 trajectory's final orbit and the collocation's tells how well the discretised solution
 satisfies the equations of motion (Eqs 4.1, 4.2, 4.9).
 """
@@ -64,11 +66,20 @@ def resimulate(study, tp, solution, rtol=1e-10, atol=1e-8) -> dict:
             rd, vd, md = state_derivative(yy[:3], yy[3:6], yy[6], u_of(tt), forces, t_phase=tt - t0)
             return np.concatenate([rd, vd, [md]])
 
-        sol = solve_ivp(rhs, (t[0], t[-1]), y, method="DOP853", rtol=rtol, atol=atol, dense_output=False)
-        if not sol.success:
-            return {"success": False, "message": f"phase {name}: {sol.message}"}
-        histories.append((name, sol.t, sol.y.T))
-        y = sol.y[:, -1].copy()
+        # one integration per control segment: the control's rate jumps at the segment boundaries,
+        # where an integration across them rejects steps (about half of DOP853's right-hand sides)
+        breaks = [t[0]] + ([b for b in u_of.starts[1:] if t[0] < b < t[-1]] if not plan.is_coast else []) + [t[-1]]
+        ts, ys, step = [t[:1]], [y[None]], None
+        for a, b in zip(breaks[:-1], breaks[1:]):
+            sol = solve_ivp(rhs, (a, b), y, method="DOP853", rtol=rtol, atol=atol, dense_output=False,
+                            first_step=None if step is None else min(step, b - a))
+            if not sol.success:
+                return {"success": False, "message": f"phase {name}: {sol.message}"}
+            ts.append(sol.t[1:]), ys.append(sol.y.T[1:])
+            y = sol.y[:, -1].copy()
+            step = sol.t[-1] - sol.t[-2] if len(sol.t) > 2 else None
+        histories.append((name, np.concatenate(ts), np.concatenate(ys)))
+        y = y.copy()
         y[6] -= plan.drop_mass
     y[6] += tp.plan.phases[-1].drop_mass  # no drop after the last phase
     last = solution.phases[-1]
@@ -77,7 +88,7 @@ def resimulate(study, tp, solution, rtol=1e-10, atol=1e-8) -> dict:
     el_col, el_sim = rv_to_elements(r_col, v_col), rv_to_elements(r_sim, v_sim)
     return {
         "success": True,
-        "method": "scipy DOP853, rtol 1e-10, chained through all phases",
+        "method": "scipy DOP853, rtol 1e-10, one integration per control segment, chained through all phases",
         "position_error": float(np.linalg.norm(r_sim - r_col)),
         "velocity_error": float(np.linalg.norm(v_sim - v_col)),
         "mass_error": float(m_sim - m_col),

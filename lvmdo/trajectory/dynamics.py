@@ -145,6 +145,19 @@ class PhaseForces:
             out.update(thrust_knots=self.knots, t_duration=self.burn_time)
         return {k: np.reshape(np.asarray(v, float), (-1,)) for k, v in out.items()}
 
+    def node_inputs(self, n: int) -> dict:
+        """The constant inputs of n nodes (Isp, T_vac of constant thrust, :attr:`params`) as (n,)
+        arrays, kept per n (the guess evaluates its flights at a few n many times)."""
+        cache = self.__dict__.setdefault("_node_inputs", {})
+        if n not in cache:
+            from lvmdo.ode.fused import STATIC_INPUTS
+
+            thrust = _thrust_input(self)
+            vals = {"isp": self.isp, **({} if thrust is None else {"thrust_vac": thrust})}
+            cache[n] = {k: np.full(n, float(v)) for k, v in vals.items()}
+            cache[n].update({k: v if k in STATIC_INPUTS else np.full(n, v[0]) for k, v in self.params.items()})
+        return cache[n]
+
 
 def vacuum_thrust(forces: PhaseForces, t_phase):
     """(T_vac, ṁ) of a phase ``t_phase`` s after its start: its thrust table, its piecewise-linear
@@ -183,8 +196,8 @@ def state_derivatives(y, u, forces: PhaseForces, t_phase=0.0):
     :func:`lvmdo.ode.fused.evaluate` at n nodes (:func:`lvmdo.ode.fused.rates_nodes`)."""
     from lvmdo.ode.fused import rates_nodes
 
-    v_dot, m_dot = rates_nodes(forces.model, y[:, :3], y[:, 3:6], y[:, 6], u, forces.isp, _thrust_input(forces),
-                               t_phase, **forces.params)
+    v_dot, m_dot = rates_nodes(forces.model, y[:, :3], y[:, 3:6], y[:, 6], u, t_phase=t_phase,
+                               **forces.node_inputs(len(y)))
     return np.concatenate([y[:, 3:6], v_dot, m_dot[:, None]], axis=1)
 
 

@@ -61,6 +61,8 @@ class TargetOrbit:
             north = np.cross(rhat, east)
             d = math.cos(az) * north + math.sin(az) * east
             self.n = unit(np.cross(rhat, d))
+        nx, ny, nz = self.n
+        self._cross_t = np.array([[0.0, nz, -ny], [-nz, 0.0, nx], [ny, -nx, 0.0]])  # n × r = r @ _cross_t
         if argp is not None and inc is not None and raan is not None and e > 1e-6:
             node = np.array([math.cos(raan), math.sin(raan), 0.0])
             self.pdir = math.cos(argp) * node + math.sin(argp) * np.cross(self.n, node)
@@ -69,9 +71,7 @@ class TargetOrbit:
 
     def downrange(self, r):
         """The in-plane horizontal direction n × r / |n × r| at positions r (3,) or (n, 3)."""
-        nx, ny, nz = self.n
-        x, y, z = r[..., 0], r[..., 1], r[..., 2]
-        return unit(np.stack([ny * z - nz * y, nz * x - nx * z, nx * y - ny * x], axis=-1))
+        return unit(r @ self._cross_t)
 
     def desired(self, r):
         """Target radius and velocity at the in-plane direction of r (3,)."""
@@ -114,7 +114,8 @@ def phase_targets(study, target: TargetOrbit) -> list[TargetOrbit]:
 
 
 def radial_guidance(r, v, m, thrust, mdot, isp_g0, r_target, target):
-    """Upper-stage steering onto the target orbit's periapsis radius, for states (n, 3) / (n,).
+    """Upper-stage steering onto the target orbit's periapsis radius, for states (n, 3) / (n,)
+    (``mdot`` > 0: the caller floors it).
 
     Radial channel: the linear-acceleration law that reaches radius ``r_target`` with zero
     radial speed at the time-to-go (from the rocket equation on the missing speed); gravity
@@ -128,7 +129,7 @@ def radial_guidance(r, v, m, thrust, mdot, isp_g0, r_target, target):
     v_h = dot(v, horiz)
     v_need = np.sqrt(np.maximum(2.0 * (target.energy + MU_EARTH / rn), 0.0))
     dv = np.maximum(v_need - norm(v), 0.0)
-    tgo = np.where(mdot > 0, np.maximum(m / mdot * (1.0 - np.exp(-dv / isp_g0)), 10.0), 10.0)
+    tgo = np.maximum(m / mdot * (1.0 - np.exp(-dv / isp_g0)), 10.0)  # mdot > 0
     a_kin = (6.0 * (r_target - rn) - 4.0 * v_r * tgo) / tgo**2
     a_r = a_kin + MU_EARTH / rn**2 - v_h**2 / rn
     s = np.minimum(np.maximum(a_r / np.maximum(thrust / m, 1e-9), -1.0), 1.0)
