@@ -18,7 +18,8 @@ import numpy as np
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.orbits.elements import rv_to_elements
-from lvmdo.trajectory.dynamics import altitude_function, density_function, phase_forces, state_derivatives, vacuum_thrust
+from lvmdo.trajectory.dynamics import (altitude_function, density_function, phase_forces, state_derivatives,
+                                      vacuum_thrust)
 from lvmdo.trajectory.guidance import (TargetOrbit, dot, heat_flux, limit_alpha, lower_stage_steering, norm,
                                        phase_targets, radial_guidance, unit)
 
