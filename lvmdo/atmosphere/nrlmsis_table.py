@@ -12,7 +12,7 @@ cubic splines of ``ln rho`` and ``T`` in altitude (one pymsis call, a few ms).
   day), F10.7a (81-day centred mean) and daily Ap: pymsis would otherwise download a
   space-weather file.  The 7-element ap array is filled with the daily Ap (pymsis uses only
   element 0 unless storm-time mode is switched on).  pymsis altitudes are geodetic km.
-* ``p``: :func:`lvmdo.atmosphere.us76.us76_with_derivatives` (the project's smooth US76).
+* ``p``: :func:`lvmdo.atmosphere.us76.us76_pressure` (the project's smooth US76).
 * ``sos = sqrt(gamma R T)`` with MSIS's kinetic temperature, thesis Eq. 4.18 (air constants);
   above ~90 km, where the mean molar mass drops, this is the thesis's continuation, not a
   physical speed of sound -- it only feeds the Mach number, irrelevant there.
@@ -33,7 +33,7 @@ import numpy as np
 import openmdao.api as om
 from scipy.interpolate import CubicSpline
 
-from lvmdo.atmosphere.us76 import us76_with_derivatives
+from lvmdo.atmosphere.us76 import us76_pressure
 from lvmdo.constants import GAMMA_AIR, R_AIR
 from lvmdo.propulsion.thrust_table import PiecewiseCubic
 
@@ -75,16 +75,34 @@ class NRLMSISTable:
     build_seconds: float = 0.0
     _lr: PiecewiseCubic = field(init=False, repr=False, compare=False)
     _t: PiecewiseCubic = field(init=False, repr=False, compare=False)
+    #: [altitudes, result] of the last :meth:`evaluate`
+    _last: list = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
+        object.__setattr__(self, "_last", [None, None])
         object.__setattr__(self, "_lr", PiecewiseCubic.from_ppoly(
             CubicSpline(self.h, np.log(self.rho), bc_type="not-a-knot"), extrapolate="linear"))
         object.__setattr__(self, "_t", PiecewiseCubic.from_ppoly(
             CubicSpline(self.h, self.T, bc_type="not-a-knot"), extrapolate="clamp"))
 
     def evaluate(self, h):
-        """(rho, p, T, sos, drho/dh, dp/dh, dT/dh, dsos/dh) at altitudes ``h`` (m)."""
+        """(rho, p, T, sos, drho/dh, dp/dh, dT/dh, dsos/dh) at altitudes ``h`` (m), read-only arrays.
+
+        The last call's altitudes and result are kept: the guess's α / qα steering and its ODE
+        evaluation ask for the same altitudes in turn (as do an ODE component's compute and
+        compute_partials), and a table evaluation costs ~50 µs against ~2 µs for the comparison.
+        """
         h = np.asarray(h)
+        last_h, last = self._last
+        if last_h is not None and last_h.shape == h.shape and last_h.dtype == h.dtype and np.array_equal(last_h, h):
+            return last
+        out = self._evaluate(h)
+        for a in out:
+            a.setflags(write=False)
+        self._last[:] = [h.copy(), out]
+        return out
+
+    def _evaluate(self, h):
         hr = np.real(h)
         lr, dlr = self._lr.evaluate(h)
         below = hr < self.h[0]
@@ -93,7 +111,7 @@ class NRLMSISTable:
         dlr = np.where(below, 0.0, dlr)
         rho = np.exp(lr)
         t, dt = self._t.evaluate(h)
-        _, p, _, _, _, dp, _, _ = us76_with_derivatives(h)
+        p, dp = us76_pressure(h)
         sos = np.sqrt(GAMMA_AIR * R_AIR * t)
         return rho, p, t, sos, rho * dlr, dp, dt, 0.5 * sos * dt / t
 
