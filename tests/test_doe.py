@@ -321,10 +321,16 @@ def test_trajectory_cases_on_a_coarse_mesh_with_a_warm_start(tmp_path, capsys):
     assert (case_dir / "report.md").is_file()
     warm = json.loads(Path(s["run_dir"], rows[1]["run_dir"], "summary.json").read_text())
     assert warm["warm_start"]["from_case"] == 0 and not warm["warm_start"]["fallback"]
-    code, out = run(tmp_path, _coarse(tmp_path, "doe_d3_cold", "false", "false", CASE_4300), capsys=capsys)
+    code, out = run(tmp_path, _coarse(tmp_path, "doe_d3_cold", "false", "false", CASE_4164 + CASE_4300),
+                    capsys=capsys)
     assert code == 0, out.err
-    cold = table(json.loads(out.out)["case_table"])[0]
-    # the warm start changes where IPOPT starts, not the optimum it finds (tol 1e-6 on ~7.5e3 kg)
+    lean, cold = table(json.loads(out.out)["case_table"])
+    # a lean case (no report: no recorder, no re-simulation) runs the same NLP from the same guess
+    # as the reported case 0: the same iterations and the same final mass to round-off
+    assert lean["status"] == rows[0]["status"] and lean["iterations"] == rows[0]["iterations"]
+    assert float(lean["final_mass"]) == pytest.approx(float(rows[0]["final_mass"]), abs=1e-6)
+    # the warm start (no guess: the neighbour's r, v, u and the case's own masses) changes where
+    # IPOPT starts, not the optimum it finds (tol 1e-6 on ~7.5e3 kg; goal of issue 13: 0.5 kg)
     assert float(rows[1]["final_mass"]) == pytest.approx(float(cold["final_mass"]), abs=0.05)
     # measured 26 -> 17 iterations (coarse mesh, +136 kg payload)
     assert float(rows[1]["iterations"]) < float(cold["iterations"])

@@ -97,8 +97,9 @@ def _default_case_reports(design, spec) -> bool:
 
 
 def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = False, progress: bool = False,
-            solve_hook=None) -> DoeOutcome:
+            solve_hook=None, on_case=None) -> DoeOutcome:
     """Run (or resume) the DOE ``study``; ``run_dir`` forces the directory (the pipeline's).
+    ``on_case(record)`` is called after each case of this process (benchmarks/doe_memory.py).
 
     ``resume``: False (fresh directory), True (the newest run of this study under
     ``reports_root``) or a directory. Under ``mpirun`` every rank calls this; rank 0 owns the
@@ -135,7 +136,7 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
         raise error
     try:
         return _run_share(study, design, path, done, attempt, comm, rank, size, progress, solve_hook,
-                          t0, run_dir is None)
+                          t0, run_dir is None, on_case)
     except BaseException:
         if comm is not None:  # one rank failing must not leave the others waiting at a barrier
             import traceback
@@ -145,7 +146,8 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
         raise
 
 
-def _run_share(study, design, path, done, attempt, comm, rank, size, progress, solve_hook, t0, owns_dir):
+def _run_share(study, design, path, done, attempt, comm, rank, size, progress, solve_hook, t0, owns_dir,
+               on_case=None):
     from lvmdo.doe.runner import run_cases
 
     todo = [c for c in design.cases if c.index not in done]
@@ -153,8 +155,14 @@ def _run_share(study, design, path, done, attempt, comm, rank, size, progress, s
     db = path / RECORDS / (f"attempt{attempt:03d}_r{rank}.db" if size > 1 else f"attempt{attempt:03d}.db")
     case_reports = _default_case_reports(design, study.doe)
     bar = _progress_bar(len(mine), len(done), len(design.cases), rank, size) if progress else None
+    hooks = [h for h in (bar.update if bar else None, on_case) if h is not None]
+
+    def after_case(record):
+        for h in hooks:
+            h(record)
+
     try:
-        run_cases(mine, path, db, case_reports, on_case=bar.update if bar else None, solve_hook=solve_hook,
+        run_cases(mine, path, db, case_reports, on_case=after_case if hooks else None, solve_hook=solve_hook,
                   problem_name=f"doe_{design.name}_{attempt}_{rank}_{next(_RUNS)}", warm=_warm_starts(study, design))
     finally:
         if bar is not None:

@@ -51,19 +51,23 @@ def _nlp_size(driver) -> tuple[int, int]:
     return n, m
 
 
-def solve(study, run_dir, progress=None, initial=None) -> Result:
-    """``initial(tp)``, if given, runs after the guess (a DOE's warm start, lvmdo.doe.warm)."""
+def solve(study, run_dir, progress=None, initial=None, guess=True, lean=False) -> Result:
+    """``initial(tp)``, if given, runs after the guess (``guess=False``: instead of it; a DOE's
+    warm start, lvmdo.doe.warm). ``lean`` (a DOE case without a report of its own): no
+    per-iteration ``cases.db`` and no post-processing that integrates the flight again
+    (re-simulation, stage impact points); the numbers of the case table are the same."""
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.strategy import run_strategy
 
     run = solve_nlp(study, run_dir, lambda driver: build_trajectory_problem(study, driver=driver),
-                    run_strategy, progress, initial=initial)
-    return summarize(study, run)
+                    run_strategy, progress, guess=guess, initial=initial, record=not lean)
+    return summarize(study, run, lean=lean)
 
 
-def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initial=None) -> dict:
+def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initial=None, record=True) -> dict:
     """Driver → ``build(driver)`` (a TrajectoryProblem) → cached coloring → guess (then ``initial(tp)``,
-    a warm start) → ``strategy(study, tp)`` inside the run directory; returns what :func:`summarize` needs."""
+    a warm start) → ``strategy(study, tp)`` inside the run directory; returns what :func:`summarize` needs.
+    ``record``: every driver iteration into ``run_dir/cases.db`` (a commit per iteration)."""
     from openmdao.api import SqliteRecorder
 
     from lvmdo.drivers import coloring_cache
@@ -74,7 +78,8 @@ def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initia
     with openmdao_workdir(run_dir):
         t0 = time.perf_counter()
         driver = make_study_driver(study.driver, progress)
-        driver.add_recorder(SqliteRecorder(str(Path(run_dir) / "cases.db")))
+        if record:
+            driver.add_recorder(SqliteRecorder(str(Path(run_dir) / "cases.db")))
         tp = build(driver)
         prob = tp.prob
         key, coloring_hit = coloring_cache.use_cached(prob)
@@ -97,8 +102,11 @@ def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initia
             "coloring_hit": coloring_hit}
 
 
-def summarize(study, run: dict) -> Result:
-    """Post-process a solved trajectory: solution, re-simulation, orbit, budget, impacts, summary."""
+def summarize(study, run: dict, lean: bool = False) -> Result:
+    """Post-process a solved trajectory: solution, re-simulation, orbit, budget, impacts, summary.
+
+    ``lean``: without the re-simulation and the stage impact points (the two that fly the
+    trajectory again; ``resimulation_error`` is then None and ``impact_points`` absent)."""
     from lvmdo.orbits.elements import rv_to_elements
     from lvmdo.post.resimulate import resimulate
     from lvmdo.post.solution import extract_solution
@@ -110,7 +118,7 @@ def summarize(study, run: dict) -> Result:
     solution = extract_solution(tp)
     solution.payload_mass = tp.payload_mass()  # the design variable with objective max_payload
     t3 = time.perf_counter()
-    resim = resimulate(study, tp, solution)
+    resim = None if lean else resimulate(study, tp, solution)
     timing["resimulation"] = time.perf_counter() - t3
     last = solution.phases[-1]
     el = rv_to_elements(last["r"][-1], last["v"][-1])
@@ -134,7 +142,8 @@ def summarize(study, run: dict) -> Result:
         "nlp": {"driver": study.driver.name, "iterations": info["iterations"], "n_vars": n, "n_cons": m,
                 "max_violation": info["max_violation"], "message": info["message"],
                 "wall_time": timing["solve"], "timing": timing, "coloring_cached": coloring_hit},
-        "resimulation_error": {k: v for k, v in resim.items() if k not in ("histories", "final_state")},
+        "resimulation_error": None if resim is None else {k: v for k, v in resim.items()
+                                                          if k not in ("histories", "final_state")},
         "guess": study.guess.kind,
     }
     if "strategy_steps" in tp.settings:  # [solve] strategy with several NLP solves
@@ -145,7 +154,7 @@ def summarize(study, run: dict) -> Result:
     budget = budget_summary(tp)
     if budget is not None:
         summary["budget"] = budget
-    if any(ph.jettison for ph in study.phases):
+    if any(ph.jettison for ph in study.phases) and not lean:
         summary["impact_points"] = stage_impacts(study, tp, solution)
     summary["path_extremes"] = _path_extremes(solution)
     summary["heat_load"] = heat_load_summary(study, tp, solution)  # Eq 4.40, J/m^2

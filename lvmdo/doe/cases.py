@@ -3,7 +3,9 @@
 A case never raises: an exception, a failed validation or a non-converged optimizer becomes a
 record with its status and message, so the sweep goes on (failures are data). Staging cases run
 in-process without a report (microseconds each); other kinds write the base study's full report
-into ``cases/case_NNNN/`` unless ``[doe] case_reports`` says otherwise.
+into ``cases/case_NNNN/`` unless ``[doe] case_reports`` says otherwise. A trajectory case without
+a report is *lean* (:func:`lvmdo.approaches.trajectory_study.solve`): no per-iteration recorder,
+no re-simulation or impact points; its row of the case table is the same.
 """
 from __future__ import annotations
 
@@ -64,7 +66,8 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
     work = None
     try:
         approach_name, report_name = APPROACHES[kind]
-        solve = solve_hook or (lambda c, s, d: importlib.import_module(approach_name).solve(s, d, progress=None))
+        lean = {"lean": True} if kind == "trajectory" and not case_reports else {}
+        solve = solve_hook or (lambda c, s, d: importlib.import_module(approach_name).solve(s, d, progress=None, **lean))
         if kind == "staging" and not case_reports:
             result = solve(case, study, None)
         else:
@@ -76,8 +79,8 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
             if source is not None:
                 from lvmdo.doe.warm import initializer
 
-                result = importlib.import_module(approach_name).solve(study, work, progress=None,
-                                                                      initial=initializer(source[1]))
+                result = importlib.import_module(approach_name).solve(study, work, progress=None, guess=False,
+                                                                      initial=initializer(source[1]), **lean)
                 warm_info = {"from_case": source[0].index, "iterations": _numbers(kind, result.summary)["iterations"],
                              "status": result.status, "fallback": not result.converged}
                 if not result.converged:  # fall back to the automatic guess, in a clean directory
