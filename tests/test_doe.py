@@ -308,6 +308,10 @@ def _coarse(tmp_path, name, warm, reports, cases):
 def test_trajectory_cases_on_a_coarse_mesh_with_a_warm_start(tmp_path, capsys):
     """Delta III (thesis Sec 4.2) on a coarse mesh: case 0 from the guess with its own full report,
     case 1 warm-started from case 0, and case 1 again from the guess alone."""
+    import gc
+
+    gc.collect()
+    alive_before = sum(type(o).__name__ == "ControlInterpComp" for o in gc.get_objects())  # other tests'
     code, out = run(tmp_path, _coarse(tmp_path, "doe_d3", "true", "true", CASE_4164 + CASE_4300), capsys=capsys)
     assert code == 0, out.err
     s = json.loads(out.out)
@@ -334,6 +338,10 @@ def test_trajectory_cases_on_a_coarse_mesh_with_a_warm_start(tmp_path, capsys):
     assert float(rows[1]["final_mass"]) == pytest.approx(float(cold["final_mass"]), abs=0.05)
     # measured 26 -> 17 iterations (coarse mesh, +136 kg payload)
     assert float(rows[1]["iterations"]) < float(cold["iterations"])
+    # memory flat across cases: no solved case's Dymos component outlives its case (Dymos's
+    # lru_cache on ControlInterpComp methods kept 4 a case, +3.3 MB each; lvmdo.doe.cases.release_caches)
+    gc.collect()
+    assert sum(type(o).__name__ == "ControlInterpComp" for o in gc.get_objects()) <= alive_before
 
 
 def test_lvmdo_run_dispatches_a_doe_study(tmp_path, capsys):

@@ -50,6 +50,26 @@ def _numbers(kind: str, summary: dict) -> dict:
     return out
 
 
+def release_caches() -> int:
+    """Empty the per-instance method caches that outlive a case; returns how many were cleared.
+
+    Dymos 1.15 decorates three methods of ``ControlInterpComp`` with ``functools.lru_cache``
+    (128 entries, keyed by the component): every entry keeps a solved case's component alive and,
+    through its vectors, that problem's arrays. Measured on a Delta III lean sweep: RSS +3.3 MB a
+    case (199.5 -> 250.2 MB from case 2 to case 20, 1.25x; benchmarks/doe_memory.py). The caches
+    only spare recomputing three flags during a run, so they are emptied after each case."""
+    try:
+        from dymos.transcriptions.common.control_comp import ControlInterpComp
+    except ImportError:  # another Dymos layout: nothing of ours to clear
+        return 0
+    n = 0
+    for attr in vars(ControlInterpComp).values():
+        if hasattr(attr, "cache_clear"):
+            attr.cache_clear()
+            n += 1
+    return n
+
+
 def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None) -> dict:
     """Run ``case`` (a :class:`lvmdo.doe.design.Case`); returns its record (JSON-able dict).
 
@@ -109,6 +129,8 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
     finally:
         if work is not None:
             shutil.rmtree(work, ignore_errors=True)
+        if kind != "staging":
+            release_caches()
     record = {"case": case.index, "status": status, "message": message,
               "wall_time": time.perf_counter() - t0, "factors": case.factors, "overrides": case.overrides,
               "run_dir": rel_dir}
