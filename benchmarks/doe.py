@@ -163,9 +163,10 @@ def main():
     from _common import RESULTS_DIR
 
     old = RESULTS_DIR / "doe.json"
-    out = json.loads(old.read_text()) if args.merge and old.is_file() else {}
-    for k in ("benchmark", "timestamp", "machine"):
-        out.pop(k, None)
+    out = {}
+    if args.merge and old.is_file():  # the earlier invocation's numbers kept apart (another machine load)
+        earlier = json.loads(old.read_text())
+        out["earlier"] = {k: v for k, v in earlier.items() if k != "earlier"}
     out.update({"cases": n, f"load_average_start_{'_'.join(sorted(parts))}": os.getloadavg()})
     runs = {p: [] for p in PARTS if p in parts}
     with tempfile.TemporaryDirectory(prefix="lvmdo-bench-doe-") as tmpname:
@@ -178,9 +179,6 @@ def main():
         out[KEYS[part]] = _median(done)
     out["repeats"] = args.repeats
     # ratios only between measurements of this invocation (taken back to back, same machine load)
-    for key, part in {v: k for k, v in KEYS.items()}.items():
-        if part not in parts and key in out:
-            out.setdefault("earlier", {})[key] = out.pop(key)
     for a, b, name in (("doe_serial_lean", "doe_mpi2", "speedup_mpi2"), ("apogee_serial", "apogee_mpi2", "speedup_apogee_mpi2")):
         if a in out and b in out:
             out[name] = out[a]["wall_s"] / out[b]["wall_s"]
