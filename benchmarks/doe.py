@@ -164,9 +164,10 @@ def main():
 
     old = RESULTS_DIR / "doe.json"
     out = {}
-    if args.merge and old.is_file():  # the earlier invocation's numbers kept apart (another machine load)
+    if args.merge and old.is_file():  # the earlier invocations' numbers kept apart (other machine loads)
         earlier = json.loads(old.read_text())
-        out["earlier"] = {k: v for k, v in earlier.items() if k != "earlier"}
+        before = earlier.pop("earlier", [])
+        out["earlier"] = [earlier] + (before if isinstance(before, list) else [before])
     out.update({"cases": n, f"load_average_start_{'_'.join(sorted(parts))}": os.getloadavg()})
     runs = {p: [] for p in PARTS if p in parts}
     with tempfile.TemporaryDirectory(prefix="lvmdo-bench-doe-") as tmpname:
