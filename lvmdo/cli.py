@@ -93,13 +93,14 @@ def cmd_check(args) -> int:
     return EXIT_OK
 
 
-def cmd_run(args, required_kind: str | None = None, sens: bool = False) -> int:
+def cmd_run(args, required_kind: str | tuple[str, ...] | None = None, sens: bool = False) -> int:
     study = _load(args)
     if sens and study.sensitivity is None:
         raise StudyError("sensitivity", "missing section for lvmdo sens", "[sensitivity] table").with_file(args.study)
-    if required_kind and study.study.kind != required_kind:
-        raise StudyError("study.kind", f"is '{study.study.kind}', this command runs '{required_kind}' studies",
-                         required_kind).with_file(args.study or "default study")
+    kinds = (required_kind,) if isinstance(required_kind, str) else required_kind
+    if kinds and study.study.kind not in kinds:
+        raise StudyError("study.kind", f"is '{study.study.kind}', this command runs "
+                         f"{' / '.join(repr(k) for k in kinds)} studies", ", ".join(kinds)).with_file(args.study or "default study")
     from lvmdo.pipeline import run_study
     from lvmdo.reports import console
     from lvmdo.reports.rundir import default_reports_root
@@ -213,7 +214,7 @@ COMMANDS = {
     "run": cmd_run,
     "staging": lambda a: cmd_run(a, "staging"),
     "compare": cmd_compare,
-    "sens": lambda a: cmd_run(a, "trajectory", sens=True),
+    "sens": lambda a: cmd_run(a, ("trajectory", "design"), sens=True),
     "report": cmd_report,
 
 
@@ -222,8 +223,37 @@ COMMANDS = {
 }
 
 
+def _without_openmdao_report_plugins() -> None:
+    """Every lvmdo Problem is made with ``reports=None``, but OpenMDAO's ``Problem()`` first
+    imports all its report plugins (the optimizer report imports matplotlib.pyplot, the N2
+    viewer ...): 0.2 s CPU of every run, and matplotlib.pyplot in the main process.  Marked as
+    loaded, they are not imported (``lvmdo n2`` imports the N2 viewer itself)."""
+    from openmdao.utils import reports_system
+
+    if hasattr(reports_system, "_plugins_loaded"):
+        reports_system._plugins_loaded = True
+
+
 def main(argv: list[str] | None = None) -> int:
+    """``argv`` None: the process's own command line (``lvmdo``, ``python -m lvmdo``)."""
+    try:
+        return _main(argv)
+    finally:
+        if argv is None:
+            # The process ends now: without this, the interpreter's last garbage collections
+            # walk the whole heap of the run (the OpenMDAO problem, Dymos, the solution) only to
+            # free memory the exit frees anyway: 0.8 of 0.9 s between the end of main and the end
+            # of a Delta III process, measured at load ~7 (0.14 s with it).  Frozen objects are
+            # still freed by reference counting; files are closed by then.
+            import gc
+
+            gc.freeze()
+
+
+def _main(argv: list[str] | None) -> int:
     args = build_parser().parse_args(argv)
+    if args.command not in ("list", "check"):
+        _without_openmdao_report_plugins()
     try:
         return COMMANDS[args.command](args)
     except StudyError as exc:

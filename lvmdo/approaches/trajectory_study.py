@@ -51,26 +51,26 @@ def _nlp_size(driver) -> tuple[int, int]:
     return n, m
 
 
-def solve(study, run_dir, progress=None, initial=None, guess=True, lean=False) -> Result:
+def solve(study, run_dir, progress=None, initial=None, guess=True, lean=False, on_solution=None) -> Result:
     """``initial(tp)``, if given, runs after the guess (``guess=False``: instead of it; a DOE's
-    warm start, lvmdo.doe.warm). ``lean`` (a DOE case without a report of its own): no
-    per-iteration ``cases.db`` and no post-processing that integrates the flight again
-    (re-simulation, stage impact points); the numbers of the case table are the same."""
+    warm start, lvmdo.doe.warm); ``on_solution``: see :func:`summarize`. ``lean`` (a DOE case
+    without a report of its own): no per-iteration ``cases.db`` and no post-processing that
+    integrates the flight again (re-simulation, stage impact points); the numbers of the case
+    table are the same."""
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.strategy import run_strategy
 
     run = solve_nlp(study, run_dir, lambda driver: build_trajectory_problem(study, driver=driver),
                     run_strategy, progress, guess=guess, initial=initial, record=not lean)
-    return summarize(study, run, lean=lean)
+    return summarize(study, run, on_solution=on_solution, lean=lean)
 
 
 def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initial=None, record=True) -> dict:
     """Driver → ``build(driver)`` (a TrajectoryProblem) → cached coloring → guess (then ``initial(tp)``,
     a warm start) → ``strategy(study, tp)`` inside the run directory; returns what :func:`summarize` needs.
-    ``record``: every driver iteration into ``run_dir/cases.db`` (a commit per iteration)."""
-    from openmdao.api import SqliteRecorder
-
+    ``record``: the optimization history into ``run_dir/cases.db``."""
     from lvmdo.drivers import coloring_cache
+    from lvmdo.drivers.recorder import history_recorder
     from lvmdo.drivers.study_driver import make_study_driver
     from lvmdo.trajectory.guess import apply_guess
 
@@ -79,7 +79,7 @@ def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initia
         t0 = time.perf_counter()
         driver = make_study_driver(study.driver, progress)
         if record:
-            driver.add_recorder(SqliteRecorder(str(Path(run_dir) / "cases.db")))
+            driver.add_recorder(history_recorder(Path(run_dir) / "cases.db"))
         tp = build(driver)
         prob = tp.prob
         key, coloring_hit = coloring_cache.use_cached(prob)
@@ -102,11 +102,15 @@ def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initia
             "coloring_hit": coloring_hit}
 
 
-def summarize(study, run: dict, lean: bool = False) -> Result:
+def summarize(study, run: dict, on_solution=None, lean: bool = False) -> Result:
     """Post-process a solved trajectory: solution, re-simulation, orbit, budget, impacts, summary.
 
-    ``lean``: without the re-simulation and the stage impact points (the two that fly the
-    trajectory again; ``resimulation_error`` is then None and ``impact_points`` absent)."""
+    ``on_solution(solution, summary)``, if given, is called as soon as the solution and the
+    separated stages' impact points exist, before the re-simulation (``summary`` has
+    ``target`` and ``impact_points`` so far): the pipeline starts the report's plots there
+    (:class:`lvmdo.reports.trajectory_report.EarlyPlots`), so that they are drawn while the
+    re-simulation runs. ``lean``: without the re-simulation and the stage impact points (the two
+    that fly the trajectory again; ``resimulation_error`` is then None and ``impact_points`` absent)."""
     from lvmdo.orbits.elements import rv_to_elements
     from lvmdo.post.resimulate import resimulate
     from lvmdo.post.solution import extract_solution
@@ -117,6 +121,9 @@ def summarize(study, run: dict, lean: bool = False) -> Result:
     coloring_hit = run["coloring_hit"]
     solution = extract_solution(tp)
     solution.payload_mass = tp.payload_mass()  # the design variable with objective max_payload
+    impacts = stage_impacts(study, tp, solution) if any(ph.jettison for ph in study.phases) and not lean else None
+    if on_solution is not None:
+        on_solution(solution, {"target": _target_summary(study.target), "impact_points": impacts})
     t3 = time.perf_counter()
     resim = None if lean else resimulate(study, tp, solution)
     timing["resimulation"] = time.perf_counter() - t3
@@ -154,8 +161,8 @@ def summarize(study, run: dict, lean: bool = False) -> Result:
     budget = budget_summary(tp)
     if budget is not None:
         summary["budget"] = budget
-    if any(ph.jettison for ph in study.phases) and not lean:
-        summary["impact_points"] = stage_impacts(study, tp, solution)
+    if impacts is not None:
+        summary["impact_points"] = impacts
     summary["path_extremes"] = _path_extremes(solution)
     summary["heat_load"] = heat_load_summary(study, tp, solution)  # Eq 4.40, J/m^2
     if study.reference:
