@@ -308,6 +308,10 @@ def _coarse(tmp_path, name, warm, reports, cases):
 def test_trajectory_cases_on_a_coarse_mesh_with_a_warm_start(tmp_path, capsys):
     """Delta III (thesis Sec 4.2) on a coarse mesh: case 0 from the guess with its own full report,
     case 1 warm-started from case 0, and case 1 again from the guess alone."""
+    import gc
+
+    gc.collect()
+    alive_before = sum(type(o).__name__ == "ControlInterpComp" for o in gc.get_objects())  # other tests'
     code, out = run(tmp_path, _coarse(tmp_path, "doe_d3", "true", "true", CASE_4164 + CASE_4300), capsys=capsys)
     assert code == 0, out.err
     s = json.loads(out.out)
@@ -321,13 +325,23 @@ def test_trajectory_cases_on_a_coarse_mesh_with_a_warm_start(tmp_path, capsys):
     assert (case_dir / "report.md").is_file()
     warm = json.loads(Path(s["run_dir"], rows[1]["run_dir"], "summary.json").read_text())
     assert warm["warm_start"]["from_case"] == 0 and not warm["warm_start"]["fallback"]
-    code, out = run(tmp_path, _coarse(tmp_path, "doe_d3_cold", "false", "false", CASE_4300), capsys=capsys)
+    code, out = run(tmp_path, _coarse(tmp_path, "doe_d3_cold", "false", "false", CASE_4164 + CASE_4300),
+                    capsys=capsys)
     assert code == 0, out.err
-    cold = table(json.loads(out.out)["case_table"])[0]
-    # the warm start changes where IPOPT starts, not the optimum it finds (tol 1e-6 on ~7.5e3 kg)
+    lean, cold = table(json.loads(out.out)["case_table"])
+    # a lean case (no report: no recorder, no re-simulation) runs the same NLP from the same guess
+    # as the reported case 0: the same iterations and the same final mass to round-off
+    assert lean["status"] == rows[0]["status"] and lean["iterations"] == rows[0]["iterations"]
+    assert float(lean["final_mass"]) == pytest.approx(float(rows[0]["final_mass"]), abs=1e-6)
+    # the warm start (no guess: the neighbour's r, v, u and the case's own masses) changes where
+    # IPOPT starts, not the optimum it finds (tol 1e-6 on ~7.5e3 kg; goal of issue 13: 0.5 kg)
     assert float(rows[1]["final_mass"]) == pytest.approx(float(cold["final_mass"]), abs=0.05)
     # measured 26 -> 17 iterations (coarse mesh, +136 kg payload)
     assert float(rows[1]["iterations"]) < float(cold["iterations"])
+    # memory flat across cases: no solved case's Dymos component outlives its case (Dymos's
+    # lru_cache on ControlInterpComp methods kept 4 a case, +3.3 MB each; lvmdo.doe.cases.release_caches)
+    gc.collect()
+    assert sum(type(o).__name__ == "ControlInterpComp" for o in gc.get_objects()) <= alive_before
 
 
 def test_lvmdo_run_dispatches_a_doe_study(tmp_path, capsys):

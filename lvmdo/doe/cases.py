@@ -3,7 +3,9 @@
 A case never raises: an exception, a failed validation or a non-converged optimizer becomes a
 record with its status and message, so the sweep goes on (failures are data). Staging cases run
 in-process without a report (microseconds each); other kinds write the base study's full report
-into ``cases/case_NNNN/`` unless ``[doe] case_reports`` says otherwise.
+into ``cases/case_NNNN/`` unless ``[doe] case_reports`` says otherwise. A trajectory case without
+a report is *lean* (:func:`lvmdo.approaches.trajectory_study.solve`): no per-iteration recorder,
+no re-simulation or impact points; its row of the case table is the same.
 """
 from __future__ import annotations
 
@@ -48,6 +50,26 @@ def _numbers(kind: str, summary: dict) -> dict:
     return out
 
 
+def release_caches() -> int:
+    """Empty the per-instance method caches that outlive a case; returns how many were cleared.
+
+    Dymos 1.15 decorates three methods of ``ControlInterpComp`` with ``functools.lru_cache``
+    (128 entries, keyed by the component): every entry keeps a solved case's component alive and,
+    through its vectors, that problem's arrays. Measured on a Delta III lean sweep: RSS +3.3 MB a
+    case (199.5 -> 250.2 MB from case 2 to case 20, 1.25x; benchmarks/doe_memory.py). The caches
+    only spare recomputing three flags during a run, so they are emptied after each case."""
+    try:
+        from dymos.transcriptions.common.control_comp import ControlInterpComp
+    except ImportError:  # another Dymos layout: nothing of ours to clear
+        return 0
+    n = 0
+    for attr in vars(ControlInterpComp).values():
+        if hasattr(attr, "cache_clear"):
+            attr.cache_clear()
+            n += 1
+    return n
+
+
 def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None) -> dict:
     """Run ``case`` (a :class:`lvmdo.doe.design.Case`); returns its record (JSON-able dict).
 
@@ -64,7 +86,8 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
     work = None
     try:
         approach_name, report_name = APPROACHES[kind]
-        solve = solve_hook or (lambda c, s, d: importlib.import_module(approach_name).solve(s, d, progress=None))
+        lean = {"lean": True} if kind == "trajectory" and not case_reports else {}
+        solve = solve_hook or (lambda c, s, d: importlib.import_module(approach_name).solve(s, d, progress=None, **lean))
         if kind == "staging" and not case_reports:
             result = solve(case, study, None)
         else:
@@ -76,8 +99,8 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
             if source is not None:
                 from lvmdo.doe.warm import initializer
 
-                result = importlib.import_module(approach_name).solve(study, work, progress=None,
-                                                                      initial=initializer(source[1]))
+                result = importlib.import_module(approach_name).solve(study, work, progress=None, guess=False,
+                                                                      initial=initializer(source[1]), **lean)
                 warm_info = {"from_case": source[0].index, "iterations": _numbers(kind, result.summary)["iterations"],
                              "status": result.status, "fallback": not result.converged}
                 if not result.converged:  # fall back to the automatic guess, in a clean directory
@@ -106,6 +129,8 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
     finally:
         if work is not None:
             shutil.rmtree(work, ignore_errors=True)
+        if kind != "staging":
+            release_caches()
     record = {"case": case.index, "status": status, "message": message,
               "wall_time": time.perf_counter() - t0, "factors": case.factors, "overrides": case.overrides,
               "run_dir": rel_dir}
