@@ -35,11 +35,13 @@ from _common import write_results  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _doe_file(tmp: Path, n: int, case_reports: bool, warm: bool = False) -> Path:
-    masses = ", ".join(str(4000 + 60 * k) for k in range(n))
-    path = tmp / f"bench_doe_{'reports' if case_reports else 'lean'}{'_warm' if warm else ''}.toml"
+def _doe_file(tmp: Path, n: int, case_reports: bool, warm: bool = False, step: int = 60,
+              name: str = "bench_doe") -> Path:
+    """A DOE of ``n`` Delta III payload masses 4000, 4000 + step, … kg (also benchmarks/doe_memory.py)."""
+    masses = ", ".join(str(4000 + step * k) for k in range(n))
+    path = tmp / f"{name}_{'reports' if case_reports else 'lean'}{'_warm' if warm else ''}.toml"
     path.write_text(f'''[study]
-name = "bench_doe"
+name = "{name}"
 kind = "doe"
 [doe]
 base = "{ROOT / 'studies' / 'delta3_gto.toml'}"

@@ -17,6 +17,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import load_average, write_results  # noqa: E402
+import doe as doe_bench  # noqa: E402  (the DOE study file of benchmarks/doe.py)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -33,19 +34,7 @@ def proc_status_mb() -> dict:
 
 
 def _doe_file(tmp: Path, n: int, reports: bool, warm: bool) -> Path:
-    masses = ", ".join(str(4000 + 20 * k) for k in range(n))
-    path = tmp / "bench_doe_memory.toml"
-    path.write_text(f'''[study]
-name = "bench_doe_memory"
-kind = "doe"
-[doe]
-base = "{ROOT / 'studies' / 'delta3_gto.toml'}"
-case_reports = {"true" if reports else "false"}
-warm_start = {"true" if warm else "false"}
-[doe.factors]
-"vehicle.payload_mass" = [[{masses}], "kg"]
-''', encoding="utf-8")
-    return path
+    return doe_bench._doe_file(tmp, n, reports, warm, step=20, name="bench_doe_memory")
 
 
 def main():

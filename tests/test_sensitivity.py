@@ -2,13 +2,12 @@
 differences of re-optimizations: Delta III on a coarse mesh in the default run, Vega PEO
 (studies/sens_vega_peo.toml) under ``-m validation``."""
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+from cli_helpers import run_lvmdo, sens_parameter, sens_summary, set_args
 
 ROOT = Path(__file__).resolve().parents[1]
 DELTA3 = "studies/delta3_gto.toml"
@@ -23,25 +22,18 @@ DELTA3_SENS = [f"phases.{k}.segments={n}" for k, n in enumerate((4, 4, 4, 6))] +
 
 
 def lvmdo(*args, timeout=900):
-    env = dict(os.environ, OPENMDAO_USE_MPI="0", OMP_NUM_THREADS="1")
-    return subprocess.run([sys.executable, "-m", "lvmdo", *args], cwd=ROOT, capture_output=True, text=True,
-                          env=env, timeout=timeout)
+    return run_lvmdo(*args, timeout=timeout)
 
 
-def _sets(overrides):
-    return [a for o in overrides for a in ("--set", o)]
+_sets = set_args
 
 
 @pytest.fixture(scope="module")
 def delta3_sens(tmp_path_factory):
-    out = tmp_path_factory.mktemp("sens")
-    p = lvmdo("sens", DELTA3, "--check", "--json", "--quiet", "--out", str(out), *_sets(DELTA3_SENS))
-    assert p.returncode == 0, p.stderr[-3000:]
-    return json.loads(p.stdout)
+    return sens_summary(DELTA3, tmp_path_factory.mktemp("sens"), DELTA3_SENS)
 
 
-def _param(summary, name):
-    return next(p for p in summary["sensitivity"]["parameters"] if p["name"] == name)
+_param = sens_parameter
 
 
 def test_kkt_residual_and_active_set(delta3_sens):

@@ -4,12 +4,11 @@ staging growth factor of thesis Ch. 3: studies/sens_design_vega_const.toml on a 
 default run (one FD check), the shipped mesh with all its checks under ``-m validation``."""
 import json
 import math
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+
+from cli_helpers import run_lvmdo, sens_parameter, sens_summary, set_args
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = "studies/sens_design_vega_const.toml"
@@ -18,25 +17,18 @@ COARSE = [f"phases.{k}.segments={n}" for k, n in enumerate((4, 3, 3, 4))] + ['se
 
 
 def lvmdo(*args, timeout=1800):
-    env = dict(os.environ, OPENMDAO_USE_MPI="0", OMP_NUM_THREADS="1")
-    return subprocess.run([sys.executable, "-m", "lvmdo", *args], cwd=ROOT, capture_output=True, text=True,
-                          env=env, timeout=timeout)
+    return run_lvmdo(*args, timeout=timeout)
 
 
-def _sets(overrides):
-    return [a for o in overrides for a in ("--set", o)]
+_sets = set_args
 
 
-def _param(summary, name):
-    return next(p for p in summary["sensitivity"]["parameters"] if p["name"] == name)
+_param = sens_parameter
 
 
 @pytest.fixture(scope="module")
 def coarse(tmp_path_factory):
-    out = tmp_path_factory.mktemp("sens_design")
-    p = lvmdo("sens", STUDY, "--check", "--json", "--quiet", "--out", str(out), *_sets(COARSE))
-    assert p.returncode == 0, p.stderr[-3000:]
-    return json.loads(p.stdout)
+    return sens_summary(STUDY, tmp_path_factory.mktemp("sens_design"), COARSE)
 
 
 def ideal_payload_growth(summary) -> float:
