@@ -72,8 +72,10 @@ def _jacobian_cost(prob, coloring, repeats):
     times, J = [], None
     for _ in range(repeats + 1):  # the first call builds the total-Jacobian structure: not timed
         t0 = time.perf_counter()
+        # unscaled, as lvmdo's IPOPT driver asks for them (it scales only the non-zeros)
         J = driver._compute_totals(of=driver._get_ordered_nl_responses(),
-                                   wrt=list(driver._designvars), return_format='array')
+                                   wrt=list(driver._designvars), return_format='array',
+                                   driver_scaling=False)
         times.append(time.perf_counter() - t0)
     return statistics.median(times[1:]), J.copy()
 
