@@ -30,11 +30,6 @@ STUDY_IPOPT_SETTINGS = {
     'bound_mult_init_method': 'm-ampl' if tuple(cyipopt.IPOPT_VERSION) >= (3, 14, 12)
                               else 'mu-based',
     'acceptable_tol': 1e-4,
-    # MUMPS ordering QAMD instead of its automatic choice: IPOPT's own time per iteration (most of
-    # it MUMPS back-solves of the limited-memory KKT system) 23.6 -> 19.5 ms on Vega LETO; the
-    # iterations move with the round-off of the linear solves (Delta III / LETO / PEO / SSO /
-    # Taurus 28 / 105 / 177 / 99 / 50 -> 28 / 80 / 144 / 121 / 59), the optima do not
-    'mumps_pivot_order': 6,
 }
 
 #: lvmdo IpoptDriver options a study sets: a solve that stops unconverged ends at its best
