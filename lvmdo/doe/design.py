@@ -10,12 +10,12 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from lvmdo.errors import StudyError
 from lvmdo.study.loader import apply_overrides, parse_override, read_study_dict, validate_study
+from lvmdo.study.toml_text import toml_value
 
 WILDCARD = "*"
 #: the key of a linked factor that labels its levels in the case table (not a study field)
@@ -59,23 +59,7 @@ class Design:
 # ----------------------------------------------------------------------------- TOML values
 def to_toml(value) -> str:
     """``value`` as a TOML inline value (what ``--set KEY=<this>`` parses back to ``value``)."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        if math.isnan(value):
-            return "nan"
-        if math.isinf(value):
-            return "inf" if value > 0 else "-inf"
-        return repr(value)
-    if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(to_toml(v) for v in value) + "]"
-    if isinstance(value, dict):
-        return "{" + ", ".join(f"{json.dumps(str(k))} = {to_toml(v)}" for k, v in value.items()) + "}"
-    raise TypeError(f"cannot write {type(value).__name__} as a TOML value")
+    return toml_value(value)
 
 
 def _is_unit_pair(value) -> bool:

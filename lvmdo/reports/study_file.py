@@ -7,40 +7,21 @@ applied, every quantity in SI (angles in rad) as a bare number.  The file is val
 """
 from __future__ import annotations
 
-import json
-import math
-import re
 from pathlib import Path
+
+from lvmdo.study.toml_text import toml_key, toml_value
 
 __all__ = ["STUDY_FILE", "dumps_toml", "write_study_file", "read_study_file"]
 
 STUDY_FILE = "study.toml"
-_BARE = re.compile(r"^[A-Za-z0-9_-]+$")
 
 
 def _key(k) -> str:
-    k = str(k)
-    return k if _BARE.match(k) else json.dumps(k)
+    return toml_key(k)
 
 
 def _value(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if math.isnan(v):
-            return "nan"
-        if math.isinf(v):
-            return "inf" if v > 0 else "-inf"
-        return repr(v)
-    if isinstance(v, str):
-        return json.dumps(v)  # JSON string escapes are valid TOML basic-string escapes
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_value(x) for x in v) + "]"
-    if isinstance(v, dict):
-        return "{" + ", ".join(f"{_key(k)} = {_value(x)}" for k, x in v.items() if x is not None) + "}"
-    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+    return toml_value(v, bare_keys=True)
 
 
 def _is_table_array(v) -> bool:
