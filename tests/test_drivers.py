@@ -398,14 +398,21 @@ def test_study_driver_lives_with_the_drivers():
         assert not above, (path.name, above)
 
 
-@pytest.mark.parametrize("study_name", ["delta3_gto", "design_vega_peo_coupled_const"])
-def test_study_coloring_one_jacobian_gives_the_full_sparsity(study_name):
-    """STUDY_COLORING computes the total sparsity from one Jacobian of random positive partials
-    instead of OpenMDAO's three: for lvmdo's explicit (feed-forward) trajectory and coupled-design
-    models the two patterns must be identical, entry for entry (independent calculation: the
-    union of three Jacobians with fresh random partials)."""
-    from openmdao.utils.coloring import _get_total_jac_sparsity
+@pytest.mark.parametrize("study_name", ["delta3_gto", "vega_leto", "design_vega_peo_coupled_const",
+                                        "design_vega_peo_coupled_shaped"])
+def test_study_coloring_sparsity_is_the_full_sparsity(study_name):
+    """The total sparsity behind a study's coloring, three ways, entry for entry identical on
+    lvmdo's explicit (feed-forward) trajectory and coupled-design models:
 
+    - OpenMDAO's from ONE Jacobian of random positive partials (STUDY_COLORING), against the union
+      of OpenMDAO's default three with fresh random partials (the independent calculation);
+    - lvmdo.drivers.structural_sparsity's from the declared partials and connections, no solves,
+      against both. The shaped design (thrust-knot design variables, 33 forward colors) and a
+      mission with a budget fed through negative src_indices are among the cases.
+    """
+    from openmdao.utils import coloring
+
+    from lvmdo.drivers import structural_sparsity
     from lvmdo.drivers.study_driver import STUDY_COLORING
     from lvmdo.study import load_study, default_study_path
 
@@ -425,8 +432,14 @@ def test_study_coloring_one_jacobian_gives_the_full_sparsity(study_name):
     prob = tp.prob
     prob.final_setup()
     assert prob.driver._coloring_info.num_full_jacs == STUDY_COLORING["num_full_jacs"] == 1
+    assert coloring._get_total_jac_sparsity is structural_sparsity.structural_get_total_jac_sparsity
     prob.run_model()
-    one = _get_total_jac_sparsity(prob, num_full_jacs=1)[0].toarray()
-    three = _get_total_jac_sparsity(prob, num_full_jacs=3)[0].toarray()
+    openmdao_sparsity = structural_sparsity._ORIGINAL
+    one = openmdao_sparsity(prob, num_full_jacs=1)[0].toarray()
+    three = openmdao_sparsity(prob, num_full_jacs=3)[0].toarray()
     assert one.sum() > 0
     assert np.array_equal(one, three)
+    ofs, wrts, _ = prob.model._get_totals_metadata(prob.driver, None, None)
+    structural, meta = coloring._get_total_jac_sparsity(prob, of=ofs, wrt=wrts)
+    assert meta["method"].startswith("lvmdo structural")
+    assert np.array_equal(structural.toarray(), one)
