@@ -20,6 +20,7 @@ import time
 from pathlib import Path
 
 os.environ.setdefault('OPENMDAO_REPORTS', '0')
+os.environ.setdefault('OPENMDAO_USE_MPI', '0')  # as lvmdo.cli: OpenMDAO serial, no MPI_Init
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))

@@ -443,3 +443,58 @@ def test_study_coloring_sparsity_is_the_full_sparsity(study_name):
     structural, meta = coloring._get_total_jac_sparsity(prob, of=ofs, wrt=wrts)
     assert meta["method"].startswith("lvmdo structural")
     assert np.array_equal(structural.toarray(), one)
+
+
+def test_structural_sparsity_small_models():
+    """lvmdo.drivers.structural_sparsity on two small models, against OpenMDAO's own sparsity
+    (random partials, full Jacobians) as the independent calculation: an explicit chain with a
+    dense subjac, a diagonal one, negative src_indices and an indexed constraint gives the same
+    pattern from the declared partials; a model with an implicit component falls back to
+    OpenMDAO's computation (same pattern, no 'lvmdo structural' method)."""
+    from openmdao.test_suite.components.sellar import SellarDis1withDerivatives
+    from openmdao.utils import coloring
+
+    from lvmdo.drivers import structural_sparsity
+
+    structural_sparsity.install()
+
+    def explicit():
+        p = om.Problem()
+        p.model.add_subsystem("x", om.IndepVarComp("x", np.ones(5)))
+        p.model.add_subsystem("sq", om.ExecComp("y = x**2", x=np.ones(5), y=np.ones(5), has_diag_partials=True))
+        p.model.add_subsystem("tot", om.ExecComp("s = sum(x)", x=np.ones(3)))
+        p.model.add_subsystem("last", om.ExecComp("z = 2*w", w=1.0))
+        p.model.connect("x.x", "sq.x")
+        p.model.connect("sq.y", "tot.x", src_indices=[0, 2, 4])
+        p.model.connect("sq.y", "last.w", src_indices=[-2])
+        p.model.add_design_var("x.x")
+        p.model.add_constraint("sq.y", indices=[-1, 1], upper=3.0)
+        p.model.add_constraint("last.z", upper=1.0)
+        p.model.add_objective("tot.s")
+        return p
+
+    def implicit():
+        p = om.Problem()
+        p.model.add_subsystem("d1", SellarDis1withDerivatives(), promotes=["*"])
+        p.model.add_subsystem("bal", om.BalanceComp("y2", val=1.0, lhs_name="y1", rhs_val=3.16), promotes=["*"])
+        p.model.nonlinear_solver = om.NewtonSolver(solve_subsystems=False, iprint=-1)
+        p.model.linear_solver = om.DirectSolver()
+        p.model.add_design_var("x", lower=0, upper=10)
+        p.model.add_design_var("z", lower=0, upper=10)
+        p.model.add_objective("y2")
+        return p
+
+    for build, structural in ((explicit, True), (implicit, False)):
+        p = build()
+        p.driver = om.ScipyOptimizeDriver()
+        p.setup(mode="fwd")
+        p.run_model()
+        ofs, wrts, _ = p.model._get_totals_metadata(p.driver, None, None)
+        J, meta = coloring._get_total_jac_sparsity(p, of=ofs, wrt=wrts)
+        ref = structural_sparsity._ORIGINAL(p, num_full_jacs=3, of=ofs, wrt=wrts)[0].toarray()
+        assert ("lvmdo structural" in meta.get("method", "")) is structural
+        assert np.array_equal(J.toarray(), ref)
+        if structural:  # rows s = y0 + y2 + y4, y[-1], y[1], z = 2 y[-2]; columns x[0..4]
+            assert list(ofs) == ["tot.s", "sq.y", "last.z"]
+            assert np.array_equal(ref.astype(int), [[1, 0, 1, 0, 1], [0, 0, 0, 0, 1], [0, 1, 0, 0, 0],
+                                                    [0, 0, 0, 1, 0]])
