@@ -449,7 +449,8 @@ def test_structural_sparsity_small_models():
     """lvmdo.drivers.structural_sparsity on two small models, against OpenMDAO's own sparsity
     (random partials, full Jacobians) as the independent calculation: an explicit chain with a
     dense subjac, a diagonal one, negative src_indices and an indexed constraint gives the same
-    pattern from the declared partials; a model with an implicit component falls back to
+    pattern from the declared partials; a model with an implicit component, and the same explicit
+    chain under a DirectSolver (whose LU round-off OpenMDAO's pattern keeps), fall back to
     OpenMDAO's computation (same pattern, no 'lvmdo structural' method)."""
     from openmdao.test_suite.components.sellar import SellarDis1withDerivatives
     from openmdao.utils import coloring
@@ -458,7 +459,7 @@ def test_structural_sparsity_small_models():
 
     structural_sparsity.install()
 
-    def explicit():
+    def explicit(negative=True):
         p = om.Problem()
         p.model.add_subsystem("x", om.IndepVarComp("x", np.ones(5)))
         p.model.add_subsystem("sq", om.ExecComp("y = x**2", x=np.ones(5), y=np.ones(5), has_diag_partials=True))
@@ -466,9 +467,9 @@ def test_structural_sparsity_small_models():
         p.model.add_subsystem("last", om.ExecComp("z = 2*w", w=1.0))
         p.model.connect("x.x", "sq.x")
         p.model.connect("sq.y", "tot.x", src_indices=[0, 2, 4])
-        p.model.connect("sq.y", "last.w", src_indices=[-2])
+        p.model.connect("sq.y", "last.w", src_indices=[-2 if negative else 3])
         p.model.add_design_var("x.x")
-        p.model.add_constraint("sq.y", indices=[-1, 1], upper=3.0)
+        p.model.add_constraint("sq.y", indices=[-1 if negative else 4, 1], upper=3.0)
         p.model.add_constraint("last.z", upper=1.0)
         p.model.add_objective("tot.s")
         return p
@@ -484,7 +485,12 @@ def test_structural_sparsity_small_models():
         p.model.add_objective("y2")
         return p
 
-    for build, structural in ((explicit, True), (implicit, False)):
+    def explicit_direct():  # OpenMDAO 3.45's assembled Jacobian rejects negative src_indices
+        p = explicit(negative=False)
+        p.model.linear_solver = om.DirectSolver()
+        return p
+
+    for build, structural in ((explicit, True), (implicit, False), (explicit_direct, False)):
         p = build()
         p.driver = om.ScipyOptimizeDriver()
         p.setup(mode="fwd")

@@ -13,8 +13,15 @@ to the response entries, by sparse boolean products until nothing new is reached
 entry for entry (tests/test_drivers.py compares it with OpenMDAO's on Delta III, a Vega mission
 and the coupled design); LETO's sparsity then costs milliseconds.
 
-The model must be explicit, serial and without approximated partials; anything else (or any
-OpenMDAO whose internals this module does not find) keeps OpenMDAO's own computation.
+The model must be explicit, serial, without approximated partials and run once at every level
+(LinearRunOnce / NonlinearRunOnce, lvmdo's trajectory and design models); anything else (or any
+OpenMDAO whose internals this module does not find) keeps OpenMDAO's own computation. With a
+DirectSolver, for example, OpenMDAO's sparsity also holds the round-off its LU leaves in entries
+that are structurally zero (Dymos's water rocket: 4761 non-zeros against 4672 reachable ones).
+A coloring of the reachable pattern is still exact there (its Jacobian equals the uncolored one
+to 0.0; OpenMDAO's coloring to 7e-20), but that 7e-20 is enough to move the example's IPOPT path
+from its published optimum to 1000 iterations without convergence, so such models keep
+OpenMDAO's pattern.
 """
 from __future__ import annotations
 
@@ -60,10 +67,19 @@ def _subjac_entries(meta, shape):
 def _check_model(prob):
     from openmdao.core.component import Component
     from openmdao.core.explicitcomponent import ExplicitComponent
+    from openmdao.core.group import Group
+    from openmdao.solvers.linear.linear_runonce import LinearRunOnce
+    from openmdao.solvers.nonlinear.nonlinear_runonce import NonlinearRunOnce
 
     model = prob.model
     if prob.comm.size > 1 or model._approx_schemes:
         raise NotStructural("parallel or approximated totals")
+    for g in model.system_iter(recurse=True, include_self=True, typ=Group):
+        if type(g.linear_solver) is not LinearRunOnce or type(g.nonlinear_solver) is not NonlinearRunOnce:
+            # a DirectSolver's LU (or an iterative solver) leaves round-off in entries that are
+            # structurally zero, and OpenMDAO's sparsity keeps them: only a pure chain rule is
+            # reproduced entry for entry
+            raise NotStructural(f"{g.pathname or 'model'}: not LinearRunOnce / NonlinearRunOnce")
     comps = list(model.system_iter(recurse=True, typ=Component))
     for c in comps:
         if not isinstance(c, ExplicitComponent) or c.matrix_free or c._approx_schemes:
