@@ -4,8 +4,9 @@ For each mission, at its initial guess (a fixed point, so every option sees the 
 
 - the total sparsity: the number of non-zeros, the densest row (a lower bound on the forward
   colors) and column (on the reverse colors), and the time to compute it from 1 and from 3 full
-  Jacobians (OpenMDAO's default; lvmdo uses 1, ``STUDY_COLORING``), with a check that both give
-  the same pattern;
+  Jacobians (OpenMDAO's default; ``STUDY_COLORING`` asks for 1), and from the declared partials
+  without solves (lvmdo.drivers.structural_sparsity, what a study's coloring uses), with a check
+  that all three give the same pattern;
 - the coloring: solves and time in forward mode (lvmdo's problems are set up in 'fwd') and in
   'auto' (OpenMDAO tries bidirectional, forward and reverse), and the reverse solves;
 - the cost of one colored total Jacobian, median of ``--repeats``, with the model's default
@@ -93,6 +94,13 @@ def measure(name, repeats):
     three = _get_total_jac_sparsity(prob, num_full_jacs=3)[0].tocsr()
     out['sparsity_3_jacobians_s'] = time.perf_counter() - t0
     out['same_sparsity'] = bool((one != three).nnz == 0)
+    from lvmdo.drivers.structural_sparsity import total_sparsity
+
+    ofs, wrts, _ = prob.model._get_totals_metadata(prob.driver, None, None)
+    t0 = time.perf_counter()
+    structural = total_sparsity(prob, ofs, wrts).tocsr()
+    out['sparsity_structural_s'] = time.perf_counter() - t0
+    out['same_sparsity_structural'] = bool((one != structural).nnz == 0)
     out['shape'] = list(one.shape)
     out['nonzeros'] = int(one.nnz)
     out['max_row_nonzeros'] = int(np.diff(one.indptr).max())
