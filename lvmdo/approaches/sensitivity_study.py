@@ -114,16 +114,17 @@ def copy_optimum(src_prob, dst_prob) -> None:
 
 
 def _build_perturbed(study, ref, delta: float, drv, values=None):
-    """(trajectory study, problem) of the study with θ + delta, model parameters not yet set;
-    a design (``values``: the design values the solved problem was built from) is built from the
-    same values, so that the problem's constants (mass scaling, reserve) differ only by θ."""
+    """(trajectory study, problem, perturb) of the study with θ + delta: ``perturb(tp)`` sets the
+    model parameters θ + delta on the built problem (after the guess and the base optimum's
+    values); a design (``values``: the design values the solved problem was built from) is built
+    from the same values, so that the problem's constants (mass scaling, reserve) differ only by θ."""
     from lvmdo.trajectory.builder import build_trajectory_problem
 
     if values is None:
-        from lvmdo.post.sensitivity import perturbed_study
+        from lvmdo.post.sensitivity import apply_model_perturbation, perturbed_study
 
         st = perturbed_study(study, ref, delta)
-        return st, build_trajectory_problem(st, driver=drv), lambda tp: None
+        return st, build_trajectory_problem(st, driver=drv), lambda tp: apply_model_perturbation(st, tp, ref, delta)
     from lvmdo.design.coupling import DesignCoupling
     from lvmdo.design.vehicle import designed_stages, trajectory_study
     from lvmdo.post.design_sensitivity import apply_design_perturbation, perturbed_design_study
@@ -141,19 +142,15 @@ def reoptimize(study, base_tp, ref, delta: float, values=None) -> dict:
     from lvmdo.approaches.trajectory_study import _status
     from lvmdo.drivers.study_driver import make_study_driver
     from lvmdo.drivers import coloring_cache
-    from lvmdo.post.sensitivity import apply_model_perturbation
     from lvmdo.trajectory.guess import apply_guess
 
     t0 = time.perf_counter()
     drv = make_study_driver(study.driver)
-    st, tp, perturb_design = _build_perturbed(study, ref, delta, drv, values)
+    st, tp, perturb = _build_perturbed(study, ref, delta, drv, values)
     coloring_cache.use_cached(tp.prob)
     apply_guess(st, tp)
     copy_optimum(base_tp.prob, tp.prob)
-    if values is None:
-        apply_model_perturbation(st, tp, ref, delta)
-    else:
-        perturb_design(tp)
+    perturb(tp)
     failed = tp.prob.run_driver()
     status, info = _status(drv, failed if isinstance(failed, bool) else not failed.success)
     obj = next(iter(drv._objs))
