@@ -10,8 +10,8 @@ directly: every declared non-zero of every component (its ``rows``/``cols``, or 
 dense subjac) and every connection (with its ``src_indices``) is an edge between entries of the
 model's flat output vector, and the pattern is the reachability from the design variable entries
 to the response entries, by sparse boolean products until nothing new is reached. Same pattern
-entry for entry (tests/test_drivers.py compares it with OpenMDAO's on Delta III, a Vega mission
-and the coupled design); LETO's sparsity then costs milliseconds.
+entry for entry (tests/test_drivers.py compares it with OpenMDAO's on Delta III, Vega LETO, the
+coupled constant and shaped designs and small models); LETO's sparsity then costs milliseconds.
 
 The model must be explicit, serial, without approximated partials and run once at every level
 (LinearRunOnce / NonlinearRunOnce, lvmdo's trajectory and design models); anything else (or any
@@ -37,12 +37,13 @@ class NotStructural(Exception):
     """The model is not one whose sparsity follows from its declared partials alone."""
 
 
-def _flat(indexer, size: int, src_size: int) -> np.ndarray:
-    """Flat, non-negative entries into a source of ``src_size`` entries (a negative index counts
-    from the source's end, as numpy's)."""
-    if indexer is None:
+def _source_entries(idx, size: int, src_size: int) -> np.ndarray:
+    """Flat, non-negative entries into a source of ``src_size`` entries of a variable of ``size``
+    entries: ``idx`` its index array into the flattened source (None: all of it, in order); a
+    negative index counts from the source's end, as numpy's."""
+    if idx is None:
         return np.arange(size, dtype=np.int64)
-    idx = np.asarray(indexer.as_array(flat=True), dtype=np.int64).ravel()
+    idx = np.asarray(idx, dtype=np.int64).ravel()
     return np.where(idx < 0, idx + src_size, idx)
 
 
@@ -110,10 +111,8 @@ def _edge_matrix(model, comps, offsets, n):
         if hit is None:
             src = conns[wrt]
             lst = in_meta[wrt]["src_inds_list"]
-            idx = idx_list_to_index_array(lst) if lst else None
-            local = (np.arange(int(in_meta[wrt]["size"]), dtype=np.int64) if idx is None
-                     else np.asarray(idx, dtype=np.int64).ravel())
-            local = np.where(local < 0, local + sizes[src], local)
+            local = _source_entries(idx_list_to_index_array(lst) if lst else None, int(in_meta[wrt]["size"]),
+                                    sizes[src])
             hit = src_entries[wrt] = offsets[src] + local
         return hit
 
@@ -142,8 +141,9 @@ def _entries(model, metas, offsets):
     out_meta = model._var_allprocs_abs2meta["output"]
     out = []
     for m in metas.values():
-        src = m["source"]
-        out.append(offsets[src] + _flat(m.get("indices"), int(m["size"]), int(out_meta[src]["size"])))
+        src, indexer = m["source"], m.get("indices")
+        idx = None if indexer is None else indexer.as_array(flat=True)
+        out.append(offsets[src] + _source_entries(idx, int(m["size"]), int(out_meta[src]["size"])))
     return np.concatenate(out) if out else np.zeros(0, np.int64)
 
 
