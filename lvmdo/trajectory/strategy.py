@@ -148,10 +148,10 @@ def _to_perigee(y, t: float):
     from scipy.integrate import solve_ivp
 
     from lvmdo.constants import MU_EARTH
+    from lvmdo.ode.gravity import gravity_acceleration
 
-    def f(_, x):
-        r = x[:3]
-        return np.concatenate([x[3:6], -MU_EARTH * r / np.linalg.norm(r) ** 3, [0.0]])
+    def f(_, x):  # Eq 4.21, point mass (the ascent ODE's spherical gravity)
+        return np.concatenate([x[3:6], gravity_acceleration(x[None, :3], jac=False)[0][0], [0.0]])
 
     def perigee(_, x):
         return float(np.dot(x[:3], x[3:6]))
