@@ -16,14 +16,6 @@ __all__ = ["STUDY_FILE", "dumps_toml", "write_study_file", "read_study_file"]
 STUDY_FILE = "study.toml"
 
 
-def _key(k) -> str:
-    return toml_key(k)
-
-
-def _value(v) -> str:
-    return toml_value(v, bare_keys=True)
-
-
 def _is_table_array(v) -> bool:
     return isinstance(v, (list, tuple)) and len(v) > 0 and all(isinstance(x, dict) for x in v)
 
@@ -31,14 +23,14 @@ def _is_table_array(v) -> bool:
 def _emit(table: dict, path: list[str], out: list[str]) -> None:
     scalars = {k: v for k, v in table.items() if v is not None and not isinstance(v, dict) and not _is_table_array(v)}
     for k, v in scalars.items():
-        out.append(f"{_key(k)} = {_value(v)}")
+        out.append(f"{toml_key(k)} = {toml_value(v, bare_keys=True)}")
     for k, v in table.items():
         if isinstance(v, dict):
-            sub = path + [_key(k)]
+            sub = path + [toml_key(k)]
             out += ["", f"[{'.'.join(sub)}]"]
             _emit(v, sub, out)
         elif _is_table_array(v):
-            sub = path + [_key(k)]
+            sub = path + [toml_key(k)]
             for item in v:
                 out += ["", f"[[{'.'.join(sub)}]]"]
                 _emit(item, sub, out)
