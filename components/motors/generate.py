@@ -1,7 +1,7 @@
 """Regenerate the solid-motor files in this directory: ``python components/motors/generate.py``.
 
-Every number below is from the thesis (Tables 4.5, 4.6, 4.19, 4.20) or from
-/work/shared/data/public-data.md (public shape data); the construction is
+Every number below is from the thesis (Tables 4.5, 4.6, 4.19, 4.20) or from the public sources
+each motor's ``source`` line names (shape data); the construction is
 lvmdo.propulsion.motors.construct_solid_curve (see its module docstring; the tail-off ends at
 the thesis phase end).
 """

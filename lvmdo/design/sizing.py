@@ -6,9 +6,9 @@ complex-step safe). Two implementations:
 * :class:`StructuralRatio` (Eq 3.12, ε = m_s/(m_s + m_p)): m_s = ε/(1 − ε) m_p. The thesis's Vega
   and Taurus design studies (Sec 5.1.3 item 4, Sec 5.2.3 item 1) take ε of the reference vehicle.
 * :class:`PowerLawMER`: a mass-estimating relation m_s = a m_p^b + c (kg). Example source
-  (:data:`PUBLIC_SRM_INERT`): least-squares fit in log space of the motor inert masses of the public
-  data sheet (/work/shared/data/public-data.md: P80, Zefiro 23, Zefiro 9 (Wikipedia citing Avio /
-  ESA), Orion 50, Orion 38 (Wikipedia citing the ATK catalogue)): m_inert ≈ 0.360 m_p^0.860,
+  (:data:`PUBLIC_SRM_INERT`): least-squares fit in log space of published motor inert masses
+  (P80, Zefiro 23, Zefiro 9: German Wikipedia citing Avio / the ESA VV01 press kit; Orion 50,
+  Orion 38: French Wikipedia citing the ATK catalogue): m_inert ≈ 0.360 m_p^0.860,
   scatter −13 … +14 %. It is a *motor* inert mass; a stage adds interstage, avionics etc.
 
 Which ε reproduce the thesis's design tables (tests/test_design_sizing.py): Vega stage 1
@@ -85,8 +85,8 @@ class PowerLawMER:
         return cls(float(np.exp(ln_a)), float(b), 0.0, source)
 
 
-#: (motor, propellant kg, inert kg) from /work/shared/data/public-data.md (gross − propellant for
-#: the Orion motors). Sources: German Wikipedia "P80 (Triebwerk)" / "Zefiro (Triebwerk)" citing
+#: (motor, propellant kg, inert kg), published values (gross − propellant for the Orion motors).
+#: Sources: German Wikipedia "P80 (Triebwerk)" / "Zefiro (Triebwerk)" citing
 #: Avio and the ESA VV01 press kit; French Wikipedia "Orion (étage)" citing the ATK catalogue.
 PUBLIC_SRM_INERT = (
     ("P80", 88365.0, 7408.0),

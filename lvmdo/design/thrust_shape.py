@@ -297,14 +297,7 @@ class ThrustShapeComp(om.ExplicitComponent):
 
 
 class EqualBurnTimeComp(om.ExplicitComponent):
-    """The decoupled approach goes the other way (Sec 5.1.1): staging gives m_p, the burn time is
-given, and :class:`ConstantThrustComp` returns ṁ = m_p / t_b (Eq 5.1) and T = Isp g0 ṁ (Eq 5.2).
-
-With ``n = 0`` only the knots, impulse, propellant, average thrust and KS outputs exist: TR and the
-slope limits "are not applicable to problems with constant thrust" (end of Sec 5.2.1); the thrust
-bounds are then bounds on ``thrust_initial``.
-
-Equal burn times across named stages (Taurus, Sec 5.2.3 item 5: t_b,2 = t_b,3).
+    """Equal burn times across named stages (Taurus, Sec 5.2.3 item 5: t_b,2 = t_b,3).
 
     Option ``stages`` (≥ 2 names). Inputs ``burn_time_<name>`` (s) each; output
     ``burn_time_difference`` (len − 1,) s = t_b,name_k − t_b,name_0 for k ≥ 1, constrain to 0.
