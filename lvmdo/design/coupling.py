@@ -115,6 +115,13 @@ class DesignCoupling:
                 model.add_constraint(f"{src}.shape.knots", lower=lo, upper=min(hi, d.thrust_max), ref=ref_t)
                 if d.thrust_ratio_max is not None:
                     model.add_constraint(f"{src}.shape.tr_margin", upper=0.0, ref=ref_t)
+            if d.m_p_bounds is not None:  # a loading limit (equal bounds: a fixed loading)
+                lo_m, hi_m = d.m_p_bounds
+                ref_m_p = 10.0 ** math.floor(math.log10(hi_m))
+                if lo_m == hi_m:
+                    model.add_constraint(f"{src}.shape.propellant_mass", equals=lo_m, ref=ref_m_p)
+                else:
+                    model.add_constraint(f"{src}.shape.propellant_mass", lower=lo_m, upper=hi_m, ref=ref_m_p)
             model.connect(f"{src}.dv.burn_time", f"traj.{phase}.t_duration")
             if d.free_burn_time:
                 model.add_design_var(f"{src}.dv.burn_time", lower=d.t_b_bounds[0], upper=d.t_b_bounds[1], ref=100.0)

@@ -37,6 +37,7 @@ class DesignedStage:
     model: object = None  # lvmdo.design.sizing.StructuralMassModel: ε (Eq 3.12) or an MER
     exit_area: float = 0.0
     fixed_thrust: float | None = None  # decoupled with ṁ fixed: t_b = Isp g0 m_p / T
+    m_p_bounds: tuple[float, float] | None = None  # coupled: propellant within [low, high] (kg)
 
     def burn_time_of(self, m_p: float) -> float:
         """The burn time of a constant-thrust design of propellant ``m_p`` (Eqs 5.1–5.2)."""
@@ -179,9 +180,16 @@ def designed_stages(study) -> list[DesignedStage]:
 
         mer = ds.structural_mer
         model = StructuralRatio(eps) if mer is None else PowerLawMER(mer.a, mer.b, mer.c, source="study file")
+        mp_bounds = None
+        if ds.propellant_mass_bounds is not None:
+            if spec.approach == "decoupled":
+                raise StudyError(f"{where}.propellant_mass_bounds", "the decoupled approach sizes the stages by "
+                                 "the staging (Sec 5.1), it cannot bound them", "approach = 'coupled'")
+            mp_bounds = tuple(ds.propellant_mass_bounds)
         out.append(DesignedStage(ds.name, burns[0], drop, isp, eps, ds.thrust_model,
                                  ds.segments if shaped else 0, t_b, bounds, tb, ds.thrust_max,
-                                 ds.thrust_ratio_max, slopes, model, st.exit_area, fixed_thrust))
+                                 ds.thrust_ratio_max, slopes, model, st.exit_area, fixed_thrust,
+                                 m_p_bounds=mp_bounds))
     out.sort(key=lambda d: d.phase)
     _check_equal_groups(spec.equal_burn_times, {d.name: d for d in out})
     return out
@@ -232,14 +240,17 @@ def base_delta_v(study, stages: list[DesignedStage]) -> float:
 
 def reference_design(study, stages: list[DesignedStage], delta_v: float | None = None) -> DesignValues:
     """The reference vehicle (Fig 5.12): minimum-GLOM staging of the designed stages for the
-    reference ΔV (Eq 3.39), with constant thrust T = Isp g0 m_p / t_b at the initial burn times
-    (Eqs 5.1–5.2), clipped to the thrust bounds."""
+    reference ΔV (Eq 3.39), each m_p clipped to its ``propellant_mass_bounds``, with constant
+    thrust T = Isp g0 m_p / t_b at the initial burn times (Eqs 5.1–5.2), clipped to the thrust
+    bounds (the m_p then follows the clipped thrust; the NLP restores the m_p bounds)."""
     from lvmdo.staging import optimal_staging
 
     dv = delta_v if delta_v is not None else (study.design.reference_delta_v or base_delta_v(study, stages))
     res = optimal_staging([d.isp for d in stages], [d.eps for d in stages], fixed_upper_mass(study, stages), dv)
     m_p, t_b, knots = {}, {}, {}
     for d, mp in zip(stages, res.propellant_mass):
+        if d.m_p_bounds is not None:  # a bounded loading starts inside its bounds
+            mp = min(max(float(mp), d.m_p_bounds[0]), d.m_p_bounds[1])
         t_b[d.name] = d.burn_time_of(float(mp))
         thrust = min(max(d.thrust_of(float(mp)), d.thrust_bounds[0]), d.thrust_bounds[1])
         knots[d.name] = [thrust] * (max(d.segments, 1) + 1)

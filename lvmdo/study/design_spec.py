@@ -48,6 +48,9 @@ class DesignStageSpec(StrictModel):
         None, description="free burn time within [low, high] (Sec 5.2.2.2 item 3)")
     thrust_bounds: OrderedPair("N", gt=0) | None = Field(
         None, description="vacuum thrust (constant) or every knot (shaped) within [low, high]")
+    propellant_mass_bounds: OrderedPair("kg", gt=0, allow_equal=True) | None = Field(
+        None, description="coupled: the stage's propellant within [low, high] (a motor case's loading limit; "
+        "equal values fix it: an existing case whose thrust shape and burn time are designed)")
     thrust_max: Quantity("N", gt=0, description="T_max of the thrust shape (Eqs 5.5, 5.8)") | None = None
     thrust_ratio_max: Quantity(None, ge=1, description="T_max/T_min ≤ TR (Eq 5.3)") | None = None
     slope_bounds: OrderedPair("1/s", allow_equal=True) = Field(
