@@ -68,41 +68,143 @@ def test_table_5_2_serial_block_is_a_lagrange_optimum(eq):
 
 
 def test_table_5_2_2slv(eq):
-    """Conversion of Table 5.2's serial block back to 9 boosters + core + 2nd stage (the 2SLV rows).
-    Tolerances: boosters 0.3 % and core 0.6 % (the thesis rounds the booster to 13200 kg and gives the
-    core the rest, 49150 ≈ 167962 − 118800 − 12 kg; our rule gives 13170 / 49429 kg), thrust the same
-    (Isp g0 m_p/t_b), second stage to 0.05 % (866 s printed for 866.09 s); the vehicle mass is the
-    serial total exactly, 209316 vs the printed 209328 (whose rows sum to 209310)."""
+    """Conversion of Table 5.2's serial block back to 9 identical boosters + core + 2nd stage (the 2SLV).
+
+    Every unit is consistent (Eqs 5.1–5.2 with the fixed unit ṁ of Sec 5.1.1): t_b = m_p/ṁ and
+    T = Isp g0 ṁ to rounding (1e-15 measured), so the thrusts are Table 4.2's. Identical boosters burn
+    one t_B, so both booster phases last t_B = (6 t1 + 3 t2)/9 (each type's propellant conserved),
+    the core the rest t_C − 2 t_B, the upper stage t4 (computed by hand below from t_k = m_p,k/ṁ_k).
+    Against the thesis's rounded rows: boosters 13170.4 vs 13200 kg (0.22 %), core 49428.7 vs 49150 kg
+    (0.57 %; the thesis gives the core the rest, 49150 ≈ 167962 − 118800 − 12 kg), booster structure
+    1765.7 vs 1766 kg (0.02 %); deterministic arithmetic, so the bounds (0.3 / 0.6 / 0.1 %) only
+    cover the thesis's rounding. Its "616345 N, 59.5 s" are Isp g0 13200/59.5 (ṁ 221.8 kg/s, not the
+    fixed 226.2 kg/s): our booster burns 58.23 s at 628.5 kN. The vehicle mass is the serial total
+    exactly, 209319 vs the printed 209328 (whose rows sum to 209310)."""
     p = parallel_from_serial(eq, T52_MP, T52_MS)
+    assert p.variant == "identical_units"
     bo, core, up = p.stage("booster"), p.stage("stage1"), p.stage("stage2")
+    for st in p.stages:  # every unit: t_b = m_p / ṁ (Eq 5.1), T = Isp g0 ṁ (Eq 5.2), ṁ the unit's own
+        assert st.mass_flow == eq.units[st.name]["mass_flow"]
+        assert st.burn_time == pytest.approx(st.propellant_mass / st.mass_flow, rel=1e-15)
+        assert st.thrust == pytest.approx(st.isp * G0 * st.mass_flow, rel=1e-15)
+    assert (bo.thrust, core.thrust, up.thrust) == pytest.approx((628500.0, 1083100.0, 110094.0), rel=1e-14)
     assert bo.count == 9
     assert bo.propellant_mass == pytest.approx(13200.0, rel=3e-3)
     assert bo.structural_mass == pytest.approx(1766.0, rel=1e-3)
-    assert bo.thrust == pytest.approx(616345.0, rel=3e-3)
-    assert bo.burn_time == pytest.approx(59.5, abs=0.05)
     assert core.propellant_mass == pytest.approx(49150.0, rel=6e-3)
-    assert core.structural_mass == pytest.approx(1586.0, abs=1.0)
-    assert core.thrust == pytest.approx(1077174.0, rel=6e-3)
-    assert core.burn_time == pytest.approx(135.0, abs=0.05)
-    assert up.propellant_mass == pytest.approx(20811.0, rel=1e-12)
-    assert up.structural_mass == pytest.approx(3069.0, abs=1.0)
-    assert up.thrust == pytest.approx(110103.0, rel=5e-4)
-    assert up.burn_time == pytest.approx(866.0, abs=0.5)
+    assert core.structural_mass == pytest.approx(1586.0, abs=1e-9)
+    assert up.propellant_mass == pytest.approx(20811.0, rel=1e-15)
+    assert up.structural_mass == pytest.approx(3069.0, abs=1e-9)
     assert p.vehicle_mass == pytest.approx(T52_MS.sum() + T52_MP.sum(), rel=1e-14)  # mass conserved
     assert p.vehicle_mass == pytest.approx(209328.0, rel=1e-4)
-    # the core keeps its Table 4.2 mass flow, so its thrust is unchanged (Eq 5.2)
-    assert core.thrust == pytest.approx(core.isp * G0 * core.mass_flow, rel=1e-12)
+    # phase durations by hand: t_k = m_p,k / ṁ_k, ṁ_k = Σ n ṁ_u (Table 4.2's unit flows)
+    mb, mc, mu = 17010.0 / 75.2, 95550.0 / 261.0, 16820.0 / 700.0
+    t = T52_MP / np.array([6 * mb + mc, 3 * mb + mc, mc, mu])
+    t_b = (6 * t[0] + 3 * t[1]) / 9.0
+    np.testing.assert_allclose(p.phase_duration, [t_b, t_b, t[0] + t[1] + t[2] - 2 * t_b, t[3]], rtol=1e-13)
+    assert bo.burn_time == pytest.approx(t_b, rel=1e-13) and t_b == pytest.approx(58.225, abs=1e-3)
+    assert core.burn_time == pytest.approx(t[:3].sum(), rel=1e-13) and up.burn_time == pytest.approx(t[3], rel=1e-13)
+    # what identical units move between phases: ṁ_k (t'_k − t_k), summing to 0 (all fuel burned)
+    dmp = np.array([6 * mb + mc, 3 * mb + mc, mc, mu]) * (p.phase_duration - t)
+    np.testing.assert_allclose(p.delta_propellant, dmp, rtol=1e-9, atol=1e-9)
+    assert p.delta_propellant == pytest.approx([-2254.0, 2732.9, -478.8, 0.0], abs=0.1)
+    assert p.delta_propellant.sum() == pytest.approx(0.0, abs=1e-8)
+    # structure: 6 and 3 boosters of 1765.67 kg drop instead of 10832 / 5059 kg
+    assert p.delta_drop == pytest.approx([6 * bo.structural_mass - 10832.0, 3 * bo.structural_mass - 5059.0, 0, 0],
+                                         abs=1e-9)
+    assert p.delta_drop.sum() == pytest.approx(0.0, abs=1e-9)
+    # ideal ΔV (rocket equation per phase): 11163.7 against the serial optimum's 11172.7 m/s
+    assert p.serial_delta_v_ideal == pytest.approx(evaluate_serial(eq.isp, T52_MS, T52_MP, PAYLOAD).delta_v, rel=1e-14)
+    assert p.serial_delta_v_ideal - p.delta_v_ideal == pytest.approx(9.06, abs=0.01)
+
+
+def test_table_5_2_per_group_is_the_serial_flight_plan(eq):
+    """The exact variant (one booster type per group): 6 × 13466.2 kg burning t1 = 59.53 s and 3 ×
+    12578.6 kg burning t2 = 55.61 s; its trajectory study has the serial optimum's flight plan phase
+    by phase (thrust, ṁ, durations, drops, lift-off mass), so it flies the 4SLV's trajectory (Figs
+    5.2–5.3). The 2SLV's tables validate too, and burn all their propellant (check_trajectory)."""
+    from lvmdo.design.serial_equivalent import parallel_study_tables
+    from lvmdo.study.checks import check_trajectory
+
+    p = parallel_from_serial(eq, T52_MP, T52_MS, variant="per_group")
+    g, a = p.stage("booster_boost6"), p.stage("booster_boost3")
+    mb = 17010.0 / 75.2
+    t = T52_MP / eq.mass_flow
+    assert (g.count, a.count) == (6, 3)
+    assert (g.propellant_mass, a.propellant_mass) == pytest.approx((mb * t[0], mb * t[1]), rel=1e-14)
+    assert (g.burn_time, a.burn_time) == pytest.approx((t[0], t[1]), rel=1e-14)
+    assert (g.structural_mass, a.structural_mass) == pytest.approx((10832.0 / 6, 5059.0 / 3), rel=1e-14)
+    assert p.stage("stage1").propellant_mass == pytest.approx(parallel_from_serial(eq, T52_MP, T52_MS)
+                                                              .stage("stage1").propellant_mass, rel=1e-15)
+    assert p.vehicle_mass == pytest.approx(T52_MS.sum() + T52_MP.sum(), rel=1e-14)
+    np.testing.assert_allclose(p.delta_propellant, 0.0, atol=1e-9)
+    base = read_study_dict(ROOT / "studies" / "delta3_gto.toml")
+    serial = validate_study(base | serial_study_tables(eq, T52_MP, T52_MS))
+    exact = validate_study(base | parallel_study_tables(eq, p))
+    got, ref = flight_plan(exact.vehicle, exact.phases), flight_plan(serial.vehicle, serial.phases)
+    assert got.lift_off_mass == pytest.approx(ref.lift_off_mass, rel=1e-14)
+    assert got.final_dry_mass == pytest.approx(ref.final_dry_mass, rel=1e-14)
+    for x, y in zip(got.phases, ref.phases):
+        assert (x.thrust_vac, x.mdot, x.max_duration, x.drop_mass) == pytest.approx(
+            (y.thrust_vac, y.mdot, y.max_duration, y.drop_mass), rel=1e-13)
+    for q in (exact, validate_study(base | parallel_study_tables(eq, parallel_from_serial(eq, T52_MP, T52_MS)))):
+        check_trajectory(q)  # no stage burns more than it carries
+        plan = flight_plan(q.vehicle, q.phases)
+        burnt = sum(ph.mdot * ph.max_duration for ph in plan.phases)
+        assert burnt == pytest.approx(T52_MP.sum(), rel=1e-13)  # all fuel burned, nothing left
+
+
+def test_identical_units_that_cannot_fly_the_sequence(eq):
+    """t3' = t3 − (t1 − t2)/3 (from t_B = (6 t1 + 3 t2)/9): a serial vehicle with t1 = 80 s, t2 = 40 s,
+    t3 = 5 s would need the core to burn out before the air-lit boosters: refused, not flown."""
+    mp = eq.mass_flow * np.array([80.0, 40.0, 5.0, 700.0])
+    with pytest.raises(ValueError, match="cannot fly the sequence"):
+        parallel_from_serial(eq, mp)
+    assert parallel_from_serial(eq, mp, variant="per_group").phase_duration == pytest.approx([80, 40, 5, 700])
+    with pytest.raises(ValueError, match="allowed: identical_units, per_group"):
+        parallel_from_serial(eq, mp, variant="two")
+
+
+def test_parallel_trajectory_study(eq):
+    """The 2SLV's maximum-payload study from the design study on the 4SLV: the original stages with the
+    converted unit masses / thrust / burn time, the phases' own settings (mesh) kept, payload = the
+    desired one, objective max_payload (Eq 4.89)."""
+    from lvmdo.design.serial_equivalent import parallel_trajectory_study
+    from lvmdo.design.vehicle import resolve_design_study
+    from lvmdo.study.loader import apply_overrides
+
+    data = read_study_dict(ROOT / "studies" / "design_delta3_2slv_decoupled.toml")
+    study, equivalent = resolve_design_study(validate_study(apply_overrides(data, ["phases.1.segments=7"])))
+    p = parallel_from_serial(equivalent, T52_MP, T52_MS, payload_mass=study.design.payload_mass)
+    t = parallel_trajectory_study(study, equivalent, p)
+    assert t.study.kind == "trajectory" and t.objective.kind == "max_payload"
+    assert t.vehicle.payload_mass == pytest.approx(PAYLOAD)
+    assert [s.name for s in t.vehicle.stages] == ["booster", "stage1", "stage2"]
+    assert t.phases[1].segments == 7 and t.phases[1].burn == {"booster": 3, "stage1": 1}
+    assert t.phases[3].duration is None and t.phases[3].duration_bounds[1] == pytest.approx(p.phase_duration[3])
+    plan = flight_plan(t.vehicle, t.phases)
+    assert plan.lift_off_mass == pytest.approx(p.glom, rel=1e-14)
+    assert plan.phases[0].thrust_vac == pytest.approx(6 * 628500.0 + 1083100.0, rel=1e-14)
+    assert [ph.max_duration for ph in plan.phases] == pytest.approx(list(p.phase_duration), rel=1e-14)
 
 
 def test_identity_on_the_original_vehicle(eq):
-    """Converting the serial equivalent of Delta III itself gives Delta III back (Table 4.2)."""
+    """Converting the serial equivalent of Delta III itself gives Delta III back (Table 4.2, Table 4.3's
+    durations 75.2 / 75.2 / 110.6 / 700 s); the per-group variant gives two groups of the same booster."""
     p = parallel_from_serial(eq, eq.propellant_mass, eq.structural_mass)
-    for name, mp, ms, thrust in [("booster", 17010.0, 2280.0, 628500.0), ("stage1", 95550.0, 8830.0, 1083100.0),
-                                 ("stage2", 16820.0, 2480.0, 110094.0)]:
+    for name, mp, ms, thrust, tb in [("booster", 17010.0, 2280.0, 628500.0, 75.2),
+                                     ("stage1", 95550.0, 8830.0, 1083100.0, 261.0),
+                                     ("stage2", 16820.0, 2480.0, 110094.0, 700.0)]:
         st = p.stage(name)
         assert st.propellant_mass == pytest.approx(mp, rel=1e-12)
         assert st.structural_mass == pytest.approx(ms, rel=1e-12)
         assert st.thrust == pytest.approx(thrust, rel=1e-12)
+        assert st.burn_time == pytest.approx(tb, rel=1e-12)
+    assert p.phase_duration == pytest.approx([75.2, 75.2, 110.6, 700.0], rel=1e-12)
+    g = parallel_from_serial(eq, eq.propellant_mass, eq.structural_mass, variant="per_group")
+    assert [(s.name, s.count) for s in g.stages] == [("booster_boost6", 6), ("booster_boost3", 3), ("stage1", 1),
+                                                     ("stage2", 1)]
+    assert g.stage("booster_boost3").propellant_mass == pytest.approx(17010.0, rel=1e-12)
 
 
 def test_rejects_fairing_and_thrust_tables():
@@ -149,3 +251,4 @@ def test_4slv_flies_delta3_trajectory(eq, tmp_path):
     assert s["final_mass"] == pytest.approx(7529.712, abs=0.02)
     assert s["final_time"] == pytest.approx(924.1413, abs=0.01)
     assert s["remaining_propellant"] == pytest.approx(886.0, abs=0.5)
+
