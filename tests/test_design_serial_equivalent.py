@@ -252,3 +252,44 @@ def test_4slv_flies_delta3_trajectory(eq, tmp_path):
     assert s["final_time"] == pytest.approx(924.1413, abs=0.01)
     assert s["remaining_propellant"] == pytest.approx(886.0, abs=0.5)
 
+
+def test_parallel_summary_and_report():
+    """``design.parallel`` of a serial-equivalent design (without the flight): the 2SLV's GLOM uses the
+    desired payload (here 3000 kg, not the base study's 4164 kg), its phases' Δm_p sum to 0 and the
+    exact variant's are 0; the report states the flight, and a flight that did not converge or was
+    not flown says so (report.md section and the terminal table's title)."""
+    from lvmdo.design.decoupled import constant_thrust_values, parallel_summary
+    from lvmdo.design.vehicle import designed_stages, resolve_design_study
+    from lvmdo.reports.design_report import parallel_section, parallel_table
+    from lvmdo.study.loader import apply_overrides
+
+    data = read_study_dict(ROOT / "studies" / "design_delta3_2slv_decoupled.toml")
+    study, equivalent = resolve_design_study(validate_study(apply_overrides(data, ["design.payload_mass=3000"])))
+    stages = designed_stages(study)
+    values = constant_thrust_values(stages, T52_MP)
+    p = parallel_summary(equivalent, values, stages, study=study)
+    m_s = [d.structural_mass(m) for d, m in zip(stages, T52_MP)]
+    assert p["glom"] == pytest.approx(T52_MP.sum() + sum(m_s) + 3000.0, rel=1e-14)
+    assert p["exact"]["glom"] == pytest.approx(p["glom"], rel=1e-14)
+    assert sum(ph["delta_m_p"] for ph in p["phases"]) == pytest.approx(0.0, abs=1e-8)
+    assert all(ph["delta_m_p"] == pytest.approx(0.0, abs=1e-9) for ph in p["exact"]["phases"])
+    assert "flight" not in p and p["stages"][0]["count"] == 9
+    p["flight"] = {"status": "optimal", "payload_max": 4142.17, "payload_desired": 4164.0, "difference": -21.83,
+                   "iterations": 177, "max_violation": 8.9e-8, "run_dir": "parallel_2slv"}
+    text = "\n".join(parallel_section(p))
+    assert "2SLV flown: optimal, maximum payload **4142.2 kg** against the desired 4164.0 kg (-21.8 kg)" in text
+    assert "| booster | 9 |" in text and "booster_boost3 3 ×" in text
+    assert parallel_table(p)[0] == "2SLV flown: optimal, payload 4142.2 kg (desired 4164.0, -21.8 kg)"
+    p["flight"]["status"] = "not_converged"
+    assert "**2SLV flight NOT CONVERGED** (not_converged)" in "\n".join(parallel_section(p))
+    assert parallel_table(p)[0].startswith("2SLV flight NOT CONVERGED (not_converged), payload 4142.2 kg")
+    p["flight"] = {"status": "not_flown", "message": "StudyError: x", "payload_desired": 4164.0}
+    assert "**2SLV not flown**: StudyError: x" in "\n".join(parallel_section(p))
+    assert parallel_table(p)[0] == "2SLV (not flown: StudyError: x)"
+    # a serial optimum that identical units cannot fly (t1 = 80, t2 = 40, t3 = 5 s): reported, not raised
+    bad = parallel_summary(equivalent, constant_thrust_values(stages, equivalent.mass_flow * [80.0, 40.0, 5.0, 700.0]),
+                           stages, study=study)
+    assert "cannot fly the sequence" in bad["error"] and bad["flight"]["status"] == "not_flown"
+    assert bad["exact"]["phases"][0]["duration"] == pytest.approx(80.0, rel=1e-12)
+    assert "Not converted: parallel_from_serial: identical units cannot fly" in "\n".join(parallel_section(bad))
+    assert parallel_table(bad)[0].startswith("2SLV: not converted") and parallel_table(bad)[2] == []

@@ -81,7 +81,15 @@ def test_vega_decoupled(tmp_path):
 
 
 def test_delta3_2slv_decoupled(tmp_path):
-    """Table 5.2: 2SLV GLOM 209,328 kg + 4,164 kg payload, 9 boosters (all fuel burned)."""
+    """Table 5.2: 2SLV GLOM 209,328 kg + 4,164 kg payload, 9 boosters (all fuel burned), and the 2SLV
+    flown. Measured: GLOM 213,634 kg (+0.07 %), 9 × 13,182 kg boosters of 58.28 s (the serial
+    optimum's booster phases: 59.60 / 55.64 s), core 49,461 kg; the 2SLV's maximum payload 4142.17 kg,
+    21.83 kg (0.52 %) under the desired 4164 kg that the serial optimum carries (4164.04 kg)."""
+    from lvmdo.design.decoupled import fly_parallel
+    from lvmdo.design.serial_equivalent import parallel_from_serial
+    from lvmdo.design.vehicle import resolve_design_study
+    from lvmdo.study import load_study
+
     res = _run("design_delta3_2slv_decoupled", tmp_path)
     assert res.status == "optimal"
     d = res.summary["design"]
@@ -89,7 +97,28 @@ def test_delta3_2slv_decoupled(tmp_path):
     par = d["parallel"]
     # the parallel vehicle has the serial one's mass (conversion with fixed unit mass flows)
     assert par["glom"] == pytest.approx(d["glom"], rel=1e-9)
-    assert next(s for s in par["stages"] if s["name"] == "booster")["count"] == 9
+    booster = next(s for s in par["stages"] if s["name"] == "booster")
+    assert booster["count"] == 9 and booster["t_b"] == pytest.approx(booster["m_p"] / booster["mass_flow"], rel=1e-14)
+    # the 2SLV flown: identical boosters burn one t_B, which moves ~2.3 t of propellant from the 6-booster
+    # phase into the 3-booster one and costs ideal dV (9.15 m/s). Independent estimate of the payload lost:
+    # that dV times the loop's last secant d(payload)/d(dV) = 14.08 kg / 7.77 m/s, i.e. 16.6 kg; measured
+    # 21.83 kg below 4164 kg (the distribution of the dV over the phases matters too). Bounds: below the
+    # desired payload by 10 to 30 kg; and within 3 kg of 4142.17 kg (regression value; the loop's
+    # payload tolerance is 2 kg).
+    f = par["flight"]
+    assert f["status"] == "optimal" and f["payload_desired"] == 4164.0
+    assert -30.0 < f["payload_max"] - 4164.0 < -10.0
+    assert f["difference"] == pytest.approx(f["payload_max"] - 4164.0, abs=1e-9)
+    assert f["payload_max"] == pytest.approx(4142.17, abs=3.0)
+    assert par["serial_delta_v_ideal"] - par["delta_v_ideal"] == pytest.approx(9.15, abs=0.1)
+    # the exact variant (one booster type per group) has the serial flight plan: flown, it carries the
+    # loop's payload (measured 4164.0450 vs 4164.0446 kg; IPOPT tol 1e-6 on the PLSF is ~0.004 kg)
+    study, eq = resolve_design_study(load_study(STUDIES / "design_delta3_2slv_decoupled.toml"))
+    exact = parallel_from_serial(eq, [s["m_p"] for s in d["stages"]], [s["m_s"] for s in d["stages"]],
+                                 variant="per_group", payload_mass=4164.0)
+    fe = fly_parallel(study, eq, exact, tmp_path / "exact", name_suffix="_exact")
+    assert fe["status"] == "optimal"
+    assert fe["payload_max"] == pytest.approx(d["payload_max"], abs=0.05)
 
 
 def test_coupled_vs_decoupled_sweep(tmp_path):

@@ -273,8 +273,9 @@ def solve_decoupled(study, run_dir, progress=None, equivalent=None):
     res.summary["design"]["delta_v"] = float(prob.get_val("balance.delta_v", units="m/s")[0])
     res.summary["design"]["payload_max"] = inner.history[-1]["payload_max"]
     res.summary["design"]["n2"] = ["n2_outer.html", "n2_inner.html"]
-    if equivalent is not None:  # back to boosters + core (Table 5.2)
-        res.summary["design"]["parallel"] = parallel_summary(equivalent, values, stages)
+    if equivalent is not None:  # back to boosters + core (Table 5.2), and the 2SLV flown
+        res.summary["design"]["parallel"] = parallel_summary(equivalent, values, stages, study=study,
+                                                             run_dir=run_dir / "parallel_2slv", progress=progress)
     return res
 
 
@@ -288,17 +289,73 @@ def constant_thrust_values(stages, m_p) -> "DesignValues":
                         {d.name: [d.thrust_of(m[d.name])] * 2 for d in stages})
 
 
-def parallel_summary(equivalent, values, stages) -> dict:
-    """The optimal serial vehicle converted back to the original's boosters and core (Table 5.2)."""
+def parallel_summary(equivalent, values, stages, study=None, run_dir=None, progress=None) -> dict:
+    """The optimal serial vehicle converted back to the original's boosters and core (Table 5.2):
+    the 2SLV (identical units, :func:`lvmdo.design.serial_equivalent.parallel_from_serial`) with its
+    phases and their propellant against the serial vehicle's, the exact ``per_group`` variant beside
+    it, and — with ``study`` and ``run_dir`` — the 2SLV flown (:func:`fly_parallel`, ``flight``).
+    A conversion that identical units cannot fly is reported (``error``), not raised."""
     from lvmdo.design.serial_equivalent import parallel_from_serial
 
-    par = parallel_from_serial(equivalent, [values.m_p[d.name] for d in stages],
-                               [d.structural_mass(values.m_p[d.name]) for d in stages])
+    m_p = [values.m_p[d.name] for d in stages]
+    m_s = [d.structural_mass(values.m_p[d.name]) for d in stages]
+    payload = study.design.payload_mass if study is not None else None
+    exact = parallel_from_serial(equivalent, m_p, m_s, variant="per_group", payload_mass=payload)
+    out = {"variant": "identical_units", "serial_burn_time": [float(t) for t in exact.serial_burn_time],
+           "serial_delta_v_ideal": exact.serial_delta_v_ideal, "exact": _design_dict(exact)}
+    try:
+        par = parallel_from_serial(equivalent, m_p, m_s, payload_mass=payload)
+    except ValueError as exc:
+        out.update(error=str(exc), stages=[], phases=[], glom=float("nan"), flight={"status": "not_flown",
+                                                                                   "message": str(exc)})
+        return out
+    out.update(_design_dict(par))
+    out["note"] = ("identical units at a fixed unit mass flow burn one t_b: the booster phases last "
+                   f"{par.phase_duration[0]:.2f} / {par.phase_duration[1]:.2f} s against the serial optimum's "
+                   f"{par.serial_burn_time[0]:.2f} / {par.serial_burn_time[1]:.2f} s")
+    if study is not None and run_dir is not None:
+        out["flight"] = fly_parallel(study, equivalent, par, run_dir, progress)
+    return out
+
+
+def _design_dict(par) -> dict:
     return {"stages": [{"name": s.name, "count": s.count, "m_p": s.propellant_mass, "m_s": s.structural_mass,
-                        "isp": s.isp, "t_b": s.burn_time, "thrust": s.thrust} for s in par.stages],
-            "glom": float(sum(s.count * (s.propellant_mass + s.structural_mass) for s in par.stages)
-                          + par.payload_mass),
-            "serial_burn_time": [float(t) for t in par.serial_burn_time]}
+                        "isp": s.isp, "t_b": s.burn_time, "thrust": s.thrust, "mass_flow": s.mass_flow,
+                        "source": s.source} for s in par.stages],
+            "phases": [{"name": n, "duration": float(par.phase_duration[k]),
+                        "serial_duration": float(par.serial_burn_time[k]),
+                        "m_p": float(par.phase_propellant[k]), "delta_m_p": float(par.delta_propellant[k]),
+                        "m_drop": float(par.phase_drop[k]), "delta_m_drop": float(par.delta_drop[k])}
+                       for k, n in enumerate(par.phase_names)],
+            "glom": par.glom, "delta_v_ideal": par.delta_v_ideal}
+
+
+def fly_parallel(study, equivalent, design, run_dir, progress=None, name_suffix: str = "_2slv") -> dict:
+    """One maximum-payload trajectory optimization of the converted vehicle ``design`` (the 2SLV),
+    built and solved as the loop's inner problems are (from its own automatic guess). Returns its
+    status, maximum payload, the desired payload and the difference; a flight that does not converge
+    or cannot be built is reported in ``status`` / ``message``, not raised."""
+    from lvmdo.approaches.trajectory_study import solve_nlp
+    from lvmdo.design.serial_equivalent import parallel_trajectory_study
+    from lvmdo.study.checks import check_trajectory
+    from lvmdo.trajectory.builder import build_trajectory_problem
+
+    desired = float(study.design.payload_mass)
+    out = {"study": study.study.name + name_suffix, "run_dir": Path(run_dir).name, "payload_desired": desired}
+    t0 = time.perf_counter()
+    try:
+        tstudy = parallel_trajectory_study(study, equivalent, design, name_suffix)
+        check_trajectory(tstudy)
+        Path(run_dir).mkdir(parents=True, exist_ok=True)
+        run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
+                        lambda s, tp: tp.prob.run_driver(), progress, record=False)
+    except (StudyError, om.AnalysisError) as exc:
+        return dict(out, status="not_flown", message=f"{type(exc).__name__}: {exc}",
+                    wall_time=time.perf_counter() - t0)
+    payload = float(run["tp"].payload_mass())
+    return dict(out, status=run["status"], payload_max=payload, difference=payload - desired,
+                iterations=run["info"]["iterations"], max_violation=run["info"]["max_violation"],
+                message=run["info"].get("message", ""), wall_time=time.perf_counter() - t0)
 
 
 def _write_n2(prob, path: Path) -> None:

@@ -1,6 +1,8 @@
 """Design-study report: the trajectory report of the optimal vehicle plus the design tables
 (thesis Tables 5.3–5.7, 5.12 columns): per designed stage m_p, m_s, T_avg, t_b, the thrust knots,
-and the GLOM split into stages and fixed items."""
+and the GLOM split into stages and fixed items; for a serial-equivalent design (Sec 5.1.2) the
+vehicle converted back to boosters + core (Table 5.2's 2SLV), its phases against the serial
+optimum's and its maximum-payload flight (``design.parallel`` of ``summary.json``)."""
 from __future__ import annotations
 
 import csv
@@ -23,7 +25,8 @@ def write_report(result, study, run_dir) -> list[Path]:
         return design_section(result.summary) + figs, [_write_design_csv(design, run_dir / "design.csv"), *plots]
 
     files = trajectory_report.write_report(result, result.data.get("study") or study, Path(run_dir), extra=design_part)
-    result.data["tables"] = [design_table(design)] + result.data.get("tables", [])
+    par = [parallel_table(design["parallel"])] if design.get("parallel") else []
+    result.data["tables"] = [design_table(design)] + par + result.data.get("tables", [])
     return files
 
 
@@ -70,7 +73,63 @@ def design_section(summary: dict) -> list[str]:
                      f"{step['wall_time']:.1f} s, GLOM {step['glom']:.1f} kg")
     if d.get("strategy_steps"):
         lines.append("")
+    if d.get("parallel"):
+        lines += parallel_section(d["parallel"])
     return lines
+
+
+def _flight_line(f: dict) -> str:
+    """One line on the converted vehicle's maximum-payload flight (a failure is stated, not hidden)."""
+    if f.get("payload_max") is None:
+        return f"**2SLV not flown**: {f.get('message', '')}"
+    ok = f["status"] in ("optimal", "acceptable")
+    head = f"2SLV flown: {f['status']}" if ok else f"**2SLV flight NOT CONVERGED** ({f['status']})"
+    return (f"{head}, maximum payload **{f['payload_max']:.1f} kg** against the desired "
+            f"{f['payload_desired']:.1f} kg ({f['difference']:+.1f} kg), {f['iterations']} iterations, "
+            f"max violation {f['max_violation']:.2g} (run `{f['run_dir']}/`).")
+
+
+def parallel_section(p: dict) -> list[str]:
+    """The optimal serial vehicle converted back to boosters + core (Table 5.2) and the 2SLV flown."""
+    lines = ["## Converted parallel vehicle (2SLV, Table 5.2)", ""]
+    if p.get("error"):
+        return lines + [f"Not converted: {p['error']}", ""]
+    flight = p.get("flight")
+    if flight:
+        lines += [_flight_line(flight), ""]
+    lines += [f"The 2SLV: identical units at their fixed unit mass flows (Sec 5.1.1; t_b = m_p/ṁ, T = Isp g0 ṁ, "
+              f"Eqs 5.1–5.2), GLOM {p['glom']:.1f} kg. {p['note'][0].upper() + p['note'][1:]}.", "",
+              "| stage | units | m_p (kg) | m_s (kg) | T (kN) | ṁ (kg/s) | t_b (s) |", "|---|---|---|---|---|---|---|"]
+    lines += [f"| {s['name']} | {s['count']} | {s['m_p']:.1f} | {s['m_s']:.1f} | {s['thrust'] / 1e3:.2f} | "
+              f"{s['mass_flow']:.3f} | {s['t_b']:.2f} |" for s in p["stages"]]
+    lines += ["", "Phases of the 2SLV against its serial optimum (Δ = 2SLV − serial; ideal ΔV "
+              f"{p['delta_v_ideal']:.1f} against {p['serial_delta_v_ideal']:.1f} m/s):", "",
+              "| phase | duration (s) | serial t_k (s) | m_p (kg) | Δm_p (kg) | drop (kg) | Δdrop (kg) |",
+              "|---|---|---|---|---|---|---|"]
+    lines += [f"| {ph['name']} | {ph['duration']:.2f} | {ph['serial_duration']:.2f} | {ph['m_p']:.1f} | "
+              f"{ph['delta_m_p']:+.1f} | {ph['m_drop']:.1f} | {ph['delta_m_drop']:+.1f} |" for ph in p["phases"]]
+    ex = p["exact"]
+    lines += ["", "Exact variant, one unit type per booster group (the serial vehicle's flight plan, phases "
+              f"t_k; GLOM {ex['glom']:.1f} kg): " + ", ".join(
+                  f"{s['name']} {s['count']} × {s['m_p']:.1f} kg ({s['t_b']:.2f} s)" for s in ex["stages"]) + ".", ""]
+    return lines
+
+
+def parallel_table(p: dict):
+    """(title, columns, rows) of the 2SLV for the terminal, its flight in the title."""
+    f = p.get("flight") or {}
+    if p.get("error"):
+        title = f"2SLV: not converted ({p['error']})"
+    elif f.get("payload_max") is None:
+        title = f"2SLV (not flown{': ' + f['message'] if f.get('message') else ''})"
+    else:
+        head = ("2SLV flown: " + f["status"] if f["status"] in ("optimal", "acceptable")
+                else f"2SLV flight NOT CONVERGED ({f['status']})")
+        title = f"{head}, payload {f['payload_max']:.1f} kg (desired {f['payload_desired']:.1f}, {f['difference']:+.1f} kg)"
+    rows = [(s["name"], s["count"], s["m_p"], s["m_s"], s["thrust"] / 1e3, s["t_b"]) for s in p["stages"]]
+    if not p.get("error"):
+        rows.append(("GLOM", "", p["glom"], "", "", ""))
+    return (title, ["stage", "units", "m_p [kg]", "m_s [kg]", "T [kN]", "t_b [s]"], rows)
 
 
 def design_table(d: dict):
