@@ -16,11 +16,11 @@ pytestmark = pytest.mark.validation
 STUDIES = Path(__file__).resolve().parents[1] / "studies"
 
 
-def _run(name, tmp_path):
+def _run(name, tmp_path, *overrides):
     from lvmdo.pipeline import run_study
     from lvmdo.study import load_study
 
-    return run_study(load_study(STUDIES / f"{name}.toml"), tmp_path).result
+    return run_study(load_study(STUDIES / f"{name}.toml", overrides=list(overrides)), tmp_path).result
 
 
 def _check_shape(stage, tr, t_max, slopes=(-0.02, 0.005)):
@@ -57,9 +57,10 @@ def test_taurus_coupled(tmp_path):
     """Tables 5.13-5.14: GLOM 71,728 kg; t_b2 = t_b3 (Sec 5.2.3 item 5); a <= 50 m/s^2, q <= 120 kPa.
 
     The design comes out 2.9 % lighter (69,617 kg), outside the 2 % of the other designs: this
-    model flies the real Taurus to 804.07 kg instead of the thesis's 787 kg (+2.2 %, Table 4.13,
+    model flies the real Taurus to 804.07 kg instead of the thesis's 787 kg (+2.2 %, Sec 4.4.3,
     tests/test_missions.py), i.e. it carries a payload more cheaply; designing for 804.07 kg gives
-    70,611 kg (-1.6 %). Hence 3.5 % here, the 2.9 % measured plus margin."""
+    70,611 kg (-1.6 %), which test_taurus_designed_for_what_the_model_flies checks. Hence 3.5 %
+    here, the 2.9 % measured plus margin."""
     res = _run("design_taurus_sso_coupled", tmp_path)
     assert res.status == "optimal"
     d = res.summary["design"]
@@ -68,6 +69,32 @@ def test_taurus_coupled(tmp_path):
     assert tb["orion50sg"] == pytest.approx(tb["orion50"], abs=1e-6)
     ext = res.summary["path_extremes"]
     assert ext["max_q"] <= 120e3 * 1.001 and ext["max_axial_accel"] <= 50.0 * 1.001
+
+
+def test_taurus_designed_for_what_the_model_flies(tmp_path):
+    """The reason test_taurus_coupled allows 3.5 %, tested: this model flies the real Taurus to
+    more than the thesis's 787 kg (Sec 4.4.3; tests/test_missions.py: 804.07 kg, +2.2 %), so a
+    design for the thesis's payload is cheaper than the thesis's. Designed for the payload this
+    model's Taurus itself carries (solved here first), the GLOM is within 2 % of Table 5.13's
+    71,728 kg: measured 804.07 kg -> 70,611.0 kg (-1.56 %), against 69,616.8 kg (-2.94 %) for 787 kg.
+
+    The split is not the thesis's (measured, Table 5.13: m_p -4.2 / +8.2 / +5.7 / -18.5 %): the
+    constant-thrust 4th stage sits on its lower thrust bound (T_max,4 / TR_4 = 22.727 kN read as a
+    bound, see the study header), 721.7 kg = 22.727 kN x 90 s / (288.99 s g0) against 885 kg; with
+    a fixed 356.5 kg structure (Table 5.14's 1238 - 885 kg) it goes to the upper bound instead
+    (50 kN), so in this model the 4th stage is decided by its bounds either way."""
+    mission = _run("taurus_sso", tmp_path / "mission")
+    assert mission.status == "optimal"
+    m_pl = mission.summary["payload_mass"]
+    assert m_pl == pytest.approx(787.0 * 1.022, rel=0.005)  # +2.2 % (tests/test_missions.py)
+    res = _run("design_taurus_sso_coupled", tmp_path / "design", f"design.payload_mass={m_pl!r}",
+               f"vehicle.payload_mass={m_pl!r}")
+    assert res.status == "optimal"
+    d = res.summary["design"]
+    assert d["glom"] == pytest.approx(71728.0, rel=0.02)
+    orion38 = next(s for s in d["stages"] if s["name"] == "orion38")
+    assert orion38["T_avg"] == pytest.approx(50e3 / 2.2, rel=1e-4)  # on its lower bound (Eq 5.9 read as one)
+    assert orion38["m_p"] == pytest.approx(22727.0 * 90.0 / (288.99 * G0), rel=1e-3)
 
 
 def test_vega_decoupled(tmp_path):
