@@ -69,16 +69,32 @@ def test_hand_calculation():
         3351.0 * (1 - np.exp(-0.005 * dvl / C)), rel=1e-14)
 
 
-def test_eq_4_91_closes_thesis_budget():
-    # Table 4.9: with the dV_lower that reproduces the printed corrections (38.9617 kg from the
-    # AVUM-ignition mass 2086 + 688 + 577 kg), the printed insertion propellant 495.8594 kg
-    # leaves "Remaining 0".
-    m0 = 2086.0 + M_DRY + M_LOAD
-    dvl = -np.log(1 - 38.9617 / m0) * C / 0.005
-    b = upper_stage_budget(R_EQUATOR + 200e3, R_EQUATOR + 1500e3, 2086.0, dvl, M_DRY, M_LOAD, ISP,
-                           m_ascent=495.8594)
-    assert b["m_corrections"] == pytest.approx(38.9617, abs=1e-9)
-    assert b["margin"] == pytest.approx(0.0, abs=2e-4)
+@pytest.mark.parametrize("table, h_p, h_a, m_payload, m_ascent, m_corr_printed, excess", [
+    # Table 4.9 (LETO 200 x 1500 km, payload 2086 kg): one insertion burn; rows sum to 577.0000
+    ("4.9", 200e3, 1500e3, 2086.0, 495.8594, 38.9617, 0.0),
+    # Table 4.13 (PEO 700 km, 1488 kg): transfer insertion + circularisation; rows sum to 577.0007
+    ("4.13", 700e3, 700e3, 1488.0, 341.3554 + 116.6616, 34.8430, 0.0007),
+])
+def test_eq_4_91_closes_thesis_budget(table, h_p, h_a, m_payload, m_ascent, m_corr_printed, excess):
+    """Eq 4.91 closes as the thesis's "Remaining 0": with the printed insertion propellant, lvmdo's
+    unusable (5 %) and deorbit (Eqs 4.12-4.14) and NO corrections reserve (dV_lower = 0) the margin
+    is what the corrections row must take, i.e. the printed corrections (less the rows' excess over
+    577 kg). The corrections themselves (Eq 4.11) are not reproduced (test_hand_calculation), so
+    they are not an input here. Measured on this tree: 38.961698 vs 38.9617 (-2.4e-6 kg),
+    34.842235 vs 34.8430 - 0.0007 (-6.5e-5 kg); allowed ~10x: 2.5e-5 / 7e-4 kg."""
+    b = upper_stage_budget(R_EQUATOR + h_p, R_EQUATOR + h_a, m_payload, 0.0, M_DRY, M_LOAD, ISP,
+                           m_ascent=m_ascent)
+    assert b["m_corrections"] == 0.0
+    tol = {"4.9": 2.5e-5, "4.13": 7e-4}[table]
+    assert b["margin"] == pytest.approx(m_corr_printed - excess, abs=tol)
+    # with a corrections reserve the margin falls by Eq 4.11 written out by hand (m0 = the
+    # upper-stage ignition mass payload + 688 + 577 kg, Sec 4.1.1.2)
+    dvl = 8483.27  # Eq 4.10 for the LETO vehicle, test_hand_calculation
+    m0 = m_payload + 688.0 + 577.0
+    b2 = upper_stage_budget(R_EQUATOR + h_p, R_EQUATOR + h_a, m_payload, dvl, M_DRY, M_LOAD, ISP,
+                            m_ascent=m_ascent)
+    assert b["margin"] - b2["margin"] == pytest.approx(m0 * (1 - np.exp(-0.005 * dvl / C)),
+                                                       rel=1e-12)
 
 
 def test_component_values_and_partials():
