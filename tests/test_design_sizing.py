@@ -69,20 +69,33 @@ def test_vega_reference_stage_ratios():
 
 
 def test_taurus_table_5_14():
-    """Taurus (Tables 5.13/5.14): GLOM = Σ stages + 300 kg fairing + 787 kg payload = 71728 kg.
-    Stages 1 and 3 follow from Table 4.19's ε (Castor 120, Orion 50) to 1 kg; stages 2 and 4 do
-    not (Table 4.19 ε give +39 kg and +56 kg): the thesis's implied ε2 = 0.1404 (not 0.1431) and
-    ε4 = 0.2851 (not 0.3163) are recorded here as measured, the cause is not stated in the thesis."""
-    mp = [48133.0, 10572.0, 3580.0, 885.0]
-    eps_419 = [4922.7 / 53927.9, 2029.7 / 14186.4, 470.8 / 3495.8, 356.5 / 1127.2]
-    prob = _vehicle([StructuralRatio(e) for e in eps_419], mp, {"fairing": 300.0, "payload": 787.0})
+    """Taurus (Tables 4.19, 5.13, 5.14). GlomComp on Table 5.14's printed stage masses gives its
+    printed GLOM 71728 kg (Σ stages + 300 kg fairing + 787 kg payload; the column sums exactly, unlike
+    Table 5.7's). The stages sized from Table 5.13's m_p with Table 4.19's ε = m_s/m_0 (Eq 3.12)
+    match Table 5.14 for stages 1 and 3 within the print rounding (±0.5 kg m_p × 1/(1-ε) + 0.5 kg);
+    stages 2 and 4 do not: by hand m_p m_0/(m_0 - m_s) = 10572 × 14186.4/12156.7 = 12337.1 kg
+    (+39.1 kg) and 885 × 1127.2/770.7 = 1294.4 kg (+56.4 kg), i.e. the thesis sized them with
+    ε2 = 0.1404, ε4 = 0.2851 instead of 0.1431, 0.3163 (cause not stated). The GLOM from Table
+    4.19's ε is then 71728 + 39.1 + 56.4 + the stage-1/3 rounding (measured: 71823.75 kg, the stage
+    1/3 residuals 0.085 + 0.178 kg)."""
+    glom = om.Problem()
+    glom.model.add_subsystem("glom", GlomComp(num_stages=4, items=["fairing", "payload"]), promotes=["*"])
+    glom.setup()
+    glom.set_val("stage_mass", [52968.0, 12298.0, 4137.0, 1238.0], units="kg")
+    glom.set_val("mass_fairing", 300.0, units="kg")
+    glom.set_val("mass_payload", 787.0, units="kg")
+    glom.run_model()
+    assert glom.get_val("glom", units="kg")[0] == pytest.approx(71728.0, abs=1e-9)
+
+    mp = np.array([48133.0, 10572.0, 3580.0, 885.0])
+    ms_419, m0_419 = np.array([4922.7, 2029.7, 470.8, 356.5]), np.array([53927.9, 14186.4, 3495.8, 1127.2])
+    prob = _vehicle([StructuralRatio(e) for e in ms_419 / m0_419], mp, {"fairing": 300.0, "payload": 787.0})
     m = prob.get_val("stage_mass", units="kg")
-    assert abs(m[0] - 52968.0) <= 1.1 and abs(m[2] - 4137.0) <= 1.1
-    assert m[1] - 12298.0 == pytest.approx(39.0, abs=2.0)
-    assert m[3] - 1238.0 == pytest.approx(56.0, abs=2.0)
-    implied = [(s - p) / s for s, p in zip([52968.0, 12298.0, 4137.0, 1238.0], mp)]
-    prob2 = _vehicle([StructuralRatio(e) for e in implied], mp, {"fairing": 300.0, "payload": 787.0})
-    assert prob2.get_val("glom")[0] == pytest.approx(71728.0, abs=0.5)
+    tol = 0.5 / (1 - ms_419 / m0_419) + 0.5  # print rounding, 1.05 / 1.08 kg for stages 1 / 3
+    assert abs(m[0] - 52968.0) <= tol[0] and abs(m[2] - 4137.0) <= tol[2]
+    assert m[1] - 12298.0 == pytest.approx(39.1, abs=tol[1])  # hand calculation in the docstring
+    assert m[3] - 1238.0 == pytest.approx(56.4, abs=tol[3])
+    assert prob.get_val("glom")[0] - 71728.0 == pytest.approx(39.1 + 56.4, abs=tol[0] + tol[2])
 
 
 def test_power_law_mer_public_fit():
