@@ -18,27 +18,29 @@ def _study(name, *overrides):
 
 
 def test_leto_guess_respects_alpha_limits():
-    """The guided-ascent guess (no NLP): thesis phase timeline, and α / qα inside the limits of
-    Eqs 4.81-4.82 in the atmospheric phases (10 % inside, by construction of the steering)."""
+    """The guided-ascent guess (no NLP): thesis phase timeline, and α / qα 10 % inside the limits of
+    Eqs 4.81-4.82 (5 deg, 60 kPa deg) at every recorded node of the atmospheric phases: by
+    construction, lvmdo.trajectory.guidance.limit_alpha clips the direction to 0.9 of the limit
+    at each state it steers (the recorded u is steered at its node; only the steering's time is
+    held over a 2 s RK4 step). Measured (recomputed with numpy, tests/guess_limits.py): max α
+    4.5000 deg = 0.9 α_max (the P80 pitch-over at the clipped limit, t = 6 s), max qα 0.410 of
+    60 kPa deg (the qα clip never binds in the guess)."""
+    from guess_limits import alpha_maxima
+
     from lvmdo.trajectory.builder import build_trajectory_problem
-    from lvmdo.trajectory.dynamics import density_function, relative_velocity
     from lvmdo.trajectory.guess import guided_ascent
 
     st = _study("vega_leto")
     tp = build_trajectory_problem(st)
     hist = guided_ascent(st, tp)
     assert [round(h.t[-1] - h.t[0], 6) for h in hist[:2]] == [106.7, 76.0]  # Table 4.7 fixed phases
-    density = density_function(st.environment, st.launch)
-    for h in hist[:2]:
-        for r, v, u in zip(h.r[1:], h.v[1:], h.u[1:]):
-            vr = relative_velocity(r, v)
-            speed = np.linalg.norm(vr)
-            if speed < 1.0:
-                continue
-            alpha = math.acos(np.clip(u @ vr / speed, -1, 1))
-            q = 0.5 * density(np.linalg.norm(r) - R_EQUATOR) * speed**2
-            assert alpha <= math.radians(5) * (1 + 1e-6) + 0.05  # 5 deg (Eq 4.81); u held over a 2 s step
-            assert q * alpha <= 60e3 * math.pi / 180 * 1.5  # 60 kPa deg (Eq 4.82), same step allowance
+    for k in (0, 1):  # the thesis's limits, Eqs 4.81-4.82
+        c = st.phases[k].constraints
+        assert (c.alpha_max, c.q_alpha_max) == pytest.approx((math.radians(5.0), 60e3 * math.pi / 180.0))
+    a_frac, qa_frac = alpha_maxima(st, hist)
+    # at the clipped limit, not above it: measured 0.9 (1 + 1.9e-15); acos roundoff at 4.5 deg ~2e-14
+    assert a_frac == pytest.approx(0.9, rel=2e-13)
+    assert qa_frac <= 0.9 * (1 + 1e-9)
 
 
 def test_leto_pipeline_summary_contract(tmp_path):

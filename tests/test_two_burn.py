@@ -54,7 +54,7 @@ def test_circularisation_fraction_eq_a14_a15():
     Hand calculation (mu = 3.986004418e14, R_e = 6378.137 km): r_a = 7078.137 km,
     a_TO = 6803.137 km, v_circ = 7504.29 m/s, v_a = 7351.05 m/s, dV = 153.24 m/s; Isp 314.6 s (AVUM,
     Table 4.5). Thesis Table 4.13 (TO 179 x 700 km, burn from 2411.6 kg = payload 1488 + dry 688 +
-    the 235.6 kg left): impulsive 110.5 kg against the optimised finite burn's 116.66 kg (-5 %).
+    the 235.6 kg left): impulsive 110.5 kg against the optimised finite burn's 116.66 kg (-5.2 %).
     """
     from lvmdo.trajectory.builder import circularisation_fraction
     from lvmdo.trajectory.strategy import transfer_study
@@ -65,10 +65,16 @@ def test_circularisation_fraction_eq_a14_a15():
     dv = math.sqrt(MU_EARTH / r_a) - math.sqrt(MU_EARTH * (2 / r_a - 2 / (r_a + r_p)))
     assert dv == pytest.approx(153.24, abs=0.01)
     assert k == pytest.approx(1 - math.exp(-dv / (314.6 * G0)), rel=1e-12)
-    # Table 4.13's orbit: 179 x 700 km, from 2411.6 kg
+    # lvmdo's k for Table 4.12's transfer orbit (179.04 x 700 km) against the same hand calculation,
+    # applied to the thesis's mass at the circularisation, 1488 + 688 + (577 - 341.3554) kg (Table
+    # 4.13): impulsive, so below the optimised finite burn's 116.6616 kg (its gravity and steering
+    # losses). Measured 110.54 kg (-5.2 %); the lower bound -6 % only guards the order of magnitude.
+    first_t, _ = transfer_study(_study("vega_peo", 'phases.5.orbit.perigee_altitude_min=[179.04, "km"]'))
     dv_t = math.sqrt(MU_EARTH / r_a) - math.sqrt(MU_EARTH * (2 / r_a - 2 / (r_a + R_EQUATOR + 179.04e3)))
-    m_cb = 2411.6 * (1 - math.exp(-dv_t / (314.6 * G0)))
-    assert m_cb == pytest.approx(116.66, rel=0.06)  # impulsive vs finite burn (Sec 4.3.5)
+    k_t = circularisation_fraction(first_t)
+    assert k_t == pytest.approx(1 - math.exp(-dv_t / (314.6 * G0)), rel=1e-12)
+    m_cb = k_t * (1488.0 + 688.0 + 577.0 - 341.3554)
+    assert 0.94 * 116.6616 < m_cb < 116.6616
 
 
 def test_transfer_first_step_one_study():
@@ -110,8 +116,13 @@ def test_restartable_stage_free_burns_checked_by_lower_bounds():
 
 def test_peo_guess_reaches_the_transfer_orbit():
     """The guided-ascent guess of step 1 ends on a transfer orbit near 150 x 700 km (its aim,
-    Eqs 4.99-4.100) in a near-polar plane (the NLP fixes the rest), and the α / qα limits of the
-    first two phases hold (Eqs 4.81-4.82, 10 % inside by construction, one 2 s step allowed)."""
+    Eqs 4.99-4.100) in a near-polar plane (the NLP fixes the rest), and α / qα of the first two
+    phases 10 % inside their limits (Eqs 4.81-4.82) at every recorded node, by construction of
+    lvmdo.trajectory.guidance.limit_alpha (see tests/test_missions.py::
+    test_leto_guess_respects_alpha_limits). Measured: max α 0.9 α_max (4.5 deg), max qα 0.410 of
+    60 kPa deg."""
+    from guess_limits import alpha_maxima
+
     from lvmdo.orbits.elements import rv_to_elements
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.guess import guided_ascent
@@ -126,6 +137,9 @@ def test_peo_guess_reaches_the_transfer_orbit():
     assert h_p >= 140.0 and abs(h_a - 700.0) < 30.0
     assert abs(math.degrees(el.inc) - 90.0) < 5.0
     assert np.all(np.diff(hist[-1].m) <= 0)
+    a_frac, qa_frac = alpha_maxima(first, hist)
+    assert a_frac == pytest.approx(0.9, rel=2e-13)  # measured 0.9 (1 + 1.9e-15), acos roundoff
+    assert qa_frac <= 0.9 * (1 + 1e-9)
 
 
 def test_stage_impacts_reports_a_separation_below_the_surface():
@@ -301,11 +315,14 @@ def test_to_perigee_arc_matches_kepler():
 def test_vega_300km_two_burn_converges_by_perigee(tmp_path):
     """doe_vega_perfmap's 300 km / 70 deg case with ``transfer_injection = "by_perigee"``: optimal,
     the transfer orbit's perigee on its 150 km bound (Eq 4.100), the coast about half the transfer
-    orbit (the burn through its perigee), and the payload checked against independent numbers:
-    above the map's 600 km / 70 deg optimum 1776.3 kg (payload falls with altitude) and the
-    1970.3 kg best feasible iterate of the free step 1 (the same NLP, not converged in 500
-    iterations), and within 2 % of the extrapolation of the map's payload-vs-ΔV slope
-    (600 -> 900 km: (1776.3 - 1564.3) kg over the Hohmann ΔV) by the 300 -> 600 km Hohmann ΔV.
+    orbit (the burn through its perigee), and the payload against regression values (lvmdo,
+    2026-12-15, commit 4ed7118: ``lvmdo doe studies/doe_vega_perfmap.toml``, mpirun -n 2, all
+    cases optimal; not independent numbers): above the map's 600 km / 70 deg optimum 1776.3 kg
+    (payload falls with altitude) and the 1970.3 kg best feasible iterate of the same mission with
+    a free step 1 (not converged in 500 iterations; an optimum is not below a feasible point of
+    its NLP), and within 2 % of the extrapolation of the map's payload-vs-ΔV slope (600 -> 900 km:
+    (1776.3 - 1564.3) kg over the Hohmann ΔV) by the 300 -> 600 km Hohmann ΔV (measured -0.9 %,
+    the map's header).
 
     Measured (2 shared cores, load ~7, Dec 2026): optimal, step 1 62 + step 2 78 iterations,
     ~80 s, 1984.9 kg, coast 2966 s (free step 1: coast 1489 s, not converged)."""
@@ -323,6 +340,7 @@ def test_vega_300km_two_burn_converges_by_perigee(tmp_path):
     s = res.summary
     assert s["status"] == "optimal", s["nlp"]["message"]
     assert s["nlp"]["max_violation"] < 1e-6
+    # regression values (lvmdo doe_vega_perfmap, 2026-12-15, see the docstring)
     slope = (1776.3 - 1564.3) / hohmann(600e3, 900e3)   # kg per m/s, the map at 70 deg
     assert s["payload_mass"] > 1970.3 and s["payload_mass"] > 1776.3
     assert s["payload_mass"] == pytest.approx(1776.3 + slope * hohmann(300e3, 600e3), rel=0.02)
