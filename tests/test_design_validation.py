@@ -57,7 +57,7 @@ def test_taurus_coupled(tmp_path):
     """Tables 5.13-5.14: GLOM 71,728 kg; t_b2 = t_b3 (Sec 5.2.3 item 5); a <= 50 m/s^2, q <= 120 kPa.
 
     The design comes out 2.9 % lighter (69,617 kg), outside the 2 % of the other designs: this
-    model flies the real Taurus to 804.07 kg instead of the thesis's 787 kg (+2.2 %, Table 4.13,
+    model flies the real Taurus to 804.07 kg instead of the thesis's 787 kg (+2.2 %, Sec 4.4.3,
     tests/test_missions.py), i.e. it carries a payload more cheaply; designing for 804.07 kg gives
     70,611 kg (-1.6 %). Hence 3.5 % here, the 2.9 % measured plus margin."""
     res = _run("design_taurus_sso_coupled", tmp_path)
