@@ -16,7 +16,7 @@ DELTA3 = "studies/delta3_gto.toml"
 DELTA3_SENS = [f"phases.{k}.segments={n}" for k, n in enumerate((4, 4, 4, 6))] + [
     'phases.0.constraints.q_max=[55, "kPa"]',
     'sensitivity.parameters=["isp:upper", "q_max:boost6", "target.a", "structural_mass:stage2", "cd_scale"]',
-    'sensitivity.check=["isp:upper", "q_max:boost6"]',
+    'sensitivity.check=["isp:upper", "q_max:boost6", "target.a"]',
     'sensitivity.steps={"q_max:boost6" = 200.0}',
 ]
 
@@ -38,8 +38,9 @@ _param = sens_parameter
 
 def test_kkt_residual_and_active_set(delta3_sens):
     k = delta3_sens["sensitivity"]["kkt"]
-    # stationarity grad J = A^T lambda solved by least squares: measured residual 4.6e-8 (scaled, relative)
-    assert k["residual"] < 1e-6
+    # stationarity grad J = A^T lambda solved by least squares: measured residual 4.58e-8 (scaled,
+    # relative; this tree 2026-12-18, lvmdo sens --check on DELTA3_SENS)
+    assert k["residual"] < 5e-7
     assert k["sign_violations"] == 0
     assert k["active"]["inequality"] >= 1  # the added q limit touches at the first phase's max-q node
 
@@ -48,8 +49,9 @@ def test_isp_sensitivity_matches_reoptimizations(delta3_sens):
     p = _param(delta3_sens, "isp:upper")
     fd = p["fd"]
     assert fd["converged"]
-    # measured: 18.17327 kg/s from the multipliers, 18.17328 by central FD (h = 0.467 s); < 1 %
-    assert p["derivative"] == pytest.approx(fd["derivative"], rel=1e-2)
+    # measured (this tree): 18.173269 kg/s from the multipliers, 18.173280 by central FD of
+    # re-optimizations (h = 0.467 s): 6.4e-7 relative
+    assert p["derivative"] == pytest.approx(fd["derivative"], rel=7e-6)
     assert 15.0 < p["derivative"] < 25.0
 
 
@@ -58,9 +60,10 @@ def test_q_max_bound_sensitivity_sign_and_value(delta3_sens):
     fd = p["fd"]
     assert fd["converged"]
     # raising an active upper limit of a maximised objective raises it: dJ*/dq_max = lambda >= 0;
-    # measured 1.6324e-3 kg/Pa (multiplier) vs 1.6327e-3 (central FD, h = 200 Pa)
+    # measured (this tree) 1.63240e-3 kg/Pa (multiplier) vs 1.63273e-3 (central FD, h = 200 Pa):
+    # 2.0e-4 relative
     assert p["derivative"] > 0
-    assert p["derivative"] == pytest.approx(fd["derivative"], rel=3e-2)
+    assert p["derivative"] == pytest.approx(fd["derivative"], rel=2e-3)
     assert fd["plus"]["objective"] > delta3_sens["final_mass"] > fd["minus"]["objective"]
 
 
@@ -68,12 +71,16 @@ def test_multipliers_agree_with_ipopts_own(delta3_sens):
     # an independent value: IPOPT's multipliers of the terminal-orbit constraints (its convention
     # L = f_s + lam^T g_s in the driver's scaling, converted to dJ*/dc in physical units) against
     # the least-squares KKT solve from OpenMDAO totals
+    # measured (this tree): 2.6e-7 (a), 3.0e-7 (e), 2.4e-6 (inc), 8.4e-6 (q) relative
     pairs = delta3_sens["sensitivity"]["driver_multipliers"]
     for name in ("orbit.a", "orbit.e", "orbit.inc", "traj.boost6.timeseries.q"):
         ours, ipopt = pairs[name]
-        assert ours == pytest.approx(ipopt, rel=1e-3, abs=1e-9 * max(1.0, abs(ipopt))), name
-    # and the FD magnitude measured on this mesh: -4.1084e-4 kg/m (central FD, 1 km step)
-    assert _param(delta3_sens, "target.a")["derivative"] == pytest.approx(-4.1084e-4, rel=2e-2)
+        assert ours == pytest.approx(ipopt, rel=1e-4), name
+    # and the target's against central FD of re-optimizations (1 km step): measured -4.108343e-4
+    # vs -4.108452e-4 kg/m, 2.7e-5 relative
+    p = _param(delta3_sens, "target.a")
+    assert p["fd"]["converged"]
+    assert p["derivative"] == pytest.approx(p["fd"]["derivative"], rel=3e-4)
 
 
 def test_run_directory_files(delta3_sens):
@@ -136,18 +143,23 @@ def test_not_converged_exit_1_and_no_checks(tmp_path):
 @pytest.mark.validation
 def test_vega_peo_sensitivities_vs_finite_differences(tmp_path):
     """studies/sens_vega_peo.toml: the payload's sensitivities; the checked ones (AVUM Isp, the
-    added q_max of the P80 phase, the target altitude) agree with central FD of re-optimizations."""
+    added q_max of the P80 phase, the target altitude) agree with central FD of re-optimizations.
+
+    Measured (this tree, 2026-12-18, lvmdo sens --check, optimal, 1496.62 kg): multipliers vs FD
+    2.00935 vs 2.01129 kg/s (-9.7e-4), 2.80878e-3 vs 2.81620e-3 kg/Pa (-2.6e-3), -6.66687e-4 vs
+    -6.67501e-4 kg/m (-1.2e-3); allowed about 10x each."""
     p = lvmdo("sens", "studies/sens_vega_peo.toml", "--check", "--json", "--quiet", "--out", str(tmp_path),
               timeout=5400)
     assert p.returncode == 0, p.stderr[-3000:]
     s = json.loads(p.stdout)
     k = s["sensitivity"]["kkt"]
-    assert k["residual"] < 2e-4  # measured 4.8e-5 (active set at slack 1e-4)
+    assert k["residual"] < 2e-4  # measured 6.3e-5 (active set at slack 1e-4)
     checked = [q for q in s["sensitivity"]["parameters"] if "fd" in q]
     assert {q["name"] for q in checked} == {"isp:AVUM", "q_max:p80", "target.altitude"}
+    rel = {"isp:AVUM": 1e-2, "q_max:p80": 3e-2, "target.altitude": 1.2e-2}  # 10x measured, docstring
     for q in checked:
         assert q["fd"]["converged"], q["name"]
-        assert q["derivative"] == pytest.approx(q["fd"]["derivative"], rel=5e-2), q["name"]
+        assert q["derivative"] == pytest.approx(q["fd"]["derivative"], rel=rel[q["name"]]), q["name"]
     # signs a designer expects: more AVUM Isp, a looser q limit -> more payload; higher orbit -> less
     assert _param(s, "isp:AVUM")["derivative"] > 0
     assert _param(s, "q_max:p80")["derivative"] > 0
