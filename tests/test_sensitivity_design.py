@@ -1,7 +1,7 @@
 """dGLOM*/dθ of a coupled design (lvmdo.post.design_sensitivity, ``lvmdo sens`` on a design study)
 against central finite differences of re-optimizations and against the ideal-rocket / Lagrange
 staging growth factor of thesis Ch. 3: studies/sens_design_vega_const.toml on a coarse mesh in the
-default run (one FD check), the shipped mesh with all its checks under ``-m validation``."""
+default run (six FD checks), the shipped mesh with all its checks under ``-m validation``."""
 import json
 import math
 from pathlib import Path
@@ -12,8 +12,14 @@ from cli_helpers import run_lvmdo, sens_parameter, sens_summary, set_args
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = "studies/sens_design_vega_const.toml"
-#: coarse mesh (study: 8 / 6 / 6 / 8 segments) and one checked parameter
-COARSE = [f"phases.{k}.segments={n}" for k, n in enumerate((4, 3, 3, 4))] + ['sensitivity.check=["payload_mass"]']
+#: coarse mesh (study: 8 / 6 / 6 / 8 segments) and six checked parameters (central FD of
+#: re-optimizations: 12 re-optimizations warm-started from the optimum), each mapping θ onto the
+#: design model differently (designed-stage Isp: two inputs; AVUM Isp: the phase parameter; AVUM
+#: structure: GLOM item + final dry mass + reserve; C_D: s_ref; the target: the transfer apogee
+#: bound + reserve + circularisation fraction)
+CHECKED = ["payload_mass", "isp:Z9", "isp:AVUM", "structural_mass:AVUM", "cd_scale", "target.altitude"]
+COARSE = [f"phases.{k}.segments={n}" for k, n in enumerate((4, 3, 3, 4))] + [
+    "sensitivity.check=[" + ", ".join(f'"{n}"' for n in CHECKED) + "]"]
 
 
 def lvmdo(*args, timeout=1800):
@@ -73,23 +79,25 @@ def ideal_payload_growth(summary) -> float:
 def test_kkt_of_the_design_optimum(coarse):
     s = coarse["sensitivity"]
     assert s["at_optimum"] and s["objective_kind"] == "min_glom"
-    # stationarity solved by least squares: measured residual 2.7e-6 (scaled, relative), the q and a
-    # limits added to the P80 phase active (4 inequality rows)
-    assert s["kkt"]["residual"] < 1e-4 and s["kkt"]["sign_violations"] == 0
+    # stationarity solved by least squares: measured residual 2.69e-6 (scaled, relative; this tree
+    # 2026-12-18), the q and a limits added to the P80 phase active (4 inequality rows)
+    assert s["kkt"]["residual"] < 3e-5 and s["kkt"]["sign_violations"] == 0
     assert s["kkt"]["active"]["inequality"] >= 2
     assert s["objective_value"] == pytest.approx(coarse["glom"], rel=1e-9)
-    # an independent value: IPOPT's own multipliers of the separations and the lift-off constraint
+    # an independent value: IPOPT's own multipliers of the separations and the lift-off constraint;
+    # measured (this tree) 1.9e-5 .. 4.1e-5 relative (separation.liftoff the largest), q 3.5e-6
     for name, (ours, ipopt) in s["driver_multipliers"].items():
         if name.startswith("separation") or name in ("remaining.m", "traj.p80.timeseries.q"):
-            assert ours == pytest.approx(ipopt, rel=1e-3), name
+            assert ours == pytest.approx(ipopt, rel=4e-4), name
 
 
 def test_payload_sensitivity_matches_reoptimizations_and_the_ideal_rocket(coarse):
     p = _param(coarse, "payload_mass")
     fd = p["fd"]
     assert fd["converged"]
-    # measured on this mesh: 51.1479 kg/kg (multipliers) vs 51.1481 (central FD, h = 1.488 kg): 4e-6
-    assert p["derivative"] == pytest.approx(fd["derivative"], rel=1e-3)
+    # measured on this mesh (this tree): 51.147907 kg/kg (multipliers) vs 51.148099 (central FD,
+    # h = 1.488 kg): 3.7e-6 relative
+    assert p["derivative"] == pytest.approx(fd["derivative"], rel=4e-5)
     assert fd["plus"]["objective"] > coarse["glom"] > fd["minus"]["objective"]
     # the ideal-rocket / Lagrange model (thesis Ch. 3, see ideal_payload_growth): measured 53.4 vs the
     # NLP's 51.1 (-4.5 %; the rest is trajectory: losses, the fairing dropped in stage 2); 8 % allowed
@@ -99,16 +107,20 @@ def test_payload_sensitivity_matches_reoptimizations_and_the_ideal_rocket(coarse
     assert p["derivative"] > 1.2 * coarse["glom"] / sum(coarse["design"]["fixed_items"].values())
 
 
-def test_unchecked_sensitivities_against_recorded_finite_differences(coarse):
-    # central FD of re-optimizations on this mesh, measured 2026-12-15 (lvmdo sens --check with
-    # check = these names; multipliers then: -495.964, -78.0744, 57.4350, 9578.02, 0.0331298): each
-    # maps θ onto the design model differently (designed-stage Isp: two inputs; AVUM Isp: the phase
-    # parameter; AVUM structure: GLOM item + final dry mass + reserve; C_D: s_ref; the target: the
-    # transfer apogee bound + reserve + circularisation fraction)
-    recorded = {"isp:Z9": -495.96370, "isp:AVUM": -78.074607, "structural_mass:AVUM": 57.434840,
-                "cd_scale": 9578.0041, "target.altitude": 0.033129673}
-    for name, fd in recorded.items():
-        assert _param(coarse, name)["derivative"] == pytest.approx(fd, rel=1e-3), name
+@pytest.mark.parametrize("name, measured", [
+    # multiplier vs central FD of re-optimizations on this mesh, relative (this tree, 2026-12-18);
+    # allowed 10x. The FD agrees with the regression values recorded 2026-12-15 (-495.96370,
+    # -78.074607, 57.434840, 9578.0041, 0.033129673) to 2e-8 relative.
+    ("isp:Z9", 5.4e-7),                # -495.963966 vs -495.963699 kg/s
+    ("isp:AVUM", 1.9e-6),              # -78.074457 vs -78.074607 kg/s
+    ("structural_mass:AVUM", 3.4e-6),  # 57.435036 vs 57.434840 kg/kg
+    ("cd_scale", 1.4e-6),              # 9578.0178 vs 9578.0040 kg
+    ("target.altitude", 5.4e-6),       # 0.03312985 vs 0.03312967 kg/m
+])
+def test_more_sensitivities_match_reoptimizations(coarse, name, measured):
+    p = _param(coarse, name)
+    assert p["fd"]["converged"], name
+    assert p["derivative"] == pytest.approx(p["fd"]["derivative"], rel=10 * measured), name
 
 
 def test_signs_a_designer_expects(coarse):
