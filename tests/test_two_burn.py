@@ -176,7 +176,8 @@ def test_transfer_step_reserve_matches_table_4_13():
     dv = lower_stage_dv([i for i, _ in lower], [r for _, r in lower])
     assert 8500 < dv < 9500  # Eq 4.10, P80 + Z23 + Z9 with the 1000 kg payload estimate (LETO, 2086 kg: 8455 m/s)
     m_corr = corrections_propellant(1000.0 + 688.0 + 577.0, dv, 314.6)
-    assert transfer_reserve(first, plan) == pytest.approx(28.85 + 55.2907 + m_corr, abs=2e-3)
+    # measured +6.5e-5 kg (lvmdo's deorbit 55.290765 kg vs the printed 55.2907); allowed 10x
+    assert transfer_reserve(first, plan) == pytest.approx(28.85 + 55.2907 + m_corr, abs=7e-4)
 
 
 def test_transfer_step_problem_has_the_reserve_not_the_budget():
