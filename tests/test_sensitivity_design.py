@@ -99,8 +99,9 @@ def test_payload_sensitivity_matches_reoptimizations_and_the_ideal_rocket(coarse
     # h = 1.488 kg): 3.7e-6 relative
     assert p["derivative"] == pytest.approx(fd["derivative"], rel=4e-5)
     assert fd["plus"]["objective"] > coarse["glom"] > fd["minus"]["objective"]
-    # the ideal-rocket / Lagrange model (thesis Ch. 3, see ideal_payload_growth): measured 53.4 vs the
-    # NLP's 51.1 (-4.5 %; the rest is trajectory: losses, the fairing dropped in stage 2); 8 % allowed
+    # the ideal-rocket / Lagrange model (thesis Ch. 3, see ideal_payload_growth): measured 53.50 vs the
+    # NLP's 51.15 (-4.4 %, this tree; the rest is trajectory: losses, the fairing dropped in stage 2);
+    # a model difference, not an error: 8 % allowed
     ideal = ideal_payload_growth(coarse)
     assert p["derivative"] == pytest.approx(ideal, rel=0.08)
     # and well above the bare growth factor GLOM/m_up = 38.8 that ignores the AVUM's ΔV loss
@@ -173,18 +174,22 @@ def test_payload_mass_is_only_a_design_parameter(tmp_path):
 
 @pytest.mark.validation
 def test_vega_design_sensitivities_vs_finite_differences(tmp_path):
-    """The shipped study: every checked dGLOM*/dθ within 0.5 % of central FD of re-optimizations
-    (measured 2026-12-15, 13 parameters in 6.7 s from one optimum; FD 10 re-optimizations):
-    isp:P80 -647.59 vs -647.59 kg/s, structural_ratio:Z23 296,239 vs 296,238 kg, payload_mass
-    50.963 vs 50.963, q_max:p80 -0.060582 vs -0.060582 kg/Pa (all < 4e-6), axial_accel_max:p80
-    -58.24 vs -58.21 kg/(m/s^2) (5.9e-4)."""
+    """The shipped study: every checked dGLOM*/dθ against central FD of re-optimizations (13
+    parameters from one optimum; FD 10 re-optimizations), within about 10x the error measured on
+    this tree (2026-12-18, lvmdo sens --check, optimal, GLOM 127546.67 kg): isp:P80 -647.58995 vs
+    -647.59086 kg/s (1.4e-6), structural_ratio:Z23 296238.70 vs 296238.45 kg (8.4e-7),
+    payload_mass 50.963321 vs 50.963375 (1.1e-6), q_max:p80 -0.06058176 vs -0.06058157 kg/Pa
+    (3.1e-6), axial_accel_max:p80 -58.2416 vs -58.2132 kg/(m/s^2) (4.9e-4). The ideal-rocket
+    growth factor: 53.39 vs the NLP's 50.96 (-4.5 %, a model difference, 8 % allowed)."""
     p = lvmdo("sens", STUDY, "--check", "--json", "--quiet", "--out", str(tmp_path), timeout=5400)
     assert p.returncode == 0, p.stderr[-3000:]
     s = json.loads(p.stdout)
     checked = [q for q in s["sensitivity"]["parameters"] if "fd" in q]
     assert {q["name"] for q in checked} == {"isp:P80", "structural_ratio:Z23", "payload_mass", "q_max:p80",
                                            "axial_accel_max:p80"}
+    rel = {"isp:P80": 1.4e-5, "structural_ratio:Z23": 1e-5, "payload_mass": 1.1e-5, "q_max:p80": 3e-5,
+           "axial_accel_max:p80": 5e-3}  # 10x measured, docstring
     for q in checked:
         assert q["fd"]["converged"], q["name"]
-        assert q["derivative"] == pytest.approx(q["fd"]["derivative"], rel=5e-3), q["name"]
+        assert q["derivative"] == pytest.approx(q["fd"]["derivative"], rel=rel[q["name"]]), q["name"]
     assert _param(s, "payload_mass")["derivative"] == pytest.approx(ideal_payload_growth(s), rel=0.08)
