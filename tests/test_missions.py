@@ -94,12 +94,14 @@ def _leto_path_values(study, solution):
 def test_vega_leto_coarse_mesh_solve(tmp_path):
     """Vega LETO with all its path constraints (Eqs 4.80-4.83) solved on a coarse mesh, in the
     default run. Measured (2 cores shared with other jobs; α / qα as octagons; motor tail-offs
-    ending at the phase ends): optimal in 225 IPOPT iterations, NLP ~31 s; 2093.9 kg, +0.4 % of
+    ending at the phase ends): 2093.9 kg, +0.4 % of
     the thesis's 2086 kg (the study's mesh gives 2112.3 kg), separation coast 38.8 s (thesis 39.6);
     the re-simulation misses the coarse mesh's final state by ~2.8 km / 5 m/s (not asserted).
     Asserted: converged, payload within the thesis goal of 3 %, and w sin α, q sin α, qα and the
-    fairing heat flux re-checked at every node from the timeseries r, v, u with the numpy models
-    (1e-4 relative allowance)."""
+    fairing heat flux re-checked at every node from the timeseries r, v, u with the numpy models.
+    Measured (this tree, 2026-12-18; optimal in 194 iterations, 2093.91 kg): largest excess over
+    the limits q sin α +2.9e-9, heat flux +1.8e-10, w sin α -8.1e-8 (relative), so 3e-8 allowed;
+    qα +7.5e-5 (8e-4 allowed); budget margin -3.5e-8 kg (-5e-7 kg allowed)."""
     from lvmdo.approaches.trajectory_study import solve
 
     st = _study("vega_leto", *LETO_COARSE)
@@ -108,21 +110,21 @@ def test_vega_leto_coarse_mesh_solve(tmp_path):
     assert s["status"] in ("optimal", "acceptable"), s["nlp"]["message"]
     assert s["nlp"]["max_violation"] < 1e-6
     assert s["payload_mass"] == pytest.approx(2086.0, rel=0.03)
-    assert s["budget"]["margin"] > -1e-3
+    assert s["budget"]["margin"] > -5e-7
     vals = _leto_path_values(st, res.data["solution"])
     a5, qa60 = math.radians(5.0), 60e3 * math.pi / 180.0
     for name in ("p80", "z23"):  # Eqs 4.81-4.82
         v = vals[name]
         # the octagons imply w sin α ≤ sin α_max and q sin α ≤ (qα)_max (AlphaPolygonComp)
-        assert np.all(v["sin_alpha_w"] <= math.sin(a5) * (1 + 1e-4)), name
+        assert np.all(v["sin_alpha_w"] <= math.sin(a5) * (1 + 3e-8)), name
         fast = v["speed"] > 50.0  # w > 0.96: the plain angle is held too
         assert np.all(v["alpha"][fast] <= math.asin(math.sin(a5) / 0.96)), name
-        assert np.all(v["q_sin_alpha"] <= qa60 * (1 + 1e-4)), name
-        # q α itself exceeds q sin α by α²/6 at most (α ≤ 5.2° here: 0.14 %)
-        assert np.all(v["q_alpha"] <= qa60 * (1 + 1.5e-3)), name
+        assert np.all(v["q_sin_alpha"] <= qa60 * (1 + 3e-8)), name
+        # q α itself exceeds q sin α by α²/6 at most (α ≤ 5.2°: 0.14 %); measured +7.5e-5
+        assert np.all(v["q_alpha"] <= qa60 * (1 + 8e-4)), name
     for name in ("z9", "avum"):  # Eq 4.83
-        assert np.all(vals[name]["sin_alpha_w"] <= math.sin(math.radians(15.0)) * (1 + 1e-4)), name
-    assert np.all(vals["z9"]["heat_flux"] <= 1135.0 * (1 + 1e-4))  # Eq 4.80, after the jettison
+        assert np.all(vals[name]["sin_alpha_w"] <= math.sin(math.radians(15.0)) * (1 + 3e-8)), name
+    assert np.all(vals["z9"]["heat_flux"] <= 1135.0 * (1 + 3e-8))  # Eq 4.80, after the jettison
 
 
 @pytest.mark.validation
@@ -199,4 +201,4 @@ def test_taurus_sso_payload(tmp_path):
     el = rv_to_elements(last["r"][-1], last["v"][-1])  # independent of the NLP's components
     for r in (el.a * (1 - el.e), el.a * (1 + el.e)):  # Eqs 4.106-4.108 with ± 2 km
         assert abs(r - R_EQUATOR - 556e3) <= 2e3 * (1 + 1e-4)
-    assert math.degrees(el.inc) == pytest.approx(97.6, abs=1e-4)
+    assert math.degrees(el.inc) == pytest.approx(97.6, abs=1e-10)  # measured 5.8e-12 deg (2026-12-18)
