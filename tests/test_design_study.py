@@ -93,7 +93,10 @@ def coupled_const(tmp_path_factory):
 
 def test_coupled_constant_thrust_vega(coupled_const):
     """Thesis Table 5.5 (coupled, constant thrust, t_b = 90 s): GLOM 127,245 kg. lvmdo on the
-    coarse mesh: optimal, GLOM within 2 % (measured 126,9xx kg; the study's mesh: 126,998 kg)."""
+    coarse mesh: optimal, GLOM within the 2 % goal (measured 127,007.5 kg, -0.19 %, this tree
+    2026-12-18; the study's mesh: 126,998 kg). The mass linkages below are exact up to roundoff
+    (measured: lift-off 1.5e-11 kg, separation drops <= 7.3e-12 kg, burnt propellant 1.1e-15
+    relative), so 1e-9 kg / 1e-12 are allowed."""
     res = coupled_const.result
     assert res.status == "optimal"
     d = res.summary["design"]
@@ -102,7 +105,7 @@ def test_coupled_constant_thrust_vega(coupled_const):
     assert d["fixed_items"] == pytest.approx({"AVUM": 1265.0, "fairing": 540.0, "payload": 1488.0})
     assert d["glom"] == pytest.approx(sum(s["m_stage"] for s in d["stages"]) + 1265.0 + 540.0 + 1488.0, abs=1e-6)
     # the trajectory starts at the GLOM (the lift-off constraint)
-    assert res.summary["phases"][0]["m0"] == pytest.approx(d["glom"], abs=1e-3)
+    assert res.summary["phases"][0]["m0"] == pytest.approx(d["glom"], abs=1e-9)
     isp = {"P80": 280.0, "Z23": 287.5, "Z9": 295.9}  # motor files (thesis Table 4.5)
     eps = {"P80": 8533.0 / 96243.0, "Z23": 2486.0 / 26300.0, "Z9": 1433.0 / 12000.0}
     for s in d["stages"]:
@@ -116,13 +119,13 @@ def test_coupled_constant_thrust_vega(coupled_const):
     ph = res.summary["phases"]
     drops = {"P80": ph[0]["mf"] - ph[1]["m0"], "Z23": ph[1]["mf"] - ph[2]["m0"], "Z9": ph[2]["mf"] - ph[3]["m0"]}
     ms = {s["name"]: s["m_s"] for s in d["stages"]}
-    assert drops["P80"] == pytest.approx(ms["P80"], abs=1e-3)
-    assert drops["Z23"] == pytest.approx(ms["Z23"] + 540.0, abs=1e-3)
-    assert drops["Z9"] == pytest.approx(ms["Z9"], abs=1e-3)
+    assert drops["P80"] == pytest.approx(ms["P80"], abs=1e-9)
+    assert drops["Z23"] == pytest.approx(ms["Z23"] + 540.0, abs=1e-9)
+    assert drops["Z9"] == pytest.approx(ms["Z9"], abs=1e-9)
     # each solid stage burns its whole propellant in its phase: m_0 - m_f = m_p
     for k, name in enumerate(("P80", "Z23", "Z9")):
         m_p = next(s["m_p"] for s in d["stages"] if s["name"] == name)
-        assert ph[k]["m0"] - ph[k]["mf"] == pytest.approx(m_p, rel=1e-6)
+        assert ph[k]["m0"] - ph[k]["mf"] == pytest.approx(m_p, rel=1e-12)
 
 
 def test_coupled_report_files(coupled_const):
@@ -143,7 +146,9 @@ def test_small_decoupled_loop(tmp_path):
     started near the root (reference dV 11,200 m/s; the thesis's optimum is the Lagrange staging
     at 11,172.7 m/s, Table 5.2) with a 25 kg payload tolerance: the loop ends on a vehicle whose
     maximum payload is the desired 4164 kg, every inner optimization optimal, and the staging of
-    the final dV is the vehicle flown (Eq 3.39 independently: lvmdo.staging.optimal_staging)."""
+    the final dV is the vehicle flown (Eq 3.39 independently: lvmdo.staging.optimal_staging).
+    Measured (this tree, 2026-12-18): 3 loop iterations, payload 4163.90 kg, GLOM 213,647 kg
+    (+0.07 % of the thesis's; the 2 % is the design goal)."""
     from lvmdo.pipeline import run_study
     from lvmdo.staging import optimal_staging
     from lvmdo.study.loader import apply_overrides
