@@ -18,27 +18,29 @@ def _study(name, *overrides):
 
 
 def test_leto_guess_respects_alpha_limits():
-    """The guided-ascent guess (no NLP): thesis phase timeline, and α / qα inside the limits of
-    Eqs 4.81-4.82 in the atmospheric phases (10 % inside, by construction of the steering)."""
+    """The guided-ascent guess (no NLP): thesis phase timeline, and α / qα 10 % inside the limits of
+    Eqs 4.81-4.82 (5 deg, 60 kPa deg) at every recorded node of the atmospheric phases: by
+    construction, lvmdo.trajectory.guidance.limit_alpha clips the direction to 0.9 of the limit
+    at each state it steers (the recorded u is steered at its node; only the steering's time is
+    held over a 2 s RK4 step). Measured (recomputed with numpy, tests/guess_limits.py): max α
+    4.5000 deg = 0.9 α_max (the P80 pitch-over at the clipped limit, t = 6 s), max qα 0.410 of
+    60 kPa deg (the qα clip never binds in the guess)."""
+    from guess_limits import alpha_maxima
+
     from lvmdo.trajectory.builder import build_trajectory_problem
-    from lvmdo.trajectory.dynamics import density_function, relative_velocity
     from lvmdo.trajectory.guess import guided_ascent
 
     st = _study("vega_leto")
     tp = build_trajectory_problem(st)
     hist = guided_ascent(st, tp)
     assert [round(h.t[-1] - h.t[0], 6) for h in hist[:2]] == [106.7, 76.0]  # Table 4.7 fixed phases
-    density = density_function(st.environment, st.launch)
-    for h in hist[:2]:
-        for r, v, u in zip(h.r[1:], h.v[1:], h.u[1:]):
-            vr = relative_velocity(r, v)
-            speed = np.linalg.norm(vr)
-            if speed < 1.0:
-                continue
-            alpha = math.acos(np.clip(u @ vr / speed, -1, 1))
-            q = 0.5 * density(np.linalg.norm(r) - R_EQUATOR) * speed**2
-            assert alpha <= math.radians(5) * (1 + 1e-6) + 0.05  # 5 deg (Eq 4.81); u held over a 2 s step
-            assert q * alpha <= 60e3 * math.pi / 180 * 1.5  # 60 kPa deg (Eq 4.82), same step allowance
+    for k in (0, 1):  # the thesis's limits, Eqs 4.81-4.82
+        c = st.phases[k].constraints
+        assert (c.alpha_max, c.q_alpha_max) == pytest.approx((math.radians(5.0), 60e3 * math.pi / 180.0))
+    a_frac, qa_frac = alpha_maxima(st, hist)
+    # at the clipped limit, not above it: measured 0.9 (1 + 1.9e-15); acos roundoff at 4.5 deg ~2e-14
+    assert a_frac == pytest.approx(0.9, rel=2e-13)
+    assert qa_frac <= 0.9 * (1 + 1e-9)
 
 
 def test_leto_pipeline_summary_contract(tmp_path):
@@ -92,12 +94,14 @@ def _leto_path_values(study, solution):
 def test_vega_leto_coarse_mesh_solve(tmp_path):
     """Vega LETO with all its path constraints (Eqs 4.80-4.83) solved on a coarse mesh, in the
     default run. Measured (2 cores shared with other jobs; α / qα as octagons; motor tail-offs
-    ending at the phase ends): optimal in 225 IPOPT iterations, NLP ~31 s; 2093.9 kg, +0.4 % of
+    ending at the phase ends): 2093.9 kg, +0.4 % of
     the thesis's 2086 kg (the study's mesh gives 2112.3 kg), separation coast 38.8 s (thesis 39.6);
     the re-simulation misses the coarse mesh's final state by ~2.8 km / 5 m/s (not asserted).
     Asserted: converged, payload within the thesis goal of 3 %, and w sin α, q sin α, qα and the
-    fairing heat flux re-checked at every node from the timeseries r, v, u with the numpy models
-    (1e-4 relative allowance)."""
+    fairing heat flux re-checked at every node from the timeseries r, v, u with the numpy models.
+    Measured (this tree, 2026-12-18; optimal in 194 iterations, 2093.91 kg): largest excess over
+    the limits q sin α +2.9e-9, heat flux +1.8e-10, w sin α -8.1e-8 (relative), so 3e-8 allowed;
+    qα +7.5e-5 (8e-4 allowed); budget margin -3.5e-8 kg (-5e-7 kg allowed)."""
     from lvmdo.approaches.trajectory_study import solve
 
     st = _study("vega_leto", *LETO_COARSE)
@@ -106,21 +110,21 @@ def test_vega_leto_coarse_mesh_solve(tmp_path):
     assert s["status"] in ("optimal", "acceptable"), s["nlp"]["message"]
     assert s["nlp"]["max_violation"] < 1e-6
     assert s["payload_mass"] == pytest.approx(2086.0, rel=0.03)
-    assert s["budget"]["margin"] > -1e-3
+    assert s["budget"]["margin"] > -5e-7
     vals = _leto_path_values(st, res.data["solution"])
     a5, qa60 = math.radians(5.0), 60e3 * math.pi / 180.0
     for name in ("p80", "z23"):  # Eqs 4.81-4.82
         v = vals[name]
         # the octagons imply w sin α ≤ sin α_max and q sin α ≤ (qα)_max (AlphaPolygonComp)
-        assert np.all(v["sin_alpha_w"] <= math.sin(a5) * (1 + 1e-4)), name
+        assert np.all(v["sin_alpha_w"] <= math.sin(a5) * (1 + 3e-8)), name
         fast = v["speed"] > 50.0  # w > 0.96: the plain angle is held too
         assert np.all(v["alpha"][fast] <= math.asin(math.sin(a5) / 0.96)), name
-        assert np.all(v["q_sin_alpha"] <= qa60 * (1 + 1e-4)), name
-        # q α itself exceeds q sin α by α²/6 at most (α ≤ 5.2° here: 0.14 %)
-        assert np.all(v["q_alpha"] <= qa60 * (1 + 1.5e-3)), name
+        assert np.all(v["q_sin_alpha"] <= qa60 * (1 + 3e-8)), name
+        # q α itself exceeds q sin α by α²/6 at most (α ≤ 5.2°: 0.14 %); measured +7.5e-5
+        assert np.all(v["q_alpha"] <= qa60 * (1 + 8e-4)), name
     for name in ("z9", "avum"):  # Eq 4.83
-        assert np.all(vals[name]["sin_alpha_w"] <= math.sin(math.radians(15.0)) * (1 + 1e-4)), name
-    assert np.all(vals["z9"]["heat_flux"] <= 1135.0 * (1 + 1e-4))  # Eq 4.80, after the jettison
+        assert np.all(vals[name]["sin_alpha_w"] <= math.sin(math.radians(15.0)) * (1 + 3e-8)), name
+    assert np.all(vals["z9"]["heat_flux"] <= 1135.0 * (1 + 3e-8))  # Eq 4.80, after the jettison
 
 
 @pytest.mark.validation
@@ -197,4 +201,4 @@ def test_taurus_sso_payload(tmp_path):
     el = rv_to_elements(last["r"][-1], last["v"][-1])  # independent of the NLP's components
     for r in (el.a * (1 - el.e), el.a * (1 + el.e)):  # Eqs 4.106-4.108 with ± 2 km
         assert abs(r - R_EQUATOR - 556e3) <= 2e3 * (1 + 1e-4)
-    assert math.degrees(el.inc) == pytest.approx(97.6, abs=1e-4)
+    assert math.degrees(el.inc) == pytest.approx(97.6, abs=1e-10)  # measured 5.8e-12 deg (2026-12-18)

@@ -1,7 +1,7 @@
 """dGLOM*/dθ of a coupled design (lvmdo.post.design_sensitivity, ``lvmdo sens`` on a design study)
 against central finite differences of re-optimizations and against the ideal-rocket / Lagrange
 staging growth factor of thesis Ch. 3: studies/sens_design_vega_const.toml on a coarse mesh in the
-default run (one FD check), the shipped mesh with all its checks under ``-m validation``."""
+default run (six FD checks), the shipped mesh with all its checks under ``-m validation``."""
 import json
 import math
 from pathlib import Path
@@ -12,8 +12,14 @@ from cli_helpers import run_lvmdo, sens_parameter, sens_summary, set_args
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = "studies/sens_design_vega_const.toml"
-#: coarse mesh (study: 8 / 6 / 6 / 8 segments) and one checked parameter
-COARSE = [f"phases.{k}.segments={n}" for k, n in enumerate((4, 3, 3, 4))] + ['sensitivity.check=["payload_mass"]']
+#: coarse mesh (study: 8 / 6 / 6 / 8 segments) and six checked parameters (central FD of
+#: re-optimizations: 12 re-optimizations warm-started from the optimum), each mapping θ onto the
+#: design model differently (designed-stage Isp: two inputs; AVUM Isp: the phase parameter; AVUM
+#: structure: GLOM item + final dry mass + reserve; C_D: s_ref; the target: the transfer apogee
+#: bound + reserve + circularisation fraction)
+CHECKED = ["payload_mass", "isp:Z9", "isp:AVUM", "structural_mass:AVUM", "cd_scale", "target.altitude"]
+COARSE = [f"phases.{k}.segments={n}" for k, n in enumerate((4, 3, 3, 4))] + [
+    "sensitivity.check=[" + ", ".join(f'"{n}"' for n in CHECKED) + "]"]
 
 
 def lvmdo(*args, timeout=1800):
@@ -73,42 +79,49 @@ def ideal_payload_growth(summary) -> float:
 def test_kkt_of_the_design_optimum(coarse):
     s = coarse["sensitivity"]
     assert s["at_optimum"] and s["objective_kind"] == "min_glom"
-    # stationarity solved by least squares: measured residual 2.7e-6 (scaled, relative), the q and a
-    # limits added to the P80 phase active (4 inequality rows)
-    assert s["kkt"]["residual"] < 1e-4 and s["kkt"]["sign_violations"] == 0
+    # stationarity solved by least squares: measured residual 2.69e-6 (scaled, relative; this tree
+    # 2026-12-18), the q and a limits added to the P80 phase active (4 inequality rows)
+    assert s["kkt"]["residual"] < 3e-5 and s["kkt"]["sign_violations"] == 0
     assert s["kkt"]["active"]["inequality"] >= 2
     assert s["objective_value"] == pytest.approx(coarse["glom"], rel=1e-9)
-    # an independent value: IPOPT's own multipliers of the separations and the lift-off constraint
+    # an independent value: IPOPT's own multipliers of the separations and the lift-off constraint;
+    # measured (this tree) 1.9e-5 .. 4.1e-5 relative (separation.liftoff the largest), q 3.5e-6
     for name, (ours, ipopt) in s["driver_multipliers"].items():
         if name.startswith("separation") or name in ("remaining.m", "traj.p80.timeseries.q"):
-            assert ours == pytest.approx(ipopt, rel=1e-3), name
+            assert ours == pytest.approx(ipopt, rel=4e-4), name
 
 
 def test_payload_sensitivity_matches_reoptimizations_and_the_ideal_rocket(coarse):
     p = _param(coarse, "payload_mass")
     fd = p["fd"]
     assert fd["converged"]
-    # measured on this mesh: 51.1479 kg/kg (multipliers) vs 51.1481 (central FD, h = 1.488 kg): 4e-6
-    assert p["derivative"] == pytest.approx(fd["derivative"], rel=1e-3)
+    # measured on this mesh (this tree): 51.147907 kg/kg (multipliers) vs 51.148099 (central FD,
+    # h = 1.488 kg): 3.7e-6 relative
+    assert p["derivative"] == pytest.approx(fd["derivative"], rel=4e-5)
     assert fd["plus"]["objective"] > coarse["glom"] > fd["minus"]["objective"]
-    # the ideal-rocket / Lagrange model (thesis Ch. 3, see ideal_payload_growth): measured 53.4 vs the
-    # NLP's 51.1 (-4.5 %; the rest is trajectory: losses, the fairing dropped in stage 2); 8 % allowed
+    # the ideal-rocket / Lagrange model (thesis Ch. 3, see ideal_payload_growth): measured 53.50 vs the
+    # NLP's 51.15 (-4.4 %, this tree; the rest is trajectory: losses, the fairing dropped in stage 2);
+    # a model difference, not an error: 8 % allowed
     ideal = ideal_payload_growth(coarse)
     assert p["derivative"] == pytest.approx(ideal, rel=0.08)
     # and well above the bare growth factor GLOM/m_up = 38.8 that ignores the AVUM's ΔV loss
     assert p["derivative"] > 1.2 * coarse["glom"] / sum(coarse["design"]["fixed_items"].values())
 
 
-def test_unchecked_sensitivities_against_recorded_finite_differences(coarse):
-    # central FD of re-optimizations on this mesh, measured 2026-12-15 (lvmdo sens --check with
-    # check = these names; multipliers then: -495.964, -78.0744, 57.4350, 9578.02, 0.0331298): each
-    # maps θ onto the design model differently (designed-stage Isp: two inputs; AVUM Isp: the phase
-    # parameter; AVUM structure: GLOM item + final dry mass + reserve; C_D: s_ref; the target: the
-    # transfer apogee bound + reserve + circularisation fraction)
-    recorded = {"isp:Z9": -495.96370, "isp:AVUM": -78.074607, "structural_mass:AVUM": 57.434840,
-                "cd_scale": 9578.0041, "target.altitude": 0.033129673}
-    for name, fd in recorded.items():
-        assert _param(coarse, name)["derivative"] == pytest.approx(fd, rel=1e-3), name
+@pytest.mark.parametrize("name, measured", [
+    # multiplier vs central FD of re-optimizations on this mesh, relative (this tree, 2026-12-18);
+    # allowed 10x. The FD agrees with the regression values recorded 2026-12-15 (-495.96370,
+    # -78.074607, 57.434840, 9578.0041, 0.033129673) to 2e-8 relative.
+    ("isp:Z9", 5.4e-7),                # -495.963966 vs -495.963699 kg/s
+    ("isp:AVUM", 1.9e-6),              # -78.074457 vs -78.074607 kg/s
+    ("structural_mass:AVUM", 3.4e-6),  # 57.435036 vs 57.434840 kg/kg
+    ("cd_scale", 1.4e-6),              # 9578.0178 vs 9578.0040 kg
+    ("target.altitude", 5.4e-6),       # 0.03312985 vs 0.03312967 kg/m
+])
+def test_more_sensitivities_match_reoptimizations(coarse, name, measured):
+    p = _param(coarse, name)
+    assert p["fd"]["converged"], name
+    assert p["derivative"] == pytest.approx(p["fd"]["derivative"], rel=10 * measured), name
 
 
 def test_signs_a_designer_expects(coarse):
@@ -161,18 +174,22 @@ def test_payload_mass_is_only_a_design_parameter(tmp_path):
 
 @pytest.mark.validation
 def test_vega_design_sensitivities_vs_finite_differences(tmp_path):
-    """The shipped study: every checked dGLOM*/dθ within 0.5 % of central FD of re-optimizations
-    (measured 2026-12-15, 13 parameters in 6.7 s from one optimum; FD 10 re-optimizations):
-    isp:P80 -647.59 vs -647.59 kg/s, structural_ratio:Z23 296,239 vs 296,238 kg, payload_mass
-    50.963 vs 50.963, q_max:p80 -0.060582 vs -0.060582 kg/Pa (all < 4e-6), axial_accel_max:p80
-    -58.24 vs -58.21 kg/(m/s^2) (5.9e-4)."""
+    """The shipped study: every checked dGLOM*/dθ against central FD of re-optimizations (13
+    parameters from one optimum; FD 10 re-optimizations), within about 10x the error measured on
+    this tree (2026-12-18, lvmdo sens --check, optimal, GLOM 127546.67 kg): isp:P80 -647.58995 vs
+    -647.59086 kg/s (1.4e-6), structural_ratio:Z23 296238.70 vs 296238.45 kg (8.4e-7),
+    payload_mass 50.963321 vs 50.963375 (1.1e-6), q_max:p80 -0.06058176 vs -0.06058157 kg/Pa
+    (3.1e-6), axial_accel_max:p80 -58.2416 vs -58.2132 kg/(m/s^2) (4.9e-4). The ideal-rocket
+    growth factor: 53.39 vs the NLP's 50.96 (-4.5 %, a model difference, 8 % allowed)."""
     p = lvmdo("sens", STUDY, "--check", "--json", "--quiet", "--out", str(tmp_path), timeout=5400)
     assert p.returncode == 0, p.stderr[-3000:]
     s = json.loads(p.stdout)
     checked = [q for q in s["sensitivity"]["parameters"] if "fd" in q]
     assert {q["name"] for q in checked} == {"isp:P80", "structural_ratio:Z23", "payload_mass", "q_max:p80",
                                            "axial_accel_max:p80"}
+    rel = {"isp:P80": 1.4e-5, "structural_ratio:Z23": 1e-5, "payload_mass": 1.1e-5, "q_max:p80": 3e-5,
+           "axial_accel_max:p80": 5e-3}  # 10x measured, docstring
     for q in checked:
         assert q["fd"]["converged"], q["name"]
-        assert q["derivative"] == pytest.approx(q["fd"]["derivative"], rel=5e-3), q["name"]
+        assert q["derivative"] == pytest.approx(q["fd"]["derivative"], rel=rel[q["name"]]), q["name"]
     assert _param(s, "payload_mass")["derivative"] == pytest.approx(ideal_payload_growth(s), rel=0.08)
