@@ -96,7 +96,9 @@ def test_coupled_constant_thrust_vega(coupled_const):
     coarse mesh: optimal, GLOM within the 2 % goal (measured 127,007.5 kg, -0.19 %, this tree
     2026-12-18; the study's mesh: 126,998 kg). The mass linkages below are exact up to roundoff
     (measured: lift-off 1.5e-11 kg, separation drops <= 7.3e-12 kg, burnt propellant 1.1e-15
-    relative), so 1e-9 kg / 1e-12 are allowed."""
+    relative); allowed 1e-6 kg / 1e-9: how close an IPOPT iterate is to its constraints depends on
+    its path, which round-off moves between machines, so the bound is the solver's feasibility
+    (constraints scaled by ~1e4 kg, violation <= 1e-10 scaled), not this machine's digits."""
     res = coupled_const.result
     assert res.status == "optimal"
     d = res.summary["design"]
@@ -105,7 +107,7 @@ def test_coupled_constant_thrust_vega(coupled_const):
     assert d["fixed_items"] == pytest.approx({"AVUM": 1265.0, "fairing": 540.0, "payload": 1488.0})
     assert d["glom"] == pytest.approx(sum(s["m_stage"] for s in d["stages"]) + 1265.0 + 540.0 + 1488.0, abs=1e-6)
     # the trajectory starts at the GLOM (the lift-off constraint)
-    assert res.summary["phases"][0]["m0"] == pytest.approx(d["glom"], abs=1e-9)
+    assert res.summary["phases"][0]["m0"] == pytest.approx(d["glom"], abs=1e-6)
     isp = {"P80": 280.0, "Z23": 287.5, "Z9": 295.9}  # motor files (thesis Table 4.5)
     eps = {"P80": 8533.0 / 96243.0, "Z23": 2486.0 / 26300.0, "Z9": 1433.0 / 12000.0}
     for s in d["stages"]:
@@ -119,13 +121,13 @@ def test_coupled_constant_thrust_vega(coupled_const):
     ph = res.summary["phases"]
     drops = {"P80": ph[0]["mf"] - ph[1]["m0"], "Z23": ph[1]["mf"] - ph[2]["m0"], "Z9": ph[2]["mf"] - ph[3]["m0"]}
     ms = {s["name"]: s["m_s"] for s in d["stages"]}
-    assert drops["P80"] == pytest.approx(ms["P80"], abs=1e-9)
-    assert drops["Z23"] == pytest.approx(ms["Z23"] + 540.0, abs=1e-9)
-    assert drops["Z9"] == pytest.approx(ms["Z9"], abs=1e-9)
+    assert drops["P80"] == pytest.approx(ms["P80"], abs=1e-6)
+    assert drops["Z23"] == pytest.approx(ms["Z23"] + 540.0, abs=1e-6)
+    assert drops["Z9"] == pytest.approx(ms["Z9"], abs=1e-6)
     # each solid stage burns its whole propellant in its phase: m_0 - m_f = m_p
     for k, name in enumerate(("P80", "Z23", "Z9")):
         m_p = next(s["m_p"] for s in d["stages"] if s["name"] == name)
-        assert ph[k]["m0"] - ph[k]["mf"] == pytest.approx(m_p, rel=1e-12)
+        assert ph[k]["m0"] - ph[k]["mf"] == pytest.approx(m_p, rel=1e-9)
 
 
 def test_coupled_report_files(coupled_const):
