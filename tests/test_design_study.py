@@ -97,8 +97,9 @@ def test_coupled_constant_thrust_vega(coupled_const):
     2026-12-18; the study's mesh: 126,998 kg). The mass linkages below are exact up to roundoff
     (measured: lift-off 1.5e-11 kg, separation drops <= 7.3e-12 kg, burnt propellant 1.1e-15
     relative); allowed 1e-6 kg / 1e-9: how close an IPOPT iterate is to its constraints depends on
-    its path, which round-off moves between machines, so the bound is the solver's feasibility
-    (constraints scaled by ~1e4 kg, violation <= 1e-10 scaled), not this machine's digits."""
+    its path, which round-off moves between machines, so the bound leaves room for the solver's
+    feasibility at convergence (these are linear constraints, met to round-off after a full step),
+    not only this machine's digits."""
     res = coupled_const.result
     assert res.status == "optimal"
     d = res.summary["design"]
