@@ -134,6 +134,9 @@ def test_delta3_2slv_decoupled(tmp_path):
     # payload tolerance is 2 kg).
     f = par["flight"]
     assert f["status"] == "optimal" and f["payload_desired"] == 4164.0
+    # started from the serial optimum's trajectory (32 IPOPT iterations measured; 177 from the guess,
+    # to the same 4142.1698 kg)
+    assert f["started_from"] == "serial optimum"
     assert -30.0 < f["payload_max"] - 4164.0 < -10.0
     assert f["difference"] == pytest.approx(f["payload_max"] - 4164.0, abs=1e-9)
     assert f["payload_max"] == pytest.approx(4142.17, abs=3.0)

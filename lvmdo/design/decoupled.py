@@ -274,8 +274,11 @@ def solve_decoupled(study, run_dir, progress=None, equivalent=None):
     res.summary["design"]["payload_max"] = inner.history[-1]["payload_max"]
     res.summary["design"]["n2"] = ["n2_outer.html", "n2_inner.html"]
     if equivalent is not None:  # back to boosters + core (Table 5.2), and the 2SLV flown
+        from lvmdo.doe.warm import snapshot
+
         res.summary["design"]["parallel"] = parallel_summary(equivalent, values, stages, study=study,
-                                                             run_dir=run_dir / "parallel_2slv", progress=progress)
+                                                             run_dir=run_dir / "parallel_2slv", progress=progress,
+                                                             warm=snapshot(run["tp"]))
     return res
 
 
@@ -289,12 +292,13 @@ def constant_thrust_values(stages, m_p) -> "DesignValues":
                         {d.name: [d.thrust_of(m[d.name])] * 2 for d in stages})
 
 
-def parallel_summary(equivalent, values, stages, study=None, run_dir=None, progress=None) -> dict:
+def parallel_summary(equivalent, values, stages, study=None, run_dir=None, progress=None, warm=None) -> dict:
     """The optimal serial vehicle converted back to the original's boosters and core (Table 5.2):
     the 2SLV (identical units, :func:`lvmdo.design.serial_equivalent.parallel_from_serial`) with its
     phases and their propellant against the serial vehicle's, the exact ``per_group`` variant beside
-    it, and — with ``study`` and ``run_dir`` — the 2SLV flown (:func:`fly_parallel`, ``flight``).
-    A conversion that identical units cannot fly is reported (``error``), not raised."""
+    it, and — with ``study`` and ``run_dir`` — the 2SLV flown (:func:`fly_parallel`, ``flight``;
+    ``warm``: the serial optimum's trajectory to start from). A conversion that identical units
+    cannot fly is reported (``error``), not raised."""
     from lvmdo.design.serial_equivalent import parallel_from_serial
 
     m_p = [values.m_p[d.name] for d in stages]
@@ -314,7 +318,7 @@ def parallel_summary(equivalent, values, stages, study=None, run_dir=None, progr
                    f"{par.phase_duration[0]:.2f} / {par.phase_duration[1]:.2f} s against the serial optimum's "
                    f"{par.serial_burn_time[0]:.2f} / {par.serial_burn_time[1]:.2f} s")
     if study is not None and run_dir is not None:
-        out["flight"] = fly_parallel(study, equivalent, par, run_dir, progress)
+        out["flight"] = fly_parallel(study, equivalent, par, run_dir, progress, warm=warm)
     return out
 
 
@@ -330,11 +334,15 @@ def _design_dict(par) -> dict:
             "glom": par.glom, "delta_v_ideal": par.delta_v_ideal}
 
 
-def fly_parallel(study, equivalent, design, run_dir, progress=None, name_suffix: str = "_2slv") -> dict:
+def fly_parallel(study, equivalent, design, run_dir, progress=None, name_suffix: str = "_2slv", warm=None) -> dict:
     """One maximum-payload trajectory optimization of the converted vehicle ``design`` (the 2SLV),
-    built and solved as the loop's inner problems are (from its own automatic guess). Returns its
-    status, maximum payload, the desired payload and the difference; a flight that does not converge
-    or cannot be built is reported in ``status`` / ``message``, not raised."""
+    built and solved as the loop's inner problems are. ``warm`` (a :func:`lvmdo.doe.warm.snapshot`
+    of the serial optimum's trajectory, same phases): start from it stretched onto the converted
+    phase times, with the converted vehicle's own masses and launch state, instead of the automatic
+    guess (Delta III: 177 IPOPT iterations from the guess); if that does not converge, solve again
+    from the guess. Returns its status, maximum payload, the desired payload and the difference; a
+    flight that does not converge or cannot be built is reported in ``status`` / ``message``, not
+    raised."""
     from lvmdo.approaches.trajectory_study import solve_nlp
     from lvmdo.design.serial_equivalent import parallel_trajectory_study
     from lvmdo.study.checks import check_trajectory
@@ -347,13 +355,23 @@ def fly_parallel(study, equivalent, design, run_dir, progress=None, name_suffix:
         tstudy = parallel_trajectory_study(study, equivalent, design, name_suffix)
         check_trajectory(tstudy)
         Path(run_dir).mkdir(parents=True, exist_ok=True)
-        run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
-                        lambda s, tp: tp.prob.run_driver(), progress, record=False)
+        run, started = None, "guess"
+        if warm is not None:
+            from lvmdo.doe.warm import initializer
+
+            run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
+                            lambda s, tp: tp.prob.run_driver(), progress, guess=False,
+                            initial=initializer(warm), record=False)
+            started = "serial optimum"
+        if run is None or run["status"] not in ("optimal", "acceptable"):
+            run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
+                            lambda s, tp: tp.prob.run_driver(), progress, record=False)
+            started = "guess"
     except (StudyError, om.AnalysisError) as exc:
         return dict(out, status="not_flown", message=f"{type(exc).__name__}: {exc}",
                     wall_time=time.perf_counter() - t0)
     payload = float(run["tp"].payload_mass())
-    return dict(out, status=run["status"], payload_max=payload, difference=payload - desired,
+    return dict(out, status=run["status"], payload_max=payload, difference=payload - desired, started_from=started,
                 iterations=run["info"]["iterations"], max_violation=run["info"]["max_violation"],
                 message=run["info"].get("message", ""), wall_time=time.perf_counter() - t0)
 
