@@ -35,7 +35,11 @@ def solve(study, run_dir, progress=None) -> Result:
 def constant_step_study(study):
     """Step 1 of ``constant_first``: every designed stage at constant thrust with the default
     90 s burn (Sec 5.2.2.2: 'thrust levels were optimized without any trajectory constraints and
-    assuming constant thrust and fixed burn time, which is equal to 90 sec'), no path constraints."""
+    assuming constant thrust and fixed burn time, which is equal to 90 sec'), no path constraints.
+    A stage without ``thrust_bounds`` flies its constant thrust within the default knot bounds
+    [T_max/(2 TR), T_max] of the full problem (:func:`lvmdo.design.limits.default_thrust_bounds`);
+    the step's entry in ``design.strategy_steps`` records the bounds used."""
+    from lvmdo.design.limits import default_thrust_bounds
     from lvmdo.design.vehicle import DEFAULT_BURN_TIME
     from lvmdo.trajectory.strategy import relaxed_study
 
@@ -43,8 +47,7 @@ def constant_step_study(study):
     for ds in study.design.stages:
         upd = {"thrust_model": "constant", "segments": 1, "burn_time": DEFAULT_BURN_TIME, "burn_time_bounds": None}
         if ds.thrust_bounds is None:
-            hi = ds.thrust_max
-            upd["thrust_bounds"] = [hi / (2.0 * (ds.thrust_ratio_max or 2.0)), hi]
+            upd["thrust_bounds"] = list(default_thrust_bounds(ds.thrust_max, ds.thrust_ratio_max))
         stages.append(ds.model_copy(update=upd))
     design = study.design.model_copy(update={"stages": stages, "equal_burn_times": []})
     relaxed = relaxed_study(study)
@@ -69,7 +72,8 @@ def solve_coupled(study, run_dir, progress=None, strategy=None) -> Result:
         run1, v1 = solve_design_nlp(s1, s1_stages, reference_design(s1, s1_stages), step_dir, progress)
         dv_ref = achieved_delta_v(s1, s1_stages, v1)
         steps.append({"name": "constant_thrust", "status": run1["status"], "iterations": run1["info"]["iterations"],
-                      "wall_time": run1["timing"]["solve"], "glom": _glom_of(run1), "delta_v": dv_ref})
+                      "wall_time": run1["timing"]["solve"], "glom": _glom_of(run1), "delta_v": dv_ref,
+                      "thrust_bounds": {d.name: list(d.thrust_bounds) for d in s1_stages}})
     values = reference_design(study, stages, delta_v=dv_ref)
     run, final = solve_design_nlp(study, stages, values, run_dir, progress, strategy=strategy)
     if steps:
@@ -156,6 +160,9 @@ def design_result(study, stages, run, final, steps, wall) -> Result:
     s["objective"] = s["glom"]
     s["objective_kind"] = "min_glom"
     s["design"]["wall_time"] = wall
+    from lvmdo.design.limits import annotate_design
+
+    annotate_design(study, stages, final, s["design"])  # limits, their sources, the active ones
     last = study.phases[-1]
     if last.orbit is not None:  # flown to its transfer orbit (Sec 5.1.3 item 7): that is the target shown
         from lvmdo.trajectory.targets import transfer_radii

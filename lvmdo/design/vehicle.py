@@ -153,9 +153,10 @@ def designed_stages(study) -> list[DesignedStage]:
             raise StudyError(f"{where}.thrust_max", "a shaped thrust needs T_max (Eqs 5.5, 5.8)", "> 0 N")
         if ds.thrust_bounds is not None:
             tb = tuple(ds.thrust_bounds)
-        elif shaped:
-            tr = ds.thrust_ratio_max or 2.0
-            tb = (ds.thrust_max / (2.0 * tr), ds.thrust_max)
+        elif shaped:  # [T_max/(2 TR), T_max], TR default 2: the rule and its reasons in lvmdo.design.limits
+            from lvmdo.design.limits import default_thrust_bounds
+
+            tb = default_thrust_bounds(ds.thrust_max, ds.thrust_ratio_max)
         elif spec.approach == "decoupled":  # the staging sizes the stage, the burn time sets T
             tb = (0.0, math.inf)
         else:

@@ -41,18 +41,33 @@ class DesignStageSpec(StrictModel):
     thrust_model: Literal["constant", "shaped"] = "constant"
     segments: int = Field(1, ge=1, le=40, description="shaped: linear pieces on evenly spaced intervals "
                           "of the burn time (Fig 5.13)")
-    burn_time: Quantity("s", gt=0, description="fixed burn time (constant thrust: Sec 5.2.2.1)") | None = None
+    burn_time: Quantity("s", gt=0, description="fixed burn time (constant thrust: Sec 5.2.2.1); with neither "
+                        "burn_time nor burn_time_bounds (nor a decoupled fixed thrust) the burn time is a fixed "
+                        "90 s (Sec 5.1.3 item 9)") | None = None
     thrust: Quantity("N", gt=0, description="decoupled: fixed vacuum thrust, the burn time follows as "
                      "t_b = Isp g0 m_p / T (ṁ fixed, Sec 5.1.1; Delta III, Table 5.2)") | None = None
     burn_time_bounds: OrderedPair("s", gt=0) | None = Field(
         None, description="free burn time within [low, high] (Sec 5.2.2.2 item 3)")
     thrust_bounds: OrderedPair("N", gt=0) | None = Field(
-        None, description="vacuum thrust (constant) or every knot (shaped) within [low, high]")
-    thrust_max: Quantity("N", gt=0, description="T_max of the thrust shape (Eqs 5.5, 5.8)") | None = None
-    thrust_ratio_max: Quantity(None, ge=1, description="T_max/T_min ≤ TR (Eq 5.3)") | None = None
+        None, description="vacuum thrust (constant) or every knot (shaped) within [low, high]. A coupled "
+        "constant-thrust stage needs them (Sec 5.2.1: set by the user); the decoupled loop imposes none (the "
+        "staging sizes the stage), given ones enter only its lift-off T/W check. Shaped default: "
+        "[T_max/(2 TR), T_max] with TR = thrust_ratio_max, or 2 when not given: with TR every knot is "
+        ">= max/TR already (Eq 5.3), so this floor binds only if the whole profile stays below T_max/2; it "
+        "keeps the knots positive, where the linear TR rows T_j - TR T_k <= 0 equal Eq 5.3. "
+        "[solve] strategy = 'constant_first' flies the stage at a constant thrust within the same bounds in its "
+        "first step. summary.json records the bounds used and their source (design.stages[k].limits)")
+    thrust_max: Quantity("N", gt=0, description="T_max of the thrust shape (Eqs 5.5, 5.8), required for "
+                         "shaped: every knot <= T_max, and the scale of the slope limits (Eq 5.7 read as % of "
+                         "this given T_max, not of the profile's own maximum); on a constant stage it caps "
+                         "thrust_bounds") | None = None
+    thrust_ratio_max: Quantity(None, ge=1, description="T_max/T_min <= TR over the knots (Eq 5.3), shaped "
+                               "stages (Sec 5.2.1: not applicable to a constant thrust); not given: no TR "
+                               "constraint, and the default knot floor uses TR = 2") | None = None
     slope_bounds: OrderedPair("1/s", allow_equal=True) = Field(
         default_factory=lambda: [-0.02, 0.005],
-        description="dT/dt within [low, high] × T_max per second (Eqs 5.4, 5.7: -2 %/s ... +0.5 %/s)")
+        description="shaped: dT/dt within [low, high] × T_max per second, T_max the given thrust_max "
+                    "(Eqs 5.4, 5.7: -2 %/s ... +0.5 %/s, the default)")
 
 
 class DecoupledSpec(StrictModel):
