@@ -20,7 +20,10 @@ def write_report(result, study, run_dir) -> list[Path]:
         plots = plot_thrust_profiles([(result.summary.get("study", "design"), design)], run_dir / "plots",
                                      prefix="design_thrust")
         figs = [f"![{p.stem}](plots/{p.name})" for p in plots] + [""]
-        return design_section(result.summary) + figs, [_write_design_csv(design, run_dir / "design.csv"), *plots]
+        from lvmdo.reports.design_sections import limits_section, split_section
+
+        text = design_section(result.summary) + split_section(result.summary) + limits_section(result.summary)
+        return text + figs, [_write_design_csv(design, run_dir / "design.csv"), *plots]
 
     files = trajectory_report.write_report(result, result.data.get("study") or study, Path(run_dir), extra=design_part)
     result.data["tables"] = [design_table(design)] + result.data.get("tables", [])
@@ -74,8 +77,12 @@ def design_section(summary: dict) -> list[str]:
 
 
 def design_table(d: dict):
-    """(title, columns, rows) of the designed vehicle for the terminal."""
-    rows = [(s["name"], s["m_p"], s["m_s"], s["T_avg"] / 1e3, s["t_b"]) for s in d["stages"]]
-    rows += [(name + " (fixed)", "", "", "", "") for name in d["fixed_items"]]
-    rows.append(("GLOM", d["glom"], "", "", ""))
-    return (f"Designed vehicle ({d['approach']})", ["stage", "m_p [kg]", "m_s [kg]", "T_avg [kN]", "t_b [s]"], rows)
+    """(title, columns, rows) of the designed vehicle for the terminal (with the active bounds,
+    :func:`lvmdo.reports.design_sections.active_text`)."""
+    from lvmdo.reports.design_sections import active_text
+
+    rows = [(s["name"], s["m_p"], s["m_s"], s["T_avg"] / 1e3, s["t_b"], active_text(s)) for s in d["stages"]]
+    rows += [(name + " (fixed)", "", "", "", "", "") for name in d["fixed_items"]]
+    rows.append(("GLOM", d["glom"], "", "", "", ""))
+    return (f"Designed vehicle ({d['approach']})",
+            ["stage", "m_p [kg]", "m_s [kg]", "T_avg [kN]", "t_b [s]", "active bounds"], rows)

@@ -49,11 +49,14 @@ def _fmt(x, fmt=".6g", unit=""):
 
 
 def _lookup(summary: dict, key: str):
-    """``summary[key]``, dotted paths (``orbit.a``), or a bare orbit element name."""
+    """``summary[key]``, dotted paths (``orbit.a``; a list item by its index, ``design.stages.0.m_p``),
+    or a bare orbit element name."""
     obj = summary
     for part in key.split("."):
         if isinstance(obj, dict) and part in obj:
             obj = obj[part]
+        elif isinstance(obj, list) and part.isdigit() and int(part) < len(obj):
+            obj = obj[int(part)]
         else:
             obj = None
             break

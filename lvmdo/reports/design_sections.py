@@ -1,0 +1,138 @@
+"""Sections of the design report read from ``summary.json``'s ``design`` table: the limits of each
+designed stage with their sources and the ones active at the optimum (thesis Sec 5.2.1,
+Eqs 5.3–5.10; :mod:`lvmdo.design.limits`), and the propellant / thrust / burn-time split beside
+the published one (``[reference]`` entries ``design.stages.<k>.m_p``, ``.T_avg``, ``.t_b``:
+Tables 5.2, 5.3, 5.5–5.7, 5.13).
+
+Both work on any run directory's summary: a run written before these keys existed gets no limits
+section, a study without such references no split table."""
+from __future__ import annotations
+
+import math
+
+#: (summary key of a designed stage, column label, scale to the label's unit)
+SPLIT_QUANTITIES = (("m_p", "m_p (kg)", 1.0), ("T_avg", "T_avg (kN)", 1e-3), ("t_b", "t_b (s)", 1.0))
+
+
+def _kn(x) -> str:
+    return f"{x / 1e3:.6g}"
+
+
+def _thrust_text(lim: dict) -> str:
+    th = lim.get("thrust", {})
+    if "value" in th:
+        return f"fixed {_kn(th['value'])} kN ({th['source']})"
+    if th.get("upper") is None:
+        return th.get("source", "–")
+    what = "every knot" if th.get("applies_to") == "every knot" else "T"
+    return f"{what} in [{_kn(th['lower'])}, {_kn(th['upper'])}] kN ({th['source']})"
+
+
+def _shape_text(lim: dict) -> str:
+    parts = []
+    if "thrust_max" in lim:
+        parts.append(f"T_max {_kn(lim['thrust_max']['value'])} kN ({lim['thrust_max']['source']})")
+    tr = lim.get("thrust_ratio")
+    if tr is not None:
+        parts.append(f"TR {tr['value']:g} ({tr['source']})" if tr["value"] is not None else f"TR: {tr['source']}")
+    sl = lim.get("slopes")
+    if sl is not None:
+        parts.append(f"slopes in [{sl['lower'] / 1e3:.4g}, {sl['upper'] / 1e3:.4g}] kN/s ({sl['source']})")
+    return "; ".join(parts)
+
+
+def _burn_text(lim: dict) -> str:
+    bt = lim.get("burn_time", {})
+    if bt.get("upper") is not None:
+        return f"t_b in [{bt['lower']:g}, {bt['upper']:g}] s ({bt['source']})"
+    v = bt.get("value")
+    return f"t_b {v:.6g} s ({bt['source']})" if v is not None else f"t_b: {bt.get('source', '–')}"
+
+
+def active_text(stage: dict) -> str:
+    """The active bounds of one designed stage as one phrase ('none' if none, '' if not recorded)."""
+    from lvmdo.design.limits import describe_active
+
+    if "active_bounds" not in stage:
+        return ""
+    return "; ".join(describe_active(a) for a in stage["active_bounds"]) or "none"
+
+
+def limits_section(summary: dict) -> list[str]:
+    """'Limits and active bounds': per designed stage the limits used, their sources, and the
+    bounds the optimum sits on (with the tolerance)."""
+    d = summary.get("design") or {}
+    stages = [s for s in d.get("stages", []) if "limits" in s]
+    if not stages:
+        return []
+    lines = ["### Limits and active bounds (Sec 5.2.1, Eqs 5.3-5.10)", ""]
+    for s in stages:
+        lim = s["limits"]
+        parts = [_thrust_text(lim), _shape_text(lim), _burn_text(lim)]
+        lines.append(f"- **{s['name']}**: " + "; ".join(p for p in parts if p))
+    lines += ["", "| stage | active at the optimum |", "|---|---|"]
+    lines += [f"| {s['name']} | {active_text(s)} |" for s in stages]
+    tol = d.get("active_bounds_tolerance")
+    if tol:
+        lines += ["", f"Active: {tol['note']}; knot m at m t_b/n, segment m from knot m to m + 1 (0-based)."]
+    steps = [st for st in d.get("strategy_steps", []) if st.get("thrust_bounds")]
+    for st in steps:
+        b = ", ".join(f"{n} [{_kn(lo)}, {_kn(hi)}] kN" for n, (lo, hi) in st["thrust_bounds"].items())
+        lines.append(f"Step `{st['name']}` flew constant thrusts within: {b}.")
+    return lines + [""]
+
+
+def _pct(got, want):
+    if got is None or want in (None, 0) or not math.isfinite(got):
+        return "–"
+    return f"{(got - want) / abs(want) * 100:+.2f}"
+
+
+def split_rows(summary: dict) -> list[list]:
+    """Per designed stage: name, then (lvmdo, reference, deviation %) of m_p, T_avg, t_b in the
+    units of :data:`SPLIT_QUANTITIES`; empty when the summary has no such reference."""
+    ref = summary.get("reference") or {}
+    stages = (summary.get("design") or {}).get("stages", [])
+    if not any(f"design.stages.{k}.{q}" in ref for k in range(len(stages)) for q, _, _ in SPLIT_QUANTITIES):
+        return []
+    rows = []
+    for k, s in enumerate(stages):
+        row = [s["name"]]
+        for q, _, scale in SPLIT_QUANTITIES:
+            got = s.get(q)
+            got = got * scale if got is not None else None
+            entry = ref.get(f"design.stages.{k}.{q}")
+            want = entry["value"] * scale if entry else None
+            row += [got, want, _pct(got, want)]
+        rows.append(row)
+    return rows
+
+
+def split_section(summary: dict) -> list[str]:
+    """'Split vs published': m_p, T_avg, t_b of lvmdo beside the references, deviation in %."""
+    rows = split_rows(summary)
+    if not rows:
+        return []
+
+    def cell(v, fmt):
+        return "–" if v is None else (v if isinstance(v, str) else format(v, fmt))
+
+    head = ["stage"]
+    for _, label, _ in SPLIT_QUANTITIES:
+        head += [label, "published", "Δ %"]
+    lines = ["### Split vs published (thesis)", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    fmts = (".1f", ".1f", "", ".2f", ".2f", "", ".2f", ".2f", "")
+    for r in rows:
+        lines.append("| " + " | ".join([r[0]] + [cell(v, f) for v, f in zip(r[1:], fmts)]) + " |")
+    ref = summary.get("reference") or {}
+    sources = sorted({e.get("source", "") for key, e in ref.items() if key.startswith("design.stages.")})
+    d = summary["design"]
+    glom = ref.get("glom")
+    lines.append("")
+    if glom:
+        lines.append(f"GLOM {d['glom']:.1f} kg, published {glom['value']:.1f} kg ({_pct(d['glom'], glom['value'])} %).")
+    if sources:
+        lines.append("Published values: " + "; ".join(s for s in sources if s) + ".")
+    if "fairing" in d:
+        lines.append(f"Fairing bookkeeping (`design.fairing`): {d['fairing']}.")
+    return lines + [""]
