@@ -24,9 +24,13 @@ Limits (:func:`stage_limits`), as :func:`lvmdo.design.vehicle.designed_stages` r
 Active bounds (:func:`active_bounds`), read from the optimal design values (knots, slopes
 ΔT/(t_b/n), t_b): a bound is active when the value is within ``rtol`` (default
 :data:`RELATIVE_TOL` = 1e-6) × the bound's scale of it. Scales: the stage's upper thrust bound for
-the thrust, the knots and the TR rows (T_j − TR T_k, N); the larger slope limit magnitude for the
-slopes; the upper burn-time bound for t_b. An equal-burn-time group (Sec 5.2.3 item 5) is an
-equality, active by definition, and is listed with every stage in it. Knot m sits at m·t_b/n,
+the thrust, the knots and the TR rows (T_j − TR T_k, N); that bound over one segment's duration,
+T_hi n / t_b, for the slopes (they are knot differences over t_b/n, so a knot's error ε T_hi is a
+slope error ε T_hi n / t_b); the upper burn-time bound for t_b. Measured on the shipped designs
+(Vega shaped and unshaped, Taurus; IPOPT tol 1e-6): active bounds within 1.2e-9 … 8.8e-8 of their
+scale (the tolerance is 11x that), the nearest inactive one at 2.4e-6 (a flat segment of Vega's
+unconstrained Z9 beside its TR pair). An equal-burn-time group (Sec 5.2.3 item 5) is an equality,
+active by definition, and is listed with every stage in it. Knot m sits at m·t_b/n,
 segment m joins knots m and m + 1 (0-based, as ``design.stages[k].knots``).
 """
 from __future__ import annotations
@@ -43,8 +47,8 @@ RELATIVE_TOL = 1.0e-6
 #: TR of the default knot floor T_max/(2·TR) when ``thrust_ratio_max`` is not given
 DEFAULT_THRUST_RATIO = 2.0
 TOLERANCE_NOTE = ("a bound is active when the optimal value is within {rtol:g} × its scale of it; scales: the "
-                  "stage's upper thrust bound (thrust, knots, TR rows T_j - TR T_k), its larger slope limit "
-                  "(slopes), its upper burn-time bound (t_b)")
+                  "stage's upper thrust bound T_hi (thrust, knots, TR rows T_j - TR T_k), T_hi per segment "
+                  "duration, T_hi n / t_b (slopes), its upper burn-time bound (t_b)")
 
 
 def default_thrust_bounds(thrust_max: float, thrust_ratio_max: float | None) -> tuple[float, float]:
@@ -151,7 +155,7 @@ def active_bounds(d, limits: dict, knots, t_b: float, equal_groups=(), rtol: flo
     sl = limits.get("slopes")
     if d.segments and sl is not None:
         s = np.diff(k) / (t_b / d.segments)
-        scale = max(abs(sl["lower"]), abs(sl["upper"])) or abs(hi) / t_b
+        scale = abs(hi) * d.segments / t_b  # slopes are knot differences over t_b / n
         for name, b in (("slope_lower", sl["lower"]), ("slope_upper", sl["upper"])):
             idx = [m for m in range(s.size) if _near(s[m], b, scale, rtol)]
             if idx:
