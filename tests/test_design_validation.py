@@ -68,6 +68,12 @@ def test_taurus_coupled(tmp_path):
     assert tb["orion50sg"] == pytest.approx(tb["orion50"], abs=1e-6)
     ext = res.summary["path_extremes"]
     assert ext["max_q"] <= 120e3 * 1.001 and ext["max_axial_accel"] <= 50.0 * 1.001
+    # the constant 4th stage sits on its lower thrust bound 22.727 kN = T_max,4 / TR_4 (Eqs 5.8-5.9
+    # read as a bound, study header); measured gap 4.5e-9 of the 50 kN scale (tolerance 1e-6)
+    o38 = next(s for s in d["stages"] if s["name"] == "orion38")
+    assert [a["bound"] for a in o38["active_bounds"]] == ["thrust_lower"]
+    assert o38["T_avg"] == pytest.approx(22727.0, rel=1e-6)
+    assert "orion38 | T at its lower bound 22.727 kN" in (Path(res.summary["run_dir"]) / "report.md").read_text()
 
 
 def test_vega_decoupled(tmp_path):
@@ -113,3 +119,33 @@ def test_coupled_vs_decoupled_sweep(tmp_path):
         assert 0.0 < glom[("decoupled", m)] / glom[("coupled", m)] - 1.0 < 0.01
     assert glom[("coupled", 1488)] == pytest.approx(127245.0, rel=0.02)
     assert glom[("decoupled", 1488)] == pytest.approx(128013.0, rel=0.02)
+
+
+def test_vega_designs_against_table_5_12(tmp_path):
+    """``lvmdo compare`` of the four shipped Vega designs (study files, run by compare) against
+    Table 5.12's columns, which the studies' [reference] tables carry: each GLOM within 2 % of its
+    published column (measured -0.25 / -0.19 / -0.18 / +0.14 %, README validation table), the
+    order of Sec 5.2.2.3 (decoupled > coupled constant > shaped constrained > shaped
+    unconstrained; the variable-thrust vehicles lighter), and the constrained design's a_max and
+    q_max on its limits (Table 5.12: 44.13 m/s^2, 55 kPa)."""
+    import json
+    import subprocess
+    import sys
+
+    names = ["design_vega_peo_decoupled", "design_vega_peo_coupled_const", "design_vega_peo_coupled_shaped",
+             "design_vega_peo_coupled_shaped_unconstrained"]
+    p = subprocess.run([sys.executable, "-m", "lvmdo", "compare", *(str(STUDIES / f"{n}.toml") for n in names),
+                        "--json", "--out", str(tmp_path)], capture_output=True, text=True, timeout=3000)
+    assert p.returncode == 0, p.stderr[-3000:]
+    data = json.loads(p.stdout)
+    assert data["labels"] == names
+    rows = {n: v for n, _, v in data["table"]}
+    cols = {c["runs"][0]: dict(zip(rows, c["values"])) for c in data["reference_columns"]}
+    assert sorted(cols) == sorted(names)
+    glom = dict(zip(names, rows["GLOM"]))
+    for n in names:
+        assert glom[n] == pytest.approx(cols[n]["GLOM"], rel=0.02)
+    assert glom[names[0]] > glom[names[1]] > glom[names[2]] > glom[names[3]]
+    shaped = names.index("design_vega_peo_coupled_shaped")
+    assert rows["a_max"][shaped] <= cols[names[shaped]]["a_max"] * 1.001
+    assert rows["q_max"][shaped] <= cols[names[shaped]]["q_max"] * 1.001

@@ -1,10 +1,12 @@
 """``lvmdo compare``: design (and trajectory) runs side by side, as thesis Table 5.12.
 
 Each input is a run directory (``summary.json`` + ``trajectory.csv``) or a study file, which is
-run first. The comparison has one column per run: stage masses, payload, GLOM, average thrust and
-burn time per stage, a_max, q_max, (qα)_max and run time; and the ideal-rocket cross-check of
-Tables 5.9–5.11 for every design run (its ΔV split against the trajectory-independent optimal
-staging of the same total ΔV). No plotting here: :mod:`lvmdo.reports.compare_report`.
+run first. The comparison has one column per run: stage masses (and propellant masses m_p,k),
+payload, GLOM, average thrust and burn time per stage, a_max, q_max, (qα)_max and run time;
+beside the runs, the published values of their studies' ``[reference]`` tables
+(:func:`reference_columns`); and the ideal-rocket cross-check of Tables 5.9–5.11 for every
+design run (its ΔV split against the trajectory-independent optimal staging of the same total
+ΔV). No plotting here: :mod:`lvmdo.reports.compare_report`.
 """
 from __future__ import annotations
 
@@ -89,6 +91,8 @@ def table_rows(records: list[RunRecord]) -> list[tuple[str, str, list]]:
 
     for k in range(n_st):
         rows.append((f"m{k + 1}", "kg", [stage(r, k, "m_stage_table_5_12") for r in records]))
+    for k in range(n_st):  # not a row of Table 5.12; the m_p of Tables 5.2-5.7, 5.13
+        rows.append((f"m_p,{k + 1}", "kg", [stage(r, k, "m_p") for r in records]))
     rows.append(("m_pl", "kg", [r.summary.get("payload_mass", float("nan")) for r in records]))
     rows.append(("GLOM", "kg", [r.summary.get("glom", float("nan")) for r in records]))
     for k in range(n_st):
@@ -101,6 +105,49 @@ def table_rows(records: list[RunRecord]) -> list[tuple[str, str, list]]:
     rows.append(("status", "", [r.summary.get("status", "") for r in records]))
     rows.append(("run time", "s", [run_time(r.summary) for r in records]))
     return rows
+
+
+def reference_key(row: str) -> tuple[str, float] | None:
+    """The summary key whose ``[reference]`` entry is the published value of a :func:`table_rows`
+    row, and the scale from summary units to the row's unit; None if the row has none."""
+    name, _, k = row.partition(",")
+    if name == "T_avg" and k.isdigit():
+        return f"design.stages.{int(k) - 1}.T_avg", 1e-3
+    if name in ("m_p", "t_b") and k.isdigit():
+        return f"design.stages.{int(k) - 1}.{name}", 1.0
+    if len(row) > 1 and row[0] == "m" and row[1:].isdigit():
+        return f"design.stages.{int(row[1:]) - 1}.m_stage_table_5_12", 1.0
+    return {"m_pl": ("payload_mass", 1.0), "GLOM": ("glom", 1.0), "a_max": ("path_extremes.max_axial_accel", 1.0),
+            "q_max": ("path_extremes.max_q", 1e-3)}.get(row)
+
+
+def reference_columns(records: list[RunRecord], rows) -> list[dict]:
+    """One column of published values per distinct ``reference`` table of the runs (the study
+    files' ``[reference]``, recorded in summary.json): ``label``, ``runs`` (the labels of the runs
+    that carry it), ``after`` (index of the first of them: the column goes beside it),
+    ``values`` (one per row of ``rows``, NaN where the row has no published value) and
+    ``sources``. Tables giving no row a value get no column."""
+    out = []
+    for i, rec in enumerate(records):
+        ref = rec.summary.get("reference") or {}
+        if not ref:
+            continue
+        same = next((c for c in out if c["reference"] == ref), None)
+        if same is not None:
+            same["runs"].append(rec.label)
+            continue
+        values = []
+        for name, _, _ in rows:
+            key = reference_key(name)
+            entry = ref.get(key[0]) if key else None
+            v = entry.get("value") if isinstance(entry, dict) else None
+            values.append(float(v) * key[1] if isinstance(v, (int, float)) else float("nan"))
+        if all(math.isnan(v) for v in values):
+            continue
+        out.append({"label": f"{rec.label} (published)", "runs": [rec.label], "after": i, "values": values,
+                    "sources": sorted({e.get("source", "") for e in ref.values() if isinstance(e, dict)} - {""}),
+                    "reference": ref})
+    return out
 
 
 def ideal_check(rec: RunRecord) -> dict | None:
