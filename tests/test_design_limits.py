@@ -89,7 +89,7 @@ def test_decoupled_limits():
     _, st = _stages("design_vega_peo_decoupled")
     for spec, d in st:
         lim = stage_limits(spec, d, "decoupled")
-        assert lim["thrust"]["lower"] is None and lim["thrust"]["source"].startswith("none: the staging sizes")
+        assert lim["thrust"]["lower"] is None and lim["thrust"]["source"].startswith("none (the staging sizes")
         assert lim["thrust"]["given"] == list(spec.thrust_bounds)
         assert lim["burn_time"] == {"value": 90.0, "unit": "s", "source": "burn_time (given), fixed"}
         assert active_bounds(d, lim, [d.thrust_bounds[1]] * 2, 90.0) == []  # no bound to sit on

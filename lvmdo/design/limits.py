@@ -77,7 +77,7 @@ def stage_limits(spec, d, approach: str = "coupled") -> dict:
         out["thrust"] = {"value": d.fixed_thrust, "unit": "N", "source": f"fixed: {src}"}
     elif approach == "decoupled" or not math.isfinite(hi):
         out["thrust"] = {"lower": None, "upper": None, "unit": "N",
-                         "source": "none: the staging sizes the stage, T = Isp g0 m_p / t_b (Eqs 5.1-5.2)"}
+                         "source": "none (the staging sizes the stage, T = Isp g0 m_p / t_b, Eqs 5.1-5.2)"}
         if spec.thrust_bounds is not None:
             out["thrust"]["given"] = [lo, hi]
             out["thrust"]["source"] += "; thrust_bounds given, used only by the lift-off T/W check"

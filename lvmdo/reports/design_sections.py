@@ -23,7 +23,7 @@ def _thrust_text(lim: dict) -> str:
     if "value" in th:
         return f"fixed {_kn(th['value'])} kN ({th['source']})"
     if th.get("upper") is None:
-        return th.get("source", "–")
+        return f"thrust bounds: {th.get('source', '–')}"
     what = "every knot" if th.get("applies_to") == "every knot" else "T"
     return f"{what} in [{_kn(th['lower'])}, {_kn(th['upper'])}] kN ({th['source']})"
 
