@@ -47,7 +47,7 @@ RELATIVE_TOL = 1.0e-6
 #: TR of the default knot floor T_max/(2·TR) when ``thrust_ratio_max`` is not given
 DEFAULT_THRUST_RATIO = 2.0
 TOLERANCE_NOTE = ("a bound is active when the optimal value is within {rtol:g} × its scale of it; scales: the "
-                  "stage's upper thrust bound T_hi (thrust, knots, TR rows T_j - TR T_k), T_hi per segment "
+                  "stage's upper thrust bound T_hi (thrust, knots, TR rows T_j - TR T_k), T_hi over one segment's "
                   "duration, T_hi n / t_b (slopes), its upper burn-time bound (t_b)")
 
 
@@ -74,7 +74,7 @@ def stage_limits(spec, d, approach: str = "coupled") -> dict:
     if d.fixed_thrust is not None:
         src = ("thrust (given)" if spec.thrust is not None
                else "the vehicle stage's own thrust and mass flow (Sec 5.1.1)")
-        out["thrust"] = {"value": d.fixed_thrust, "unit": "N", "source": f"fixed: {src}"}
+        out["thrust"] = {"value": d.fixed_thrust, "unit": "N", "source": src}
     elif approach == "decoupled" or not math.isfinite(hi):
         out["thrust"] = {"lower": None, "upper": None, "unit": "N",
                          "source": "none (the staging sizes the stage, T = Isp g0 m_p / t_b, Eqs 5.1-5.2)"}

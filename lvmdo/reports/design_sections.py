@@ -21,7 +21,7 @@ def _kn(x) -> str:
 def _thrust_text(lim: dict) -> str:
     th = lim.get("thrust", {})
     if "value" in th:
-        return f"fixed {_kn(th['value'])} kN ({th['source']})"
+        return f"T fixed at {_kn(th['value'])} kN ({th['source']})"
     if th.get("upper") is None:
         return f"thrust bounds: {th.get('source', '–')}"
     what = "every knot" if th.get("applies_to") == "every knot" else "T"
