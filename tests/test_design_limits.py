@@ -160,3 +160,19 @@ def test_active_constant_and_equal_group():
     assert describe_active(act[0]) == "T at its lower bound 22.727 kN"
     act = active_bounds(d2, stage_limits(spec2, d2), [450e3] * 6, 75.0, [["orion50sg", "orion50"]])
     assert act == [{"bound": "equal_burn_times", "stages": ["orion50sg", "orion50"], "value": 75.0, "unit": "s"}]
+
+
+def test_report_sections_of_old_and_new_summaries():
+    """The split and limits sections read summary.json only: a summary from before these keys gets
+    neither; design.fairing (the fairing bookkeeping) is printed beside the split; deviation =
+    (lvmdo - published)/published: (91000 - 90409)/90409 = +0.65 %."""
+    from lvmdo.reports.design_sections import limits_section, split_section
+
+    stage = {"name": "P80", "m_p": 91000.0, "T_avg": 2.7e6, "t_b": 90.0}
+    old = {"design": {"glom": 1.3e5, "stages": [stage]}}
+    assert limits_section(old) == [] and split_section(old) == []
+    new = {"design": {"glom": 1.3e5, "stages": [stage], "fairing": "in_stage"},
+           "reference": {"design.stages.0.m_p": {"value": 90409.0, "source": "thesis Table 5.5", "unit": "kg"}}}
+    text = "\n".join(split_section(new))
+    assert "| P80 | 91000.0 | 90409.0 | +0.65 | 2700.00 | – | – | 90.00 | – | – |" in text
+    assert "Fairing bookkeeping (`design.fairing`): in_stage." in text and "thesis Table 5.5" in text
