@@ -44,6 +44,7 @@ def test_fixed_loading_is_flown_and_costs_glom(free, tmp_path):
     free_z23 = next(s for s in free["stages"] if s["name"] == "Z23")
     assert abs(free_z23["m_p"] - 16974.0) > 1000.0  # the bound moves the design (free: ~19.7 t)
     assert z23["m_p"] == pytest.approx(16974.0, abs=0.01)
+    assert {b["bound"] for b in z23["active_bounds"]} == {"propellant_mass_lower", "propellant_mass_upper"}
     assert d["glom"] >= free["glom"] * (1 - 1e-9)
     # m_p = T t_b / (Isp g0) still holds for the constant thrust (Eqs 5.1-5.2)
     assert z23["T_avg"] * z23["t_b"] / (287.5 * 9.80665) == pytest.approx(16974.0, rel=1e-9)
@@ -56,6 +57,9 @@ def test_loading_limit_is_active_below_the_free_optimum(free, tmp_path):
     d = _solve(_study(f'design.stages.0.propellant_mass_bounds=[[50000, {hi}], "kg"]'), tmp_path)
     got = next(s for s in d["stages"] if s["name"] == "P80")["m_p"]
     assert got == pytest.approx(hi, abs=0.01)
+    p80 = next(s for s in d["stages"] if s["name"] == "P80")
+    assert [b["bound"] for b in p80["active_bounds"]] == ["propellant_mass_upper"]
+    assert p80["limits"]["propellant_mass"]["source"] == "propellant_mass_bounds (given)"
     assert d["glom"] >= free["glom"] * (1 - 1e-9)
 
 

@@ -18,6 +18,7 @@ Limits (:func:`stage_limits`), as :func:`lvmdo.design.vehicle.designed_stages` r
   (default −2 %/s … +0.5 %/s); shaped stages only.
 * TR (Eqs 5.3, 5.6, 5.9): T_max/T_min ≤ ``thrust_ratio_max`` over the knots; shaped stages only
   ("not applicable to problems with constant thrust", end of Sec 5.2.1).
+* propellant: ``propellant_mass_bounds`` (coupled; a motor case's loading limit, not in the thesis).
 * burn time: ``burn_time_bounds`` (free, Sec 5.2.2.2 item 3), ``burn_time`` (fixed), the default
   fixed 90 s (Sec 5.1.3 item 9), or t_b = Isp g0 m_p / T with the thrust fixed (decoupled, Sec 5.1.1).
 
@@ -105,6 +106,9 @@ def stage_limits(spec, d, approach: str = "coupled") -> dict:
             out["thrust_max"] = {"value": d.thrust_max, "unit": "N", "source": "given: caps thrust_bounds"}
         if d.thrust_ratio_max is not None:
             out["thrust_ratio"] = {"value": None, "source": "not applicable to a constant thrust (Sec 5.2.1)"}
+    if d.m_p_bounds is not None:
+        out["propellant_mass"] = {"lower": d.m_p_bounds[0], "upper": d.m_p_bounds[1], "unit": "kg",
+                                  "source": "propellant_mass_bounds (given)"}
     if d.t_b_bounds is not None:
         out["burn_time"] = {"lower": d.t_b_bounds[0], "upper": d.t_b_bounds[1], "unit": "s",
                             "source": "burn_time_bounds (given)"}
@@ -121,13 +125,15 @@ def _near(x, bound, scale, rtol):
     return abs(x - bound) <= rtol * scale
 
 
-def active_bounds(d, limits: dict, knots, t_b: float, equal_groups=(), rtol: float = RELATIVE_TOL) -> list[dict]:
+def active_bounds(d, limits: dict, knots, t_b: float, equal_groups=(), rtol: float = RELATIVE_TOL,
+                  m_p: float | None = None) -> list[dict]:
     """The bounds of ``limits`` (:func:`stage_limits`) the design (``knots`` N, ``t_b`` s) sits on.
 
     Each entry: ``bound`` (``thrust_lower`` / ``thrust_upper`` of a constant thrust,
     ``knot_lower`` / ``knot_upper`` with ``knots``, ``thrust_ratio`` with the knot ``pairs`` (j, k)
     of T_j = TR T_k, ``slope_lower`` / ``slope_upper`` with ``segments``, ``burn_time_lower`` /
-    ``burn_time_upper``, ``equal_burn_times`` with ``stages``), ``value`` (the bound), ``unit``
+    ``burn_time_upper``, ``propellant_mass_lower`` / ``propellant_mass_upper`` (``m_p`` kg given),
+    ``equal_burn_times`` with ``stages``), ``value`` (the bound), ``unit``
     and ``gap``, the largest |value − bound| / scale of the entry (≤ ``rtol``)."""
     k = np.asarray(knots, dtype=float)
     out = []
@@ -166,6 +172,11 @@ def active_bounds(d, limits: dict, knots, t_b: float, equal_groups=(), rtol: flo
         for name, b in (("burn_time_lower", bt["lower"]), ("burn_time_upper", bt["upper"])):
             if _near(t_b, b, bt["upper"], rtol):
                 out.append({"bound": name, "value": b, "unit": "s", "gap": abs(t_b - b) / bt["upper"]})
+    pm = limits.get("propellant_mass")
+    if pm is not None and m_p is not None:  # scale: the upper loading limit
+        for name, b in (("propellant_mass_lower", pm["lower"]), ("propellant_mass_upper", pm["upper"])):
+            if _near(m_p, b, pm["upper"], rtol):
+                out.append({"bound": name, "value": b, "unit": "kg", "gap": abs(m_p - b) / pm["upper"]})
     for group in equal_groups:
         if d.name in group:
             out.append({"bound": "equal_burn_times", "stages": list(group), "value": t_b, "unit": "s"})
@@ -194,6 +205,8 @@ def describe_active(entry: dict) -> str:
                 f"{', '.join(map(str, segs))} at the {b.split('_')[1]} limit {v / 1e3:.4g} kN/s")
     if b in ("burn_time_lower", "burn_time_upper"):
         return f"t_b at its {b.split('_')[2]} bound {v:g} s"
+    if b in ("propellant_mass_lower", "propellant_mass_upper"):
+        return f"m_p at its {b.split('_')[2]} bound {v:.6g} kg"
     if b == "equal_burn_times":
         return "t_b equal in " + " = ".join(entry["stages"])
     return b
@@ -213,5 +226,6 @@ def annotate_design(study, stages, values, design: dict, rtol: float = RELATIVE_
         if d.fixed_thrust is not None:  # ṁ fixed: the burn time this design flies
             lim["burn_time"]["value"] = values.t_b[d.name]
         st["limits"] = lim
-        st["active_bounds"] = active_bounds(d, lim, values.knots[d.name], values.t_b[d.name], groups, rtol)
+        st["active_bounds"] = active_bounds(d, lim, values.knots[d.name], values.t_b[d.name], groups, rtol,
+                                            m_p=values.m_p[d.name])
     design["active_bounds_tolerance"] = {"relative": rtol, "note": TOLERANCE_NOTE.format(rtol=rtol)}
