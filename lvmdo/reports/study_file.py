@@ -44,8 +44,13 @@ def dumps_toml(data: dict, header: str = "") -> str:
 
 
 def write_study_file(study, run_dir) -> Path:
-    """Write the resolved study (a validated :class:`lvmdo.study.Study`) to ``run_dir/study.toml``."""
-    data = study.model_dump(mode="python")
+    """Write the resolved study (a validated :class:`lvmdo.study.Study`) to ``run_dir/study.toml``.
+
+    Only the fields the study sets (``exclude_unset``): a default written out would read back as
+    given, and :mod:`lvmdo.study.usage` rejects a given field the study does not use (the staging
+    study's default [driver], an exponential-atmosphere study's NRLMSISE-00 f107, ...); the
+    defaults, and a motor file's values, are filled again when the file is loaded."""
+    data = study.model_dump(mode="python", exclude_unset=True)
     header = ("Resolved study of this run (written by lvmdo): base merged, --set overrides applied,\n"
               "every quantity in SI units (angles in rad). Valid input for `lvmdo run`.")
     path = Path(run_dir) / STUDY_FILE
