@@ -265,11 +265,10 @@ def test_lhs_design_is_seeded_and_within_ranges(tmp_path):
 method = "lhs"
 samples = 12
 seed = 7
-unset = ["staging.sweeps"]
 [doe.ranges]
 "staging.structural_ratio.1" = [0.10, 0.16]
 "staging.payload_mass" = [[0.1, 0.3], "t"]
-"staging.sweeps.points" = [10, 40]       # integer bounds: integer samples
+"staging.sweeps.points" = [10, 40]       # integer bounds: integer samples (the base's sweep ranges use them)
 '''
     a = load_study(write_doe(tmp_path, body)).doe._design
     b = load_study(write_doe(tmp_path, body, name="doe_b")).doe._design

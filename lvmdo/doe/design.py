@@ -268,7 +268,11 @@ def _check_plot(plot: dict, columns: list[str]) -> None:
 
 
 def attach_design(study, doe_file) -> None:
-    study.doe._design = build_design(study, doe_file)
+    from lvmdo.study.usage import check_doe_design
+
+    design = build_design(study, doe_file)
+    check_doe_design(study, design)  # warm starts and marks against the expanded cases
+    study.doe._design = design
 
 
 def design_of(study) -> Design:

@@ -11,11 +11,17 @@ from lvmdo.errors import StudyError
 
 
 def check_study(study) -> None:
+    """Cross-field checks; what the kind would accept and not use is rejected by
+    :mod:`lvmdo.study.usage`."""
+    from lvmdo.study import usage
+
     kind = study.study.kind
+    usage.check_tables(study)
     if kind == "staging":
         if study.staging is None:
             raise StudyError("staging", "missing section for a staging study", "[staging] table")
         check_staging(study.staging)
+        usage.check_staging_fields(study.staging)
     elif kind == "trajectory":
         for name in ("vehicle", "launch", "phases", "target"):
             if getattr(study, name) is None:
@@ -42,6 +48,7 @@ def check_study(study) -> None:
     elif kind == "doe":
         if study.doe is None:
             raise StudyError("doe", "missing section for a doe study", "[doe] table")
+        usage.check_doe_fields(study.doe)
     if study.sensitivity is not None:  # lvmdo sens: the [sensitivity] names against phases/stages
         from lvmdo.study.sensitivity_spec import check_sensitivity
 
