@@ -26,6 +26,7 @@ def check_study(study) -> None:
         for name in ("vehicle", "launch", "phases", "target"):
             if getattr(study, name) is None:
                 raise StudyError(name, "missing section for a trajectory study", f"[{name}] table")
+        usage.check_trajectory_fields(study)  # first: a field that would not act is the error to report
         check_trajectory(study)
         from lvmdo.study.driver_checks import check_driver
 
@@ -37,6 +38,7 @@ def check_study(study) -> None:
         from lvmdo.design.vehicle import (check_design, designed_stages, reference_design, resolve_design_study,
                                           trajectory_study)
 
+        usage.check_trajectory_fields(study, {ds.name: ds for ds in study.design.stages})
         resolved, _ = resolve_design_study(study)
         stages = designed_stages(resolved)
         ref = reference_design(resolved, stages)
