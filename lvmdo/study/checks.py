@@ -38,6 +38,11 @@ def check_study(study) -> None:
         from lvmdo.design.vehicle import (check_design, designed_stages, reference_design, resolve_design_study,
                                           trajectory_study)
 
+        if study.sensitivity is not None:  # lvmdo sens needs the coupled approach: said before the rest
+            from lvmdo.study.sensitivity_spec import check_sensitivity
+
+            check_sensitivity(study)
+        usage.check_design_fields(study)  # before the stages are resolved: what the approach does not use
         usage.check_trajectory_fields(study, {ds.name: ds for ds in study.design.stages})
         resolved, _ = resolve_design_study(study)
         stages = designed_stages(resolved)
@@ -51,7 +56,7 @@ def check_study(study) -> None:
         if study.doe is None:
             raise StudyError("doe", "missing section for a doe study", "[doe] table")
         usage.check_doe_fields(study.doe)
-    if study.sensitivity is not None:  # lvmdo sens: the [sensitivity] names against phases/stages
+    if study.sensitivity is not None and kind != "design":  # lvmdo sens: the names against phases/stages
         from lvmdo.study.sensitivity_spec import check_sensitivity
 
         check_sensitivity(study)

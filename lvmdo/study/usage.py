@@ -8,8 +8,11 @@ field, what the kind's pipeline would otherwise accept and silently leave unused
   trajectory study, anything but ``[study]`` / ``[doe]`` in a DOE file) — :func:`check_tables`;
 * fields that act only together with another one (``environment.rho0`` without the exponential
   atmosphere, ``solve.refine_tolerance`` without refinement, an α limit in a coast phase, ...) —
-  :func:`check_trajectory_fields`, :func:`check_staging_fields`, :func:`check_doe_fields`,
-  :func:`check_doe_design`.
+  :func:`check_trajectory_fields`, :func:`check_staging_fields`, :func:`check_doe_fields`;
+* in a design study (thesis Ch. 5), what the approach does not use: the decoupled loop (Sec 5.1)
+  flies constant thrust with a fixed burn time or a fixed mass flow, so shaped thrust, free burn
+  times and thrust bounds are coupled-only (Sec 5.2) — :func:`check_decoupled_stages`,
+  :func:`check_design_fields`.
 
 A field that has a default counts as given only when the file (or ``--set``) sets it:
 :func:`given` reads pydantic's ``model_fields_set``. Tables inherited through ``[study] base``
@@ -223,6 +226,69 @@ def _check_target(study, final_orbit: bool) -> None:
                 raise StudyError(f"target.{name}", "the flight ends on the last phase's orbit (the transfer "
                                  "orbit, Sec 5.1.3 item 7), which takes from the target only its plane (inc, raan) "
                                  "and its apoapsis radius", "a, e or perigee/apogee altitudes, inc, raan")
+
+
+# --------------------------------------------------------------------------- design
+#: designed-stage fields the decoupled loop does not use (it flies T = Isp g0 m_p / t_b, Sec 5.1.1)
+DECOUPLED_UNUSED = ("segments", "burn_time_bounds", "thrust_bounds", "thrust_max", "thrust_ratio_max",
+                    "slope_bounds")
+_COUPLED_ONLY = "shaped thrust and free burn times need approach = 'coupled' (Sec 5.2)"
+
+
+def check_decoupled_stages(study) -> None:
+    """A designed stage of a decoupled study (Sec 5.1) flies constant thrust with the burn time fixed
+    (``burn_time``: T = Isp g0 m_p / t_b, the 'adjusted burn time at the same total impulse' of
+    Sec 5.1.1) or the mass flow fixed (``thrust``, or the stage's own ṁ: t_b = Isp g0 m_p / T);
+    anything else of a stage, and ``equal_burn_times``, is coupled-only."""
+    spec = study.design
+    allowed = f"constant with approach = 'decoupled'; {_COUPLED_ONLY}"
+    for j, ds in enumerate(spec.stages):
+        where = f"design.stages[{j}]"
+        if ds.thrust_model != "constant":
+            raise StudyError(f"{where}.thrust_model", f"'{ds.thrust_model}' is not flown by the decoupled loop, "
+                             "which flies constant thrust (Sec 5.1.1)", allowed)
+        for name in DECOUPLED_UNUSED:
+            if given(ds, name):
+                raise StudyError(f"{where}.{name}", "is not used by the decoupled loop, which flies constant "
+                                 "thrust with burn_time or the mass flow (thrust) fixed (Sec 5.1.1)",
+                                 f"isp, structural_ratio, structural_mer, burn_time, thrust; {_COUPLED_ONLY}")
+    if given(spec, "equal_burn_times"):
+        raise StudyError("design.equal_burn_times", "ties free burn times (Sec 5.2.3 item 5), which the decoupled "
+                         "loop does not have", f"leave it out with approach = 'decoupled'; {_COUPLED_ONLY}")
+
+
+def check_design_fields(study) -> None:
+    """What the design's approach does not read; before the designed stages are resolved."""
+    spec = study.design
+    solve = study.solve
+    if spec.approach == "decoupled":
+        check_decoupled_stages(study)
+        if solve.strategy != "direct":
+            raise StudyError("solve.strategy", f"{solve.strategy} is not used by the decoupled loop, whose inner "
+                             "maximum-payload problems are solved directly", "direct")
+    else:
+        if given(spec, "decoupled"):
+            raise StudyError("design.decoupled", "is the decoupled loop's table (Sec 5.1), and the approach is "
+                             "coupled", "approach = \"decoupled\" with it, or leave it out")
+        if spec.serial_equivalent:
+            raise StudyError("design.serial_equivalent", "the conversion of the serial optimum back to boosters "
+                             "and core (Table 5.2) keeps the phases' mass flows, which the coupled NLP changes; it "
+                             "is done by the decoupled loop (Sec 5.1.2)", "approach = \"decoupled\" with it")
+        if solve.strategy not in ("direct", "constant_first"):
+            raise StudyError("solve.strategy", f"{solve.strategy} is a trajectory strategy; a coupled design is "
+                             "solved directly or from its constant-thrust step (Fig 5.12)",
+                             "direct, constant_first")
+        for j, ds in enumerate(spec.stages):
+            if ds.thrust_model == "shaped":
+                continue
+            for name in ("segments", "thrust_max", "thrust_ratio_max", "slope_bounds"):
+                if given(ds, name):
+                    raise StudyError(f"design.stages[{j}].{name}", "shapes the thrust (Eqs 5.3-5.8), and the stage "
+                                     "has constant thrust (bounded by thrust_bounds)",
+                                     "thrust_model = \"shaped\" with it, or leave it out")
+    if solve.refine_iterations > 0:
+        raise StudyError("solve.refine_iterations", "a design study's problems are solved on the study's grid "
+                         "(no grid refinement)", "0")
 
 
 # --------------------------------------------------------------------------- doe
