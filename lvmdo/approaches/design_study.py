@@ -166,5 +166,7 @@ def design_result(study, stages, run, final, steps, wall) -> Result:
     if steps:
         s["design"]["strategy_steps"] = steps
     if study.reference:
-        s["reference"] = {k: {"value": r.value, "source": r.source, "unit": r.unit} for k, r in study.reference.items()}
+        from lvmdo.approaches.trajectory_study import reference_summary
+
+        s["reference"] = reference_summary(study)
     return Result("design", res.status, s, dict(res.data, study=run["study"]))

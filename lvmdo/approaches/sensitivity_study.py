@@ -33,12 +33,19 @@ def solve(study, run_dir, progress=None, check: bool = False) -> Result:
     result = summarize(study, run)
     sens = _sensitivity_summary(study.objective.kind, spec, found, result.converged)
     if check and result.converged:
-        names = spec.check if spec.check is not None else spec.parameters
+        steps = checked_parameters(spec, refs)
         for d, ref in zip(sens["parameters"], refs):
-            if ref.name in names:
-                d["fd"] = fd_check(study, run["tp"], ref, d["value"], run_dir, spec.steps.get(ref.name))
+            if ref.name in steps:
+                d["fd"] = fd_check(study, run["tp"], ref, d["value"], run_dir, steps[ref.name])
     result.summary["sensitivity"] = sens
     return result
+
+
+def checked_parameters(spec, refs) -> dict:
+    """``--check``: name -> finite-difference step (None: :func:`lvmdo.post.sensitivity.default_step`)
+    of the parameters re-optimized at θ ± h, ``[sensitivity] check`` (default: all) with ``steps``."""
+    names = spec.check if spec.check is not None else spec.parameters
+    return {ref.name: spec.steps.get(ref.name) for ref in refs if ref.name in names}
 
 
 def _at_optimum(found: dict, tp, spec, items) -> None:
@@ -92,10 +99,10 @@ def solve_design(study, run_dir, progress=None, check: bool = False) -> Result:
     result = solve_coupled(study, run_dir, progress, strategy=strategy)
     sens = _sensitivity_summary("min_glom", spec, found, result.converged)
     if check and result.converged:
-        names = spec.check if spec.check is not None else spec.parameters
+        steps = checked_parameters(spec, refs)
         for d, ref in zip(sens["parameters"], refs):
-            if ref.name in names:
-                d["fd"] = fd_check(study, found["tp"], ref, d["value"], run_dir, spec.steps.get(ref.name),
+            if ref.name in steps:
+                d["fd"] = fd_check(study, found["tp"], ref, d["value"], run_dir, steps[ref.name],
                                    values=found["values"])
     result.summary["sensitivity"] = sens
     return result

@@ -166,10 +166,15 @@ def summarize(study, run: dict, on_solution=None, lean: bool = False) -> Result:
     summary["path_extremes"] = _path_extremes(solution)
     summary["heat_load"] = heat_load_summary(study, tp, solution)  # Eq 4.40, J/m^2
     if study.reference:
-        summary["reference"] = {k: {"value": r.value, "source": r.source, "unit": r.unit}
-                                for k, r in study.reference.items()}
+        summary["reference"] = reference_summary(study)
     return Result("trajectory", status, summary,
                   {"solution": solution, "resimulation": resim, "problem": tp})
+
+
+def reference_summary(study) -> dict:
+    """``[reference]``: the published values the report prints beside lvmdo's (summary key -> value,
+    source, unit)."""
+    return {k: {"value": r.value, "source": r.source, "unit": r.unit} for k, r in study.reference.items()}
 
 
 def _path_extremes(solution) -> dict:
