@@ -100,6 +100,24 @@ def test_reversed_plsf_bounds_exit_2_before_any_run(tmp_path):
     assert not out.exists()
 
 
+def test_decoupled_shaped_stage_exit_2_one_line_nothing_written(tmp_path):
+    """Issue 18 item 3: the decoupled loop flies constant thrust (T = Isp g0 m_p / t_b, Sec 5.1.1);
+    a shaped stage was accepted and flown with equal knots (exit 0). Now: exit 2, one line naming
+    the field and what is allowed, no run directory."""
+    out = tmp_path / "reports"
+    p = lvmdo("run", "design_vega_peo_decoupled", "--set", 'design.stages.0.thrust_model="shaped"',
+              "--set", "design.stages.0.segments=3", "--set", 'design.stages.0.thrust_max=[4000, "kN"]',
+              "--set", "design.stages.0.thrust_ratio_max=1.5", "--out", str(out))
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), p.stderr
+    assert lines[0].endswith("design_vega_peo_decoupled.toml:design.stages[0].thrust_model: 'shaped' is not flown "
+                             "by the decoupled loop, which flies constant thrust (Sec 5.1.1) (allowed: constant "
+                             "with approach = 'decoupled'; shaped thrust and free burn times need approach = "
+                             "'coupled' (Sec 5.2))"), lines[0]
+    assert not out.exists()
+
+
 def test_example_study_by_name_from_any_directory(tmp_path):
     p = lvmdo("check", "taurus_sso", cwd=tmp_path)
     assert p.returncode == 0 and p.stdout.strip() == "taurus_sso: ok (trajectory study 'taurus_sso')", p.stderr

@@ -1,0 +1,411 @@
+"""The rows of tests/test_study_fields.py: small base studies and, per (study kind, field), what
+the field does: ``A`` acts (the overrides change a probe's fingerprint), ``R`` rejected (a one-line
+StudyError naming the field), ``I`` inert for the reason given (with ``set``: asserted unchanged).
+
+A row is looked up by the longest dotted prefix of the field (a table's row covers every field
+in it); the design kinds ``coupled`` / ``decoupled`` fall back to the ``trajectory`` rows. To cover
+a new field add one row, e.g. ``"vehicle.new_field": a("vehicle.new_field=2")`` in TRAJECTORY.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from lvmdo.study.loader import read_study_dict
+
+STUDIES = Path(__file__).resolve().parents[1] / "studies"
+
+# =========================================================================== base studies
+def _tiny():
+    """Two constant-thrust stages, burn / coast / burn, 200 x 400 km at 30 deg: small problems
+    (2 segments a phase) that build in a fraction of a second."""
+    return {
+        "study": {"name": "fields_tiny", "kind": "trajectory"},
+        "vehicle": {"payload_mass": 500.0, "stages": [
+            {"name": "s1", "propellant_mass": 20000.0, "structural_mass": 2000.0, "isp": 280.0, "thrust": 600.0e3},
+            {"name": "s2", "propellant_mass": 6000.0, "structural_mass": 600.0, "isp": 300.0, "thrust": 80.0e3}]},
+        "launch": {"latitude": [28.5, "deg"]},
+        "phases": [
+            {"name": "b1", "burn": {"s1": 1}, "duration": 90.0, "jettison": {"s1": 1}, "segments": 2},
+            {"name": "c", "duration_bounds": [10.0, 100.0], "aero": False, "segments": 2},
+            {"name": "b2", "burn": {"s2": 1}, "duration_bounds": [10.0, 220.0], "aero": False, "segments": 2}],
+        "target": {"perigee_altitude": [200, "km"], "apogee_altitude": [400, "km"], "inc": [30, "deg"]},
+    }
+
+
+def _design(approach):
+    """The tiny vehicle with both stages designed (their vehicle entries give the technology: Isp
+    and masses; the thrust and the phases' durations are the design's)."""
+    d = _tiny()
+    d["study"] = {"name": f"fields_{approach}", "kind": "design"}
+    for k in (0, 2):
+        d["phases"][k].pop("duration", None)
+        d["phases"][k].pop("duration_bounds", None)
+    for st in d["vehicle"]["stages"]:
+        del st["thrust"]
+    stages = [{"name": "s1", "burn_time": 90.0}, {"name": "s2", "burn_time": 200.0}]
+    if approach == "coupled":
+        stages[0]["thrust_bounds"] = [300.0e3, 900.0e3]
+        stages[1]["thrust_bounds"] = [40.0e3, 120.0e3]
+    d["design"] = {"approach": approach, "payload_mass": 500.0, "stages": stages}
+    return d
+
+
+def _serial_decoupled():
+    """The serial-equivalent design (Sec 5.1.2) of a vehicle whose phases burn all their
+    propellant (no coast): the stages' thrust fixes the mass flows (Table 5.1)."""
+    from lvmdo.constants import G0
+
+    d = _tiny()
+    d["study"] = {"name": "fields_serial", "kind": "design"}
+    del d["phases"][1]
+    t_b = [st["propellant_mass"] * st["isp"] * G0 / st["thrust"] for st in d["vehicle"]["stages"]]
+    d["phases"][0]["duration"] = t_b[0]
+    d["phases"][1]["duration_bounds"] = [10.0, t_b[1]]
+    d["design"] = {"approach": "decoupled", "payload_mass": 500.0, "serial_equivalent": True,
+                   "stages": [{"name": "serial1"}, {"name": "serial2"}]}
+    return d
+
+
+def _sens():
+    d = _tiny()
+    d["sensitivity"] = {"parameters": ["isp:s1"]}
+    return d
+
+
+BASES = {
+    "staging": lambda: read_study_dict(STUDIES / "table3_3_gslv.toml"),
+    "staging_mission": lambda: read_study_dict(STUDIES / "appc2_budget_200km.toml"),
+    "trajectory": _tiny,
+    "coupled": lambda: _design("coupled"),
+    "decoupled": lambda: _design("decoupled"),
+    "decoupled_serial": _serial_decoupled,
+    "sens": _sens,
+    "doe": lambda: {"study": {"name": "fields_doe", "kind": "doe"},
+                    "doe": {"base": str(STUDIES / "table3_3_gslv.toml"),
+                            "factors": {"staging.payload_mass": [2000, 2500]}}},
+    "doe_trajectory": None,  # a DOE over the tiny trajectory study: written by the tiny_file fixture
+}
+DEFAULT_KINDS = ("staging", "trajectory", "coupled", "decoupled", "doe", "sens")
+
+
+# =========================================================================== rows
+@dataclass(frozen=True)
+class A:
+    """Acts: the overrides ``set`` (and keys ``unset``) change the probe's fingerprint."""
+
+    set: tuple = ()
+    unset: tuple = ()
+    context: tuple = ()
+    context_unset: tuple = ()
+    base: str | None = None
+    probe: str | None = None
+
+
+@dataclass(frozen=True)
+class R:
+    """Rejected: loading the study with ``set`` raises a one-line StudyError naming ``field``."""
+
+    set: tuple
+    field: str
+    unset: tuple = ()
+    context: tuple = ()
+    base: str | None = None
+
+
+@dataclass(frozen=True)
+class I:  # noqa: E742 - the row kinds are A, R, I
+    """Inert for ``reason``; with ``set`` the fingerprint of probe ``probe`` must not change."""
+
+    reason: str
+    set: tuple = ()
+    unset: tuple = ()
+    context: tuple = ()
+    probe: str | None = None
+
+
+def a(*set, **kw):
+    return A(set=set, **{k: tuple(v) if isinstance(v, list) else v for k, v in kw.items()})
+
+
+def r(set, field, **kw):
+    return R(set=(set,) if isinstance(set, str) else tuple(set), field=field, **kw)
+
+
+NRLMSIS = ('environment.atmosphere="nrlmsis"', 'environment.date="2013-05-07T02:06:31"')
+A_FORM = ("target.a=6.7e6", "target.e=0.01")
+ALTITUDES = ("target.perigee_altitude", "target.apogee_altitude")
+BUDGET = ('vehicle.budget.stage="s2"',)
+FAIRING = ("vehicle.fairing_mass=300.0", "phases.0.jettison_fairing=true")
+REF = ('reference.payload_mass={value = 500.0, source = "a manual"}',)
+SHAPED0 = ('design.stages.0.thrust_model="shaped"', "design.stages.0.thrust_max=900000.0", "design.stages.0.segments=2")
+FREE_TB = ("design.stages.0.burn_time_bounds=[60.0, 100.0]", "design.stages.1.burn_time_bounds=[150.0, 220.0]")
+FIXED_TB = ("design.stages.0.burn_time", "design.stages.1.burn_time")
+TRANSFER = ('solve.strategy="transfer_first"', "phases.0.orbit.apogee_at_target=true",
+            "phases.0.orbit.perigee_altitude_min=100000.0")
+LHS = ('doe.method="lhs"', 'doe.ranges={"staging.payload_mass" = [2000, 2500]}', "doe.samples=3")
+LIST = ('doe.method="list"', 'doe.cases=[{"staging.payload_mass" = 2000}]')
+ALL_STAGING = 'staging={payload_mass = 1.0, isp = [300.0], structural_ratio = [0.1], delta_v = 1000.0}'
+ALL_VEHICLE = 'vehicle={payload_mass = 1.0, stages = [{name = "x", propellant_mass = 1.0, structural_mass = 1.0}]}'
+ALL_DESIGN = 'design={payload_mass = 1.0, stages = [{name = "s1"}]}'
+SENS_RUN = ("[sensitivity] is read by `lvmdo sens` (the 'sens' rows); `lvmdo run` solves the same study "
+            "without it, so that one file serves both commands")
+OBJECTIVE = ("a design's objective is the approach's: min GLOM for the desired payload (coupled, Sec 5.2), "
+             "max payload of each inner problem (decoupled, Sec 5.1); a design inherits the [objective] of "
+             "the trajectory study it is based on ([study] base), so the table is not rejected")
+
+
+def _other_tables(kind, keep):
+    """R rows for every table of ``kind``'s study that it does not read."""
+    sets = {"staging": ALL_STAGING, "vehicle": ALL_VEHICLE, "aero": "aero.cd=0.3",
+            "environment": 'environment.gravity="j2"', "launch": "launch.latitude=0.1",
+            "phases": 'phases=[{name = "p"}]', "target": "target.a=7.0e6", "objective": 'objective.kind="max_payload"',
+            "driver": "driver.tol=1e-5", "guess": 'guess.kind="linear"', "solve": "solve.refine_iterations=1",
+            "design": ALL_DESIGN, "doe": 'doe={base = "x.toml"}', "reference": REF[0],
+            "sensitivity": 'sensitivity={parameters = ["isp:s1"]}'}
+    return {(kind, t): r(v, t) for t, v in sets.items() if t not in keep}
+
+
+TRAJECTORY = {
+    "study.name": a('study.name="fields_other"', probe="report"),
+    "study.kind": I("selects the pipeline (lvmdo.pipeline.APPROACHES): each kind's rows here are its effect"),
+    "study.description": a('study.description="a tiny vehicle"', probe="report"),
+    "vehicle.payload_mass": a("vehicle.payload_mass=400.0"),
+    "vehicle.stages.name": a('vehicle.stages.1.name="u2"', "phases.2.burn={u2 = 1}"),
+    "vehicle.stages.count": a("vehicle.stages.0.count=2", "phases.0.burn={s1 = 2}", "phases.0.jettison={s1 = 2}"),
+    "vehicle.stages.motor": a('vehicle.stages.1.motor="AVUM"', unset=["vehicle.stages.1.isp"]),
+    "vehicle.stages.propellant_mass": a("vehicle.stages.1.propellant_mass=5500.0"),
+    "vehicle.stages.structural_mass": a("vehicle.stages.1.structural_mass=500.0"),
+    "vehicle.stages.isp": a("vehicle.stages.1.isp=310.0"),
+    "vehicle.stages.thrust": a("vehicle.stages.1.thrust=90000.0"),
+    "vehicle.stages.burn_time": a("vehicle.stages.1.burn_time=200.0", unset=["vehicle.stages.1.thrust"]),
+    "vehicle.stages.exit_area": a("vehicle.stages.0.exit_area=0.5"),
+    "vehicle.stages.descent_cd_table": a('vehicle.stages.0.descent_cd_table="vega_stage1"', probe="impacts"),
+    "vehicle.fairing_mass": a("vehicle.fairing_mass=300.0"),
+    "vehicle.fairing_heat_flux_max": a("vehicle.fairing_heat_flux_max=1000.0", context=FAIRING),
+    "vehicle.heat_load_max": a("vehicle.heat_load_max=1.0e8"),
+    "vehicle.budget.stage": a(*BUDGET),
+    "vehicle.budget.unusable_fraction": a("vehicle.budget.unusable_fraction=0.1", context=BUDGET),
+    "vehicle.budget.corrections_fraction": a("vehicle.budget.corrections_fraction=0.01", context=BUDGET),
+    "vehicle.budget.entry_altitude": a("vehicle.budget.entry_altitude=80000.0", context=BUDGET),
+    "vehicle.budget.entry_flight_path_angle": a("vehicle.budget.entry_flight_path_angle=-0.1", context=BUDGET),
+    "aero.cd": a("aero.cd=0.3"),
+    "aero.reference_area": a("aero.reference_area=2.0"),
+    "aero.diameter": a("aero.diameter=1.5"),
+    "environment.atmosphere": a('environment.atmosphere="us76"'),
+    "environment.gravity": a('environment.gravity="j2"'),
+    "environment.rho0": a("environment.rho0=1.0"),
+    "environment.scale_height": a("environment.scale_height=7000.0"),
+    "environment.date": a('environment.date="2014-01-01T00:00:00"', context=NRLMSIS),
+    "environment.f107": a("environment.f107=100.0", context=NRLMSIS),
+    "environment.f107a": a("environment.f107a=100.0", context=NRLMSIS),
+    "environment.ap": a("environment.ap=10.0", context=NRLMSIS),
+    "launch.latitude": a('launch.latitude=[20, "deg"]'),
+    # the launch meridian is at inertial longitude 0 (Sec 4.2.3): the longitude places the ground
+    # track, the impact points and the NRLMSISE-00 corridor
+    "launch.longitude": a('launch.longitude=[10, "deg"]', probe="impacts"),
+    "launch.altitude": a("launch.altitude=100.0"),
+    "launch.site_definition": a('launch.site_definition="geodetic_oblate"'),
+    "phases.name": a('phases.1.name="coast"'),
+    "phases.burn": a("phases.1.burn={s2 = 1}", "phases.1.duration_bounds=[10.0, 20.0]"),
+    "phases.duration": a("phases.0.duration=80.0"),
+    "phases.duration_bounds": a("phases.1.duration_bounds=[20.0, 90.0]"),
+    "phases.jettison": a("phases.2.jettison={s2 = 1}"),
+    "phases.jettison_fairing": a("phases.0.jettison_fairing=true", context=["vehicle.fairing_mass=300.0"]),
+    "phases.aero": a("phases.1.aero=true"),
+    "phases.cd_table": a('phases.0.cd_table="vega_full"'),
+    "phases.constraints.alpha_max": a("phases.0.constraints.alpha_max=0.1"),
+    "phases.constraints.q_alpha_max": a("phases.0.constraints.q_alpha_max=5000.0"),
+    "phases.constraints.q_max": a("phases.0.constraints.q_max=50000.0"),
+    "phases.constraints.axial_accel_max": a("phases.0.constraints.axial_accel_max=50.0"),
+    "phases.constraints.heat_flux_max": a("phases.0.constraints.heat_flux_max=1.0e5"),
+    "phases.orbit.apogee_altitude": a("phases.1.orbit.apogee_altitude=400000.0"),
+    "phases.orbit.apogee_at_target": a("phases.1.orbit.apogee_at_target=true"),
+    "phases.orbit.perigee_altitude": a("phases.1.orbit.perigee_altitude=150000.0"),
+    "phases.orbit.perigee_altitude_min": a("phases.1.orbit.perigee_altitude_min=100000.0"),
+    "phases.orbit.altitude_tolerance": a("phases.1.orbit.altitude_tolerance=1000.0",
+                                         context=["phases.1.orbit.perigee_altitude=150000.0"]),
+    "phases.segments": a("phases.0.segments=3"),
+    "phases.order": a("phases.0.order=4"),
+    "target.a": a("target.a=6.8e6", context=A_FORM, context_unset=ALTITUDES),
+    "target.e": a("target.e=0.02", context=A_FORM, context_unset=ALTITUDES),
+    "target.inc": a('target.inc=[35, "deg"]'),
+    "target.raan": a("target.raan=1.0"),
+    "target.argp": a("target.argp=1.0"),
+    "target.perigee_altitude": a('target.perigee_altitude=[250, "km"]'),
+    "target.apogee_altitude": a('target.apogee_altitude=[500, "km"]'),
+    "target.altitude_tolerance": a("target.altitude_tolerance=1000.0"),
+    "target.a_tolerance": a("target.a_tolerance=1000.0", context=A_FORM, context_unset=ALTITUDES),
+    "target.e_max": a("target.e_max=0.01", context=["target.a=6.7e6"], context_unset=ALTITUDES),
+    "target.inc_tolerance": a("target.inc_tolerance=0.01"),
+    "objective.kind": a('objective.kind="max_payload"'),
+    "objective.plsf_bounds": a("objective.plsf_bounds=[0.5, 2.0]", context=['objective.kind="max_payload"']),
+    "driver.name": a('driver.name="slsqp"'),
+    "driver.tol": a("driver.tol=1e-5"),
+    "driver.max_iter": a("driver.max_iter=100"),
+    "driver.print_level": a("driver.print_level=3"),
+    "driver.settings": a("driver.settings={max_cpu_time = 100.0}"),
+    "guess.kind": a('guess.kind="linear"', probe="guess"),
+    "solve.strategy": a('solve.strategy="relax_then_constrain"', probe="strategy"),
+    "solve.refine_iterations": a("solve.refine_iterations=1", probe="strategy"),
+    "solve.refine_tolerance": a("solve.refine_tolerance=0.01", context=["solve.refine_iterations=1"],
+                                probe="strategy"),
+    "solve.transfer_injection": a('solve.transfer_injection="by_perigee"', context=TRANSFER, probe="strategy"),
+    "reference.value": a("reference.payload_mass.value=450.0", context=REF, probe="report"),
+    "reference.source": a('reference.payload_mass.source="the thesis"', context=REF, probe="report"),
+    "reference.unit": a('reference.payload_mass.unit="kg"', context=REF, probe="report"),
+    "sensitivity": I(SENS_RUN),
+}
+
+#: rows of a design that differ from the trajectory rows (both approaches)
+DESIGN_COMMON = {
+    "objective.kind": I(OBJECTIVE, set=('objective.kind="max_payload"',), probe="problem"),
+    "vehicle.payload_mass": I("the payload of a design is design.payload_mass (trajectory_study sets it; a design "
+                              "inherits [vehicle] from the study it is based on)",
+                              set=("vehicle.payload_mass=400.0",), probe="problem"),
+    "vehicle.stages.name": a('vehicle.stages.1.name="u2"', "phases.2.burn={u2 = 1}", 'design.stages.1.name="u2"'),
+    "vehicle.stages.count": r("vehicle.stages.1.count=2", "design.stages[1].name"),
+    "vehicle.stages.thrust": r("vehicle.stages.1.thrust=90000.0", "vehicle.stages[1].thrust"),
+    "vehicle.stages.burn_time": r("vehicle.stages.1.burn_time=200.0", "vehicle.stages[1].burn_time"),
+    "phases.duration": r("phases.0.duration=80.0", "phases[0].duration"),
+    "solve.refine_iterations": r("solve.refine_iterations=1", "solve.refine_iterations"),
+    "solve.refine_tolerance": r("solve.refine_tolerance=0.01", "solve.refine_tolerance"),
+    "solve.transfer_injection": r('solve.transfer_injection="by_perigee"', "solve.transfer_injection"),
+    "design.payload_mass": a("design.payload_mass=450.0"),
+    "phases.burn": a("phases.1.burn={s2 = 1}", "phases.2.burn={}", "phases.2.duration_bounds=[10.0, 100.0]",
+                     unset=["phases.1.duration_bounds"]),
+    "design.stages.isp": a("design.stages.0.isp=290.0"),
+    "design.stages.structural_ratio": a("design.stages.0.structural_ratio=0.12"),
+    "design.stages.structural_mer.a": a("design.stages.0.structural_mer={a = 0.1}"),
+    "design.stages.structural_mer.b": a("design.stages.0.structural_mer.b=0.9",
+                                        context=["design.stages.0.structural_mer={a = 0.1}"]),
+    "design.stages.structural_mer.c": a("design.stages.0.structural_mer.c=100.0",
+                                        context=["design.stages.0.structural_mer={a = 0.1}"]),
+    "design.stages.burn_time": a("design.stages.0.burn_time=85.0"),
+    "design.reference_delta_v": a("design.reference_delta_v=8000.0"),
+}
+
+UNDESIGN_S2 = ("phases.2.duration_bounds=[10.0, 220.0]", "vehicle.stages.1.thrust=80000.0")
+COUPLED = {
+    **DESIGN_COMMON,
+    "design.stages.name": a('design.stages=[{name = "s1", burn_time = 90.0, thrust_bounds = [300000.0, 900000.0]}]',
+                            *UNDESIGN_S2),
+    "objective.plsf_bounds": I(OBJECTIVE, set=("objective.plsf_bounds=[0.5, 2.0]",), probe="problem"),
+    "solve.strategy": [a('solve.strategy="constant_first"', probe="strategy"),
+                       r('solve.strategy="relax_then_constrain"', "solve.strategy")],
+    "design.approach": a('design.approach="decoupled"', unset=["design.stages.0.thrust_bounds",
+                                                               "design.stages.1.thrust_bounds"]),
+    "design.stages.thrust_model": a('design.stages.0.thrust_model="shaped"', "design.stages.0.thrust_max=900000.0"),
+    "design.stages.segments": [a("design.stages.0.segments=3", context=SHAPED0),
+                               r("design.stages.0.segments=3", "design.stages[0].segments")],
+    "design.stages.thrust": r("design.stages.0.thrust=600000.0", "design.stages[0].thrust"),
+    "design.stages.burn_time_bounds": a("design.stages.0.burn_time_bounds=[60.0, 100.0]",
+                                        unset=["design.stages.0.burn_time"]),
+    "design.stages.thrust_bounds": a("design.stages.0.thrust_bounds=[300000.0, 800000.0]"),
+    "design.stages.thrust_max": [a("design.stages.0.thrust_max=950000.0", context=SHAPED0),
+                                 r("design.stages.0.thrust_max=950000.0", "design.stages[0].thrust_max")],
+    "design.stages.thrust_ratio_max": [a("design.stages.0.thrust_ratio_max=1.5", context=SHAPED0),
+                                       r("design.stages.0.thrust_ratio_max=1.5", "design.stages[0].thrust_ratio_max")],
+    "design.stages.slope_bounds": [a("design.stages.0.slope_bounds=[-0.01, 0.01]", context=SHAPED0),
+                                   r("design.stages.0.slope_bounds=[-0.01, 0.01]", "design.stages[0].slope_bounds")],
+    "design.equal_burn_times": a('design.equal_burn_times=[["s1", "s2"]]', context=FREE_TB, context_unset=FIXED_TB),
+    "design.serial_equivalent": r("design.serial_equivalent=true", "design.serial_equivalent"),
+    "design.decoupled": r("design.decoupled.max_iter=5", "design.decoupled"),
+}
+
+DECOUPLED = {
+    **DESIGN_COMMON,
+    "design.stages.name": a('design.stages=[{name = "s1", burn_time = 90.0}]', *UNDESIGN_S2),
+    "objective.plsf_bounds": a("objective.plsf_bounds=[0.5, 2.0]", probe="problem"),
+    "solve.strategy": r('solve.strategy="constant_first"', "solve.strategy"),
+    "design.approach": a('design.approach="coupled"', "design.stages.0.thrust_bounds=[300000.0, 900000.0]",
+                         "design.stages.1.thrust_bounds=[40000.0, 120000.0]"),
+    "design.stages.thrust_model": r('design.stages.0.thrust_model="shaped"', "design.stages[0].thrust_model"),
+    "design.stages.segments": r("design.stages.0.segments=3", "design.stages[0].segments"),
+    "design.stages.thrust": a("design.stages.0.thrust=600000.0", unset=["design.stages.0.burn_time"]),
+    "design.stages.burn_time_bounds": r("design.stages.0.burn_time_bounds=[60.0, 100.0]",
+                                        "design.stages[0].burn_time_bounds", unset=["design.stages.0.burn_time"]),
+    "design.stages.thrust_bounds": r("design.stages.0.thrust_bounds=[300000.0, 800000.0]",
+                                     "design.stages[0].thrust_bounds"),
+    "design.stages.thrust_max": r("design.stages.0.thrust_max=950000.0", "design.stages[0].thrust_max"),
+    "design.stages.thrust_ratio_max": r("design.stages.0.thrust_ratio_max=1.5", "design.stages[0].thrust_ratio_max"),
+    "design.stages.slope_bounds": r("design.stages.0.slope_bounds=[-0.01, 0.01]", "design.stages[0].slope_bounds"),
+    "design.equal_burn_times": r('design.equal_burn_times=[["s1", "s2"]]', "design.equal_burn_times"),
+    # the base designs the serial equivalent; without it the same stages are designed as they are
+    # (their phases then last the designed burn times)
+    "design.serial_equivalent": a("design.serial_equivalent=false", 'design.stages.0.name="s1"',
+                                  'design.stages.1.name="s2"', unset=["phases.0.duration", "phases.1.duration_bounds"],
+                                  base="decoupled_serial"),
+    "design.decoupled.delta_v_bracket": a("design.decoupled.delta_v_bracket=[6000.0, 9000.0]"),
+    "design.decoupled.payload_tolerance": a("design.decoupled.payload_tolerance=5.0"),
+    "design.decoupled.max_iter": a("design.decoupled.max_iter=5"),
+}
+
+STAGING = {
+    "study.name": a('study.name="fields_other"', probe="report"),
+    "study.kind": TRAJECTORY["study.kind"],
+    "study.description": a('study.description="other words"', probe="report"),
+    "staging.payload_mass": a("staging.payload_mass=2000.0"),
+    "staging.isp": a("staging.isp=[281.0, 266.0, 295.0, 450.0]"),
+    "staging.structural_ratio": a("staging.structural_ratio=[0.123, 0.18, 0.126, 0.16]"),
+    "staging.delta_v": a("staging.delta_v=12000.0"),
+    "staging.mission.injection_altitude": a('staging.mission.injection_altitude=[300, "km"]',
+                                            'staging.mission.apogee_altitude=[300, "km"]', base="staging_mission"),
+    "staging.mission.perigee_altitude": a('staging.mission.perigee_altitude=[180, "km"]', base="staging_mission"),
+    "staging.mission.apogee_altitude": a('staging.mission.apogee_altitude=[300, "km"]', base="staging_mission"),
+    "staging.mission.inclination": a('staging.mission.inclination=[40, "deg"]', base="staging_mission"),
+    "staging.mission.launch_latitude": a('staging.mission.launch_latitude=[20, "deg"]', base="staging_mission"),
+    "staging.mission.thrust_to_weight": a("staging.mission.thrust_to_weight=1.5", base="staging_mission"),
+    "staging.mission.initial_altitude": a("staging.mission.initial_altitude=0.0", base="staging_mission"),
+    "staging.mission.initial_speed": a("staging.mission.initial_speed=0.0", base="staging_mission"),
+    "staging.mission.steering_loss": a("staging.mission.steering_loss=150.0", base="staging_mission"),
+    "staging.mission.margin": a("staging.mission.margin=50.0", base="staging_mission"),
+    "staging.parallel.booster_propellant_mass": a("staging.parallel.booster_propellant_mass=170000.0"),
+    "staging.parallel.core_parallel_propellant_mass": a("staging.parallel.core_parallel_propellant_mass=45000.0"),
+    "staging.parallel.core_remaining_propellant_mass": a("staging.parallel.core_remaining_propellant_mass=50000.0"),
+    "staging.sweeps.max_stages": a("staging.sweeps.max_stages=5", context=["staging.sweeps.max_stages=6"]),
+    "staging.sweeps.delta_v_range": a("staging.sweeps.delta_v_range=[10000.0, 13000.0]"),
+    "staging.sweeps.payload_range": a("staging.sweeps.payload_range=[1000.0, 3000.0]"),
+    "staging.sweeps.points": a("staging.sweeps.points=5", context=["staging.sweeps.delta_v_range=[10000.0, 13000.0]"]),
+    **{k: v for (_, k), v in _other_tables("staging", {"staging"}).items()},
+}
+
+DOE = {
+    "study.name": a('study.name="fields_other"'),
+    "study.kind": TRAJECTORY["study.kind"],
+    "study.description": a('study.description="other words"', probe="doe_report"),
+    "doe.base": a(f'doe.base="{STUDIES / "table3_2_2stage_150kg.toml"}"'),
+    "doe.method": a(*LIST, unset=["doe.factors"]),
+    "doe.factors": a('doe.factors={"staging.payload_mass" = [2000, 3000]}'),
+    "doe.ranges": a('doe.ranges={"staging.payload_mass" = [2000, 3000]}', context=LHS, context_unset=["doe.factors"]),
+    "doe.samples": a("doe.samples=4", context=LHS, context_unset=["doe.factors"]),
+    "doe.seed": a("doe.seed=1", context=LHS, context_unset=["doe.factors"]),
+    "doe.cases": a('doe.cases=[{"staging.payload_mass" = 3000}]', context=LIST, context_unset=["doe.factors"]),
+    "doe.set": a('doe.set={"staging.delta_v" = 12000.0}'),
+    "doe.unset": a('doe.unset=["staging.parallel"]'),
+    "doe.warm_start": [a("doe.warm_start=true", base="doe_trajectory"), r("doe.warm_start=true", "doe.warm_start")],
+    "doe.case_reports": a("doe.case_reports=true"),
+    "doe.plot": a('doe.plot={x = "staging.payload_mass", z = "payload_mass"}'),
+    "doe.marks": a('doe.marks=[[2200.0, 400000.0, "a published point"]]', probe="doe_report"),
+    **{k: v for (_, k), v in _other_tables("doe", {"doe"}).items()},
+}
+
+SENS = {
+    "sensitivity.parameters": a('sensitivity.parameters=["isp:s1", "isp:s2"]'),
+    "sensitivity.check": a('sensitivity.check=["isp:s2"]', context=['sensitivity.parameters=["isp:s1", "isp:s2"]']),
+    "sensitivity.steps": a('sensitivity.steps={"isp:s1" = 0.5}'),
+    "sensitivity.swing": a("sensitivity.swing=0.05"),
+    "sensitivity.active_tol": a("sensitivity.active_tol=0.01", probe="kkt"),
+}
+
+KIND_READS = {"vehicle", "aero", "environment", "launch", "phases", "target", "objective", "driver", "guess",
+              "solve", "reference", "sensitivity"}
+ROWS = {**{("trajectory", k): v for k, v in TRAJECTORY.items()},
+        **_other_tables("trajectory", KIND_READS),
+        **{("coupled", k): v for k, v in COUPLED.items()},
+        **{("decoupled", k): v for k, v in DECOUPLED.items()},
+        **_other_tables("coupled", KIND_READS | {"design"}),
+        **_other_tables("decoupled", KIND_READS | {"design"}),
+        **{("staging", k): v for k, v in STAGING.items()},
+        **{("doe", k): v for k, v in DOE.items()},
+        **{("sens", k): v for k, v in SENS.items()}}
