@@ -11,15 +11,22 @@ from lvmdo.errors import StudyError
 
 
 def check_study(study) -> None:
+    """Cross-field checks; what the kind would accept and not use is rejected by
+    :mod:`lvmdo.study.usage`."""
+    from lvmdo.study import usage
+
     kind = study.study.kind
+    usage.check_tables(study)
     if kind == "staging":
         if study.staging is None:
             raise StudyError("staging", "missing section for a staging study", "[staging] table")
         check_staging(study.staging)
+        usage.check_staging_fields(study.staging)
     elif kind == "trajectory":
         for name in ("vehicle", "launch", "phases", "target"):
             if getattr(study, name) is None:
                 raise StudyError(name, "missing section for a trajectory study", f"[{name}] table")
+        usage.check_trajectory_fields(study)  # first: a field that would not act is the error to report
         check_trajectory(study)
         from lvmdo.study.driver_checks import check_driver
 
@@ -31,6 +38,12 @@ def check_study(study) -> None:
         from lvmdo.design.vehicle import (check_design, designed_stages, reference_design, resolve_design_study,
                                           trajectory_study)
 
+        if study.sensitivity is not None:  # lvmdo sens needs the coupled approach: said before the rest
+            from lvmdo.study.sensitivity_spec import check_sensitivity
+
+            check_sensitivity(study)
+        usage.check_design_fields(study)  # before the stages are resolved: what the approach does not use
+        usage.check_trajectory_fields(study, {ds.name: ds for ds in study.design.stages})
         resolved, _ = resolve_design_study(study)
         stages = designed_stages(resolved)
         ref = reference_design(resolved, stages)
@@ -42,7 +55,8 @@ def check_study(study) -> None:
     elif kind == "doe":
         if study.doe is None:
             raise StudyError("doe", "missing section for a doe study", "[doe] table")
-    if study.sensitivity is not None:  # lvmdo sens: the [sensitivity] names against phases/stages
+        usage.check_doe_fields(study.doe)
+    if study.sensitivity is not None and kind != "design":  # lvmdo sens: the names against phases/stages
         from lvmdo.study.sensitivity_spec import check_sensitivity
 
         check_sensitivity(study)
