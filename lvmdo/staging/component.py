@@ -1,14 +1,15 @@
 """OpenMDAO component for minimum-GLOM serial staging (Eqs 3.28–3.49) with exact analytic partials.
 
-Partials. With q = -1/p the multiplier equation (Eq 3.39) reads
-G(q, ΔV, C, ε) = Σ_k C_k [ln(1 - q/C_k) - ln ε_k] - ΔV = 0 (sum over active stages), so by the
-implicit-function theorem dq/dx = -G_x / G_q with
-G_q = -Σ C_k/(C_k - q), G_ΔV = -1, G_C_k = ln Λ_k + q/(C_k - q), G_ε_k = -C_k/ε_k.
-Then Λ_k = (1 - q/C_k)/ε_k (Eq 3.37), ΔV_k = C_k ln Λ_k (Eq 3.4),
-r_k = 1/λ_k = (Λ_k - 1)/(1 - ε_kΛ_k) (Eq 3.45), m_0,k = m_pl Π_{j>=k} (1 + r_j) (Eq 3.46),
-m_k = m_0,k - m_0,k+1, m_s,k = ε_k m_k (Eq 3.48), m_p,k = (1 - ε_k) m_k (Eq 3.49), and the chain rule
-gives every partial. Stages fixed at Λ_k = 1 (ΔV too small to use them, see
-:mod:`lvmdo.staging.lagrange`) have zero mass and zero local sensitivity.
+Partials. The staging, with or without fixed drop masses f_k, is the backward pass of
+:mod:`lvmdo.staging.drops`: from the top stage's s = s_N (= q without drops) it gives
+s_k = C_k(1 - ε_kΛ_k), Λ_k = (1 - s_k/C_k)/ε_k (Eq 3.37 with C_k/a_k), m_0,k = (m_0,k+1 + f_k)
+Λ_k(1-ε_k)/(1-ε_kΛ_k) (Eqs 3.9, 3.46) and s_{k-1} = s_k (m_0,k + f_{k-1})/m_0,k, with
+forward-mode derivatives w.r.t. x = [ΔV, C, ε, m_pl, f] and s. The root of
+G(s, x) = Σ C_k ln Λ_k - ΔV = 0 (Eq 3.39) then gives, by the implicit-function theorem,
+ds/dx = -G_x/G_s, and every output's total derivative is Q_x + Q_s ds/dx; m_k = m_0,k - m_0,k+1 - f_k,
+m_s,k = ε_k m_k (Eq 3.48), m_p,k = (1 - ε_k) m_k (Eq 3.49), ΔV_k = C_k ln Λ_k (Eq 3.4). Without
+drops this is the implicit-function theorem on Eq 3.39 in q. Stages fixed at Λ_k = 1 (ΔV too small
+to use them, see :mod:`lvmdo.staging.lagrange`) have zero mass and zero local sensitivity.
 
 A failed staging solve (infeasible ΔV or non-physical inputs) raises ``om.AnalysisError`` carrying
 the :class:`~lvmdo.staging.errors.StagingInputError` message, so drivers can back off.
@@ -26,65 +27,50 @@ __all__ = ["StagingComp", "staging_sensitivities"]
 
 
 def staging_sensitivities(res):
-    """Jacobians of a :class:`~lvmdo.staging.lagrange.StagingResult` w.r.t. x = [ΔV, C (N), ε (N), m_pl].
+    """Jacobians of a :class:`~lvmdo.staging.lagrange.StagingResult` w.r.t. x = [ΔV, C (N), ε (N), m_pl, f (N)].
 
-    Returns a dict of arrays with 2N + 2 columns: 'q' (2N+2,), 'mass_ratio', 'delta_v_split',
-    'stage_mass', 'structural_mass', 'propellant_mass', 'initial_mass' (N, 2N+2), 'glom' (2N+2,).
+    Returns a dict of arrays with 3N + 2 columns: 'q' (3N+2,), 'mass_ratio', 'delta_v_split',
+    'stage_mass', 'structural_mass', 'propellant_mass', 'initial_mass' (N, 3N+2), 'glom' (3N+2,).
     """
+    from lvmdo.staging.drops import backward_pass, columns
+
     n = res.num_stages
-    c, eps, lam, act = res.exhaust_velocity, res.structural_ratio, res.mass_ratio, res.active
+    c, eps, f = res.exhaust_velocity, res.structural_ratio, res.drop_mass
     q = -1.0 / res.multiplier
-    nx = 2 * n + 2
-    i_dv, i_c, i_e, i_pl = 0, slice(1, n + 1), slice(n + 1, 2 * n + 1), 2 * n + 1
+    col = columns(n)
+    nx, i_s = col["size"] - 1, col["s"]
     ar = np.arange(n)
+    bp = backward_pass(res.drop_factor[-1] * q, c, eps, res.payload_mass, f, active=res.active, derivatives=True)
 
-    # Implicit function theorem on Eq 3.39 (in q).
-    g_q = -np.sum(np.where(act, c / (c - q), 0.0))
-    g_x = np.zeros(nx)
-    g_x[i_dv] = -1.0
-    g_x[i_c] = np.where(act, np.log(lam) + q / (c - q), 0.0)
-    g_x[i_e] = np.where(act, -c / eps, 0.0)
-    dq = -g_x / g_q
+    # implicit function theorem on G(s, x) = Σ C_k ln Λ_k - ΔV = 0 (Eq 3.39)
+    g_x = bp["d_dv"][:nx].copy()
+    g_x[col["dv"]] -= 1.0
+    ds = -g_x / bp["d_dv"][i_s]
 
-    # Eq 3.37: Λ_k = (1 - q/C_k)/ε_k
-    d_lam = np.zeros((n, nx))
-    d_lam += np.outer(-1.0 / (c * eps), dq)
-    d_lam[ar, 1 + ar] += q / (c**2 * eps)
-    d_lam[ar, n + 1 + ar] += -lam / eps
-    d_lam[~act] = 0.0
+    def total(d):  # Q_x + Q_s ds/dx
+        return d[..., :nx] + d[..., i_s:i_s + 1] * ds
 
-    # Eq 3.4: ΔV_k = C_k ln Λ_k
-    d_dvk = (c / lam)[:, None] * d_lam
-    d_dvk[ar, 1 + ar] += np.log(lam)
-
-    # Eq 3.45: r_k = (Λ_k - 1)/(1 - ε_kΛ_k)
-    den = 1.0 - eps * lam
-    r = np.where(act, (lam - 1.0) / den, 0.0)
-    d_r = ((1.0 - eps) / den**2)[:, None] * d_lam
-    d_r[ar, n + 1 + ar] += (lam - 1.0) * lam / den**2
-    d_r[~act] = 0.0
-
-    # Eq 3.46: m_0,k = m_pl Π_{j>=k}(1 + r_j); index n is the payload alone.
-    m0 = np.append(res.initial_mass, res.payload_mass)
-    d_log = d_r / (1.0 + r)[:, None]
-    cum = np.vstack([np.cumsum(d_log[::-1], axis=0)[::-1], np.zeros((1, nx))])  # Σ_{j>=k}
-    d_m0 = m0[:, None] * cum
-    d_m0[:, i_pl] += m0 / res.payload_mass
-
-    d_m = d_m0[:-1] - d_m0[1:]  # m_k = m_0,k - m_0,k+1
-    d_ms = eps[:, None] * d_m
+    d_lam = total(bp["d_lam"])
+    d_lam[~res.active] = 0.0
+    d_dvk = (c / res.mass_ratio)[:, None] * d_lam  # Eq 3.4: ΔV_k = C_k ln Λ_k
+    d_dvk[ar, 1 + ar] += np.log(res.mass_ratio)
+    d_m0 = total(bp["d_initial_mass"])  # m_0,1..m_0,N, m_pl
+    d_m = d_m0[:-1] - d_m0[1:]  # m_k = m_0,k - m_0,k+1 - f_k
+    d_m[ar, col["f"].start + ar] -= 1.0
+    d_ms = eps[:, None] * d_m  # Eq 3.48
     d_ms[ar, n + 1 + ar] += res.stage_mass
-    d_mp = d_m - d_ms
-    return {"q": dq, "mass_ratio": d_lam, "delta_v_split": d_dvk, "stage_mass": d_m,
+    d_mp = d_m - d_ms  # Eq 3.49
+    return {"q": total(bp["d_s_k"])[0], "mass_ratio": d_lam, "delta_v_split": d_dvk, "stage_mass": d_m,
             "structural_mass": d_ms, "propellant_mass": d_mp, "initial_mass": d_m0[:-1], "glom": d_m0[0]}
 
 
 class StagingComp(om.ExplicitComponent):
     """Minimum-GLOM serial staging of ``num_stages`` stages (thesis Eqs 3.28–3.49).
 
-    Inputs: ``delta_v`` (m/s), ``isp`` (N,) s, ``structural_ratio`` (N,), ``payload_mass`` kg.
-    Outputs: ``glom`` kg, ``stage_mass``, ``structural_mass``, ``propellant_mass`` (N,) kg,
-    ``delta_v_split`` (N,) m/s, ``mass_ratio`` (N,). Stage 1 first.
+    Inputs: ``delta_v`` (m/s), ``isp`` (N,) s, ``structural_ratio`` (N,), ``payload_mass`` kg,
+    ``drop_mass`` (N,) kg (fixed masses leaving with each stage's structure, default 0:
+    :mod:`lvmdo.staging.drops`). Outputs: ``glom`` kg, ``stage_mass``, ``structural_mass``,
+    ``propellant_mass`` (N,) kg, ``delta_v_split`` (N,) m/s, ``mass_ratio`` (N,). Stage 1 first.
     """
 
     def initialize(self):
@@ -99,6 +85,8 @@ class StagingComp(om.ExplicitComponent):
         self.add_input("isp", val=np.full(n, 300.0), units="s", desc="vacuum specific impulse per stage")
         self.add_input("structural_ratio", val=np.full(n, 0.1), desc="ε_k = m_s/(m_s+m_p) (Eq 3.12)")
         self.add_input("payload_mass", val=1000.0, units="kg", desc="payload mass m_pl")
+        self.add_input("drop_mass", val=np.zeros(n), units="kg",
+                       desc="fixed mass f_k leaving with stage k's structure (fairing, interstage)")
         self.add_output("glom", val=1.0e4, units="kg", desc="gross lift-off mass (Eq 3.47)")
         for name, desc in (("stage_mass", "m_s + m_p per stage (Eq 3.46)"),
                            ("structural_mass", "structural mass (Eq 3.48)"),
@@ -106,19 +94,19 @@ class StagingComp(om.ExplicitComponent):
             self.add_output(name, val=np.ones(n), units="kg", desc=desc)
         self.add_output("delta_v_split", val=np.ones(n), units="m/s", desc="ΔV_k = C_k ln Λ_k")
         self.add_output("mass_ratio", val=np.full(n, 2.0), desc="Λ_k (Eq 3.37)")
-        self.declare_partials(["glom", "stage_mass", "structural_mass", "propellant_mass"], "*", method="exact")
-        # Λ_k and ΔV_k do not depend on the payload mass (Eqs 3.37, 3.39).
-        self.declare_partials(["delta_v_split", "mass_ratio"], ["delta_v", "isp", "structural_ratio"], method="exact")
+        # every output depends on every input (Λ_k and ΔV_k on m_pl and f only through the drops:
+        # the a_k of Eq 3.37 with drops are mass ratios; without drops those partials are 0)
+        self.declare_partials("*", "*", method="exact")
 
     def _solve(self, inputs):
         key = np.concatenate([inputs["delta_v"], inputs["isp"], inputs["structural_ratio"],
-                              inputs["payload_mass"]]).tobytes()
+                              inputs["payload_mass"], inputs["drop_mass"]]).tobytes()
         cached = getattr(self, "_cache", None)
         if cached is not None and cached[0] == key:
             return cached[1]
         try:
             res = optimal_staging(inputs["isp"], inputs["structural_ratio"], inputs["payload_mass"][0],
-                                  inputs["delta_v"][0], g0=self.options["g0"])
+                                  inputs["delta_v"][0], g0=self.options["g0"], drop_mass=inputs["drop_mass"])
         except StagingInputError as err:
             raise om.AnalysisError(f"{self.pathname}: {err}") from err
         self._cache = (key, res)
@@ -139,5 +127,5 @@ class StagingComp(om.ExplicitComponent):
             partials[out, "delta_v"] = jac[:, 0:1]
             partials[out, "isp"] = jac[:, 1:n + 1] * g0  # dC/dIsp = g0
             partials[out, "structural_ratio"] = jac[:, n + 1:2 * n + 1]
-            if out not in ("delta_v_split", "mass_ratio"):
-                partials[out, "payload_mass"] = jac[:, 2 * n + 1:2 * n + 2]
+            partials[out, "payload_mass"] = jac[:, 2 * n + 1:2 * n + 2]
+            partials[out, "drop_mass"] = jac[:, 2 * n + 2:3 * n + 2]

@@ -24,6 +24,12 @@ problem is convex in the ΔV split (each term of Eq 3.32 has increasing derivati
 1/[C_k(1 - ε_kΛ_k)] in ΔV_k), so the constrained optimum (Λ_k >= 1) is obtained by fixing that
 stage at Λ_k = 1 (zero mass) and solving Eq 3.39 over the remaining stages. Such stages are
 reported with ``active[k] = False``. The thesis's code does not treat this case.
+
+Fixed drop masses (not in the thesis): ``drop_mass`` f_k leaving at the end of stage k's burn
+with its structure (a fairing, an interstage) change Eq 3.37 to Λ_k = (1 - a_k q/C_k)/ε_k with
+a_k = Π_{j<k} m_0,j+1/(m_0,j+1 + f_j), solved by a backward pass over the stages and a 1-D root
+(:mod:`lvmdo.staging.drops`). The drops are in every m_0,k and in the GLOM, not in the stage
+masses m_k. Without drops (``None`` or all zero) none of it runs: Eqs 3.37–3.49 bit for bit.
 """
 from __future__ import annotations
 
@@ -33,6 +39,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from lvmdo.constants import G0
+from lvmdo.staging.drops import backward_pass, solve_drops
 from lvmdo.staging.errors import InfeasibleDeltaV, StagingInputError
 
 __all__ = [
@@ -174,14 +181,19 @@ class StagingResult:
     stage_mass : (N,) kg, m_k = m_s,k + m_p,k (Eqs 3.8, 3.46), without upper stages or payload.
     structural_mass : (N,) kg, m_s,k = ε_k m_k (Eq 3.48).
     propellant_mass : (N,) kg, m_p,k = m_k - m_s,k (Eq 3.49).
-    initial_mass : (N,) kg, m_0,k = m_k + m_0,k+1 (Eq 3.9), mass of sub-rocket k at its ignition.
-    glom : kg, m_0 = Σ m_k + m_pl (Eq 3.47).
+    initial_mass : (N,) kg, m_0,k = m_k + f_k + m_0,k+1 (Eq 3.9 with the drop f_k), mass of
+        sub-rocket k at its ignition.
+    glom : kg, m_0 = Σ m_k + Σ f_k + m_pl (Eq 3.47 with the drops).
     total_payload_ratio : λ_t = m_pl / m_0 (Eq 3.7).
-    second_order : (N,) ∂²f*/∂Λ_k² (Eq 3.38) at the solution.
+    second_order : (N,) ∂²f*/∂Λ_k² (Eq 3.38; with drops a_k times Eq 3.38 in C_k/a_k, the
+        curvature at fixed a_k — the problem with drops is convex, :mod:`lvmdo.staging.drops`).
     second_order_ok : True if Eq 3.38 holds (> 0) for every active stage and the Λ_k = 1 bound is
         KKT-consistent for every inactive one.
     active : (N,) bool, False for stages fixed at Λ_k = 1 because ΔV is too small to use them.
-    iterations : Newton iterations spent on Eq 3.39.
+    iterations : Newton iterations spent on Eq 3.39 (with drops: on its generalisation).
+    drop_mass : (N,) kg, f_k leaving with stage k's structure (zeros: none).
+    drop_factor : (N,) a_k = Π_{j<k} m_0,j+1/(m_0,j+1 + f_j) of Λ_k = (1 - a_k q/C_k)/ε_k (ones
+        without drops).
     """
 
     isp: np.ndarray
@@ -203,6 +215,8 @@ class StagingResult:
     second_order_ok: bool
     active: np.ndarray
     iterations: int
+    drop_mass: np.ndarray
+    drop_factor: np.ndarray
 
     @property
     def num_stages(self) -> int:
@@ -215,8 +229,21 @@ def _frozen(a) -> np.ndarray:
     return a
 
 
-def optimal_staging(isp, structural_ratio, payload_mass: float, delta_v: float, g0: float = G0) -> StagingResult:
-    """Minimum-GLOM serial staging (Eqs 3.28–3.49).
+def _drop_vector(drop_mass, n: int) -> np.ndarray:
+    if drop_mass is None:
+        return np.zeros(n)
+    f = np.atleast_1d(np.asarray(drop_mass, dtype=float))
+    if f.shape != (n,):
+        raise StagingInputError("drop_mass", f"has shape {f.shape}; need one value per stage", f"{n} values")
+    if not np.all(np.isfinite(f)) or np.any(f < 0.0):
+        raise StagingInputError("drop_mass", f"drop masses must be finite and >= 0 kg, got {f.tolist()}",
+                                "f_k >= 0 kg")
+    return f
+
+
+def optimal_staging(isp, structural_ratio, payload_mass: float, delta_v: float, g0: float = G0,
+                    drop_mass=None) -> StagingResult:
+    """Minimum-GLOM serial staging (Eqs 3.28–3.49), optionally with fixed drop masses.
 
     Parameters
     ----------
@@ -230,6 +257,10 @@ def optimal_staging(isp, structural_ratio, payload_mass: float, delta_v: float, 
         ΔV_mission > 0 (Eq 3.24), below :func:`max_delta_v`.
     g0 : float, m/s²
         Standard gravity in C = g0 Isp (Eq 3.2).
+    drop_mass : array_like (N,), kg, optional
+        f_k >= 0, fixed masses leaving at the end of stage k's burn with its structure (a fairing,
+        an interstage; :mod:`lvmdo.staging.drops`). In ``initial_mass`` and ``glom``, not in
+        ``stage_mass``. ``None`` or zeros: Eqs 3.37–3.49 exactly.
 
     Raises
     ------
@@ -250,21 +281,32 @@ def optimal_staging(isp, structural_ratio, payload_mass: float, delta_v: float, 
     if dv >= dv_max:
         raise InfeasibleDeltaV(dv, dv_max)
 
-    p, q, active, iters = solve_multiplier(c, eps, dv)
-
-    # Eq 3.37 in q = -1/p: Lambda_k = (1 - q/C_k)/eps_k ; then 1 - eps_k Lambda_k = q / C_k exactly.
-    lam_big = np.where(active, (1.0 - q / c) / eps, 1.0)
-    one_minus_eL = np.where(active, q / c, 1.0 - eps)
+    n = isp.size
+    drops = _drop_vector(drop_mass, n)
+    if drops.any():  # Eq 3.37 with C_k/a_k: backward pass and its 1-D root (lvmdo.staging.drops)
+        s_top, iters = solve_drops(c, eps, m_pl, drops, dv)
+        bp = backward_pass(s_top, c, eps, m_pl, drops)
+        active, lam_big, one_minus_eL = bp["active"], bp["lam"], bp["one_minus"]
+        q = float(bp["s_k"][0])  # a_1 = 1
+        p = -1.0 / q
+        a = bp["s_k"] / q
+        w = c / a
+    else:
+        p, q, active, iters = solve_multiplier(c, eps, dv)
+        # Eq 3.37 in q = -1/p: Lambda_k = (1 - q/C_k)/eps_k ; then 1 - eps_k Lambda_k = q / C_k exactly.
+        lam_big = np.where(active, (1.0 - q / c) / eps, 1.0)
+        one_minus_eL = np.where(active, q / c, 1.0 - eps)
+        a, w = np.ones(n), c
     # Eq 3.45 lambda_k = (Lambda eps - 1)/(1 - Lambda); stored as its inverse to handle Lambda = 1.
     inv_lam_small = np.where(active, (lam_big - 1.0) / one_minus_eL, 0.0)
     with np.errstate(divide="ignore"):
         lam_small = np.where(active, 1.0 / np.where(inv_lam_small > 0, inv_lam_small, 1.0), np.inf)
 
-    n = isp.size
     stage_mass = np.zeros(n)
     initial_mass = np.zeros(n)
     above = m_pl  # m_0,k+1 (payload of stage k), Eq 3.5-3.6
     for k in range(n - 1, -1, -1):  # Eq 3.46, from stage N down to stage 1
+        above = above + drops[k]  # B_k = m_0,k+1 + f_k (exactly m_0,k+1 without drops)
         stage_mass[k] = above * inv_lam_small[k]
         above = above + stage_mass[k]
         initial_mass[k] = above
@@ -273,9 +315,9 @@ def optimal_staging(isp, structural_ratio, payload_mass: float, delta_v: float, 
     m_p = stage_mass - m_s  # Eq 3.49
     dv_split = c * np.log(lam_big)  # Eq 3.4
 
-    # Eq 3.38: -(1 + pC)/Lambda^2 + (eps/(1 - eps Lambda))^2 > 0
-    second = -(1.0 + p * c) / lam_big**2 + (eps / one_minus_eL) ** 2
-    kkt_inactive = np.all(q >= c[~active] * (1.0 - eps[~active]) * (1.0 - 1e-12))
+    # Eq 3.38: -(1 + pC)/Lambda^2 + (eps/(1 - eps Lambda))^2 > 0 (with drops a_k times it in C_k/a_k)
+    second = a * (-(1.0 + p * w) / lam_big**2 + (eps / one_minus_eL) ** 2)
+    kkt_inactive = np.all(q >= w[~active] * (1.0 - eps[~active]) * (1.0 - 1e-12))
     second_ok = bool(np.all(second[active] > 0.0) and kkt_inactive)
 
     return StagingResult(
@@ -285,4 +327,5 @@ def optimal_staging(isp, structural_ratio, payload_mass: float, delta_v: float, 
         stage_mass=_frozen(stage_mass), structural_mass=_frozen(m_s), propellant_mass=_frozen(m_p),
         initial_mass=_frozen(initial_mass), glom=glom, total_payload_ratio=m_pl / glom,
         second_order=_frozen(second), second_order_ok=second_ok, active=_frozen(active), iterations=int(iters),
+        drop_mass=_frozen(drops), drop_factor=_frozen(a),
     )
