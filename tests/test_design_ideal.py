@@ -11,17 +11,20 @@ FAIRING = [0.0, 540.0, 0.0]  # jettisoned with stage 2 (Table 5.9 carries it thr
 UPPER = 1265.0 + 1488.0  # AVUM loaded + desired payload
 
 
+NO_DROPS = [0.0, 0.0, 0.0]  # the thesis's ideal vehicle: its ε2 holds the fairing, no separate drop
+
+
 def _vega():
     # actual Vega, Table 4.5 / Table 5.8 Vega column (payload 1430 kg); ideal payload 1265 + 1488
     return ideal_cross_check(ISP, VEGA_STRUCTURAL_RATIOS, [87710.0, 23814.0, 10567.0], [8533.0, 2486.0, 1433.0],
-                             1265.0 + 1430.0, FAIRING, ideal_payload=UPPER)
+                             1265.0 + 1430.0, FAIRING, ideal_payload=UPPER, ideal_drops=NO_DROPS)
 
 
 def _optimal():
     # Table 5.6 m_p, Table 5.8 optimal column (stage 2 without the fairing)
     mp = np.array([82428.0, 22759.0, 6488.0])
     m = np.array([90447.0, 25178.0, 7367.0])
-    return ideal_cross_check(ISP, VEGA_STRUCTURAL_RATIOS, mp, m - mp, UPPER, FAIRING)
+    return ideal_cross_check(ISP, VEGA_STRUCTURAL_RATIOS, mp, m - mp, UPPER, FAIRING, ideal_drops=NO_DROPS)
 
 
 def test_rocket_equation_by_hand():
@@ -67,7 +70,7 @@ def test_vega_ideal_glom_mixes_payloads():
     r = _vega()
     assert r.stage_mass_ideal.sum() + 2695.0 == pytest.approx(135477.0, rel=1e-4)
     small = ideal_cross_check(ISP, VEGA_STRUCTURAL_RATIOS, [87710.0, 23814.0, 10567.0], [8533.0, 2486.0, 1433.0],
-                              2695.0, FAIRING)
+                              2695.0, FAIRING, ideal_drops=NO_DROPS)
     assert small.stage_mass_ideal[0] / 102645.0 - 1.0 == pytest.approx(2695.0 / 2753.0 - 1.0, abs=1e-4)
     assert r.glom == pytest.approx(137778.0, abs=1e-9)  # Table 5.8 Vega GLOM
     assert _optimal().glom == pytest.approx(126285.0, abs=1e-9)  # Table 5.8 optimal GLOM

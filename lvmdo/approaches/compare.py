@@ -104,16 +104,23 @@ def table_rows(records: list[RunRecord]) -> list[tuple[str, str, list]]:
 
 
 def ideal_check(rec: RunRecord) -> dict | None:
-    """Tables 5.9–5.11 for a design run: ΔV split and stage masses against the ideal staging."""
+    """Tables 5.9–5.11 for a design run: ΔV split and stage masses against the ideal staging of the
+    same total ΔV, both carrying the stack's payload and dropping the same items with each stage
+    (a separate fairing with stage 2 of Vega; with ``fairing = "in_stage"`` it is inside ε2)."""
     d = rec.design
     if d is None:
         return None
     from lvmdo.design.ideal import ideal_cross_check
 
     st = d["stages"]
-    upper = sum(v for k, v in d["fixed_items"].items() if k != "fairing")
-    extra = [s.get("extra_drop", 0.0) for s in st]
+    stack = d.get("staging_stack")
+    if stack is not None:  # the items on the designed stages' stack (design_summary)
+        upper, extra = stack["payload_mass"], stack["drop_mass"]
+    else:  # a run from before the stack was recorded: only the fairing drops with a stage
+        upper = sum(v for k, v in d["fixed_items"].items() if k != "fairing")
+        extra = [s.get("extra_drop", 0.0) for s in st]
     eps = [s["structural_ratio"] for s in st]
+    # the ideal vehicle drops the same items with the same stages as the actual one (Tables 5.10-5.11)
     res = ideal_cross_check([s["isp"] for s in st], eps, [s["m_p"] for s in st], [s["m_s"] for s in st],
                             upper, extra_drops=extra)
     return {"stages": [s["name"] for s in st], "delta_v": res.delta_v.tolist(),

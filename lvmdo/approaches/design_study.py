@@ -115,21 +115,26 @@ def design_values(prob, stages):
 
 
 def design_summary(study, stages, values) -> dict:
-    """Per designed stage m_p, m_s, stage mass, T_avg, t_b, knots; GLOM and its split (Table 5.12)."""
-    from lvmdo.design.vehicle import fixed_items
+    """Per designed stage m_p, m_s, stage mass, T_avg, t_b, knots; GLOM and its split (Table 5.12);
+    the fairing bookkeeping (``[design] fairing``) and the staging stack of the fixed items
+    (:func:`lvmdo.design.vehicle.staging_stack`: what drops with each stage, the stack's payload)."""
+    from lvmdo.design.vehicle import fairing_in_stage, fixed_items, staging_stack
 
-    out = {"approach": study.design.approach, "payload_mass": study.design.payload_mass, "stages": []}
+    stack = staging_stack(study, stages)
+    in_stage = fairing_in_stage(study)
+    out = {"approach": study.design.approach, "payload_mass": study.design.payload_mass,
+           "fairing": "in_stage" if in_stage else "separate", "stages": []}
     total = 0.0
     motors = {s.name: s.motor for s in study.vehicle.stages}
-    for d in stages:
+    for d, extra in zip(stages, stack.drop_mass):
         mp = values.m_p[d.name]
         ms = d.structural_mass(mp)
         total += mp + ms
-        # the fairing leaves with this stage: Table 5.12 counts it in the stage's mass (m2 of Vega)
-        extra = (study.vehicle.fairing_mass if d.drop_phase < len(study.phases)
-                 and study.phases[d.drop_phase].jettison_fairing else 0.0)
+        # Table 5.12 counts the fairing in the mass of the stage it leaves with (m2 of Vega): with
+        # "in_stage" it is inside m_s already, with "separate" it is one of the stage's drops
+        fairing = sum(m for item, where, m in stack.parts if item == "fairing" and where == d.name)
         out["stages"].append({"name": d.name, "m_p": mp, "m_s": ms, "m_stage": mp + ms, "isp": d.isp,
-                              "extra_drop": extra, "m_stage_table_5_12": mp + ms + extra,
+                              "extra_drop": extra, "m_stage_table_5_12": mp + ms + fairing,
                               "reference_motor": motors.get(d.name),
                               # a decoupled stage sized by the staging has no thrust bounds (0, inf)
                               "thrust_bounds": list(d.thrust_bounds) if np.isfinite(d.thrust_bounds[1]) else None,
@@ -142,6 +147,7 @@ def design_summary(study, stages, values) -> dict:
                               "T_min": float(np.min(values.knots[d.name]))})
     items = fixed_items(study, stages)
     out["fixed_items"] = items
+    out["staging_stack"] = stack.as_dict()
     out["glom"] = total + sum(items.values())
     return out
 

@@ -194,7 +194,7 @@ class BracketError(om.AnalysisError):
 
 def build_outer_problem(study, stages, run_dir, progress=None, bracket=None):
     """The outer OpenMDAO problem of the decoupled loop (set up, not run)."""
-    from lvmdo.design.vehicle import base_delta_v, fixed_upper_mass
+    from lvmdo.design.vehicle import base_delta_v, staging_stack
     from lvmdo.staging import max_delta_v
     from lvmdo.staging.component import StagingComp
 
@@ -218,7 +218,9 @@ def build_outer_problem(study, stages, run_dir, progress=None, bracket=None):
     model.set_input_defaults("balance.payload_desired", study.design.payload_mass, units="kg")
     model.set_input_defaults("staging.isp", np.array([d.isp for d in stages]), units="s")
     model.set_input_defaults("staging.structural_ratio", np.array([d.eps for d in stages]))
-    model.set_input_defaults("staging.payload_mass", fixed_upper_mass(study, stages), units="kg")
+    stack = staging_stack(study, stages)  # the fairing drops with its stage, not as payload of the last
+    model.set_input_defaults("staging.payload_mass", stack.payload_mass, units="kg")
+    model.set_input_defaults("staging.drop_mass", np.array(stack.drop_mass), units="kg")
     model.nonlinear_solver = BracketedSecantSolver(state="balance.delta_v", x0=float(min(dv_ref, hi)),
                                                    lower=float(lo), upper=float(hi),
                                                    atol=spec.payload_tolerance, maxiter=spec.max_iter)

@@ -5,14 +5,17 @@ stack (:func:`lvmdo.staging.parallel.evaluate_serial`): stage k burns m_p,k from
 m_0,k = upper + Σ_{j ≥ k} (m_p,j + m_drop,j) and drops m_drop,k = m_s,k + (items jettisoned with
 it, e.g. Vega's 540 kg fairing at the end of stage 2, carried through stages 1–2 in Table 5.9).
 The trajectory-independent optimum with the same total ΔV is the Lagrange staging
-(:func:`lvmdo.staging.optimal_staging`, Eqs 3.28–3.49) with the stages' Isp and ε and a payload
-equal to everything above the designed stages. The deviation from the ideal is
+(:func:`lvmdo.staging.optimal_staging`, Eqs 3.28–3.49) with the stages' Isp and ε, a payload
+equal to everything above the designed stages, and the same items dropped with each stage
+(``drop_mass``: the ideal vehicle drops the fairing where the actual one does). The deviation from the ideal is
 (ideal − actual)/ideal × 100 % (the sign convention of Tables 5.10 and 5.11: Vega's stage 1
 2779.5 m/s vs ideal 3217.6 m/s is +13.62 %).
 
 Reproduction (tests/test_design_ideal.py): Tables 5.9–5.11 follow with ε1 = 8533/96243,
 ε2 = (2486 + 540)/26300, ε3 = 1433/12000 (:data:`lvmdo.design.sizing.VEGA_STRUCTURAL_RATIOS`) and
-an ideal payload of 1265 + 1488 kg for *both* vehicles. For Vega the thesis's printed ideal
+an ideal payload of 1265 + 1488 kg for *both* vehicles: the thesis's bookkeeping, the fairing
+inside ε2 of the ideal vehicle (no separate drop there, ``ideal_drops`` = 0) while the actual
+vehicle's Table 5.11 mass of stage 2 (26300 kg) leaves it out. For Vega the thesis's printed ideal
 GLOM 135477 kg is instead Σ ideal stages + 1265 + 1430 kg (Vega's own payload), i.e. its Table
 5.11 mixes two payloads; :class:`IdealComparison` reports the consistent GLOM.
 """
@@ -47,7 +50,7 @@ class IdealComparison:
     stage_mass_ideal: np.ndarray  # kg, Table 5.11 "ideal"
     mass_deviation_pct: np.ndarray
     glom: float  # kg, actual: Σ (m_p + m_s + extra) + upper
-    glom_ideal: float  # kg, Σ ideal stages + ideal payload
+    glom_ideal: float  # kg, Σ ideal stages + ideal drops + ideal payload
     ideal_payload: float  # kg
 
     @property
@@ -56,19 +59,23 @@ class IdealComparison:
 
 
 def ideal_cross_check(isp, structural_ratio, propellant_mass, structural_mass, upper_mass: float,
-                      extra_drops=None, ideal_payload: float | None = None, g0: float = G0) -> IdealComparison:
+                      extra_drops=None, ideal_payload: float | None = None, g0: float = G0,
+                      ideal_drops=None) -> IdealComparison:
     """Tables 5.9–5.11: ΔV split of the given vehicle and of the ideal staging with the same ΔV.
 
     ``structural_ratio`` ε_k is that of the technology (used by the ideal staging, Eq 3.12);
-    ``upper_mass`` everything above the designed stages (e.g. AVUM + payload); ``ideal_payload``
-    defaults to it.
+    ``upper_mass`` everything above the designed stages (e.g. AVUM + payload); ``extra_drops`` the
+    fixed items leaving with each stage (e.g. a separate fairing); ``ideal_payload`` defaults to
+    ``upper_mass`` and ``ideal_drops`` to ``extra_drops`` (the ideal vehicle drops them where the
+    actual one does; 0 when ε already holds them, as the thesis's ε2 holds Vega's fairing).
     """
     mp = np.asarray(propellant_mass, dtype=float)
     ms = np.asarray(structural_mass, dtype=float)
     extra = np.zeros_like(mp) if extra_drops is None else np.asarray(extra_drops, dtype=float)
     dv = stage_delta_v(isp, mp, ms, upper_mass, extra, g0)
     m_pl = float(upper_mass if ideal_payload is None else ideal_payload)
-    ideal = optimal_staging(isp, structural_ratio, m_pl, float(dv.sum()), g0)
+    f_ideal = extra if ideal_drops is None else np.asarray(ideal_drops, dtype=float)
+    ideal = optimal_staging(isp, structural_ratio, m_pl, float(dv.sum()), g0, drop_mass=f_ideal)
     m = mp + ms
     return IdealComparison(
         delta_v=dv, delta_v_ideal=np.asarray(ideal.delta_v_split),

@@ -183,6 +183,7 @@ def designed_stages(study) -> list[DesignedStage]:
                                  ds.segments if shaped else 0, t_b, bounds, tb, ds.thrust_max,
                                  ds.thrust_ratio_max, slopes, model, st.exit_area, fixed_thrust))
     out.sort(key=lambda d: d.phase)
+    out = _fairing_in_stage(study, out)  # [design] fairing = "in_stage": the fairing inside one ε
     _check_equal_groups(spec.equal_burn_times, {d.name: d for d in out})
     return out
 
@@ -199,13 +200,57 @@ def _check_equal_groups(groups, by_name):
                 raise StudyError(where, f"stage '{n}' has a fixed burn time", "stages with burn_time_bounds")
 
 
+def _fairing_phase(study) -> int | None:
+    """Index of the phase at whose end the fairing drops (None: never jettisoned)."""
+    return next((k for k, ph in enumerate(study.phases) if ph.jettison_fairing), None)
+
+
+def fairing_in_stage(study) -> bool:
+    """``[design] fairing = "in_stage"``: the fairing is counted in a designed stage's structure."""
+    return study.design is not None and study.design.fairing == "in_stage"
+
+
+def _fairing_in_stage(study, stages: list[DesignedStage]) -> list[DesignedStage]:
+    """With ``fairing = "in_stage"`` (thesis Table 5.12, Sec 5.1.3) the stage whose structure the
+    fairing leaves with gets ε = (m_s + m_fairing)/(m_s + m_p) of the base vehicle's stage
+    (Vega Z23: (2486 + 540)/26300 = 0.115057) unless the study gives its structural_ratio (then that
+    ratio holds the fairing). Raises StudyError on ``design.fairing`` when the fairing does not drop
+    with a designed stage's structure, or that stage is sized by an MER (no ratio to hold it)."""
+    from dataclasses import replace
+
+    if not fairing_in_stage(study):
+        return stages
+    m_f, k = study.vehicle.fairing_mass, _fairing_phase(study)
+    allowed = "'separate', or 'in_stage' with the fairing jettisoned in the phase that drops a designed stage"
+    if k is None or m_f <= 0.0:
+        raise StudyError("design.fairing", "'in_stage' needs a fairing (vehicle.fairing_mass > 0) that a phase "
+                         "jettisons (jettison_fairing)", allowed)
+    d = next((d for d in stages if d.drop_phase == k), None)
+    if d is None:
+        raise StudyError("design.fairing", f"the fairing drops at the end of phase '{study.phases[k].name}', "
+                         "where no designed stage's structure drops", allowed)
+    spec = next(ds for ds in study.design.stages if ds.name == d.name)
+    if spec.structural_mer is not None:
+        raise StudyError("design.fairing", f"'in_stage' counts the fairing in the structural ratio of '{d.name}', "
+                         "which is sized by a structural_mer", "a structural ratio for that stage, or 'separate'")
+    if spec.structural_ratio is not None:
+        return stages
+    from lvmdo.design.sizing import StructuralRatio
+
+    st = next(s for s in study.vehicle.stages if s.name == d.name)
+    eps = (st.structural_mass + m_f) / (st.structural_mass + st.propellant_mass)
+    return [replace(x, eps=eps, model=StructuralRatio(eps)) if x is d else x for x in stages]
+
+
 def fixed_items(study, stages: list[DesignedStage]) -> dict[str, float]:
     """The fixed masses of the GLOM (kg): each undesigned stage (loaded, e.g. AVUM 1265 kg), the
-    fairing and the payload — the bookkeeping of Table 5.12 with the fairing split out of m2."""
+    fairing and the payload — the bookkeeping of Table 5.12 with the fairing split out of m2; with
+    ``fairing = "in_stage"`` the fairing is inside its stage's structure and not an item."""
     designed = {d.name for d in stages}
     items = {s.name: s.count * (s.propellant_mass + s.structural_mass) for s in study.vehicle.stages
              if s.name not in designed}
-    items["fairing"] = study.vehicle.fairing_mass
+    if not fairing_in_stage(study):
+        items["fairing"] = study.vehicle.fairing_mass
     items["payload"] = study.design.payload_mass
     return items
 
@@ -215,29 +260,127 @@ def fixed_upper_mass(study, stages: list[DesignedStage]) -> float:
     return sum(fixed_items(study, stages).values())
 
 
-def _serial_delta_v(study, stages: list[DesignedStage], m_p, m_s) -> float:
-    """Σ ideal ΔV (rocket equation) of the designed stages with these masses under the fixed items."""
-    from lvmdo.staging.parallel import evaluate_serial
+@dataclass(frozen=True)
+class StagingStack:
+    """The designed stages as a serial staging stack (Sec 3.2, Eqs 3.28-3.49 with drop masses).
 
-    return float(evaluate_serial([d.isp for d in stages], m_s, m_p, fixed_upper_mass(study, stages)).delta_v)
+    ``drop_mass`` (kg, one per designed stage, stage order): the fixed items that leave with that
+    stage — dropped from the end of its burn phase to before the next designed stage burns (the
+    last stage: up to its own separation). ``payload_mass`` (kg): everything still attached after
+    the last designed stage (undesigned upper stages loaded, a fairing not yet dropped, the
+    payload). ``before_first`` (kg): items dropped before the first designed stage burns — part of
+    the GLOM, not of the staging. ``parts``: (item, where, kg) with where a stage name, "payload"
+    or "before". Σ drop_mass + payload_mass + before_first = Σ :func:`fixed_items`.
+    """
+
+    drop_mass: tuple[float, ...]
+    payload_mass: float
+    before_first: float
+    parts: tuple[tuple[str, str, float], ...]
+
+    def as_dict(self) -> dict:
+        return {"drop_mass": list(self.drop_mass), "payload_mass": self.payload_mass,
+                "before_first_stage": self.before_first, "parts": [list(p) for p in self.parts]}
+
+
+def staging_stack(study, stages: list[DesignedStage]) -> StagingStack:
+    """Place every fixed item of :func:`fixed_items` on the designed stages' stack by its drop event.
+
+    An undesigned stage is inert mass to the staging only if it does not burn while the designed
+    stages fly: one that burns between the first and the last designed burn, or burns before the
+    first and is still attached when it ignites, is a StudyError (``design.stages``).
+    """
+    burn = [d.phase for d in stages]  # sorted (designed_stages)
+    first, last = burn[0], burn[-1]
+    drops = [0.0] * len(stages)
+    parts = []
+
+    def place(item: str, event: int | None, mass: float) -> None:
+        if mass == 0.0:
+            return
+        if event is not None and event < first:
+            where = "before"
+        else:
+            k = max(i for i, b in enumerate(burn) if event is None or b <= event)
+            if event is None or (k == len(stages) - 1 and event > stages[k].drop_phase):
+                where = "payload"
+            else:
+                where = stages[k].name
+                drops[k] += mass
+        parts.append((item, where, mass))
+
+    designed = {d.name for d in stages}
+    for st in study.vehicle.stages:
+        if st.name in designed:
+            continue
+        burns = [i for i, ph in enumerate(study.phases) if st.name in ph.burn]
+        events = [(i, ph.jettison[st.name]) for i, ph in enumerate(study.phases) if st.name in ph.jettison]
+        last_drop = max((i for i, _ in events), default=None) if sum(n for _, n in events) >= st.count else None
+        for i in burns:
+            if first <= i < last or (i < first and (last_drop is None or last_drop >= first)):
+                raise StudyError("design.stages", f"undesigned stage '{st.name}' burns in phase "
+                                 f"'{study.phases[i].name}' while the designed stages fly: the staging of the "
+                                 "designed stages cannot hold its ΔV",
+                                 "undesigned stages that burn after the last designed stage, or burn and drop "
+                                 "before the first")
+        unit = st.propellant_mass + st.structural_mass
+        for i, n in events:
+            place(st.name, i, n * unit)
+        left = st.count - sum(n for _, n in events)
+        if left > 0:
+            place(st.name, None, left * unit)
+    if not fairing_in_stage(study):
+        place("fairing", _fairing_phase(study), study.vehicle.fairing_mass)
+    place("payload", None, study.design.payload_mass)
+    payload = sum(m for _, where, m in parts if where == "payload")
+    before = sum(m for _, where, m in parts if where == "before")
+    return StagingStack(tuple(drops), payload, before, tuple(parts))
+
+
+def stage_delta_v_split(study, stages: list[DesignedStage], m_p, m_s) -> list[float]:
+    """Ideal ΔV of each designed stage (rocket equation, Eq 3.4) with these masses on the stack of
+    :func:`staging_stack`: stage k drops m_s,k and the items leaving with it (Table 5.9 with the
+    fairing dropped with stage 2)."""
+    from lvmdo.design.ideal import stage_delta_v
+
+    stack = staging_stack(study, stages)
+    return [float(v) for v in stage_delta_v([d.isp for d in stages], m_p, m_s, stack.payload_mass,
+                                            stack.drop_mass)]
+
+
+def _serial_delta_v(study, stages: list[DesignedStage], m_p, m_s) -> float:
+    """Σ ideal ΔV of the designed stages with these masses (:func:`stage_delta_v_split`)."""
+    return float(sum(stage_delta_v_split(study, stages, m_p, m_s)))
+
+
+def base_stage_delta_v(study, stages: list[DesignedStage]) -> list[float]:
+    """ΔV per designed stage of the base vehicle's stages (their m_p, m_s) carrying the desired
+    payload: Vega's with 1430 kg (Table 5.8) is Table 5.9's 2779.5 / 2401.5 / 3684.4 m/s."""
+    vs = {s.name: s for s in study.vehicle.stages}
+    m_s = [vs[d.name].structural_mass for d in stages]
+    if fairing_in_stage(study):  # the fairing is in the stage's structure: it still leaves with it
+        k = _fairing_phase(study)
+        m_s = [m + (study.vehicle.fairing_mass if d.drop_phase == k else 0.0) for m, d in zip(m_s, stages)]
+    return stage_delta_v_split(study, stages, [vs[d.name].propellant_mass for d in stages], m_s)
 
 
 def base_delta_v(study, stages: list[DesignedStage]) -> float:
     """Ideal ΔV of the base vehicle's designed stages with the desired payload (rocket equation,
-    Table 5.9's 'Δv' of Vega: 8865.4 m/s), the default reference ΔV of the staging."""
-    vs = {s.name: s for s in study.vehicle.stages}
-    return _serial_delta_v(study, stages, [vs[d.name].propellant_mass for d in stages],
-                           [vs[d.name].structural_mass for d in stages])
+    :func:`base_stage_delta_v`; Table 5.9's 8865.4 m/s for Vega with its own 1430 kg, 8829.2 m/s
+    with the design's 1488 kg), the default reference ΔV of the staging."""
+    return float(sum(base_stage_delta_v(study, stages)))
 
 
 def reference_design(study, stages: list[DesignedStage], delta_v: float | None = None) -> DesignValues:
     """The reference vehicle (Fig 5.12): minimum-GLOM staging of the designed stages for the
-    reference ΔV (Eq 3.39), with constant thrust T = Isp g0 m_p / t_b at the initial burn times
+    reference ΔV (Eq 3.39; the fixed items placed by :func:`staging_stack`), with constant thrust T = Isp g0 m_p / t_b at the initial burn times
     (Eqs 5.1–5.2), clipped to the thrust bounds."""
     from lvmdo.staging import optimal_staging
 
     dv = delta_v if delta_v is not None else (study.design.reference_delta_v or base_delta_v(study, stages))
-    res = optimal_staging([d.isp for d in stages], [d.eps for d in stages], fixed_upper_mass(study, stages), dv)
+    stack = staging_stack(study, stages)
+    res = optimal_staging([d.isp for d in stages], [d.eps for d in stages], stack.payload_mass, dv,
+                          drop_mass=stack.drop_mass)
     m_p, t_b, knots = {}, {}, {}
     for d, mp in zip(stages, res.propellant_mass):
         t_b[d.name] = d.burn_time_of(float(mp))
@@ -263,7 +406,9 @@ def glom(study, stages: list[DesignedStage], values: DesignValues) -> float:
 def trajectory_study(study, stages: list[DesignedStage], values: DesignValues, *, name_suffix: str = ""):
     """The trajectory study of one design: designed stages as constant-thrust stages of their
     design's propellant, average thrust and burn time, the phase burning each lasting t_b; the
-    payload is the desired one (objective ``max_final_mass``: a design fixes the payload)."""
+    payload is the desired one (objective ``max_final_mass``: a design fixes the payload). With
+    ``fairing = "in_stage"`` the fairing mass is 0 (it is in the structure of the stage it leaves
+    with) and its jettison phase is kept for the heat-flux limit (Eq 4.80)."""
     from lvmdo.study.schema import StageSpec
 
     by_name = {d.name: d for d in stages}
@@ -280,7 +425,10 @@ def trajectory_study(study, stages: list[DesignedStage], values: DesignValues, *
     phases = list(study.phases)
     for d in stages:
         phases[d.phase] = phases[d.phase].model_copy(update={"duration": values.t_b[d.name], "duration_bounds": None})
-    vehicle = study.vehicle.model_copy(update={"stages": new_stages, "payload_mass": study.design.payload_mass})
+    vupd = {"stages": new_stages, "payload_mass": study.design.payload_mass}
+    if fairing_in_stage(study):  # the fairing flies inside its stage's structure; the jettison stays
+        vupd["fairing_mass"] = 0.0
+    vehicle = study.vehicle.model_copy(update=vupd)
     meta = study.study.model_copy(update={"name": study.study.name + name_suffix, "kind": "trajectory"})
     objective = study.objective.model_copy(update={"kind": "max_final_mass"})  # the payload is the desired one
     return study.model_copy(update={"vehicle": vehicle, "phases": phases, "study": meta, "objective": objective})

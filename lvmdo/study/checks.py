@@ -187,7 +187,8 @@ def _check_mission_structure(study, stages, final_orbit: bool = False) -> None:
     if len(fairing) > 1:
         raise StudyError(f"phases[{fairing[1]}].jettison_fairing", "the fairing is already jettisoned",
                          "one phase with jettison_fairing")
-    if fairing and study.vehicle.fairing_mass <= 0:
+    in_stage = getattr(study, "design", None) is not None and study.design.fairing == "in_stage"
+    if fairing and study.vehicle.fairing_mass <= 0 and not in_stage:  # in_stage: inside a stage's m_s
         raise StudyError("vehicle.fairing_mass", "is 0 but a phase jettisons the fairing", "> 0 kg")
     if study.vehicle.budget is not None:
         b = study.vehicle.budget

@@ -73,6 +73,15 @@ class DesignSpec(StrictModel):
     serial_equivalent: bool = Field(False, description="design the serial equivalent of the vehicle (one "
                                     "stage per phase, Sec 5.1.2: Delta III as 4SLV, stages serial1..N) and "
                                     "convert the optimum back to its boosters and core (Table 5.2)")
+    fairing: Literal["separate", "in_stage"] = Field(
+        "separate", description="bookkeeping of the payload fairing: 'separate' — a fixed mass "
+        "(vehicle.fairing_mass) dropped at its own jettison event (phases[].jettison_fairing), what a new "
+        "vehicle has; 'in_stage' — the thesis's (Table 5.12, Sec 5.1.3): counted in the structural ratio of "
+        "the designed stage it leaves with, so it scales with that stage (Vega: ε2 = (2486 + 540)/26300 "
+        "from the base vehicle's masses when that stage's structural_ratio is not given; a given one is "
+        "taken to hold the fairing). 'in_stage' needs the fairing to drop with a designed stage's structure "
+        "and that stage sized by a ratio (no structural_mer); the trajectory then flies no separate fairing "
+        "mass, and a fairing heat-flux limit still applies at the jettison")
     reference_delta_v: Quantity("m/s", gt=0, description="ΔV of the designed stages for the reference "
                                 "staging (default: the ideal ΔV of the base vehicle's stages)") | None = None
     decoupled: DecoupledSpec = Field(default_factory=DecoupledSpec)
