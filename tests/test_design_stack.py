@@ -202,3 +202,17 @@ def test_in_stage_keeps_the_fairing_heat_flux_limit():
     base = next(s for s in st.vehicle.stages if s.name == "orion50sg")
     assert stages[1].eps == pytest.approx((base.structural_mass + 300.0) / (base.structural_mass +
                                                                            base.propellant_mass), rel=1e-15)
+
+
+@pytest.mark.parametrize("bookkeeping, text", [("separate", "a fixed mass dropped with Z23"),
+                                               ("in_stage", "structure of the stage it leaves with")])
+def test_report_states_the_bookkeeping(bookkeeping, text):
+    from lvmdo.approaches.design_study import design_summary
+    from lvmdo.design.vehicle import reference_design
+    from lvmdo.reports.design_report import design_section
+
+    study = _study(f'design.fairing="{bookkeeping}"')
+    stages = _stages(study)
+    lines = design_section({"design": design_summary(study, stages, reference_design(study, stages))})
+    line = next(x for x in lines if x.startswith("Fairing bookkeeping"))
+    assert f"`{bookkeeping}`" in line and text in line and "2753.0 kg" in line

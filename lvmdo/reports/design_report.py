@@ -56,6 +56,7 @@ def design_section(summary: dict) -> list[str]:
     d = summary["design"]
     lines = [f"## Designed vehicle ({d['approach']})", "",
              f"GLOM **{d['glom']:.1f} kg** for the desired payload {d['payload_mass']:.1f} kg.", "",
+             *_fairing_lines(d),
              "| stage | m_p (kg) | m_s (kg) | stage (kg) | T_avg (kN) | T_max (kN) | T_min (kN) | t_b (s) | thrust |",
              "|---|---|---|---|---|---|---|---|---|"]
     for s in d["stages"]:
@@ -71,6 +72,26 @@ def design_section(summary: dict) -> list[str]:
     if d.get("strategy_steps"):
         lines.append("")
     return lines
+
+
+def _fairing_lines(d: dict) -> list[str]:
+    """The fairing bookkeeping (``[design] fairing``) and where the staging drops the fixed items."""
+    stack = d.get("staging_stack")
+    if stack is None or "fairing" not in d:  # a run from before the bookkeeping was recorded
+        return []
+    where = {item: w for item, w, _ in stack["parts"]}
+    if d["fairing"] == "in_stage":
+        text = "the fairing is counted in the structure of the stage it leaves with (thesis Table 5.12)"
+    elif where.get("fairing") == "payload":
+        text = "the fairing is a fixed mass still attached after the last designed stage"
+    elif where.get("fairing") == "before":
+        text = "the fairing is a fixed mass dropped before the first designed stage burns"
+    elif "fairing" in where:
+        text = f"the fairing is a fixed mass dropped with {where['fairing']}"
+    else:
+        text = "no fairing"
+    return [f"Fairing bookkeeping: `{d['fairing']}` — {text}; staging payload (above the last designed "
+            f"stage) {stack['payload_mass']:.1f} kg.", ""]
 
 
 def design_table(d: dict):
