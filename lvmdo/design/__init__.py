@@ -61,7 +61,11 @@ VehicleDesignGroup(stages=[DesignedStage…], items={…}, equal_burn_time=[…]
 Functions (plain Python):
 
 - :func:`ideal.ideal_cross_check` — Tables 5.9–5.11: ΔV split of a vehicle, the ideal Lagrange
-  staging with the same ΔV, deviations (ideal − actual)/ideal %.
+  staging with the same ΔV (dropping the same items with each stage), deviations (ideal −
+  actual)/ideal %.
+- :func:`vehicle.staging_stack` — a design study's fixed items on its designed stages' staging
+  stack by drop event (drop masses per stage, the stack's payload, items gone before the first
+  designed burn); used by the reference staging, the decoupled loop and ``lvmdo compare``.
 - :func:`profile_compare.compare_thrust_profile` — designed knots vs a motor's thrust table on
   normalised time (impulse, T_avg, max, TR, RMS, shape RMS, correlation), for Figs 5.26–5.32.
 - :func:`serial_equivalent.serial_equivalent` / :func:`serial_equivalent.parallel_from_serial` —
