@@ -216,3 +216,19 @@ def test_report_states_the_bookkeeping(bookkeeping, text):
     lines = design_section({"design": design_summary(study, stages, reference_design(study, stages))})
     line = next(x for x in lines if x.startswith("Fairing bookkeeping"))
     assert f"`{bookkeeping}`" in line and text in line and "2753.0 kg" in line
+
+
+def test_in_stage_without_a_stage_to_hold_it_is_exit_2(tmp_path):
+    """``lvmdo run`` with fairing = "in_stage" and no fairing jettison: one line naming design.fairing,
+    exit 2, no run directory."""
+    import subprocess
+    import sys
+
+    out = tmp_path / "reports"
+    cmd = [sys.executable, "-m", "lvmdo", "run", str(CONST), "--quiet", "--out", str(out),
+           "--set", 'design.fairing="in_stage"', "--set", "phases.1.jettison_fairing=false"]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "design_vega_peo_coupled_const.toml:design.fairing:" in lines[0], lines
+    assert not out.exists() or not any(out.rglob("*"))
