@@ -373,8 +373,8 @@ def base_delta_v(study, stages: list[DesignedStage]) -> float:
 
 def reference_design(study, stages: list[DesignedStage], delta_v: float | None = None) -> DesignValues:
     """The reference vehicle (Fig 5.12): minimum-GLOM staging of the designed stages for the
-    reference ΔV (Eq 3.39; the fixed items placed by :func:`staging_stack`), with constant thrust T = Isp g0 m_p / t_b at the initial burn times
-    (Eqs 5.1–5.2), clipped to the thrust bounds."""
+    reference ΔV (Eq 3.39; the fixed items placed by :func:`staging_stack`), with constant thrust
+    T = Isp g0 m_p / t_b at the initial burn times (Eqs 5.1–5.2), clipped to the thrust bounds."""
     from lvmdo.staging import optimal_staging
 
     dv = delta_v if delta_v is not None else (study.design.reference_delta_v or base_delta_v(study, stages))
