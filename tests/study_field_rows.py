@@ -283,6 +283,8 @@ DESIGN_COMMON = {
                                         context=["design.stages.0.structural_mer={a = 0.1}"]),
     "design.stages.burn_time": a("design.stages.0.burn_time=85.0"),
     "design.reference_delta_v": a("design.reference_delta_v=8000.0"),
+    # the fairing leaves with s1 (phase 0 jettisons both): counted in s1's structural ratio instead
+    "design.fairing": a('design.fairing="in_stage"', context=FAIRING),
 }
 
 UNDESIGN_S2 = ("phases.2.duration_bounds=[10.0, 220.0]", "vehicle.stages.1.thrust=80000.0")
