@@ -114,7 +114,8 @@ def test_compare_table_5_12_rows(runs, compared):
 def test_compare_ideal_rocket_section(runs, compared):
     """Tables 5.9-5.11 by hand: ΔV_k = Isp_k g0 ln(m_0,k / (m_0,k - m_p,k)) on the serial stack
     above AVUM + payload (2753 kg), the fairing dropping with stage 2 (Eq 3.4); the ideal vehicle
-    is optimal_staging(Isp, ε, 2753 kg, Σ ΔV) (Eqs 3.28-3.49); deviation (ideal - actual)/ideal."""
+    is optimal_staging(Isp, ε, 2753 kg, Σ ΔV) (Eqs 3.28-3.49) with the same fairing dropping with its
+    stage 2 (drop_mass); deviation (ideal - actual)/ideal."""
     from lvmdo.staging import optimal_staging
 
     _, data, _ = compared
@@ -130,7 +131,8 @@ def test_compare_ideal_rocket_section(runs, compared):
             above = m0
         assert chk["delta_v"] == pytest.approx(dv, rel=1e-10)
         assert chk["total_delta_v"] == pytest.approx(sum(dv), rel=1e-10)
-        ideal = optimal_staging([x["isp"] for x in st], [x["structural_ratio"] for x in st], upper, sum(dv))
+        ideal = optimal_staging([x["isp"] for x in st], [x["structural_ratio"] for x in st], upper, sum(dv),
+                                drop_mass=[0.0, FAIRING, 0.0])
         assert chk["delta_v_ideal"] == pytest.approx(list(ideal.delta_v_split), rel=1e-9)
         assert chk["stage_mass_ideal"] == pytest.approx(list(ideal.stage_mass), rel=1e-9)
         assert chk["glom_ideal"] == pytest.approx(float(ideal.glom), rel=1e-9)

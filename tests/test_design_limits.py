@@ -83,14 +83,14 @@ def test_constant_first_step_uses_the_same_floor():
 
 
 def test_decoupled_limits():
-    """Decoupled Vega (Sec 5.1.3): no thrust bounds (the staging sizes the stage; the thrust_bounds
-    it inherits from the coupled study are only the lift-off check's), fixed 90 s burns (given);
+    """Decoupled Vega (Sec 5.1.3): no thrust bounds (the staging sizes the stage; a decoupled study
+    that gives thrust_bounds is rejected, tests/test_study_usage.py), fixed 90 s burns (given);
     Delta III's serial equivalent (Sec 5.1.1): thrust fixed at the stage's own, t_b follows."""
     _, st = _stages("design_vega_peo_decoupled")
     for spec, d in st:
         lim = stage_limits(spec, d, "decoupled")
         assert lim["thrust"]["lower"] is None and lim["thrust"]["source"].startswith("none (the staging sizes")
-        assert lim["thrust"]["given"] == list(spec.thrust_bounds)
+        assert "given" not in lim["thrust"] and spec.thrust_bounds is None
         assert lim["burn_time"] == {"value": 90.0, "unit": "s", "source": "burn_time (given), fixed"}
         assert active_bounds(d, lim, [d.thrust_bounds[1]] * 2, 90.0) == []  # no bound to sit on
         # neither burn_time nor burn_time_bounds: the default 90 s, fixed

@@ -208,3 +208,81 @@ def test_vega_designs_against_table_5_12(tmp_path):
     shaped = names.index("design_vega_peo_coupled_shaped")
     assert rows["a_max"][shaped] <= cols[names[shaped]]["a_max"] * 1.001
     assert rows["q_max"][shaped] <= cols[names[shaped]]["q_max"] * 1.001
+
+
+# ------------------------------------------------------------------ the split (issue 18)
+#: the thesis's bookkeeping (Table 5.12: the 540 kg fairing inside stage 2's structural ratio,
+#: ε2 = (2486 + 540) / 26300) on a mesh twice the studies': the split moves with the mesh while the
+#: GLOM does not (Table 5.6 with the three --set lines of the study header, measured 2026-12-18:
+#: m_p2 -4.28 % at 15/6/6/8 segments, -2.73 % at 30/12/12/16 and at 45/18/18/24; GLOM 126,578 /
+#: 126,573 / 126,572 kg)
+THESIS_BOOKKEEPING = ('design.fairing="in_stage"',)
+FINE = {"const": (16, 12, 12, 16), "shaped": (30, 12, 12, 16)}
+#: Tables 5.5-5.7: per stage (m_p kg, T or T_avg kN, t_b s)
+SPLIT = {
+    "design_vega_peo_coupled_const": ((90409, 2758, 90), (16974, 531.7, 90), (5375.7, 173.3, 90)),
+    "design_vega_peo_coupled_shaped": ((82428, 2337, 96.85), (22759, 953.7, 67.28), (6488, 156.9, 120)),
+    "design_vega_peo_coupled_shaped_unconstrained": ((79705, 2925, 74.83), (20275, 952.7, 60), (5928, 143.3, 120)),
+}
+_SPLIT_RUNS = {}
+
+
+def _split_run(name, tmp_path, *extra):
+    """The study with the thesis's bookkeeping on the fine mesh (+ ``extra`` overrides); the runs
+    without extras are shared by the tests of this module."""
+    if not extra and name in _SPLIT_RUNS:
+        return _SPLIT_RUNS[name]
+    mesh = FINE["const" if name.endswith("const") else "shaped"]
+    res = _run(name, tmp_path, *THESIS_BOOKKEEPING, *(f"phases.{k}.segments={n}" for k, n in enumerate(mesh)), *extra)
+    if not extra:
+        _SPLIT_RUNS[name] = res
+    return res
+
+
+def _deviation(res, name):
+    """Per stage (m_p, T_avg, t_b) relative deviations from the thesis table."""
+    return np.array([(s["m_p"] / m_p - 1.0, s["T_avg"] / (t * 1e3) - 1.0, s["t_b"] / t_b - 1.0)
+                     for s, (m_p, t, t_b) in zip(res.summary["design"]["stages"], SPLIT[name])])
+
+
+@pytest.mark.parametrize("name, allowed", [
+    # measured (2026-12-18): m_p -0.63 / -2.26 / -1.98 %, T -0.61 / -2.26 / -1.97 % (t_b fixed at 90 s)
+    ("design_vega_peo_coupled_const", np.full((3, 3), 0.03)),
+    # measured: m_p +1.21 / -2.73 / -1.39 %, T_avg -2.04 / -1.94 / -1.40 %, t_b +3.32 / -0.80 / 0 %:
+    # t_b,1 held to 4 % (test_split_flatness: the thesis's 96.85 s costs 0.16 % GLOM in this model)
+    ("design_vega_peo_coupled_shaped", np.array([[0.03, 0.03, 0.04], [0.03] * 3, [0.03] * 3])),
+    # measured: m_p +1.47 / -3.77 / -0.13 %, T_avg +1.12 / -3.77 / -0.10 %, t_b +0.33 / 0 / 0 % (Z23
+    # on its 60 s bound): stage 2 held to 4.5 % (its thesis value costs 0.03 % GLOM, test_split_flatness)
+    ("design_vega_peo_coupled_shaped_unconstrained", np.array([[0.03] * 3, [0.045, 0.045, 0.03], [0.03] * 3])),
+])
+def test_split_against_the_thesis(name, allowed, tmp_path):
+    """Tables 5.5-5.7 stage by stage, not only the GLOM (flat near the optimum: issue 18): each
+    designed stage's propellant, (average) thrust and burn time within 3 % of the thesis's, with the
+    thesis's bookkeeping on a mesh where the split has converged; the two exceptions are named."""
+    res = _split_run(name, tmp_path)
+    assert res.status == "optimal"
+    dev = _deviation(res, name)
+    assert np.all(np.abs(dev) <= allowed), np.round(100 * dev, 2).tolist()
+
+
+@pytest.mark.parametrize("name, force, forced, limit", [
+    # Table 5.6's t_b,1 = 96.85 s: measured 126,572.8 -> 126,775.9 kg (+203 kg, +0.16 %), and with it
+    # every other stage value within 3 % of the table (m_p -0.45 / +2.94 / +1.87 %)
+    ("design_vega_peo_coupled_shaped", 'design.stages.0.burn_time_bounds=[[96.85, 96.851], "s"]', (0, "t_b", 96.85),
+     0.003),
+    # Table 5.7's m_p,2 = 20,275 kg: measured 120,264.2 -> 120,296.1 kg (+32 kg, +0.03 %)
+    ("design_vega_peo_coupled_shaped_unconstrained", 'design.stages.1.propellant_mass_bounds=[[20275, 20275], "kg"]',
+     (1, "m_p", 20275.0), 0.001),
+])
+def test_split_flatness(name, force, forced, limit, tmp_path):
+    """Where the split misses 3 %, the thesis's value is nearly optimal in this model: the design
+    forced to it (everything else free) is heavier than the free optimum by less than ``limit``,
+    and not lighter by more than the 2e-4 by which the optimum moves with IPOPT's starting point
+    (the const design from two reference vehicles: 126,093.9 / 126,117.4 kg)."""
+    free = _split_run(name, tmp_path / "free")
+    res = _split_run(name, tmp_path / "forced", force)
+    assert free.status == "optimal" and res.status == "optimal"
+    k, key, value = forced
+    assert res.summary["design"]["stages"][k][key] == pytest.approx(value, rel=2e-5)
+    ratio = res.summary["design"]["glom"] / free.summary["design"]["glom"] - 1.0
+    assert -2e-4 < ratio < limit, ratio

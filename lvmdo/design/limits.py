@@ -66,8 +66,8 @@ def _kn(x: float) -> str:
 def stage_limits(spec, d, approach: str = "coupled") -> dict:
     """The limits of designed stage ``d`` (:class:`lvmdo.design.vehicle.DesignedStage`) and their
     sources, from its ``[[design.stages]]`` entry ``spec`` (SI units: N, N/s, s). The decoupled
-    loop imposes no thrust bounds (T = Isp g0 m_p / t_b follows from the staging, Eqs 5.1-5.2):
-    given ones are recorded as ``given`` (used only by the lift-off T/W check), not as bounds."""
+    loop imposes no thrust bounds (T = Isp g0 m_p / t_b follows from the staging, Eqs 5.1-5.2; a
+    decoupled study that gives them is rejected, :mod:`lvmdo.study.usage`)."""
     shaped = d.segments > 0
     given = spec.model_fields_set
     out = {}
@@ -79,9 +79,6 @@ def stage_limits(spec, d, approach: str = "coupled") -> dict:
     elif approach == "decoupled" or not math.isfinite(hi):
         out["thrust"] = {"lower": None, "upper": None, "unit": "N",
                          "source": "none (the staging sizes the stage, T = Isp g0 m_p / t_b, Eqs 5.1-5.2)"}
-        if spec.thrust_bounds is not None:
-            out["thrust"]["given"] = [lo, hi]
-            out["thrust"]["source"] += "; thrust_bounds given, used only by the lift-off T/W check"
     elif spec.thrust_bounds is not None:
         out["thrust"] = {"lower": lo, "upper": hi, "unit": "N", "source": "thrust_bounds (given)"}
     else:

@@ -50,8 +50,8 @@ class DesignStageSpec(StrictModel):
         None, description="free burn time within [low, high] (Sec 5.2.2.2 item 3)")
     thrust_bounds: OrderedPair("N", gt=0) | None = Field(
         None, description="vacuum thrust (constant) or every knot (shaped) within [low, high]. A coupled "
-        "constant-thrust stage needs them (Sec 5.2.1: set by the user); the decoupled loop imposes none (the "
-        "staging sizes the stage), given ones enter only its lift-off T/W check. Shaped default: "
+        "constant-thrust stage needs them (Sec 5.2.1: set by the user); a decoupled stage takes none (the "
+        "staging sizes it, T = Isp g0 m_p / t_b). Shaped default: "
         "[T_max/(2 TR), T_max] with TR = thrust_ratio_max, or 2 when not given: with TR every knot is "
         ">= max/TR already (Eq 5.3), so this floor binds only if the whole profile stays below T_max/2; it "
         "keeps the knots positive, where the linear TR rows T_j - TR T_k <= 0 equal Eq 5.3. "
