@@ -8,6 +8,11 @@ repeat round also solves the embedded default study (Delta III to GTO) as a base
 studies; ``ratio_to_baseline`` = median study wall / median baseline wall.
 Thesis run times (GPOPS-II/SNOPT, Sec 5.1-5.2): decoupled 369 s, coupled constant 28 s, shaped
 constrained 530 s, unconstrained 132 s.
+
+``--against CHECKOUT``: every child also runs in another checkout of lvmdo (its own studies and
+code, e.g. a git worktree of an earlier commit), alternating A (this tree) and B run by run, so
+both see the same machine state; ``against`` in the JSON holds B's medians and
+``ratio_to_against`` the median over the rounds of A/B per study.
 """
 import argparse
 import json
@@ -68,19 +73,44 @@ def main():
     ap.add_argument('--studies', nargs='+', default=STUDIES)
     ap.add_argument('--repeats', type=int, default=3, help='repeat rounds (medians are reported)')
     ap.add_argument('--child', help=argparse.SUPPRESS)
+    ap.add_argument('--against', help='another lvmdo checkout, run alternately beside this one')
     args = ap.parse_args()
     if args.child:
         print(json.dumps(run_one(args.child)))
         return
-    runs = {name: [] for name in [BASELINE] + args.studies}
+    trees = [('A', ROOT)] + ([('B', Path(args.against).resolve())] if args.against else [])
+    runs = {tag: {name: [] for name in [BASELINE] + args.studies} for tag, _ in trees}
     for k in range(args.repeats):
-        for name in runs:
-            proc = subprocess.run([sys.executable, __file__, '--child', name], capture_output=True, text=True,
-                                  cwd=tempfile.gettempdir())
-            lines = [ln for ln in proc.stdout.splitlines() if ln.startswith('{')]
-            row = json.loads(lines[-1]) if lines else {'status': 'error', 'stderr': proc.stderr[-2000:]}
-            runs[name].append(row)
-            print(k, name, row.get('status'), row.get('glom_kg'), row.get('wall_time_s'), flush=True)
+        for name in runs['A']:
+            for tag, tree in trees:
+                env = dict(os.environ, PYTHONPATH=str(tree))
+                proc = subprocess.run([sys.executable, str(tree / 'benchmarks' / 'design.py'), '--child', name],
+                                      capture_output=True, text=True, cwd=tempfile.gettempdir(), env=env)
+                lines = [ln for ln in proc.stdout.splitlines() if ln.startswith('{')]
+                row = json.loads(lines[-1]) if lines else {'status': 'error', 'stderr': proc.stderr[-2000:]}
+                runs[tag][name].append(row)
+                print(k, tag, name, row.get('status'), row.get('glom_kg'), row.get('wall_time_s'), flush=True)
+    out = _medians(runs['A'], args.studies)
+    payload = {'repeats': args.repeats, 'baseline': BASELINE, 'studies': out, 'runs': runs['A']}
+    if args.against:
+        payload['against'] = {'checkout': str(trees[1][1]), 'commit': _commit(trees[1][1]),
+                              'studies': _medians(runs['B'], args.studies), 'runs': runs['B']}
+        payload['commit'] = _commit(ROOT)
+        for name in [BASELINE] + args.studies:
+            pairs = [a['wall_time_s'] / b['wall_time_s'] for a, b in zip(runs['A'][name], runs['B'][name])
+                     if 'wall_time_s' in a and 'wall_time_s' in b]
+            if pairs:
+                out[name]['ratio_to_against'] = statistics.median(pairs)
+                out[name]['ratios_to_against'] = pairs
+    print(write_results('design', payload))
+
+
+def _commit(tree):
+    proc = subprocess.run(['git', '-C', str(tree), 'rev-parse', 'HEAD'], capture_output=True, text=True)
+    return proc.stdout.strip() or None
+
+
+def _medians(runs, studies):
     out = {}
     for name, rows in runs.items():
         ok = [r for r in rows if 'wall_time_s' in r]
@@ -92,10 +122,10 @@ def main():
         out[name].update(status=sorted({r['status'] for r in ok}), glom_kg=ok[-1]['glom_kg'],
                          thesis_glom_kg=ok[0]['thesis_glom_kg'], thesis_time_s=ok[0]['thesis_time_s'], n=len(ok))
     base = out[BASELINE].get('wall_time_s')
-    for name in args.studies:
+    for name in studies:
         if base and out[name].get('wall_time_s'):
             out[name]['ratio_to_baseline'] = out[name]['wall_time_s'] / base
-    print(write_results('design', {'repeats': args.repeats, 'baseline': BASELINE, 'studies': out, 'runs': runs}))
+    return out
 
 
 if __name__ == '__main__':
