@@ -111,6 +111,10 @@ def test_vega_decoupled(tmp_path):
     assert d["glom"] == pytest.approx(128013.0, rel=0.02)
     assert abs(d["payload_max"] - 1488.0) <= 1.0
     assert all(e["status"] == "optimal" for e in d["loop"])
+    # evaluations after the first start from the previous one's trajectory (measured 2026-12-18:
+    # 51 / 42 / 31 / 31 IPOPT iterations, against 51 / 50 / 61 / 59 each from its own guess, the same
+    # GLOM 127,891.7 kg to 0.1 kg)
+    assert [e["started_from"] for e in d["loop"]] == ["guess"] + ["previous optimum"] * (len(d["loop"]) - 1)
 
 
 def test_delta3_2slv_decoupled(tmp_path):

@@ -41,8 +41,8 @@ class InnerTrajectoryComp(om.ExplicitComponent):
 
     Options: ``study`` (the design study), ``stages`` (DesignedStage list), ``run_dir``.
     Input ``propellant_mass`` (n,) kg; output ``payload_max`` kg. Every evaluation is one
-    maximum-payload trajectory optimization from its own automatic guess; ``history``
-    keeps each evaluation. No partials: the outer solver is derivative-free (module docstring).
+    maximum-payload trajectory optimization, the first from its own automatic guess, the next from
+    the previous evaluation's optimum (falling back to the guess); ``history`` keeps each evaluation. No partials: the outer solver is derivative-free (module docstring).
     """
 
     def initialize(self):
@@ -80,15 +80,27 @@ class InnerTrajectoryComp(om.ExplicitComponent):
         run_dir = Path(self.options["run_dir"]) / f"inner_{k:02d}"
         run_dir.mkdir(parents=True, exist_ok=True)
         t0 = time.perf_counter()
-        # every inner optimization starts from the automatic guess of its own vehicle: copying the
-        # previous optimum (same grids) started Vega's second evaluation at inf_pr 89 (the mass
-        # states of a 2 % lighter vehicle) and IPOPT did not recover in 500 iterations
-        run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
-                        lambda s, tp: tp.prob.run_driver(), self.options["progress"])
+        build = lambda drv: build_trajectory_problem(tstudy, drv)  # noqa: E731
+        solve = lambda s, tp: tp.prob.run_driver()  # noqa: E731
+        run, started = None, "guess"
+        if self.last is not None:
+            # from the previous vehicle's optimum: its positions, velocities and steering stretched onto
+            # this vehicle's phase times, with THIS vehicle's mass states, payload start and launch state
+            # (lvmdo.doe.warm). Copying the previous optimum whole (its mass states: a 2 % lighter
+            # vehicle) started Vega's second evaluation at inf_pr 89 and IPOPT did not recover in 500
+            # iterations; if the warm start does not converge, the vehicle's own guess is solved.
+            from lvmdo.doe.warm import initializer, snapshot
+
+            run = solve_nlp(tstudy, run_dir, build, solve, self.options["progress"], guess=False,
+                            initial=initializer(snapshot(self.last["tp"])))
+            started = "previous optimum"
+        if run is None or run["status"] not in ("optimal", "acceptable"):
+            run = solve_nlp(tstudy, run_dir, build, solve, self.options["progress"])
+            started = "guess"
         tp = run["tp"]
         payload = tp.payload_mass()
         entry = {"evaluation": k, "propellant_mass": m_p.tolist(), "payload_max": payload,
-                 "status": run["status"], "iterations": run["info"]["iterations"],
+                 "status": run["status"], "iterations": run["info"]["iterations"], "started_from": started,
                  "max_violation": run["info"]["max_violation"], "wall_time": time.perf_counter() - t0}
         self.history.append(entry)
         if run["status"] not in ("optimal", "acceptable"):
@@ -269,7 +281,8 @@ def solve_decoupled(study, run_dir, progress=None, equivalent=None):
         run["info"]["message"] = failure
     loop = [{"iteration": i, "delta_v": x, "residual": r} for i, (x, r) in enumerate(solver.history)]
     for entry, h in zip(loop, inner.history):
-        entry.update({k: h[k] for k in ("payload_max", "status", "iterations", "wall_time", "propellant_mass")})
+        entry.update({k: h[k] for k in ("payload_max", "status", "iterations", "wall_time", "propellant_mass",
+                                        "started_from")})
     res = design_result(study, stages, run, values, [], time.perf_counter() - t0)
     res.summary["design"]["loop"] = loop
     res.summary["design"]["delta_v"] = float(prob.get_val("balance.delta_v", units="m/s")[0])
