@@ -75,10 +75,15 @@ def solve_coupled(study, run_dir, progress=None, strategy=None) -> Result:
                       "wall_time": run1["timing"]["solve"], "glom": _glom_of(run1), "delta_v": dv_ref,
                       "thrust_bounds": {d.name: list(d.thrust_bounds) for d in s1_stages}})
     values = reference_design(study, stages, delta_v=dv_ref)
-    run, final = solve_design_nlp(study, stages, values, run_dir, progress, strategy=strategy)
+    warm = None
+    if steps:  # the design starts from step 1's trajectory (with the re-staged vehicle's own masses)
+        from lvmdo.doe.warm import snapshot
+
+        warm = snapshot(run1["tp"])
+    run, final = solve_design_nlp(study, stages, values, run_dir, progress, strategy=strategy, warm=warm)
     if steps:
         steps.append({"name": "design", "status": run["status"], "iterations": run["info"]["iterations"],
-                      "wall_time": run["timing"]["solve"], "glom": _glom_of(run)})
+                      "wall_time": run["timing"]["solve"], "glom": _glom_of(run), "started_from": run["started_from"]})
     return design_result(study, stages, run, final, steps, time.perf_counter() - t_start)
 
 
@@ -86,11 +91,14 @@ def _glom_of(run) -> float:
     return float(run["tp"].prob.get_val("design.glom.glom", units="kg")[0])
 
 
-def solve_design_nlp(study, stages, values, run_dir, progress=None, strategy=None):
-    """Build the coupled problem from ``values`` (the guess flies that vehicle), solve it; returns
-    the run (see :func:`lvmdo.approaches.trajectory_study.solve_nlp`) and the optimal design values,
-    with the problem's flight plan replaced by the optimal vehicle's (for the re-simulation,
-    impacts and reports)."""
+def solve_design_nlp(study, stages, values, run_dir, progress=None, strategy=None, warm=None):
+    """Build the coupled problem from ``values`` (the guess flies that vehicle, or, with ``warm``
+    (a :func:`lvmdo.doe.warm.snapshot` of a solved trajectory with the same phases), that trajectory
+    stretched onto this vehicle's phase times with its own masses; a warm start that does not
+    converge is solved again from the guess), solve it; returns the run (see
+    :func:`lvmdo.approaches.trajectory_study.solve_nlp`, with ``started_from``) and the optimal
+    design values, with the problem's flight plan replaced by the optimal vehicle's (for the
+    re-simulation, impacts and reports)."""
     from lvmdo.approaches.trajectory_study import solve_nlp
     from lvmdo.design.coupling import DesignCoupling, design_plan
     from lvmdo.design.vehicle import trajectory_study
@@ -98,9 +106,22 @@ def solve_design_nlp(study, stages, values, run_dir, progress=None, strategy=Non
     from lvmdo.vehicle.sequence import flight_plan
 
     tstudy = trajectory_study(study, stages, values)
-    coupling = DesignCoupling(study, stages, values)
-    run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv, extension=coupling),
-                    lambda s, tp: tp.prob.run_driver() if strategy is None else strategy(s, tp, values), progress)
+
+    def build(drv):
+        return build_trajectory_problem(tstudy, drv, extension=DesignCoupling(study, stages, values))
+
+    def solve(s, tp):
+        return tp.prob.run_driver() if strategy is None else strategy(s, tp, values)
+
+    run = None
+    if warm is not None:
+        from lvmdo.doe.warm import initializer
+
+        run = solve_nlp(tstudy, run_dir, build, solve, progress, guess=False, initial=initializer(warm))
+        run["started_from"] = "step 1"
+    if run is None or run["status"] not in ("optimal", "acceptable"):
+        run = solve_nlp(tstudy, run_dir, build, solve, progress)
+        run["started_from"] = "guess"
     final = design_values(run["tp"].prob, stages)
     fstudy = trajectory_study(study, stages, final)
     run["tp"].plan = design_plan(flight_plan(fstudy.vehicle, fstudy.phases), stages, final)
