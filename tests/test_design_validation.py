@@ -87,7 +87,7 @@ def test_taurus_designed_for_what_the_model_flies(tmp_path):
     The split is not the thesis's (measured, Table 5.13: m_p -4.2 / +8.2 / +5.7 / -18.5 %): the
     constant-thrust 4th stage sits on its lower thrust bound (T_max,4 / TR_4 = 22.727 kN read as a
     bound, see the study header), 721.7 kg = 22.727 kN x 90 s / (288.99 s g0) against 885 kg; with
-    a fixed 356.5 kg structure (Table 5.14's 1238 - 885 kg) it goes to the upper bound instead
+    a fixed 356.5 kg structure (Table 4.19; Table 5.14 implies 1238 - 885 = 353 kg) it goes to the upper bound instead
     (50 kN), so in this model the 4th stage is decided by its bounds either way."""
     mission = _run("taurus_sso", tmp_path / "mission")
     assert mission.status == "optimal"
