@@ -328,10 +328,14 @@ def _coupled_strategy(study, tmp, monkeypatch):
 
     calls = []
 
-    def fake_solve(st, stages, values, run_dir, progress=None, strategy=None):
-        calls.append(stable(trajectory_study(st, stages, values).model_dump()))
-        return {"status": "optimal", "info": {"iterations": 0}, "timing": {"solve": 0.0}}, values
+    def fake_solve(st, stages, values, run_dir, progress=None, strategy=None, warm=None):
+        calls.append([stable(trajectory_study(st, stages, values).model_dump()), warm is not None])
+        return {"status": "optimal", "info": {"iterations": 0}, "timing": {"solve": 0.0}, "tp": None,
+                "started_from": "guess"}, values
 
+    import lvmdo.doe.warm
+
+    monkeypatch.setattr(lvmdo.doe.warm, "snapshot", lambda tp: {"phases": {}})  # a later step starts warm
     monkeypatch.setattr(design_study, "solve_design_nlp", fake_solve)
     monkeypatch.setattr(design_study, "_glom_of", lambda run: 0.0)
     monkeypatch.setattr(design_study, "design_result", lambda *args: None)
