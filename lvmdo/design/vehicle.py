@@ -181,12 +181,8 @@ def designed_stages(study) -> list[DesignedStage]:
 
         mer = ds.structural_mer
         model = StructuralRatio(eps) if mer is None else PowerLawMER(mer.a, mer.b, mer.c, source="study file")
-        mp_bounds = None
-        if ds.propellant_mass_bounds is not None:
-            if spec.approach == "decoupled":
-                raise StudyError(f"{where}.propellant_mass_bounds", "the decoupled approach sizes the stages by "
-                                 "the staging (Sec 5.1), it cannot bound them", "approach = 'coupled'")
-            mp_bounds = tuple(ds.propellant_mass_bounds)
+        # a decoupled study cannot give it: lvmdo.study.usage rejects it (the staging sizes the stages)
+        mp_bounds = tuple(ds.propellant_mass_bounds) if ds.propellant_mass_bounds is not None else None
         out.append(DesignedStage(ds.name, burns[0], drop, isp, eps, ds.thrust_model,
                                  ds.segments if shaped else 0, t_b, bounds, tb, ds.thrust_max,
                                  ds.thrust_ratio_max, slopes, model, st.exit_area, fixed_thrust,
