@@ -92,14 +92,13 @@ def _glom_of(run) -> float:
 
 
 def solve_design_nlp(study, stages, values, run_dir, progress=None, strategy=None, warm=None):
-    """Build the coupled problem from ``values`` (the guess flies that vehicle, or, with ``warm``
-    (a :func:`lvmdo.doe.warm.snapshot` of a solved trajectory with the same phases), that trajectory
-    stretched onto this vehicle's phase times with its own masses; a warm start that does not
-    converge is solved again from the guess), solve it; returns the run (see
+    """Build the coupled problem from ``values`` (the guess flies that vehicle, or it starts from
+    ``warm``, a solved trajectory with the same phases:
+    :func:`lvmdo.approaches.trajectory_study.solve_nlp_warm`), solve it; returns the run (see
     :func:`lvmdo.approaches.trajectory_study.solve_nlp`, with ``started_from``) and the optimal
     design values, with the problem's flight plan replaced by the optimal vehicle's (for the
     re-simulation, impacts and reports)."""
-    from lvmdo.approaches.trajectory_study import solve_nlp
+    from lvmdo.approaches.trajectory_study import solve_nlp_warm
     from lvmdo.design.coupling import DesignCoupling, design_plan
     from lvmdo.design.vehicle import trajectory_study
     from lvmdo.trajectory.builder import build_trajectory_problem
@@ -113,15 +112,7 @@ def solve_design_nlp(study, stages, values, run_dir, progress=None, strategy=Non
     def solve(s, tp):
         return tp.prob.run_driver() if strategy is None else strategy(s, tp, values)
 
-    run = None
-    if warm is not None:
-        from lvmdo.doe.warm import initializer
-
-        run = solve_nlp(tstudy, run_dir, build, solve, progress, guess=False, initial=initializer(warm))
-        run["started_from"] = "step 1"
-    if run is None or run["status"] not in ("optimal", "acceptable"):
-        run = solve_nlp(tstudy, run_dir, build, solve, progress)
-        run["started_from"] = "guess"
+    run = solve_nlp_warm(tstudy, run_dir, build, solve, progress, warm=warm, warm_label="step 1")
     final = design_values(run["tp"].prob, stages)
     fstudy = trajectory_study(study, stages, final)
     run["tp"].plan = design_plan(flight_plan(fstudy.vehicle, fstudy.phases), stages, final)

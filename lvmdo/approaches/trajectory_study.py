@@ -102,6 +102,26 @@ def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initia
             "coloring_hit": coloring_hit}
 
 
+def solve_nlp_warm(study, run_dir, build, strategy, progress=None, warm=None, warm_label: str = "warm",
+                   record: bool = True) -> dict:
+    """:func:`solve_nlp` started from ``warm`` — a :func:`lvmdo.doe.warm.snapshot` of a solved
+    trajectory with the same phases, stretched onto this problem's phase times with its own masses,
+    payload start and launch state — instead of the guess; a warm start that does not converge is
+    solved again from the guess (and with ``warm`` None only that). ``run["started_from"]`` is
+    ``warm_label`` or ``"guess"``."""
+    run = None
+    if warm is not None:
+        from lvmdo.doe.warm import initializer
+
+        run = solve_nlp(study, run_dir, build, strategy, progress, guess=False, initial=initializer(warm),
+                        record=record)
+        run["started_from"] = warm_label
+    if run is None or run["status"] not in ("optimal", "acceptable"):
+        run = solve_nlp(study, run_dir, build, strategy, progress, record=record)
+        run["started_from"] = "guess"
+    return run
+
+
 def summarize(study, run: dict, on_solution=None, lean: bool = False) -> Result:
     """Post-process a solved trajectory: solution, re-simulation, orbit, budget, impacts, summary.
 

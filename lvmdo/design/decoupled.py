@@ -69,7 +69,7 @@ class InnerTrajectoryComp(om.ExplicitComponent):
         return tstudy.model_copy(update={"objective": tstudy.objective.model_copy(update={"kind": "max_payload"})})
 
     def compute(self, inputs, outputs):
-        from lvmdo.approaches.trajectory_study import solve_nlp
+        from lvmdo.approaches.trajectory_study import solve_nlp_warm
         from lvmdo.trajectory.builder import build_trajectory_problem
         m_p = np.array(inputs["propellant_mass"], dtype=float)
         if self.last is not None and np.array_equal(m_p, self.last["m_p"]):  # the same vehicle: its optimum
@@ -80,27 +80,24 @@ class InnerTrajectoryComp(om.ExplicitComponent):
         run_dir = Path(self.options["run_dir"]) / f"inner_{k:02d}"
         run_dir.mkdir(parents=True, exist_ok=True)
         t0 = time.perf_counter()
-        build = lambda drv: build_trajectory_problem(tstudy, drv)  # noqa: E731
-        solve = lambda s, tp: tp.prob.run_driver()  # noqa: E731
-        run, started = None, "guess"
+        # after the first, from the previous vehicle's optimum: its positions, velocities and steering
+        # stretched onto this vehicle's phase times, with THIS vehicle's mass states, payload start and
+        # launch state (lvmdo.doe.warm). Copying the previous optimum whole (its mass states: a 2 %
+        # lighter vehicle) started Vega's second evaluation at inf_pr 89 and IPOPT did not recover in
+        # 500 iterations; a warm start that does not converge is solved again from the guess.
+        warm = None
         if self.last is not None:
-            # from the previous vehicle's optimum: its positions, velocities and steering stretched onto
-            # this vehicle's phase times, with THIS vehicle's mass states, payload start and launch state
-            # (lvmdo.doe.warm). Copying the previous optimum whole (its mass states: a 2 % lighter
-            # vehicle) started Vega's second evaluation at inf_pr 89 and IPOPT did not recover in 500
-            # iterations; if the warm start does not converge, the vehicle's own guess is solved.
-            from lvmdo.doe.warm import initializer, snapshot
+            from lvmdo.doe.warm import snapshot
 
-            run = solve_nlp(tstudy, run_dir, build, solve, self.options["progress"], guess=False,
-                            initial=initializer(snapshot(self.last["tp"])))
-            started = "previous optimum"
-        if run is None or run["status"] not in ("optimal", "acceptable"):
-            run = solve_nlp(tstudy, run_dir, build, solve, self.options["progress"])
-            started = "guess"
+            warm = snapshot(self.last["tp"])
+        run = solve_nlp_warm(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
+                             lambda s, tp: tp.prob.run_driver(), self.options["progress"], warm=warm,
+                             warm_label="previous optimum")
         tp = run["tp"]
         payload = tp.payload_mass()
         entry = {"evaluation": k, "propellant_mass": m_p.tolist(), "payload_max": payload,
-                 "status": run["status"], "iterations": run["info"]["iterations"], "started_from": started,
+                 "status": run["status"], "iterations": run["info"]["iterations"],
+                 "started_from": run["started_from"],
                  "max_violation": run["info"]["max_violation"], "wall_time": time.perf_counter() - t0}
         self.history.append(entry)
         if run["status"] not in ("optimal", "acceptable"):
@@ -358,7 +355,7 @@ def fly_parallel(study, equivalent, design, run_dir, progress=None, name_suffix:
     from the guess. Returns its status, maximum payload, the desired payload and the difference; a
     flight that does not converge or cannot be built is reported in ``status`` / ``message``, not
     raised."""
-    from lvmdo.approaches.trajectory_study import solve_nlp
+    from lvmdo.approaches.trajectory_study import solve_nlp_warm
     from lvmdo.design.serial_equivalent import parallel_trajectory_study
     from lvmdo.study.checks import check_trajectory
     from lvmdo.trajectory.builder import build_trajectory_problem
@@ -370,23 +367,14 @@ def fly_parallel(study, equivalent, design, run_dir, progress=None, name_suffix:
         tstudy = parallel_trajectory_study(study, equivalent, design, name_suffix)
         check_trajectory(tstudy)
         Path(run_dir).mkdir(parents=True, exist_ok=True)
-        run, started = None, "guess"
-        if warm is not None:
-            from lvmdo.doe.warm import initializer
-
-            run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
-                            lambda s, tp: tp.prob.run_driver(), progress, guess=False,
-                            initial=initializer(warm), record=False)
-            started = "serial optimum"
-        if run is None or run["status"] not in ("optimal", "acceptable"):
-            run = solve_nlp(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
-                            lambda s, tp: tp.prob.run_driver(), progress, record=False)
-            started = "guess"
+        run = solve_nlp_warm(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
+                             lambda s, tp: tp.prob.run_driver(), progress, warm=warm, warm_label="serial optimum",
+                             record=False)
     except (StudyError, om.AnalysisError) as exc:
         return dict(out, status="not_flown", message=f"{type(exc).__name__}: {exc}",
                     wall_time=time.perf_counter() - t0)
     payload = float(run["tp"].payload_mass())
-    return dict(out, status=run["status"], payload_max=payload, difference=payload - desired, started_from=started,
+    return dict(out, status=run["status"], payload_max=payload, difference=payload - desired, started_from=run["started_from"],
                 iterations=run["info"]["iterations"], max_violation=run["info"]["max_violation"],
                 message=run["info"].get("message", ""), wall_time=time.perf_counter() - t0)
 
