@@ -134,12 +134,11 @@ def design_summary(study, stages, values) -> dict:
     """Per designed stage m_p, m_s, stage mass, T_avg, t_b, knots; GLOM and its split (Table 5.12);
     the fairing bookkeeping (``[design] fairing``) and the staging stack of the fixed items
     (:func:`lvmdo.design.vehicle.staging_stack`: what drops with each stage, the stack's payload)."""
-    from lvmdo.design.vehicle import fairing_in_stage, fixed_items, staging_stack
+    from lvmdo.design.vehicle import fixed_items, staging_stack
 
     stack = staging_stack(study, stages)
-    in_stage = fairing_in_stage(study)
     out = {"approach": study.design.approach, "payload_mass": study.design.payload_mass,
-           "fairing": "in_stage" if in_stage else "separate", "stages": []}
+           "fairing": study.design.fairing, "stages": []}
     total = 0.0
     motors = {s.name: s.motor for s in study.vehicle.stages}
     for d, extra in zip(stages, stack.drop_mass):

@@ -260,11 +260,6 @@ def fixed_items(study, stages: list[DesignedStage]) -> dict[str, float]:
     return items
 
 
-def fixed_upper_mass(study, stages: list[DesignedStage]) -> float:
-    """Everything but the designed stages at lift-off: undesigned stages (loaded), fairing, payload (kg)."""
-    return sum(fixed_items(study, stages).values())
-
-
 @dataclass(frozen=True)
 class StagingStack:
     """The designed stages as a serial staging stack (Sec 3.2, Eqs 3.28-3.49 with drop masses).
@@ -408,8 +403,9 @@ def achieved_delta_v(study, stages: list[DesignedStage], values: DesignValues) -
 
 
 def glom(study, stages: list[DesignedStage], values: DesignValues) -> float:
-    return fixed_upper_mass(study, stages) + sum(values.m_p[d.name] + d.structural_mass(values.m_p[d.name])
-                                                 for d in stages)
+    """Σ designed stages (m_p + m_s) + the fixed items of :func:`fixed_items` (kg)."""
+    designed = sum(values.m_p[d.name] + d.structural_mass(values.m_p[d.name]) for d in stages)
+    return sum(fixed_items(study, stages).values()) + designed
 
 
 def trajectory_study(study, stages: list[DesignedStage], values: DesignValues, *, name_suffix: str = ""):
