@@ -82,12 +82,18 @@ def design_section(summary: dict) -> list[str]:
     return lines
 
 
+def _flight_head(f: dict, bold: str = "") -> str:
+    """'2SLV flown: <status>', or the flight's failure stated (``bold``: markdown emphasis for it)."""
+    if f["status"] in ("optimal", "acceptable"):
+        return f"2SLV flown: {f['status']}"
+    return f"{bold}2SLV flight NOT CONVERGED{bold} ({f['status']})"
+
+
 def _flight_line(f: dict) -> str:
     """One line on the converted vehicle's maximum-payload flight (a failure is stated, not hidden)."""
     if f.get("payload_max") is None:
         return f"**2SLV not flown**: {f.get('message', '')}"
-    ok = f["status"] in ("optimal", "acceptable")
-    head = f"2SLV flown: {f['status']}" if ok else f"**2SLV flight NOT CONVERGED** ({f['status']})"
+    head = _flight_head(f, bold="**")
     return (f"{head}, maximum payload **{f['payload_max']:.1f} kg** against the desired "
             f"{f['payload_desired']:.1f} kg ({f['difference']:+.1f} kg), {f['iterations']} iterations, "
             f"max violation {f['max_violation']:.2g} (run `{f['run_dir']}/`).")
@@ -127,9 +133,7 @@ def parallel_table(p: dict):
     elif f.get("payload_max") is None:
         title = f"2SLV (not flown{': ' + f['message'] if f.get('message') else ''})"
     else:
-        head = ("2SLV flown: " + f["status"] if f["status"] in ("optimal", "acceptable")
-                else f"2SLV flight NOT CONVERGED ({f['status']})")
-        title = f"{head}, payload {f['payload_max']:.1f} kg (desired {f['payload_desired']:.1f}, {f['difference']:+.1f} kg)"
+        title = f"{_flight_head(f)}, payload {f['payload_max']:.1f} kg (desired {f['payload_desired']:.1f}, {f['difference']:+.1f} kg)"
     rows = [(s["name"], s["count"], s["m_p"], s["m_s"], s["thrust"] / 1e3, s["t_b"]) for s in p["stages"]]
     if not p.get("error"):
         rows.append(("GLOM", "", p["glom"], "", "", ""))
