@@ -25,6 +25,17 @@ def eq():
     return serial_equivalent(s.vehicle, s.phases)
 
 
+
+def _assert_same_flight_plan(study, ref_study):
+    """The two studies' flight plans agree phase by phase (thrust, mass flow, durations, drops) and in
+    lift-off and final dry mass, to round-off."""
+    got, ref = flight_plan(study.vehicle, study.phases), flight_plan(ref_study.vehicle, ref_study.phases)
+    assert got.lift_off_mass == pytest.approx(ref.lift_off_mass, rel=1e-14)
+    assert got.final_dry_mass == pytest.approx(ref.final_dry_mass, rel=1e-14)
+    for a, b in zip(got.phases, ref.phases):
+        assert (a.thrust_vac, a.mdot, a.max_duration, a.drop_mass) == pytest.approx(
+            (b.thrust_vac, b.mdot, b.max_duration, b.drop_mass), rel=1e-13)
+
 def test_table_5_1(eq):
     """Isp to the printed 0.1 s, t_b exactly; ε to the printed 0.001 except stage 1: 13680/143270 =
     0.0955 printed as 0.096 (the thesis's own optimum uses 0.0955: 10832/(10832+102592) = 0.09550)."""
@@ -141,12 +152,7 @@ def test_table_5_2_per_group_is_the_serial_flight_plan(eq):
     base = read_study_dict(ROOT / "studies" / "delta3_gto.toml")
     serial = validate_study(base | serial_study_tables(eq, T52_MP, T52_MS))
     exact = validate_study(base | parallel_study_tables(eq, p))
-    got, ref = flight_plan(exact.vehicle, exact.phases), flight_plan(serial.vehicle, serial.phases)
-    assert got.lift_off_mass == pytest.approx(ref.lift_off_mass, rel=1e-14)
-    assert got.final_dry_mass == pytest.approx(ref.final_dry_mass, rel=1e-14)
-    for x, y in zip(got.phases, ref.phases):
-        assert (x.thrust_vac, x.mdot, x.max_duration, x.drop_mass) == pytest.approx(
-            (y.thrust_vac, y.mdot, y.max_duration, y.drop_mass), rel=1e-13)
+    _assert_same_flight_plan(exact, serial)
     for q in (exact, validate_study(base | parallel_study_tables(eq, parallel_from_serial(eq, T52_MP, T52_MS)))):
         check_trajectory(q)  # no stage burns more than it carries
         plan = flight_plan(q.vehicle, q.phases)
@@ -223,12 +229,7 @@ def test_serial_study_flies_the_same_plan(eq):
     base = read_study_dict(ROOT / "studies" / "delta3_gto.toml")
     study = validate_study(base | serial_study_tables(eq))
     original = load_study(ROOT / "studies" / "delta3_gto.toml")
-    got, ref = flight_plan(study.vehicle, study.phases), flight_plan(original.vehicle, original.phases)
-    assert got.lift_off_mass == pytest.approx(ref.lift_off_mass, rel=1e-14)
-    assert got.final_dry_mass == pytest.approx(ref.final_dry_mass, rel=1e-14)
-    for a, b in zip(got.phases, ref.phases):
-        assert (a.thrust_vac, a.mdot, a.max_duration, a.drop_mass) == pytest.approx(
-            (b.thrust_vac, b.mdot, b.max_duration, b.drop_mass), rel=1e-13)
+    _assert_same_flight_plan(study, original)
     opt = serial_study_tables(eq, T52_MP, T52_MS)
     tb = [s["burn_time"] for s in opt["vehicle"]["stages"]]
     assert np.all(np.abs(np.array(tb) - T52_TB) <= [0.05, 0.05, 0.5, 0.5])
