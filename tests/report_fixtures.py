@@ -1,5 +1,5 @@
 """Shared pieces of the report tests: a small synthetic trajectory result (a Kepler GTO arc in
-two phases, tests/test_post_derived.py) and headless Chromium."""
+two phases, tests/unit/test_post_derived.py) and headless Chromium."""
 import math
 import os
 import shutil
@@ -8,7 +8,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).parent))
+sys.path.insert(0, str(Path(__file__).parent / "unit"))  # tests/unit/test_post_derived.py (also for subprocesses)
 from test_post_derived import GTO, keplerian_solution  # noqa: E402
 
 import pytest  # noqa: E402

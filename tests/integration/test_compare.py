@@ -20,7 +20,7 @@ import pytest
 from lvmdo.constants import G0
 from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
 
-STUDIES = Path(__file__).resolve().parents[1] / "studies"
+STUDIES = Path(__file__).resolve().parents[2] / "studies"
 CONST = STUDIES / "design_vega_peo_coupled_const.toml"
 DECOUPLED = STUDIES / "design_vega_peo_decoupled.toml"
 #: coarse mesh (the study: 8 / 6 / 6 / 8 segments); the comparison, not the optimum, is tested

@@ -11,7 +11,7 @@ from lvmdo.staging.parallel import average_isp
 from lvmdo.study.loader import load_study, read_study_dict, validate_study
 from lvmdo.vehicle.sequence import flight_plan
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PAYLOAD = 4164.0
 # Table 5.2, first block: "4SLV in serial - optimized"
 T52_MS = np.array([10832.0, 5059.0, 1586.0, 3069.0])

@@ -13,7 +13,7 @@ from lvmdo.constants import G0
 from lvmdo.errors import StudyError
 from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
 
-STUDIES = Path(__file__).resolve().parents[1] / "studies"
+STUDIES = Path(__file__).resolve().parents[2] / "studies"
 CONST = STUDIES / "design_vega_peo_coupled_const.toml"
 # Vega (Table 4.5 / public-data.md): P80 87710 / 8533 kg Isp 280 s, Z23 23814 / 2486 kg 287.5 s,
 # Z9 10567 / 1433 kg 295.9 s, AVUM loaded 1265 kg, fairing 540 kg

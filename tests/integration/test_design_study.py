@@ -16,7 +16,7 @@ from lvmdo.errors import StudyError
 from lvmdo.mass.separation import SeparationMassComp
 from lvmdo.study.loader import read_study_dict, validate_study
 
-STUDIES = Path(__file__).resolve().parents[1] / "studies"
+STUDIES = Path(__file__).resolve().parents[2] / "studies"
 CONST = STUDIES / "design_vega_peo_coupled_const.toml"
 #: coarse mesh of the default test run (the study uses 8 / 6 / 6 / 8 segments)
 COARSE = {0: 5, 1: 4, 2: 4, 3: 5}

@@ -18,7 +18,7 @@ from lvmdo.constants import G0
 from lvmdo.staging import optimal_staging
 from lvmdo.study import load_study
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 STUDIES = ROOT / "studies"
 
 

@@ -11,7 +11,7 @@ from openmdao.utils.assert_utils import assert_check_partials
 from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
 from lvmdo.trajectory.heat_load import HeatLoadComp, radau_heat_load
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DELTA3 = ROOT / "studies" / "delta3_gto.toml"
 
 

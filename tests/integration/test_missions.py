@@ -10,7 +10,7 @@ import pytest
 from lvmdo.constants import R_EQUATOR
 from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _study(name, *overrides):

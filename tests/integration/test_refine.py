@@ -22,7 +22,7 @@ import pytest
 
 from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 #: Betts (SOCS), Practical Methods for Optimal Control, 2nd ed. 2010, Delta III example; the
 #: study file's reference (studies/delta3_gto.toml)
 DELTA3_FINAL_MASS = 7529.712  # kg

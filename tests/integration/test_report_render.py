@@ -80,7 +80,7 @@ def test_report_in_pool_has_every_plot_and_main_never_imports_pyplot(tmp_path):
     and the main process never imported matplotlib.pyplot (checked in a fresh interpreter)."""
     code = f"""
 import sys, pickle
-sys.path.insert(0, {str(Path(__file__).parent)!r})
+sys.path.insert(0, {str(Path(__file__).parents[1])!r})
 from report_fixtures import synthetic_result, STUDY
 from lvmdo.reports import render, trajectory_report
 from lvmdo.study import load_study

@@ -11,7 +11,7 @@ from scipy.interpolate import BarycentricInterpolator
 
 from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,7 @@ import pytest
 
 from cli_helpers import run_lvmdo, sens_parameter, sens_summary, set_args
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DELTA3 = "studies/delta3_gto.toml"
 #: coarse Delta III mesh (study: 10 segments per phase) with an ADDED dynamic-pressure limit of
 #: 55 kPa in the first phase; unconstrained, this mesh's optimum reaches 61.4 kPa there

@@ -10,7 +10,7 @@ import pytest
 
 from cli_helpers import run_lvmdo, sens_parameter, sens_summary, set_args
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 STUDY = "studies/sens_design_vega_const.toml"
 #: coarse mesh (study: 8 / 6 / 6 / 8 segments) and six checked parameters (central FD of
 #: re-optimizations: 12 re-optimizations warm-started from the optimum), each mapping θ onto the

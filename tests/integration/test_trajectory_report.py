@@ -17,7 +17,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from test_post_derived import GTO, keplerian_solution  # noqa: E402
 
 DEG = math.pi / 180.0
-STUDY = Path(__file__).resolve().parents[1] / "studies" / "delta3_gto.toml"
+STUDY = Path(__file__).resolve().parents[2] / "studies" / "delta3_gto.toml"
 
 
 def _summary(sol, status="optimal"):

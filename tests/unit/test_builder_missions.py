@@ -16,7 +16,7 @@ from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
 from lvmdo.trajectory.phases import segment_ends
 from lvmdo.vehicle.sequence import flight_plan
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 LETO = ROOT / "studies" / "vega_leto.toml"
 TAURUS = ROOT / "studies" / "taurus_sso.toml"
 

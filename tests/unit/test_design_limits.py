@@ -14,7 +14,7 @@ from lvmdo.design.limits import RELATIVE_TOL, active_bounds, default_thrust_boun
 from lvmdo.design.vehicle import designed_stages, resolve_design_study
 from lvmdo.study.loader import read_study_dict, validate_study
 
-STUDIES = Path(__file__).resolve().parents[1] / "studies"
+STUDIES = Path(__file__).resolve().parents[2] / "studies"
 
 
 def _stages(name, edit=None):

@@ -8,7 +8,7 @@ import pytest
 
 from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _study(*overrides):

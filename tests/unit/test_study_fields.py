@@ -45,7 +45,7 @@ from lvmdo.study.loader import apply_overrides, validate_study
 from lvmdo.study.schema import Study
 from study_field_rows import BASES, DEFAULT_KINDS as KINDS, ROWS, I, R, _tiny
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 STUDIES = ROOT / "studies"
 
 

@@ -14,7 +14,7 @@ from lvmdo import catalog
 from lvmdo.errors import StudyError
 from lvmdo.study import load_study
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 LETO = ROOT / "studies" / "vega_leto.toml"
 STAGING = ROOT / "studies" / "table3_2_2stage_150kg.toml"
 

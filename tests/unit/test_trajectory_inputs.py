@@ -8,7 +8,7 @@ import pytest
 from lvmdo.errors import StudyError
 from lvmdo.study import validate_study
 
-BASE = tomllib.loads((Path(__file__).resolve().parents[1] / "studies" / "delta3_gto.toml").read_text())
+BASE = tomllib.loads((Path(__file__).resolve().parents[2] / "studies" / "delta3_gto.toml").read_text())
 
 
 def _err(mutate) -> StudyError:

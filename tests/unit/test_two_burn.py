@@ -13,7 +13,7 @@ from lvmdo.errors import StudyError
 from lvmdo.study.checks import check_study
 from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _study(name, *overrides):

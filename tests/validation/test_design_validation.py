@@ -13,7 +13,7 @@ import pytest
 from lvmdo.constants import G0
 
 pytestmark = pytest.mark.validation
-STUDIES = Path(__file__).resolve().parents[1] / "studies"
+STUDIES = Path(__file__).resolve().parents[2] / "studies"
 
 
 def _run(name, tmp_path, *overrides):
