@@ -1,6 +1,6 @@
 """[solve] strategy (lvmdo.trajectory.strategy): the relaxed study and the solution hand-over,
 without NLP solves (the full two-step solve of Vega LETO is behind -m validation in
-tests/test_missions.py)."""
+tests/validation/test_missions_validation.py)."""
 from pathlib import Path
 
 import numpy as np
