@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo.constants import G0
 from lvmdo.errors import StudyError
@@ -77,7 +77,7 @@ def test_separation_mass_partials():
     assert prob.get_val("c.c:a")[0] == pytest.approx(5e4 - 3e4 - 540.0 - 7e3)
     assert prob.get_val("c.c:b")[0] == pytest.approx(2e4 - 1.5e4 - 2e3 - 8e2)
     assert prob.get_val("c.liftoff")[0] == pytest.approx(1e3)
-    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-10, rtol=1e-10)
+    assert_partials(prob, method="cs", atol=1e-10, rtol=1e-10)
 
 
 @pytest.fixture(scope="module")

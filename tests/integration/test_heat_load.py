@@ -6,7 +6,7 @@ import openmdao.api as om
 import pytest
 from dymos.transcriptions.grid_data import RadauGrid
 from numpy.polynomial import legendre as L
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
 from lvmdo.trajectory.heat_load import HeatLoadComp, radau_heat_load
@@ -62,8 +62,7 @@ def test_heat_load_partials():
     assert p.get_val("Q")[0] == pytest.approx(p.get_val("Q_a")[0] + p.get_val("Q_b")[0], rel=1e-14)
     # Q is linear in q̇ and bilinear in (t, q̇): complex step is exact to round-off, so the analytic
     # partials must match it to ~1e-10 relative
-    data = p.check_partials(method="cs", out_stream=None)
-    assert_check_partials(data, atol=1e-6, rtol=1e-10)
+    assert_partials(p, method="cs", atol=1e-6, rtol=1e-10)
 
 
 def test_quadrature_exact_for_polynomials_on_uneven_segments():

@@ -3,7 +3,7 @@ option, and values / total derivatives equal to the per-discipline components' g
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo.atmosphere.nrlmsis_table import NRLMSISTable
 from lvmdo.constants import OMEGA_EARTH, R_EQUATOR
@@ -69,9 +69,8 @@ def _problem(opts, fused=True, extra=True):
 @pytest.mark.parametrize("name", list(OPTIONS))
 def test_fused_partials_complex_step(name):
     p = _problem(OPTIONS[name], extra=True)
-    data = p.check_partials(method="cs", out_stream=None)
+    data = assert_partials(p, method="cs", atol=1e-8, rtol=1e-8)
     assert len(data["ode.ode"]) > 20  # one component with all the outputs' partials
-    assert_check_partials(data, atol=1e-8, rtol=1e-8)
 
 
 @pytest.mark.parametrize("name", list(OPTIONS))

@@ -2,7 +2,7 @@
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo.aero import DragComp, DynamicPressureComp, FlightConditionsComp
 from lvmdo.atmosphere.exponential import ExponentialAtmosphereComp
@@ -75,8 +75,7 @@ def _run(comp, nn=NN, inputs=None):
 @pytest.mark.parametrize('cls, opts', CASES, ids=lambda x: getattr(x, '__name__', str(x)))
 def test_component_partials(cls, opts):
     prob = _run(cls(num_nodes=NN, **opts))
-    data = prob.check_partials(method='cs', compact_print=True, out_stream=None)
-    assert_check_partials(data, atol=1e-8, rtol=1e-8)
+    assert_partials(prob, method='cs', compact_print=True, atol=1e-8, rtol=1e-8)
 
 
 @pytest.mark.parametrize('opts', [

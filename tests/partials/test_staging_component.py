@@ -3,6 +3,7 @@ import numpy as np
 import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo.staging import optimal_staging
 from lvmdo.staging.component import StagingComp
@@ -55,10 +56,9 @@ def test_check_partials(n, isp, eps, mpl, dv):
     relative: the no-drop root stops at |F| <= 1e-13 ΔV, ~4e-8 kg of GLOM, seen through a 1e-3 kg
     step), bound 4e-4 + 1e-4 relative. The envelope theorem below checks them without FD noise."""
     prob = _problem(n, isp, eps, mpl, dv)
-    data = prob.check_partials(method="fd", form="central", step=1e-6, step_calc="rel_avg", out_stream=None)
-    rest, drops = _split(data)
-    assert_check_partials(rest, atol=1e-5, rtol=2e-6)
-    assert_check_partials(drops, atol=4e-4, rtol=1e-4)
+    data = assert_partials(prob, method="fd", form="central", step=1e-6, step_calc="rel_avg", atol=1e-5, rtol=2e-6,
+                           keep=lambda of, wrt: wrt != "drop_mass")
+    assert_check_partials(_split(data)[1], atol=4e-4, rtol=1e-4)
 
 
 DROP_CASES = [  # all drops > 0: a central difference needs f - h >= 0
@@ -75,8 +75,7 @@ def test_check_partials_with_drops(n, isp, eps, mpl, dv, drops):
     relative: FD noise at a 1e-6 step on 1e5 kg), bound 1e-2 + 4e-5 relative; the third case has
     stage 1 inactive."""
     prob = _problem(n, isp, eps, mpl, dv, drops)
-    data = prob.check_partials(method="fd", form="central", step=1e-6, step_calc="rel_avg", out_stream=None)
-    assert_check_partials(data, atol=1e-2, rtol=4e-5)
+    assert_partials(prob, method="fd", form="central", step=1e-6, step_calc="rel_avg", atol=1e-2, rtol=4e-5)
 
 
 @pytest.mark.parametrize("n, isp, eps, mpl, dv, drops", DROP_CASES + [(c[0], *c[1:5], [0.0] * c[0]) for c in CASES])
@@ -107,8 +106,7 @@ def test_inactive_stage_partials():
     prob = _problem(2, [200.0, 450.0], [0.3, 0.05], 100.0, 200.0)
     assert prob.get_val("stage_mass")[0] == 0.0
     # larger step: ΔV_k here is constant in ε, so FD sees only solver noise (|F| <= 1e-13 ΔV) / step
-    data = prob.check_partials(method="fd", form="central", step=1e-5, step_calc="rel_avg", out_stream=None)
-    assert_check_partials(data, atol=1e-5, rtol=2e-6)
+    assert_partials(prob, method="fd", form="central", step=1e-5, step_calc="rel_avg", atol=1e-5, rtol=2e-6)
 
 
 def test_infeasible_raises_analysis_error():

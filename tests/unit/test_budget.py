@@ -2,7 +2,7 @@
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo.constants import G0, R_EQUATOR
 from lvmdo.mass.budget import (UpperStageBudgetComp, corrections_propellant, deorbit_dv_circular,
@@ -110,4 +110,4 @@ def test_component_values_and_partials():
                                                  "m_load", "isp", "m_ascent")))
     for k, v in ref.items():
         assert p.get_val(k)[0] == pytest.approx(v, rel=1e-14)
-    assert_check_partials(p.check_partials(method="cs", out_stream=None), atol=1e-10, rtol=1e-9)
+    assert_partials(p, method="cs", atol=1e-10, rtol=1e-9)

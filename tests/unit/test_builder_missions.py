@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo.constants import G0, P0_SEA_LEVEL
 from lvmdo.errors import StudyError
@@ -173,7 +173,7 @@ def test_alpha_polygon_values_and_partials():
     for name, val in dict(r=r, v=v, v_rel=vr, u=u).items():
         p.set_val(name, val)
     p.run_model()
-    assert_check_partials(p.check_partials(method="cs", out_stream=None), atol=1e-8, rtol=1e-8)
+    assert_partials(p, method="cs", atol=1e-8, rtol=1e-8)
 
 
 def test_phase_mass_terms_partials():
@@ -188,7 +188,7 @@ def test_phase_mass_terms_partials():
     assert p.get_val("m_ascent")[0] == pytest.approx(400 + 100)
     # Eq 4.10 by hand
     assert p.get_val("dv_lower")[0] == pytest.approx(G0 * (280 * math.log(2.8) + 290 * math.log(4e4 / 1.8e4)))
-    assert_check_partials(p.check_partials(method="cs", out_stream=None), atol=1e-8, rtol=1e-8)
+    assert_partials(p, method="cs", atol=1e-8, rtol=1e-8)
 
 
 def test_path_constraints_skip_duplicated_segment_boundaries():

@@ -2,7 +2,7 @@
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo.aero.cd_table import CdMachComp, CdTable, list_cd_tables, load_cd_table
 
@@ -45,7 +45,7 @@ def test_component_partials():
     p.set_val("mach", m)
     p.run_model()
     np.testing.assert_allclose(p.get_val("cd"), tab(m), rtol=1e-14)
-    assert_check_partials(p.check_partials(method="cs", out_stream=None), atol=1e-10, rtol=1e-8)
+    assert_partials(p, method="cs", atol=1e-10, rtol=1e-8)
 
 
 def test_tuple_table_and_validation():

@@ -2,7 +2,7 @@
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo.design.sizing import (PUBLIC_SRM_INERT, VEGA_STRUCTURAL_RATIOS, GlomComp, PowerLawMER, StageMassComp,
                                  StructuralRatio, public_srm_mer)
@@ -115,8 +115,7 @@ def test_power_law_mer_public_fit():
 def test_check_partials_mixed_models():
     prob = _vehicle([StructuralRatio(0.09), public_srm_mer(), PowerLawMER(0.2, 0.95, 50.0)],
                     [8.0e4, 2.0e4, 5.0e3], {"avum": AVUM, "fairing": 540.0, "payload": PAYLOAD})
-    data = prob.check_partials(method="cs", out_stream=None)
-    assert_check_partials(data, atol=1e-8, rtol=1e-10)
+    assert_partials(prob, method="cs", atol=1e-8, rtol=1e-10)
 
 
 def test_bad_structural_ratio():
@@ -137,4 +136,4 @@ def test_separation_mass_without_the_fairing():
     assert sep[1] == pytest.approx(25718.0 - 22759.0 - 540.0, abs=1.1)
     assert prob.get_val("stage_mass")[1] - 540.0 == pytest.approx(25178.0, abs=1.1)
     np.testing.assert_allclose(sep[[0, 2]], prob.get_val("structural_mass")[[0, 2]], rtol=1e-15)
-    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-8, rtol=1e-10)
+    assert_partials(prob, method="cs", atol=1e-8, rtol=1e-10)

@@ -2,7 +2,7 @@
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 from scipy.integrate import quad
 
 from lvmdo.constants import G0
@@ -37,8 +37,7 @@ CASES = [
 def test_check_partials(n, ti, slopes, tb, isp, tr, tmax):
     """Analytic sparse partials vs complex step (exact to round-off)."""
     prob = _run(n, ti, slopes, tb, isp, tr, tmax)
-    data = prob.check_partials(method="cs", out_stream=None)
-    assert_check_partials(data, atol=1e-6, rtol=1e-9)
+    assert_partials(prob, method="cs", atol=1e-6, rtol=1e-9)
 
 
 @pytest.mark.parametrize("n, ti, slopes, tb, isp, tr, tmax", CASES)
@@ -145,7 +144,7 @@ def test_equal_burn_time():
     prob.set_val("burn_time_stage4", 90.0)
     prob.run_model()
     np.testing.assert_allclose(prob.get_val("burn_time_difference"), [0.0, 90.0 - 70.22], atol=1e-12)
-    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-12, rtol=1e-12)
+    assert_partials(prob, method="cs", atol=1e-12, rtol=1e-12)
 
 
 def test_constant_thrust_decoupled_table_5_3():
@@ -161,4 +160,4 @@ def test_constant_thrust_decoupled_table_5_3():
     thrust = prob.get_val("thrust", units="kN")
     assert np.all(np.abs(thrust - [2678.0, 613.3, 194.0]) <= [0.52, 0.07, 0.52])
     np.testing.assert_allclose(prob.get_val("mass_flow"), np.array([87765.0, 19579.0, 6016.0]) / 90.0, rtol=1e-15)
-    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-8, rtol=1e-10)
+    assert_partials(prob, method="cs", atol=1e-8, rtol=1e-10)

@@ -2,7 +2,7 @@
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 pytest.importorskip("pymsis")
 
@@ -55,7 +55,7 @@ def test_component_partials(table):
     p.run_model()
     np.testing.assert_allclose(p.get_val("rho"), table(h)[0], rtol=1e-14)
     assert p.get_val("rho")[0] == pytest.approx(table.rho[0])  # held below 0 m
-    assert_check_partials(p.check_partials(method="cs", out_stream=None), atol=1e-12, rtol=1e-7)
+    assert_partials(p, method="cs", atol=1e-12, rtol=1e-7)
 
 
 def test_last_call_kept_and_never_stale():

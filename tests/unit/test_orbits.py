@@ -6,7 +6,7 @@ import openmdao.api as om
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo.constants import DEG, MU_EARTH, R_EQUATOR
 from lvmdo.orbits.components import OrbitElementsComp
@@ -174,8 +174,7 @@ def test_component_partials_random_states():
     prob.set_val("r", r)
     prob.set_val("v", v)
     prob.run_model()
-    data = prob.check_partials(method="cs", out_stream=None)
-    assert_check_partials(data, atol=1e-8, rtol=1e-6)
+    assert_partials(prob, method="cs", atol=1e-8, rtol=1e-6)
 
 
 def test_component_partials_sub_orbital_and_gto():
@@ -188,8 +187,7 @@ def test_component_partials_sub_orbital_and_gto():
     prob.set_val("r", r)
     prob.set_val("v", v)
     prob.run_model()
-    data = prob.check_partials(method="cs", out_stream=None)
-    assert_check_partials(data, atol=1e-8, rtol=1e-6)
+    assert_partials(prob, method="cs", atol=1e-8, rtol=1e-6)
 
 
 @pytest.mark.parametrize("e, inc", [(1e-7, 0.9), (0.2, 1e-7), (1e-7, 1e-7)])
@@ -204,9 +202,7 @@ def test_component_well_conditioned_outputs_near_degenerate(e, inc):
     good = ["energy", "h_vec", "h_mag", "e_vec", "hz_over_h", "a", "r_p", "r_a", "e"]
     if e > 1e-3:
         good += ["ta"]
-    data = prob.check_partials(method="cs", out_stream=None, includes=["orb"])
-    data = {"orb": {k: val for k, val in data["orb"].items() if k[0] in good}}
-    assert_check_partials(data, atol=1e-8, rtol=1e-6)
+    assert_partials(prob, method="cs", includes=["orb"], keep=lambda of, wrt: of in good, atol=1e-8, rtol=1e-6)
     assert prob.get_val("hz_over_h") == pytest.approx(np.cos(inc), abs=1e-14)
     assert prob.get_val("r_p") == pytest.approx(7.0e6 * (1 - e), rel=1e-9)
 
@@ -264,5 +260,4 @@ def test_eccentricity_polygon_comp():
         r_a, r_p = el.a * (1 + el.e), el.a * (1 - el.e)
         assert r_a <= rp.max() * (1 + 1e-14) and rp.max() - r_a <= el.a * el.e * (1 / c8 - 1) + 1e-6
         assert r_p >= rp.min() * (1 - 1e-14) and r_p - rp.min() <= el.a * el.e * (1 / c8 - 1) + 1e-6
-    data = prob.check_partials(method="cs", out_stream=None, includes=["pg", "ap"])
-    assert_check_partials(data, atol=1e-9, rtol=1e-9)
+    assert_partials(prob, method="cs", includes=["pg", "ap"], atol=1e-9, rtol=1e-9)

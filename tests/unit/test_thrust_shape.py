@@ -3,7 +3,7 @@ import dymos as dm
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo.constants import G0, R_EQUATOR
 from lvmdo.ode import AscentODE
@@ -61,7 +61,7 @@ def test_component_partials():
     p.set_val("thrust_knots", KNOTS)
     p.run_model()
     np.testing.assert_allclose(p.get_val("thrust_vac"), np.interp(t, T_B * np.arange(5) / 4, KNOTS), rtol=1e-13)
-    assert_check_partials(p.check_partials(method="cs", out_stream=None), atol=1e-6, rtol=1e-9)
+    assert_partials(p, method="cs", atol=1e-6, rtol=1e-9)
 
 
 def test_ascent_ode_option_partials():
@@ -87,9 +87,8 @@ def test_ascent_ode_option_partials():
     np.testing.assert_allclose(p.get_val("thrust_vac"), t_ref, rtol=1e-13)
     # Eq 4.9 with the vacuum thrust
     np.testing.assert_allclose(p.get_val("m_dot"), -t_ref / (280.0 * G0), rtol=1e-13)
-    data = p.check_partials(method="cs", out_stream=None)
+    data = assert_partials(p, method="cs", atol=1e-6, rtol=1e-9)
     assert ("thrust_vac", "thrust_knots") in data["ode.ode"] and ("m_dot", "t_duration") in data["ode.ode"]
-    assert_check_partials(data, atol=1e-6, rtol=1e-9)
     with pytest.raises(ValueError, match="exclusive"):
         q = om.Problem()
         q.model.add_subsystem("ode", AscentODE(num_nodes=2, thrust_knots=2, thrust_table=([0, 1], [1, 1])))

@@ -2,7 +2,7 @@
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo.constants import G0
 from lvmdo.propulsion.motors import list_motors, load_motor
@@ -82,7 +82,7 @@ def test_component_values_and_partials():
     p.set_val("ignition_time", 12.0)
     p.run_model()
     np.testing.assert_allclose(p.get_val("thrust_vac"), tab(t), rtol=1e-14)
-    assert_check_partials(p.check_partials(method="cs", out_stream=None), atol=1e-6, rtol=1e-9)
+    assert_partials(p, method="cs", atol=1e-6, rtol=1e-9)
 
 
 def test_table_validation():

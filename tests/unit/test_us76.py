@@ -9,7 +9,7 @@ import warnings
 import numpy as np
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo.atmosphere import US76AtmosphereComp, make_atmosphere
 from lvmdo.atmosphere import us76 as m
@@ -152,10 +152,8 @@ def test_component_values_and_partials():
     prob.set_val("h", h)
     prob.run_model()
     np.testing.assert_allclose(prob.get_val("rho"), m.us76(h)[0], rtol=1e-14)
-    data = prob.check_partials(method="cs", out_stream=None)
-    assert_check_partials(data, atol=1e-10, rtol=1e-6)
-    data = prob.check_partials(method="fd", form="central", step=1e-2, out_stream=None)
-    assert_check_partials(data, atol=1e-8, rtol=1e-5)
+    assert_partials(prob, method="cs", atol=1e-10, rtol=1e-6)
+    assert_partials(prob, method="fd", form="central", step=1e-2, atol=1e-8, rtol=1e-5)
 
 
 def test_component_units_interface_and_factory():
