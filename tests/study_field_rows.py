@@ -1,4 +1,4 @@
-"""The rows of tests/test_study_fields.py: small base studies and, per (study kind, field), what
+"""The rows of tests/unit/test_study_fields.py: small base studies and, per (study kind, field), what
 the field does: ``A`` acts (the overrides change a probe's fingerprint), ``R`` rejected (a one-line
 StudyError naming the field), ``I`` inert for the reason given (with ``set``: asserted unchanged).
 

@@ -13,7 +13,7 @@ from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
 
 STUDIES = Path(__file__).resolve().parents[2] / "studies"
 CONST = STUDIES / "design_vega_peo_coupled_const.toml"
-#: coarse mesh of the default run (the study: 8 / 6 / 6 / 8 segments), as tests/test_design_study.py
+#: coarse mesh of the default run (the study: 8 / 6 / 6 / 8 segments), as tests/integration/test_design_study.py
 COARSE = [f"phases.{k}.segments={n}" for k, n in {0: 5, 1: 4, 2: 4, 3: 5}.items()]
 
 

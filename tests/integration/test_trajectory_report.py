@@ -206,7 +206,7 @@ def test_ground_track_carries_impact_points_and_descents(synthetic, tmp_path):
 
 def test_report_has_mesh_refinement_table(synthetic, tmp_path):
     """report.md shows the refinement record (lvmdo.trajectory.refine format) as a table: the
-    numbers are those of the record (here the Delta III pass of tests/test_refine.py)."""
+    numbers are those of the record (here the Delta III pass of tests/integration/test_refine.py)."""
     sol, _ = synthetic
     summary = _summary(sol)
     summary["refinement"] = [

@@ -84,7 +84,7 @@ def test_constant_first_step_uses_the_same_floor():
 
 def test_decoupled_limits():
     """Decoupled Vega (Sec 5.1.3): no thrust bounds (the staging sizes the stage; a decoupled study
-    that gives thrust_bounds is rejected, tests/test_study_usage.py), fixed 90 s burns (given);
+    that gives thrust_bounds is rejected, tests/unit/test_study_usage.py), fixed 90 s burns (given);
     Delta III's serial equivalent (Sec 5.1.1): thrust fixed at the stage's own, t_b follows."""
     _, st = _stages("design_vega_peo_decoupled")
     for spec, d in st:

@@ -83,7 +83,7 @@ def test_every_field_has_a_row():
     missing = [(kind, leaf) for kind in KINDS for leaf in leaf_fields()
                if kind != "sens" or leaf.startswith("sensitivity.")
                if rows_of(kind, leaf)[0] is None]
-    assert not missing, f"fields without a row in tests/test_study_fields.py ROWS: {missing}"
+    assert not missing, f"fields without a row in tests/unit/test_study_fields.py ROWS: {missing}"
     # no row names a field that does not exist
     leaves = leaf_fields()
     stale = [key for key in ROWS if not any(leaf == key[1] or leaf.startswith(key[1] + ".") for leaf in leaves)]

@@ -1,6 +1,6 @@
 """lvmdo.study.usage: each field a study kind would accept and not use is a one-line StudyError
 naming it (issue 18 item 3). One row per rule; the shipped studies all pass (they are loaded by
-tests/test_report_html.py and tests/test_study_fields.py's bases)."""
+tests/integration/test_report_html.py and tests/unit/test_study_fields.py's bases)."""
 from __future__ import annotations
 
 import copy

@@ -118,7 +118,7 @@ def test_peo_guess_reaches_the_transfer_orbit():
     """The guided-ascent guess of step 1 ends on a transfer orbit near 150 x 700 km (its aim,
     Eqs 4.99-4.100) in a near-polar plane (the NLP fixes the rest), and α / qα of the first two
     phases 10 % inside their limits (Eqs 4.81-4.82) at every recorded node, by construction of
-    lvmdo.trajectory.guidance.limit_alpha (see tests/test_missions.py::
+    lvmdo.trajectory.guidance.limit_alpha (see tests/integration/test_missions.py::
     test_leto_guess_respects_alpha_limits). Measured: max α 0.9 α_max (4.5 deg), max qα 0.410 of
     60 kPa deg."""
     from guess_limits import alpha_maxima

@@ -58,7 +58,7 @@ def test_taurus_coupled(tmp_path):
 
     The design comes out 2.9 % lighter (69,617 kg), outside the 2 % of the other designs: this
     model flies the real Taurus to 804.07 kg instead of the thesis's 787 kg (+2.2 %, Sec 4.4.3,
-    tests/test_missions.py), i.e. it carries a payload more cheaply; designing for 804.07 kg gives
+    tests/integration/test_missions.py), i.e. it carries a payload more cheaply; designing for 804.07 kg gives
     70,611 kg (-1.6 %), which test_taurus_designed_for_what_the_model_flies checks. Hence 3.5 %
     here, the 2.9 % measured plus margin."""
     res = _run("design_taurus_sso_coupled", tmp_path)
@@ -79,7 +79,7 @@ def test_taurus_coupled(tmp_path):
 
 def test_taurus_designed_for_what_the_model_flies(tmp_path):
     """The reason test_taurus_coupled allows 3.5 %, tested: this model flies the real Taurus to
-    more than the thesis's 787 kg (Sec 4.4.3; tests/test_missions.py: 804.07 kg, +2.2 %), so a
+    more than the thesis's 787 kg (Sec 4.4.3; tests/integration/test_missions.py: 804.07 kg, +2.2 %), so a
     design for the thesis's payload is cheaper than the thesis's. Designed for the payload this
     model's Taurus itself carries (solved here first), the GLOM is within 2 % of Table 5.13's
     71,728 kg: measured 804.07 kg -> 70,611.0 kg (-1.56 %), against 69,616.8 kg (-2.94 %) for 787 kg.
@@ -92,7 +92,7 @@ def test_taurus_designed_for_what_the_model_flies(tmp_path):
     mission = _run("taurus_sso", tmp_path / "mission")
     assert mission.status == "optimal"
     m_pl = mission.summary["payload_mass"]
-    assert m_pl == pytest.approx(787.0 * 1.022, rel=0.005)  # +2.2 % (tests/test_missions.py)
+    assert m_pl == pytest.approx(787.0 * 1.022, rel=0.005)  # +2.2 % (tests/integration/test_missions.py)
     res = _run("design_taurus_sso_coupled", tmp_path / "design", f"design.payload_mass={m_pl!r}",
                f"vehicle.payload_mass={m_pl!r}")
     assert res.status == "optimal"
