@@ -14,10 +14,33 @@ derivative is given by its ndim:
 
 With ``jac=False`` the Jets carry no derivatives and :func:`lin` only wraps the value (the
 numpy right-hand side of the guess and the re-simulation).
+
+With ``jac=PATTERN`` the same composition gives the *structural* sparsity: ``d[name]`` is a
+boolean (1, k, m_name) block pattern, the same for every node, and each local derivative
+contributes its structural pattern instead of its values (:func:`_structure`): full for its shape
+(a data-dependent local may vanish at one input and not at another: a thrust table's slope after
+burnout, dC_D/dM beyond the table) except a :class:`Constant` of the model, whose zeros are exact.
+The boolean products of :func:`_apply` (``*`` = and, ``+`` and ``@`` = or of ands) then give the
+union over every input of where a Jacobian can be non-zero.
 """
 from __future__ import annotations
 
 import numpy as np
+
+
+#: ``jac`` of :func:`independent` and :func:`static` (and the physics functions, for which it is a
+#: true ``jac``): the Jets carry the structural block patterns of their Jacobians
+PATTERN = "pattern"
+
+
+class Constant:
+    """A local derivative that is a constant of the model, not a function of the inputs (the
+    Earth-rotation matrix): the structural pattern keeps its zeros."""
+
+    __slots__ = ("a",)
+
+    def __init__(self, a):
+        self.a = np.asarray(a)
 
 
 class Jet:
@@ -34,6 +57,8 @@ def independent(name: str, val, jac: bool) -> Jet:
     if not jac:
         return Jet(v)
     k = v.shape[1]
+    if jac is PATTERN:
+        return Jet(v, {name: np.eye(k, dtype=bool)[None]})
     return Jet(v, {name: np.broadcast_to(np.eye(k), (v.shape[0], k, k))})
 
 
@@ -42,7 +67,17 @@ def static(name: str, val, n: int, jac: bool) -> Jet:
     v = np.broadcast_to(val, (n, val.shape[0]))
     if not jac:
         return Jet(v)
+    if jac is PATTERN:
+        return Jet(v, {name: np.eye(val.shape[0], dtype=bool)[None]})
     return Jet(v, {name: np.broadcast_to(np.eye(val.shape[0]), (n, val.shape[0], val.shape[0]))})
+
+
+def _structure(local):
+    """The structural pattern of a local derivative, with its ndim and (1, …) for the node axis:
+    a :class:`Constant`'s non-zeros, else full for its shape (a scalar per node: s I, a diagonal)."""
+    if isinstance(local, Constant):
+        return np.any(local.a != 0, axis=0, keepdims=True)
+    return np.ones((1,) + local.shape[1:], dtype=bool)
 
 
 def _apply(local, dj):
@@ -61,7 +96,10 @@ def lin(val, *terms) -> Jet:
     d = {}
     for local, jet in terms:
         for name, dj in jet.d.items():
-            c = _apply(local, dj)
+            if dj.dtype == bool:  # jac=PATTERN
+                c = _apply(_structure(local), dj)
+            else:
+                c = _apply(local.a if isinstance(local, Constant) else local, dj)
             if c.shape[1] != v.shape[1]:  # scalar input spread over a vector output
                 c = np.broadcast_to(c, (c.shape[0], v.shape[1], c.shape[2]))
             d[name] = d[name] + c if name in d else c

@@ -28,7 +28,7 @@ from lvmdo.aero.dynamic_pressure import dynamic_pressure
 from lvmdo.aero.flight_conditions import heat_flux, mach_number
 from lvmdo.atmosphere import atmosphere_function, pressure_function
 from lvmdo.constants import ALPHA_EPS_VREL, EXP_SCALE_HEIGHT, OMEGA_EARTH, R_EQUATOR, RHO0_SEA_LEVEL
-from lvmdo.ode._chain import Jet, block_pattern, independent, lin, static
+from lvmdo.ode._chain import PATTERN, Constant, Jet, block_pattern, independent, lin, static
 from lvmdo.ode._geometry import POLYGON_SIDES, polygon_directions
 from lvmdo.ode.angle_of_attack import angle_of_attack
 from lvmdo.ode.axial_accel import axial_acceleration
@@ -168,6 +168,8 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
              rates_only: bool = False) -> dict:
     """Every quantity of the ascent at n nodes as Jets (values (n, k), Jacobians w.r.t. the
     inputs ``x`` if ``jac``). ``x``: r, v, u (n, 3); m, isp, … (n,); static inputs (m,).
+    ``jac=PATTERN`` (:mod:`lvmdo.ode._chain`): the Jacobians' structural block patterns, valid at
+    every input (the values ``x`` only need to be evaluable).
 
     ``floor_thrust`` (numpy right-hand side only): the pressure-corrected thrust of a burning
     motor is not negative, T = max(T_vac − p A_e, 0) for T_vac > 0 (a tail-off at low altitude);
@@ -193,7 +195,8 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
             q_["p"] = P = lin(p, (dp, H))
     else:
         v_rel = relative_velocity(r, v, model.omega_earth)
-        q_["v_rel"] = VREL = lin(v_rel, (one, V), (rotation_matrix(model.omega_earth)[None], R)) if jac else Jet(v_rel)
+        q_["v_rel"] = VREL = lin(v_rel, (one, V), (Constant(rotation_matrix(model.omega_earth)[None]), R)) \
+            if jac else Jet(v_rel)
         vm, dvm = vector_norm(v_rel, jac)
         q_["v_rel_mag"] = VM = lin(vm, (dvm[:, None, :] if jac else None, VREL))
 
@@ -348,9 +351,7 @@ class AscentODEComp(om.ExplicitComponent):
         for name in self._inputs:
             if name in STATIC_INPUTS:
                 units, desc = STATIC_INPUTS[name]
-                size = n_knots if name == "thrust_knots" else 1
-                self.add_input(name, val=np.ones(size) if name != "ignition_time" else np.zeros(1),
-                               units=units, desc=desc)
+                self.add_input(name, val=_default(name, nn, n_knots), units=units, desc=desc)
             else:
                 units, k, desc = INPUTS[name]
                 shape = (nn, 3) if k == 3 else (nn,)
@@ -360,31 +361,24 @@ class AscentODEComp(om.ExplicitComponent):
             units, k, desc = OUTPUTS[name]
             k = k_poly if k is None else k
             self.add_output(name, shape=(nn, k) if k > 1 else (nn,), units=units, desc=desc)
-        # sparsity: the per-node block pattern of every Jacobian, the union of its non-zeros at
-        # random inputs spread over the flight envelope (structural zeros, such as the
-        # off-diagonal terms of dv_dot/du, stay exact zeros and are not declared)
-        rng = np.random.default_rng(20261215)
-        masks = {}
-        for _ in range(3):
-            probe = evaluate(model, _probe_inputs(model, self._inputs, nn, rng), jac=True)
-            for out in self._outputs:
-                for wrt, d in probe[out].d.items():
-                    if wrt in self._inputs:
-                        nz = np.any(np.asarray(d) != 0.0, axis=0)
-                        masks[out, wrt] = masks[out, wrt] | nz if (out, wrt) in masks else nz
+        # sparsity from structure: evaluate's pattern mode composes which terms depend on which
+        # inputs (every data-dependent local derivative full for its shape, model constants such as
+        # the Earth-rotation matrix with their zeros), so an entry that vanishes at some inputs (a
+        # thrust table's slope after burnout, dC_D/dM beyond the table, ρ above the atmosphere) is
+        # still declared; the values of the one node evaluated do not matter
+        structure = evaluate(model, {name: _default(name, 1, n_knots) for name in self._inputs}, jac=PATTERN)
         self._pattern = {}
-        for (out, wrt), mask in masks.items():
-            if wrt in STATIC_INPUTS:  # the knots a node reads depend on t_phase: declare all
-                mask = np.ones_like(mask)
-            if not mask.any():
-                continue
-            k, m = mask.shape
-            a, b = np.nonzero(mask)
-            node = np.repeat(np.arange(nn), len(a))
-            rows = node * k + np.tile(a, nn)
-            cols = np.tile(b, nn) + (0 if wrt in STATIC_INPUTS else node * m)
-            self.declare_partials(out, wrt, rows=rows, cols=cols)
-            self._pattern[out, wrt] = (a, b)
+        for out in self._outputs:
+            for wrt, mask in structure[out].d.items():
+                if wrt not in self._inputs or not mask.any():
+                    continue
+                _, k, m = mask.shape
+                a, b = np.nonzero(mask[0])
+                node = np.repeat(np.arange(nn), len(a))
+                rows = node * k + np.tile(a, nn)
+                cols = np.tile(b, nn) + (0 if wrt in STATIC_INPUTS else node * m)
+                self.declare_partials(out, wrt, rows=rows, cols=cols)
+                self._pattern[out, wrt] = (a, b)
 
     def _x(self, inputs):
         return {name: inputs[name] for name in self._inputs}
@@ -411,32 +405,15 @@ class AscentODEComp(om.ExplicitComponent):
             partials[out, wrt] = q[out].d[wrt][:, a, b].ravel()
 
 
-def _probe_inputs(model: AscentModel, names, nn: int, rng) -> dict:
-    """Random inputs over the ascent envelope: 1-120 km, v_rel of 0.1-4 km/s, any u, inside the
-    thrust table / burn and (roughly) the C_D table's Mach range."""
-    up = rng.normal(size=(nn, 3))
-    up /= np.linalg.norm(up, axis=1, keepdims=True)
-    r = up * (R_EQUATOR + rng.uniform(1.0e3, 1.2e5, nn))[:, None]
-    v = relative_velocity(r, np.zeros((nn, 3)), -model.omega_earth) + rng.normal(scale=1.5e3, size=(nn, 3))
-    x = {"r": r, "v": v, "u": rng.normal(size=(nn, 3))}
-    for name in names:
-        if name in x:
-            continue
-        if name == "t_phase":
-            tab = model.thrust_table
-            lo, hi = (tab.t[0], tab.t_end) if tab is not None else (0.0, 1.0)
-            x[name] = rng.uniform(lo, hi, nn)
-        elif name == "thrust_knots":
-            x[name] = rng.uniform(1.0e5, 1.0e6, model.thrust_knots + 1)
-        elif name in STATIC_INPUTS:
-            x[name] = np.ones(1)
-        else:
-            x[name] = rng.uniform(0.5, 2.0, nn) * {"m": 1e5, "thrust_vac": 2e6, "isp": 300.0}.get(name, 1.0)
-    return x
-
-
-def _default(name, nn):
-    """Plausible input values (also the structural probe): an ascending vehicle off the pad."""
+def _default(name, nn, n_knots=2):
+    """Plausible input values (also those of the structural pattern's evaluation): an ascending
+    vehicle off the pad; the static inputs' (m,) values (``n_knots`` thrust knots)."""
+    if name == "ignition_time":
+        return np.zeros(1)
+    if name == "thrust_knots":
+        return np.ones(n_knots)
+    if name in STATIC_INPUTS:
+        return np.ones(1)
     if name == "r":
         return np.tile([R_EQUATOR + 1.0e4, 1.0e3, 2.0e3], (nn, 1))
     if name == "v":
