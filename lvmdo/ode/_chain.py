@@ -3,14 +3,17 @@
 A :class:`Jet` is a per-node quantity ``val`` of shape (n, k) with its Jacobians ``d`` w.r.t.
 the component's inputs: ``d[name]`` of shape (n, k, m_name), where m_name is the width of the
 input per node (3 for r, 1 for m, n+1 for the static thrust knots, …). Only inputs a quantity
-depends on appear in ``d``: the keys are the structural sparsity of the fused component.
+depends on appear in ``d``: the keys are the block structure of the fused component's Jacobian
+(the entries inside each block: ``jac=PATTERN`` below).
 
 :func:`lin` composes y = f(x_1, x_2, …) from the local derivatives ∂f/∂x_i; a local
 derivative is given by its ndim:
 
 - 1 (n,): a scalar per node times the identity (scalar → scalar, or s I for 3-vectors),
 - 2 (n, k): element-wise (a diagonal), or a column (n, k) of dy/dx for a scalar x,
-- 3 (n, k, k_in) or (1, k, k_in): a full per-node matrix.
+- 3 (n, k, k_in) or (1, k, k_in): a full per-node matrix;
+
+any of them may be wrapped in a :class:`Constant` (a constant of the model).
 
 With ``jac=False`` the Jets carry no derivatives and :func:`lin` only wraps the value (the
 numpy right-hand side of the guess and the re-simulation).

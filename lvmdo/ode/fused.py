@@ -13,8 +13,9 @@ the physics functions of each discipline, with their per-node Jacobians w.r.t. t
     u ─► α (regularised total angle), qα, |u| (Eq 4.36), the α / qα polygon projections.
 
 :class:`AscentODEComp` is the Dymos ODE of a phase in one component (its partials are the Jets'
-Jacobians, block-sparse per node); the numpy right-hand side of the guess and the re-simulation
-(:func:`rates`) calls the same :func:`evaluate` without derivatives.
+Jacobians, block-sparse per node, the pattern derived from structure by ``evaluate(jac=PATTERN)``);
+the numpy right-hand side of the guess and the re-simulation (:func:`rates`) calls the same
+:func:`evaluate` without derivatives.
 """
 from __future__ import annotations
 
@@ -364,8 +365,8 @@ class AscentODEComp(om.ExplicitComponent):
         # sparsity from structure: evaluate's pattern mode composes which terms depend on which
         # inputs (every data-dependent local derivative full for its shape, model constants such as
         # the Earth-rotation matrix with their zeros), so an entry that vanishes at some inputs (a
-        # thrust table's slope after burnout, dC_D/dM beyond the table, ρ above the atmosphere) is
-        # still declared; the values of the one node evaluated do not matter
+        # thrust table's slope after burnout, dC_D/dM beyond the table, dT/dh above the NRLMSISE-00
+        # table) is still declared; the values of the one node evaluated do not matter
         structure = evaluate(model, {name: _default(name, 1, n_knots) for name in self._inputs}, jac=PATTERN)
         self._pattern = {}
         for out in self._outputs:
