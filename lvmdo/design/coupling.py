@@ -100,7 +100,9 @@ class DesignCoupling:
         for item, value in items.items():
             design.set_input_defaults(f"glom.mass_{item}", value, units="kg")
 
-    def add_post(self, model, names, plan) -> None:
+    def add_post(self, model, names, plan, objective: bool = True) -> None:
+        """The design's connections and constraints into the trajectory and, if ``objective``,
+        the objective min GLOM."""
         ref_m = mass_ref(plan)
         for d in self.stages:
             phase = names[d.phase]
@@ -146,7 +148,8 @@ class DesignCoupling:
         model.connect(f"traj.{names[0]}.timeseries.m", "separation.m_liftoff", src_indices=[0])
         model.connect("design.glom.glom", "separation.glom")
         model.add_constraint("separation.liftoff", equals=0.0, ref=ref_m)
-        model.add_objective("design.glom.glom", ref=self.glom_ref)
+        if objective:
+            model.add_objective("design.glom.glom", ref=self.glom_ref)
 
 
 def design_plan(plan, stages, values: DesignValues):

@@ -9,11 +9,15 @@ what-if runs and sweeps reuse the coloring. Set ``LVMDO_NO_COLORING_CACHE=1`` to
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import shutil
 from functools import lru_cache
 from pathlib import Path
+
+#: depth of :func:`read_only` blocks in progress: while > 0, :func:`store` writes nothing
+_read_only_depth = 0
 
 
 def cache_dir() -> Path:
@@ -69,9 +73,22 @@ def use_cached(prob) -> tuple[str, bool]:
     return key, False
 
 
+@contextlib.contextmanager
+def read_only():
+    """A block in which cached colorings are used but none is stored (``lvmdo.api.solve``
+    without a run directory writes nothing, the cache included)."""
+    global _read_only_depth
+    _read_only_depth += 1
+    try:
+        yield
+    finally:
+        _read_only_depth -= 1
+
+
 def store(prob, key: str, search_root: Path) -> Path | None:
-    """Copy the coloring the run computed into the cache (atomic rename)."""
-    if not enabled():
+    """Copy the coloring the run computed into the cache (atomic rename); nothing inside
+    :func:`read_only`."""
+    if not enabled() or _read_only_depth > 0:
         return None
     found = sorted(Path(search_root).rglob("total_coloring.pkl"))
     if not found:

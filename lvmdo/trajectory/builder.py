@@ -39,9 +39,10 @@ warnings.filterwarnings("ignore", message="Inefficient choice of derivative mode
 
 @dataclass
 class TrajectoryProblem:
-    """The built problem and what the guess, post-processing and reports need to know."""
+    """The built problem and what the guess, post-processing and reports need to know
+    (``prob`` None: a group of :func:`build_trajectory_group` not yet in a set-up problem)."""
 
-    prob: om.Problem
+    prob: om.Problem | None
     traj: dm.Trajectory
     plan: FlightPlan
     phase_names: list[str]
@@ -321,7 +322,31 @@ def _add_budget(model, study, plan: FlightPlan, names: list[str]):
 
 
 def build_trajectory_problem(study, driver=None, extension=None) -> TrajectoryProblem:
-    """Build (and set up) the problem; values are set by :mod:`lvmdo.trajectory.guess`.
+    """Build (and set up, forward mode) the problem of :func:`build_trajectory_group`'s group as
+    its model; values are set by :mod:`lvmdo.trajectory.guess`."""
+    from lvmdo.trajectory.dymos_speedups import install
+
+    install()  # Dymos's control interpolation without its per-linearization kron rebuild
+    model, tp = build_trajectory_group(study, extension=extension)
+    prob = om.Problem(model, name=study.study.name, reports=None)
+    if driver is not None:
+        prob.driver = driver
+    # forward mode: a trajectory NLP has more constraints than variables and its total coloring
+    # is forward on every mission (PEO: 18 forward solves either way); in 'auto' mode OpenMDAO
+    # also tries a bidirectional and a reverse coloring first (PEO: 4.75 s of coloring -> 0.48 s)
+    prob.setup(mode="fwd", force_alloc_complex=False)
+    tp.prob = prob
+    return tp
+
+
+def build_trajectory_group(study, extension=None, objective: bool = True) -> tuple[om.Group, TrajectoryProblem]:
+    """The trajectory NLP as an om.Group that is *not* set up, and what the guess needs
+    (a :class:`TrajectoryProblem` whose ``prob`` is None until the caller sets it).
+
+    The group holds ``traj`` (the dm.Trajectory), ``orbit`` and the other terminal subsystems,
+    with the design variables, constraints and, if ``objective``, the objective declared on it
+    (max final mass, Eq 4.73; max payload; or the extension's min GLOM); paths inside it are the
+    ones :func:`build_trajectory_problem`'s model has (``traj.phases.<phase>...``).
 
     A last phase with an ``orbit`` (the first step of the ``transfer_first`` strategy,
     :mod:`lvmdo.trajectory.strategy`, or a design flown to its transfer orbit) ends the flight on
@@ -333,11 +358,8 @@ def build_trajectory_problem(study, driver=None, extension=None) -> TrajectoryPr
     knots), widen the mass-state bounds (``mass_bounds(plan)``), re-time phases
     (``configure_phase(k, phase)``), take over the mass drop at some separations
     (``designed_drop(k)``), and add its own subsystems before (``add_pre(model)``) and after
-    (``add_post(model, names, plan)``) the trajectory, including the objective.
+    (``add_post(model, names, plan, objective=...)``) the trajectory, including the objective.
     """
-    from lvmdo.trajectory.dymos_speedups import install
-
-    install()  # Dymos's control interpolation without its per-linearization kron rebuild
     plan = flight_plan(study.vehicle, study.phases)
     if extension is not None:
         plan = extension.adjust_plan(plan)
@@ -399,11 +421,12 @@ def build_trajectory_problem(study, driver=None, extension=None) -> TrajectoryPr
             _add_constraints(model, f"orbit_{spec.name}", phase_orbit_constraints(spec.orbit, study.target))
     last_phase = traj.phases._get_subsystem(last)
     if extension is not None:
-        extension.add_post(model, names, plan)
+        extension.add_post(model, names, plan, objective=objective)
     elif payload_is_free(study):
         _add_payload(model, study, plan, names[0])
-        model.add_objective("payload.m_payload", ref=-payload_objective_ref(study))
-    else:
+        if objective:
+            model.add_objective("payload.m_payload", ref=-payload_objective_ref(study))
+    elif objective:
         last_phase.add_objective("m", loc="final", ref=-objective_ref(plan))
     if to_transfer:
         # the thesis's first step (Sec 4.3.5): the propellant after the transfer orbit is an estimate
@@ -422,12 +445,5 @@ def build_trajectory_problem(study, driver=None, extension=None) -> TrajectoryPr
         _add_remaining(model, plan, last)
     if study.vehicle.heat_load_max is not None:  # Eq 4.40: Q = ∫ q̇ dt over the aero phases ≤ Q_max
         add_heat_load(model, study, traj, names)
-    prob = om.Problem(model, name=study.study.name, reports=None)
-    if driver is not None:
-        prob.driver = driver
-    # forward mode: a trajectory NLP has more constraints than variables and its total coloring
-    # is forward on every mission (PEO: 18 forward solves either way); in 'auto' mode OpenMDAO
-    # also tries a bidirectional and a reverse coloring first (PEO: 4.75 s of coloring -> 0.48 s)
-    prob.setup(mode="fwd", force_alloc_complex=False)
-    return TrajectoryProblem(prob, traj, plan, names, np.asarray(r0), np.asarray(v0),
-                             settings={"payload_free": payload_is_free(study)}, constraints=constraints)
+    return model, TrajectoryProblem(None, traj, plan, names, np.asarray(r0), np.asarray(v0),
+                                    settings={"payload_free": payload_is_free(study)}, constraints=constraints)
