@@ -125,3 +125,22 @@ def test_editable_install_uses_the_repository_folders(tmp_path):
     out = _run([py, "-c", "import lvmdo.catalog as c; print(c.MOTOR_DIR); print(c.STUDIES_DIR)"], cwd=work)
     assert out.stdout.split() == [str(src / "components" / "motors"), str(src / "studies")]
     assert "ok" in _run([py.parent / "lvmdo", "check", "vega_leto"], cwd=work).stdout
+
+
+@pytest.mark.slow
+def test_installed_examples_run(installed):
+    """examples/embed_staging_design.py and examples/embed_delta3.py against the wheel (not the
+    checkout: the script's folder is on sys.path, not the repository root)."""
+    import re
+
+    py, _, work, _ = installed
+    run_dir = work.parent / "examples_run"  # not the empty directory the test above inspects
+    run_dir.mkdir()
+    p = _run([py, "-c", "import lvmdo; print(lvmdo.__file__)"], cwd=run_dir)
+    assert not Path(p.stdout.strip()).is_relative_to(ROOT)
+    p = _run([py, ROOT / "examples" / "embed_staging_design.py"], cwd=run_dir)
+    # thesis Table 3.2, first column: GLOM 11508.4 kg (printed to 0.1 kg)
+    assert float(re.search(r"SLSQP on VehicleDesignGroup\): ([\d.]+) kg", p.stdout).group(1)) == pytest.approx(11508.4, abs=0.05)
+    p = _run([py, ROOT / "examples" / "embed_delta3.py"], cwd=run_dir, timeout=900)
+    # tests/test_delta3.py's reference: the thesis / GPOPS Delta III optimum, 7529.70 kg
+    assert float(re.search(r"final mass: ([\d.]+) kg", p.stdout).group(1)) == pytest.approx(7529.70, abs=0.01)
