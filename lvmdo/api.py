@@ -197,7 +197,9 @@ def make_driver(name: str = "ipopt", **options):
     ``options``: ``tol``, ``max_iter``, ``print_level`` for every driver; ``coloring`` (default
     True: dynamic total coloring, what a Dymos model needs); any other driver option by name;
     ``opt_settings`` (dict) and the remaining keys go to the optimizer's own settings (e.g.
-    ``mu_strategy="adaptive"`` for IPOPT). An unknown name raises
+    ``mu_strategy="adaptive"`` for IPOPT; a study's own solves add
+    :data:`lvmdo.drivers.study_driver.STUDY_IPOPT_SETTINGS`, pass them to get its iterations).
+    An unknown name raises
     :class:`lvmdo.drivers.factory.UnknownDriver`, a missing package ``DriverNotAvailable``
     (both ``ValueError``).
     """

@@ -219,6 +219,27 @@ def test_build_model_of_a_coupled_design():
     assert prob.get_val(model.outputs["glom"]) == prob.get_val("design.glom.glom")
 
 
+def test_embedded_coupled_design_solves_like_the_study():
+    """A coupled design embedded in a user's problem, solved with the study's IPOPT options: thesis
+    Table 5.5 (coupled, constant thrust, t_b = 90 s) GLOM 127,245 kg within the 2 % goal of
+    tests/test_design_study.py, on its coarse mesh (measured 127,006.66 kg, 54 iterations: the
+    same digits and count as ``lvmdo run`` of that study, 2026-12-18)."""
+    from lvmdo.drivers.study_driver import STUDY_IPOPT_SETTINGS
+
+    coarse = {f"phases.{k}.segments": n for k, n in {0: 5, 1: 4, 2: 4, 3: 5}.items()}
+    model = api.build_model(api.load_study(STUDIES / "design_vega_peo_coupled_const.toml", coarse))
+    prob = om.Problem(reports=None)
+    prob.model.add_subsystem("vega", model.group)
+    prob.driver = api.make_driver("ipopt", tol=1e-6, max_iter=500, print_level=0, **STUDY_IPOPT_SETTINGS)
+    prob.setup(mode="fwd")
+    model.apply_guess(prob, path="vega")
+    assert prob.run_driver().success
+    glom = prob.get_val("vega." + model.outputs["glom"], units="kg")[0]
+    assert glom == pytest.approx(127245.0, rel=0.02)
+    # the trajectory lifts off with the designed GLOM (the lift-off constraint)
+    assert prob.get_val(f"vega.traj.{model.phase_names[0]}.timeseries.m", units="kg")[0, 0] == pytest.approx(glom, abs=1e-6)
+
+
 def test_build_model_rejects_what_is_not_one_model():
     with pytest.raises(StudyError, match="study.kind"):
         api.build_model(api.load_study("table3_2_2stage_150kg"))
