@@ -148,8 +148,10 @@ def solve(study: Study, run_dir=None, progress=None) -> Result:
     """Solve a study of any kind; returns its :class:`Result`.
 
     ``run_dir`` None (default): nothing is written — the solver's work files go to a temporary
-    directory that is removed, no coloring is stored in the cache; what OpenMDAO / Dymos print and
-    the warnings are kept as text in ``result.data["log"]``. With a ``run_dir`` the approach
+    directory that is removed, no coloring is stored in the cache; what is printed on stdout
+    during the solve (OpenMDAO's and Dymos's reports, and a ``progress`` callback's prints: print
+    to ``sys.stderr`` to see them live) and the warnings are kept as text in
+    ``result.data["log"]`` (in ``run_dir/run.log`` with a run directory). With a ``run_dir`` the approach
     writes its files there (``cases.db``, OpenMDAO's output folders, ``run.log``), but no report
     (:func:`run` writes those). ``progress``: called after each IPOPT iteration (lvmdo's IPOPT
     driver) with the iteration's data. ``result.converged`` is False for a solve that did not
