@@ -5,8 +5,8 @@ For each mission, at its initial guess (a fixed point, so every option sees the 
 - the total sparsity: the number of non-zeros, the densest row (a lower bound on the forward
   colors) and column (on the reverse colors), and the time to compute it from 1 and from 3 full
   Jacobians (OpenMDAO's default; ``STUDY_COLORING`` asks for 1), and from the declared partials
-  without solves (lvmdo.drivers.structural_sparsity, what a study's coloring uses), with a check
-  that all three give the same pattern;
+  without solves (lvmdo.upstream's structural_sparsity, what a study's coloring uses), with a
+  check that all three give the same pattern;
 - the coloring: solves and time in forward mode (lvmdo's problems are set up in 'fwd') and in
   'auto' (OpenMDAO tries bidirectional, forward and reverse), and the reverse solves;
 - the cost of one colored total Jacobian, median of ``--repeats``, with the model's default
@@ -15,7 +15,9 @@ For each mission, at its initial guess (a fixed point, so every option sees the 
 
     python benchmarks/totals.py [--missions delta3_gto vega_leto vega_peo vega_sso taurus_sso] [--repeats 10]
 
-Results: benchmarks/results/totals.json. Each mission runs in its own process.
+Results: benchmarks/results/totals.json. Each mission runs in its own process, inside
+``lvmdo.upstream.speedups()`` as a study's solve (``LVMDO_NO_SPEEDUPS=1``: OpenMDAO's and Dymos's
+own code; each row lists the patches in place).
 """
 import argparse
 import json
@@ -94,7 +96,7 @@ def measure(name, repeats):
     three = _get_total_jac_sparsity(prob, num_full_jacs=3)[0].tocsr()
     out['sparsity_3_jacobians_s'] = time.perf_counter() - t0
     out['same_sparsity'] = bool((one != three).nnz == 0)
-    from lvmdo.drivers.structural_sparsity import total_sparsity
+    from lvmdo.upstream import total_sparsity
 
     ofs, wrts, _ = prob.model._get_totals_metadata(prob.driver, None, None)
     t0 = time.perf_counter()
@@ -138,7 +140,12 @@ def main(argv=None):
     ap.add_argument('--child', help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:
-        print('RESULT ' + json.dumps(measure(args.child, args.repeats)))
+        from lvmdo import upstream
+
+        with upstream.speedups():
+            row = measure(args.child, args.repeats)
+            row['speedups'] = [s.name for s in upstream.status() if s.active]
+        print('RESULT ' + json.dumps(row))
         return
     rows = []
     for name in args.missions:

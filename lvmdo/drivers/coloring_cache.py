@@ -15,6 +15,8 @@ import shutil
 from functools import lru_cache
 from pathlib import Path
 
+from lvmdo import upstream
+
 
 def cache_dir() -> Path:
     root = os.environ.get("LVMDO_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "lvmdo")
@@ -45,6 +47,9 @@ def structure_key(prob) -> str:
     h = hashlib.sha256()
     h.update(_source_hash().encode())
     h.update(f"openmdao {openmdao.__version__} dymos {dymos.__version__}".encode())
+    # a coloring found with lvmdo.upstream's structural sparsity is not reused by a run with the
+    # speed-ups off (LVMDO_NO_SPEEDUPS=1 computes OpenMDAO's own)
+    h.update(f"speedups {upstream.applicable()}".encode())
     for system in prob.model.system_iter(include_self=True, recurse=True):
         h.update(f"{system.pathname}:{type(system).__name__}".encode())
     for io in ("input", "output"):

@@ -43,9 +43,9 @@ STUDY_DRIVER_OPTIONS = {'best_feasible_tol': 1e-6, 'print_results': False}
 #: is a sum of products of positive numbers and is non-zero exactly where a path exists: the
 #: sparsity of one Jacobian is the sparsity of three (checked equal on Delta III, Vega PEO and
 #: Taurus SSO) at a third of the cost (Delta III: 1.27 -> 0.40 s). The same fact lets
-#: :mod:`lvmdo.drivers.structural_sparsity` find that pattern from the declared partials without
-#: any solve (installed below; OpenMDAO's computation stays for models it does not cover), so
-#: ``num_full_jacs`` only matters where that falls back.
+#: lvmdo.upstream's ``structural_sparsity`` find that pattern from the declared partials without
+#: any solve (inside :func:`lvmdo.upstream.speedups`; OpenMDAO's computation stays for models it
+#: does not cover), so ``num_full_jacs`` only matters where that falls back.
 STUDY_COLORING = {'num_full_jacs': 1}
 
 
@@ -65,8 +65,4 @@ def make_study_driver(spec, progress=None):
     settings.update(spec.settings)
     driver = make_driver(spec.name, **settings)
     driver.declare_coloring(**STUDY_COLORING)
-    from lvmdo.drivers import structural_sparsity, totals_speedups
-
-    totals_speedups.install()  # colored total derivatives scattered into the Jacobian one color at a time
-    structural_sparsity.install()  # the coloring's sparsity from the declared partials, no solves
     return driver

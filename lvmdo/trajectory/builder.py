@@ -29,6 +29,7 @@ from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, m
 from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
 from lvmdo.trajectory.targets import (phase_orbit_constraints, plane_constraints, target_elements,
                                       terminal_constraints, transfer_radii)
+from lvmdo.upstream import SpeedupsProblem
 from lvmdo.vehicle.sequence import FlightPlan, flight_plan
 
 # the problems are set up in forward mode (colored: 17-18 solves, against ~210 in reverse); before
@@ -335,9 +336,6 @@ def build_trajectory_problem(study, driver=None, extension=None) -> TrajectoryPr
     (``designed_drop(k)``), and add its own subsystems before (``add_pre(model)``) and after
     (``add_post(model, names, plan)``) the trajectory, including the objective.
     """
-    from lvmdo.trajectory.dymos_speedups import install
-
-    install()  # Dymos's control interpolation without its per-linearization kron rebuild
     plan = flight_plan(study.vehicle, study.phases)
     if extension is not None:
         plan = extension.adjust_plan(plan)
@@ -422,7 +420,9 @@ def build_trajectory_problem(study, driver=None, extension=None) -> TrajectoryPr
         _add_remaining(model, plan, last)
     if study.vehicle.heat_load_max is not None:  # Eq 4.40: Q = ∫ q̇ dt over the aero phases ≤ Q_max
         add_heat_load(model, study, traj, names)
-    prob = om.Problem(model, name=study.study.name, reports=None)
+    # its solves (final_setup, run_driver, compute_totals) run with lvmdo.upstream's speed-ups of
+    # OpenMDAO and Dymos, put in place for each call and restored after it
+    prob = SpeedupsProblem(model, name=study.study.name, reports=None)
     if driver is not None:
         prob.driver = driver
     # forward mode: a trajectory NLP has more constraints than variables and its total coloring
