@@ -372,3 +372,77 @@ def test_structural_sparsity_small_models():
             assert list(ofs) == ["tot.s", "sq.y", "last.z"]
             assert np.array_equal(ref.astype(int), [[1, 0, 1, 0, 1], [0, 0, 0, 0, 1], [0, 1, 0, 0, 0],
                                                     [0, 0, 0, 1, 0]])
+
+
+# -- the same solves with and without them ------------------------------------------------------
+
+#: coarse mesh of the coupled design in the default test run (as tests/test_design_study.py)
+COARSE = {0: 5, 1: 4, 2: 4, 3: 5}
+
+
+def _solve_delta3(tmp):
+    from lvmdo.approaches.trajectory_study import solve_nlp
+    from lvmdo.trajectory.strategy import run_strategy
+
+    study = load_study(STUDIES / "delta3_gto.toml")
+    hist = []
+    run = solve_nlp(study, tmp, lambda d: build_trajectory_problem(study, driver=d), run_strategy,
+                    progress=hist.append, record=False)
+    tp = run["tp"]
+    return run, hist, float(tp.prob.get_val(f"traj.{tp.last}.timeseries.m", units="kg")[-1, 0])
+
+
+def _solve_coupled(tmp):
+    from lvmdo.approaches.design_study import solve_design_nlp
+    from lvmdo.design.vehicle import designed_stages, reference_design
+    from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
+
+    overrides = [f"phases.{k}.segments={n}" for k, n in COARSE.items()]
+    study = validate_study(apply_overrides(read_study_dict(STUDIES / "design_vega_peo_coupled_const.toml"),
+                                           overrides))
+    stages = designed_stages(study)
+    hist = []
+    run, _ = solve_design_nlp(study, stages, reference_design(study, stages), tmp, progress=hist.append)
+    return run, hist, float(run["tp"].prob.get_val("design.glom.glom", units="kg")[0])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case, reference, tolerance", [
+    # Delta III GTO final mass: Betts (SOCS) 7529.712 kg, PSOPT 7529.661 kg (tests/test_delta3.py)
+    ("delta3", 7529.712, 0.5),
+    # coupled constant-thrust Vega design, coarse mesh: thesis Table 5.5 GLOM 127,245 kg, 2 % goal
+    # (tests/test_design_study.py)
+    ("coupled", 127245.0, 0.02 * 127245.0),
+])
+def test_same_iterates_with_and_without_speedups(tmp_path, monkeypatch, case, reference, tolerance):
+    """Delta III and the coupled constant-thrust design, solved once with the speed-ups and once
+    with LVMDO_NO_SPEEDUPS=1 (OpenMDAO's and Dymos's own code; the independent calculation): the
+    same IPOPT path. Measured on this tree (OpenMDAO 3.45.1, Dymos 1.15.1): bit-for-bit the same
+    iterates — 28 / 54 iterations, every iteration's objective, inf_pr and inf_du equal, the final
+    objectives and design variables equal to 0.0 — as the three patches change no number; asserted
+    with the bounds the issue sets (objective 1e-9, design variables 1e-8 relative) and the
+    iteration history exactly. The coloring cache is off so that each run computes its coloring
+    (with the speed-ups from the declared partials, without them from OpenMDAO's Jacobian)."""
+    monkeypatch.setenv("LVMDO_NO_COLORING_CACHE", "1")
+    solve = {"delta3": _solve_delta3, "coupled": _solve_coupled}[case]
+    out = {}
+    for label, off in (("on", "0"), ("off", "1")):
+        monkeypatch.setenv(upstream.ENV_OFF, off)
+        (tmp_path / label).mkdir()
+        run, hist, mass = solve(tmp_path / label)
+        driver = run["driver"]
+        assert run["status"] == "optimal", (label, run["info"])
+        assert mass == pytest.approx(reference, abs=tolerance), label
+        out[label] = {
+            "iterations": run["info"]["iterations"],
+            "objective": float(np.ravel(list(driver.get_objective_values().values())[0])[0]),
+            "x": np.concatenate([np.ravel(v) for v in driver.get_design_var_values().values()]),
+            "history": [(h["objective"], h["inf_pr"], h["inf_du"]) for h in hist],
+            "method": driver._coloring_info.coloring._meta.get("method", "OpenMDAO"),
+        }
+    on, off = out["on"], out["off"]
+    assert on["method"].startswith("lvmdo structural") and off["method"] == "OpenMDAO"  # both code paths ran
+    assert on["iterations"] == off["iterations"] > 0
+    assert abs(on["objective"] - off["objective"]) <= 1e-9 * abs(off["objective"])
+    np.testing.assert_allclose(on["x"], off["x"], rtol=1e-8, atol=0.0)
+    assert on["history"] == off["history"]
