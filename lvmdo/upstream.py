@@ -519,7 +519,7 @@ def speedups():
             if enabled():
                 _IN_PLACE[:] = [p for p in PATCHES if p.install()]
             else:
-                _log_once("*", f"all switched off ({ENV_OFF}=1); OpenMDAO's and Dymos's own code runs")
+                _log_once("(all patches)", f"switched off ({ENV_OFF}=1); OpenMDAO's and Dymos's own code runs")
         _DEPTH += 1
     try:
         yield
