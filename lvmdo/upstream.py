@@ -98,6 +98,7 @@ class Patch:
     summary: str = ""
     original: Any = None  # the replaced attribute (kept after uninstall: the replacement's fallback)
     _installed: Any = None
+    _source_checked: Any = None  # (object, known hashes, reason): hashing a source costs ~ms
 
     def checked_range(self) -> str:
         (a, b), (c, d) = self.checked
@@ -125,13 +126,18 @@ class Patch:
             return f"{self.owner}.{self.attribute} not found ({exc})"
         if current is self._installed and current is not None:
             return None
+        memo = self._source_checked
+        if memo is not None and memo[0] is current and memo[1] == self.sha256:
+            return memo[2]  # the same object as last time: its source has not changed
         try:
             digest = _sha256(self.source(owner, current))
         except (OSError, TypeError) as exc:
-            return f"source of {self.owner}.{self.attribute} unavailable ({exc})"
-        if digest not in self.sha256:
-            return f"source of {self.owner}.{self.attribute} differs from the checked one (sha256 {digest[:12]})"
-        return None
+            reason = f"source of {self.owner}.{self.attribute} unavailable ({exc})"
+        else:
+            reason = None if digest in self.sha256 else \
+                f"source of {self.owner}.{self.attribute} differs from the checked one (sha256 {digest[:12]})"
+        self._source_checked = (current, self.sha256, reason)
+        return reason
 
     @property
     def active(self) -> bool:
