@@ -16,6 +16,8 @@ import shutil
 from functools import lru_cache
 from pathlib import Path
 
+from lvmdo import upstream
+
 #: depth of :func:`read_only` blocks in progress: while > 0, :func:`store` writes nothing
 _read_only_depth = 0
 
@@ -49,6 +51,9 @@ def structure_key(prob) -> str:
     h = hashlib.sha256()
     h.update(_source_hash().encode())
     h.update(f"openmdao {openmdao.__version__} dymos {dymos.__version__}".encode())
+    # a coloring found with lvmdo.upstream's structural sparsity is not reused by a run with the
+    # speed-ups off (LVMDO_NO_SPEEDUPS=1 computes OpenMDAO's own)
+    h.update(f"speedups {upstream.applicable()}".encode())
     for system in prob.model.system_iter(include_self=True, recurse=True):
         h.update(f"{system.pathname}:{type(system).__name__}".encode())
     for io in ("input", "output"):

@@ -29,6 +29,7 @@ from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, m
 from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
 from lvmdo.trajectory.targets import (phase_orbit_constraints, plane_constraints, target_elements,
                                       terminal_constraints, transfer_radii)
+from lvmdo.upstream import SpeedupsProblem
 from lvmdo.vehicle.sequence import FlightPlan, flight_plan
 
 # the problems are set up in forward mode (colored: 17-18 solves, against ~210 in reverse); before
@@ -324,11 +325,10 @@ def _add_budget(model, study, plan: FlightPlan, names: list[str]):
 def build_trajectory_problem(study, driver=None, extension=None) -> TrajectoryProblem:
     """Build (and set up, forward mode) the problem of :func:`build_trajectory_group`'s group as
     its model; values are set by :mod:`lvmdo.trajectory.guess`."""
-    from lvmdo.trajectory.dymos_speedups import install
-
-    install()  # Dymos's control interpolation without its per-linearization kron rebuild
     model, tp = build_trajectory_group(study, extension=extension)
-    prob = om.Problem(model, name=study.study.name, reports=None)
+    # its solves (final_setup, run_driver, compute_totals) run with lvmdo.upstream's speed-ups of
+    # OpenMDAO and Dymos, put in place for each call and restored after it
+    prob = SpeedupsProblem(model, name=study.study.name, reports=None)
     if driver is not None:
         prob.driver = driver
     # forward mode: a trajectory NLP has more constraints than variables and its total coloring
