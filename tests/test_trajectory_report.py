@@ -76,7 +76,7 @@ def test_xlsx_sheets_per_phase_and_summary(synthetic, tmp_path):
 
 
 def test_xlsx_written_without_openpyxl(synthetic, tmp_path, monkeypatch):
-    # lvmdo.reports.xlsx writes the workbook on the standard library: no openpyxl needed
+    # lvmdo.reports.xlsx writes the workbook with XlsxWriter: no openpyxl needed
     monkeypatch.setitem(sys.modules, "openpyxl", None)  # import raises ImportError
     path = write_trajectory_xlsx(synthetic[1], tmp_path / "t.xlsx")
     import zipfile

@@ -1,6 +1,6 @@
 """The case table, rebuilt from the recorded cases (OpenMDAO CaseReader over ``records/*.db``).
 
-``cases.csv`` (and ``cases.xlsx`` with openpyxl): one row per recorded case in case order, the
+``cases.csv`` and ``cases.xlsx`` (one ``cases`` sheet, :mod:`lvmdo.reports.xlsx`): one row per recorded case in case order, the
 factor columns as written in the DOE file (a ``[value, "unit"]`` factor's column carries the
 unit), status, the numbers of the case and the ``--set`` arguments that reproduce it. Both are
 written to a temporary name and renamed, so a reader never sees half a table.
@@ -12,6 +12,7 @@ import os
 from pathlib import Path
 
 from lvmdo.doe.cases import NUMERIC
+from lvmdo.reports.xlsx import write_xlsx
 
 RECORDS = "records"
 #: columns whose values depend on the machine, not on the design (left out of comparisons)
@@ -83,19 +84,6 @@ def write_table(design, records: dict[int, dict], doe_dir: Path) -> list[Path]:
     columns, rows = table_rows(design, records)
     doe_dir = Path(doe_dir)
     files = [_replace_atomically(doe_dir / "cases.csv", lambda p: write_csv(p, columns, rows))]
-    try:
-        import openpyxl
-    except ImportError:
-        return files
-
-    def write_xlsx(path):
-        wb = openpyxl.Workbook()
-        ws = wb.active
-        ws.title = "cases"
-        ws.append(columns)
-        for row in rows:
-            ws.append(["" if v is None else v for v in row])
-        wb.save(path)
-
-    files.append(_replace_atomically(doe_dir / "cases.xlsx", write_xlsx))
+    files.append(_replace_atomically(doe_dir / "cases.xlsx",
+                                     lambda p: write_xlsx(p, [("cases", [columns, *rows])])))
     return files

@@ -5,7 +5,7 @@ r, dlong, delta, vrel, chi, gamma, alt, v_i, long, range, rho, q, Q, thrust angl
 acceleration, orbit elements), plus geodetic quantities.  Units are in the headers
 (``time [s]``); angles are written in degrees, everything else in SI.
 
-``trajectory.xlsx`` (written by :mod:`lvmdo.reports.xlsx`, no openpyxl needed) has one sheet
+``trajectory.xlsx`` (written by :mod:`lvmdo.reports.xlsx` with XlsxWriter) has one sheet
 per phase and a ``summary`` sheet (key/value rows).
 """
 from __future__ import annotations
