@@ -64,6 +64,14 @@ def test_check_command():
     assert p.returncode == 2 and "file not found" in p.stderr
 
 
+def test_study_name_typo_is_one_short_line():
+    p = lvmdo("run", "vega_pe0", "--quiet")
+    lines = p.stderr.strip().splitlines()
+    assert p.returncode == 2 and len(lines) == 1, p.stderr
+    assert lines[0].startswith("error: vega_pe0: file not found; closest examples: vega_peo")
+    assert "run `lvmdo list` for all examples" in lines[0] and len(lines[0]) < 200
+
+
 def test_staging_command_rejects_other_kind(tmp_path):
     p = lvmdo("staging", "studies/delta3_gto.toml", "--out", str(tmp_path / "x"))
     assert p.returncode == 2 and "study.kind" in p.stderr

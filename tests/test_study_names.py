@@ -82,7 +82,28 @@ def test_cd_table_by_name():
 def test_example_study_by_name():
     assert load_study("taurus_sso").study.name == "taurus_sso"
     e = _err(Path("no_such_study"))
-    assert e.problem == "file not found" and "taurus_sso" in e.allowed and "vega_leto" in e.allowed
+    assert e.problem == "file not found" and "lvmdo list" in e.allowed
+
+
+def test_study_typo_names_the_closest_examples():
+    # the catalog grows (24 examples when this was written, over 700 characters of names): the
+    # error names a few close ones and points to `lvmdo list` instead of listing them all
+    e = _err(Path("vega_pe0"))
+    assert e.problem.startswith("file not found; closest examples: vega_peo")
+    close = e.problem.split("closest examples: ")[1].split(", ")
+    assert 1 <= len(close) <= 3 and all(n in catalog.study_names() for n in close)
+    assert "run `lvmdo list` for all examples" in e.allowed
+    assert not any(n in e.one_line() for n in ("table3_2_2stage_150kg", "doe_staging_trade"))
+    assert len(e.one_line()) < 200
+
+
+@pytest.mark.parametrize("ref, first", [("gslv", "table3_3_gslv"),  # a substring of a name
+                                        ("DELTA3_GTO", "delta3_gto"),  # case-insensitive
+                                        ("studies/taurus_ss.toml", "taurus_sso")])  # a path's stem
+def test_closest_study_names(ref, first):
+    assert catalog.closest_study_names(ref)[0] == first
+    assert len(catalog.closest_study_names(ref)) <= 3
+    assert catalog.closest_study_names("qqqqqqqq") == []
 
 
 # --------------------------------------------------------------------------- driver and choices

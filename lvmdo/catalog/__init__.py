@@ -13,6 +13,7 @@ directory, or to the catalog root (the repository root in a checkout, so the shi
 """
 from __future__ import annotations
 
+import difflib
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
@@ -90,6 +91,20 @@ def resolve_study(ref: str) -> Path | None:
         return None
     cand = STUDIES_DIR / (ref if ref.endswith(".toml") else f"{ref}.toml")
     return cand if cand.is_file() else None
+
+
+def closest_study_names(ref: str | Path, n: int = 3) -> list[str]:
+    """Up to ``n`` example study names closest to ``ref`` (its file stem): difflib's closest
+    first, then names that contain it or that it contains (case-insensitively)."""
+    stem = Path(str(ref)).stem.lower()
+    if not stem:
+        return []
+    all_names = study_names()
+    close = difflib.get_close_matches(stem, [m.lower() for m in all_names], n=n, cutoff=0.6)
+    by_lower = {m.lower(): m for m in all_names}
+    out = [by_lower[m] for m in close]
+    out += [m for m in all_names if stem in m.lower() or (len(m) >= 4 and m.lower() in stem)]
+    return list(dict.fromkeys(out))[:n]
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
+from lvmdo.catalog import closest_study_names, resolve_study
 from lvmdo.errors import StudyError
 from lvmdo.study.errors import study_error_from_validation
 from lvmdo.study.schema import Study
@@ -31,8 +32,6 @@ def study_path(ref: str | Path | None) -> Path:
         return default_study_path()
     path = Path(ref)
     if not path.exists():
-        from lvmdo.catalog import resolve_study
-
         found = resolve_study(str(ref))
         if found is not None:
             return found
@@ -150,9 +149,9 @@ def _read_toml(path: str | Path) -> dict:
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        from lvmdo.catalog import study_names
-
-        raise StudyError("", "file not found", "a study file, or an example study: " + ", ".join(study_names()),
+        close = closest_study_names(path)
+        problem = "file not found" + (f"; closest examples: {', '.join(close)}" if close else "")
+        raise StudyError("", problem, "a study file, or an example name: run `lvmdo list` for all examples",
                          file=str(path)) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise StudyError("", f"cannot read file ({exc.__class__.__name__})", file=str(path)) from None
