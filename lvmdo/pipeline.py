@@ -82,8 +82,9 @@ class _LazyLog(io.TextIOBase):
 
 
 @contextlib.contextmanager
-def _run_log(path: Path):
-    """Python-level stdout and the warnings of the block go to ``path``."""
+def run_log(path: Path):
+    """Python-level stdout and the warnings of the block go to ``path`` (created on the first
+    write, appended to). Used by the pipeline around a solve and by a DOE around its cases."""
     log = _LazyLog(path)
 
     def to_log(message, category, filename, lineno, file=None, line=None):
@@ -126,7 +127,7 @@ def run_study(study, reports_root: str | Path, progress=None, modules: tuple[str
             if early is not None:  # plots submitted as soon as the solution exists
                 options = {**options, "on_solution": early}
             try:
-                with _run_log(Path(rd.path) / RUN_LOG):
+                with run_log(Path(rd.path) / RUN_LOG):
                     result = approach.solve(study, rd.path, progress=progress, **options)
             except StudyError:  # bad input found by the solve: nothing written (exit 2)
                 study_file.unlink(missing_ok=True)

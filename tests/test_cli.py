@@ -1,4 +1,5 @@
 """The CLI end to end through subprocess: exit codes, files written, nothing written on bad input."""
+import csv
 import json
 import os
 import subprocess
@@ -177,6 +178,44 @@ def test_quiet_trajectory_prints_nothing_and_default_shows_no_openmdao_internals
     assert "iter" in p.stderr and "status: OPTIMAL" in p.stderr  # lvmdo's own progress and table
     # OpenMDAO's coloring report is kept in the run directory
     assert "Coloring created on" in (Path(s["run_dir"]) / "run.log").read_text()
+
+
+QUIET_DOE = """[study]
+name = "doe_quiet"
+kind = "doe"
+[doe]
+base = "delta3_gto.toml"
+method = "list"
+warm_start = false
+case_reports = false
+[doe.set]
+""" + "".join(f'"phases.{k}.segments" = 2\n' for k in range(4)) + """
+[[doe.cases]]
+"vehicle.payload_mass" = [4164, "kg"]
+[[doe.cases]]
+"vehicle.payload_mass" = [4300, "kg"]
+"""
+
+
+@pytest.mark.slow
+def test_quiet_doe_prints_nothing_and_logs_what_openmdao_prints(tmp_path):
+    # every case builds its own Problem named after the base study: OpenMDAO warns "The problem
+    # name 'delta3_gto' already exists" from the second case on, and reports (or loads) the total
+    # coloring of each; with --quiet all of it belongs in the DOE's run.log, not on the terminal
+    study = tmp_path / "doe_quiet.toml"
+    study.write_text(QUIET_DOE, encoding="utf-8")
+    p = lvmdo("doe", str(study), "--quiet", "--out", str(tmp_path / "r"))
+    assert p.returncode == 0, p.stderr
+    assert p.stdout == "" and p.stderr == "", p.stdout + p.stderr
+    (run_dir,) = (tmp_path / "r" / "doe_quiet").iterdir()
+    log = (run_dir / "run.log").read_text()
+    assert "coloring" in log and "The problem name 'delta3_gto' already exists" in log
+    # the case solves did run: a Delta III from 4164 kg of payload is the thesis's 7529.7 kg
+    # final mass (Sec 4.2); 2 segments a phase stay within 0.1 %
+    with open(run_dir / "cases.csv", newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["status"] for r in rows] == ["optimal", "optimal"]
+    assert float(rows[0]["final_mass"]) == pytest.approx(7529.712, rel=1e-3)
 
 
 @pytest.mark.slow

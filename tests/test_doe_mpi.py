@@ -71,3 +71,42 @@ def test_two_ranks_give_the_serial_table(tmp_path):
     assert [r["case"] for r in rows] == ["0", "1", "2", "3"]
     # thesis Table 3.2: the 150 kg, eps_2 = 0.14 case is the first column's GLOM 11508.4 kg
     assert float(rows[2]["glom"]) == pytest.approx(11508.4, abs=0.1)
+
+
+QUIET_DOE = """[study]
+name = "doe_mpi_quiet"
+kind = "doe"
+[doe]
+base = "delta3_gto.toml"
+method = "list"
+warm_start = false
+case_reports = false
+[doe.set]
+""" + "".join(f'"phases.{k}.segments" = 2\n' for k in range(4)) + "".join(
+    f'[[doe.cases]]\n"vehicle.payload_mass" = [{m}, "kg"]\n' for m in (4164, 4300, 4000, 4100))
+
+
+@pytest.mark.slow
+def test_every_rank_logs_what_openmdao_prints(tmp_path):
+    """``mpirun -n 2 lvmdo doe --quiet``: each rank's OpenMDAO output (the total coloring of its
+    cases, the reused problem name of its second case) goes to its own log in the run directory
+    (run.log for rank 0, run_r1.log for rank 1), none to the terminal."""
+    study = tmp_path / "doe_mpi_quiet.toml"
+    study.write_text(QUIET_DOE, encoding="utf-8")
+    env = dict(os.environ, OPENMDAO_USE_MPI="0", OMP_NUM_THREADS="1",
+               PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
+    mpi_flags = ["--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+    p = subprocess.run([_mpirun(), "-n", "2", *mpi_flags, sys.executable, "-m", "lvmdo", "doe", str(study),
+                        "--quiet", "--out", str(tmp_path / "r")], capture_output=True, text=True, env=env, timeout=600)
+    assert p.returncode == 0, p.stderr[-3000:]
+    for text in ("oloring", "already exists", "Jacobian shape"):
+        assert text not in p.stdout and text not in p.stderr, p.stdout + p.stderr
+    (run_dir,) = (tmp_path / "r" / "doe_mpi_quiet").iterdir()
+    for log in ("run.log", "run_r1.log"):  # rank k runs cases k, k + 2 (round-robin)
+        text = (run_dir / log).read_text()
+        assert "coloring" in text and "The problem name 'delta3_gto' already exists" in text, log
+    rows = _rows(run_dir / "cases.csv")
+    assert [r["status"] for r in rows] == ["optimal"] * 4
+    # Delta III with 4164 kg of payload: the thesis's 7529.7 kg final mass (Sec 4.2; SOCS
+    # 7529.712 kg); 2 segments a phase stay within 0.1 %
+    assert float(rows[0]["final_mass"]) == pytest.approx(7529.712, rel=1e-3)

@@ -8,6 +8,7 @@ ranks and the progress display; the cases themselves run through OpenMDAO's DOED
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -18,6 +19,7 @@ from pathlib import Path
 from lvmdo.doe.design import design_of
 from lvmdo.doe.table import RECORDS, read_records, record_files, write_table
 from lvmdo.errors import StudyError
+from lvmdo.pipeline import RUN_LOG, run_log
 from lvmdo.result import Result
 
 MANIFEST = "doe.json"
@@ -92,6 +94,20 @@ def _warm_starts(study, design):
     return None
 
 
+def log_name(rank: int, size: int) -> str:
+    """The file in the DOE run directory that receives what a rank's cases print (OpenMDAO's
+    coloring reports, "loading total coloring from file", Dymos) and their warnings (the reused
+    problem name of each case's Problem): ``run.log``, and ``run_r<k>.log`` for rank k > 0 of an
+    MPI run (one file a rank: the lines of two ranks do not interleave)."""
+    return RUN_LOG if rank == 0 or size <= 1 else f"{Path(RUN_LOG).stem}_r{rank}{Path(RUN_LOG).suffix}"
+
+
+def _logged(path: Path, owns_dir: bool):
+    """``run_log(path)``, unless the pipeline (``lvmdo run DOE.toml``) already captures this
+    process into its own run.log (the directory is the pipeline's, ``owns_dir`` False)."""
+    return run_log(path) if owns_dir else contextlib.nullcontext()
+
+
 def _default_case_reports(design, spec) -> bool:
     return spec.case_reports if spec.case_reports is not None else design.base_kind != "staging"
 
@@ -162,8 +178,11 @@ def _run_share(study, design, path, done, attempt, comm, rank, size, progress, s
             h(record)
 
     try:
-        run_cases(mine, path, db, case_reports, on_case=after_case if hooks else None, solve_hook=solve_hook,
-                  problem_name=f"doe_{design.name}_{attempt}_{rank}_{next(_RUNS)}", warm=_warm_starts(study, design))
+        # closed before the barrier: rank 0 then renames the directory
+        with _logged(path / log_name(rank, size), owns_dir):
+            run_cases(mine, path, db, case_reports, on_case=after_case if hooks else None, solve_hook=solve_hook,
+                      problem_name=f"doe_{design.name}_{attempt}_{rank}_{next(_RUNS)}",
+                      warm=_warm_starts(study, design))
     finally:
         if bar is not None:
             bar.close()
@@ -182,6 +201,12 @@ def _conclude(study, design, path: Path, wall: float, n_run: int, ranks: int, ow
     complete = len(records) == len(design.cases)
     if complete and owns_dir:  # every case recorded: the directory gets its final name
         path = _finish_dir(path)
+    with _logged(path / RUN_LOG, owns_dir):  # what the table and the report print, too
+        return _write_outcome(study, design, records, complete, path, wall, n_run, ranks)
+
+
+def _write_outcome(study, design, records: dict, complete: bool, path: Path, wall: float, n_run: int,
+                   ranks: int) -> DoeOutcome:
     files = write_table(design, records, path)
     n_failed = sum(1 for r in records.values() if r["status"] not in ("optimal", "acceptable"))
     status = "optimal" if complete and n_failed == 0 else "not_converged"

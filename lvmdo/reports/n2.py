@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from lvmdo.pipeline import RUN_LOG, run_log
 from lvmdo.reports.rundir import run_directory
 
 
@@ -67,7 +68,8 @@ def write_n2(study, reports_root) -> Path:
     from lvmdo.approaches.trajectory_study import openmdao_workdir
 
     with run_directory(reports_root, study.study.name) as rd:
-        with openmdao_workdir(rd.path):
+        # what OpenMDAO / Dymos print while the model is set up, and the warnings: run.log
+        with openmdao_workdir(rd.path), run_log(rd.path / RUN_LOG):
             prob = build_model(study)
             prob.final_setup()
             om.n2(prob, outfile=str(rd.path / "n2.html"), show_browser=False, title=study.study.name)
