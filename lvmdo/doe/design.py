@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from lvmdo.errors import StudyError
+from lvmdo.reports.doe_labels import DERIVED_AXES, NEEDS
 from lvmdo.study.loader import apply_overrides, parse_override, read_study_dict, validate_study
 from lvmdo.study.toml_text import toml_value
 
@@ -249,20 +250,29 @@ def build_design(study, doe_file: str | Path) -> Design:
         raise StudyError(f"doe case {case.index} ({case.label()}) -> {base_path.name}:{exc.field}",
                          exc.problem + more, exc.allowed)
     keys = list(dict.fromkeys(k for c in cases for k in c.factors))
-    _check_plot(spec.plot, keys)
+    _check_plot(spec.plot, keys, cases)
     fingerprint = hashlib.sha256(json.dumps({"base": base, "set": {k: to_toml(v) for k, v in spec.set.items()},
                                              "cases": [c.overrides for c in cases]},
                                             sort_keys=True, default=str).encode()).hexdigest()[:24]
     return Design(study.study.name, base_path, kind, cases, keys, fingerprint)
 
 
-def _check_plot(plot: dict, columns: list[str]) -> None:
+def _check_plot(plot: dict, columns: list[str], cases: list) -> None:
     from lvmdo.doe.cases import NUMERIC
 
     for name, value in plot.items():
+        if name == "x_axis":
+            if value not in DERIVED_AXES:
+                raise StudyError("doe.plot.x_axis", f"unknown axis '{value}'", ", ".join(DERIVED_AXES))
+            missing = [c.index for c in cases for k in NEEDS.get(value, ())
+                       if getattr(c.study.target, k, None) is None] if value in NEEDS else []
+            if missing:
+                raise StudyError("doe.plot.x_axis", f"'{value}' needs target.{' and target.'.join(NEEDS[value])} "
+                                 f"in every case (case {missing[0]} has none)", ", ".join(DERIVED_AXES))
+            continue
         allowed = {"x": columns, "y": columns, "panels": columns, "z": list(NUMERIC) + columns}.get(name)
         if allowed is None:
-            raise StudyError(f"doe.plot.{name}", "unknown field", "x, y, z, panels")
+            raise StudyError(f"doe.plot.{name}", "unknown field", "x, y, z, panels, x_axis")
         if value not in allowed:
             raise StudyError(f"doe.plot.{name}", f"'{value}' is not a column of the case table", ", ".join(allowed))
 

@@ -11,7 +11,9 @@ Plots (``plots/``): with two numeric factors x, y a contour map of z (default: t
 GLOM for staging) per value of an optional panel factor — the trade-study view of thesis Figs
 3.6-3.8 over two technology parameters; with one numeric factor, z against it, one curve per
 value of the other factors. ``[doe.plot]`` names x, y, z and panels (factor keys or case-table
-numbers); only converged cases are plotted.
+numbers) and optionally ``x_axis``, a derived x axis (the target orbit's altitude, perigee or
+apogee altitude in km: :mod:`lvmdo.reports.doe_labels`); only converged cases are plotted.
+Axes, curves and panels are labelled in words with units ("target inclination 5.4°").
 """
 from __future__ import annotations
 
@@ -19,6 +21,7 @@ import json
 import math
 from pathlib import Path
 
+from lvmdo.reports.doe_labels import DERIVED_AXES, axis_label, derived_x, value_label
 from lvmdo.reports.writers import md_table, write_json
 
 OK = ("optimal", "acceptable")
@@ -33,8 +36,24 @@ def _numeric(value):
 
 
 def _axis_label(design, key: str) -> str:
+    """``key``'s name with its unit: the factor's unit as written (one unit in every case), else
+    the case-table number's (:mod:`lvmdo.reports.doe_labels`)."""
     units = [u for k, u in design.columns() if k == key]
-    return f"{key} [{units[0]}]" if len(units) == 1 and units[0] else key
+    return axis_label(key, units[0] if len(units) == 1 and units[0] else None)
+
+
+def _x_of(design, plot: dict):
+    """record -> its x coordinate: the x column's value, or the derived axis ``x_axis`` of the
+    case's target orbit (km); and the x axis label."""
+    axis = plot.get("x_axis") or "value"
+    if DERIVED_AXES[axis] is None:
+        return (lambda rec: _value(rec, plot["x"])), _axis_label(design, plot["x"])
+    targets = {c.index: getattr(c.study, "target", None) for c in design.cases}
+    return (lambda rec: derived_x(axis, targets.get(rec["case"]))), DERIVED_AXES[axis][0]
+
+
+def _panel_label(pkey, pv: str) -> str:
+    return value_label(pkey, json.loads(pv))
 
 
 def _value(rec: dict, key: str):
@@ -52,14 +71,15 @@ def plot_spec(design, spec: dict, base_kind: str) -> dict | None:
                and len({_numeric(c.factors.get(k)) for c in records}) > 1]
     others = [k for k in keys if k not in numeric]
     z = spec.get("z") or ("glom" if base_kind == "staging" else "objective")
+    axis = {"x_axis": spec.get("x_axis") or "value"}
     if spec.get("x"):
-        return {"x": spec["x"], "y": spec.get("y"), "z": z, "panels": spec.get("panels")}
+        return {"x": spec["x"], "y": spec.get("y"), "z": z, "panels": spec.get("panels"), **axis}
     if not numeric:
         return None
     if len(numeric) >= 2:
         rest = numeric[2:] + others
-        return {"x": numeric[0], "y": numeric[1], "z": z, "panels": rest[0] if rest else None}
-    return {"x": numeric[0], "y": None, "z": z, "panels": others[0] if others else None}
+        return {"x": numeric[0], "y": numeric[1], "z": z, "panels": rest[0] if rest else None, **axis}
+    return {"x": numeric[0], "y": None, "z": z, "panels": others[0] if others else None, **axis}
 
 
 def write_plots(design, records: dict, plot: dict, out_dir: Path) -> list[Path]:
@@ -76,19 +96,21 @@ def write_plots(design, records: dict, plot: dict, out_dir: Path) -> list[Path]:
     pkey = plot["panels"]
     panel_values = sorted({json.dumps(r["factors"].get(pkey)) for r in ok}) if pkey else ["null"]
     files = []
+    x_of, x_label = _x_of(design, plot)
+    z_label = axis_label(plot["z"])
     if plot["y"] is None:  # z(x), one curve per panel value
         fig, ax = plt.subplots(figsize=(7, 4.5))
         for pv in panel_values:
-            pts = sorted((_value(r, plot["x"]), _value(r, plot["z"])) for r in ok
-                         if not pkey or json.dumps(r["factors"].get(pkey)) == pv)
-            pts = [p for p in pts if None not in p]
+            pts = [(x_of(r), _value(r, plot["z"])) for r in ok
+                   if not pkey or json.dumps(r["factors"].get(pkey)) == pv]
+            pts = sorted(p for p in pts if None not in p)
             if pts:
-                ax.plot(*zip(*pts), marker="o", label=f"{pkey} = {json.loads(pv)}" if pkey else None)
+                ax.plot(*zip(*pts), marker="o", label=_panel_label(pkey, pv) if pkey else None)
         for mx, mz, label in plot.get("marks", ()):  # published optima (a user's manual, the thesis)
             ax.plot([mx], [mz], "k*", ms=11, zorder=5)
             ax.annotate(label, (mx, mz), textcoords="offset points", xytext=(6, 6), fontsize=8)
-        ax.set_xlabel(_axis_label(design, plot["x"]))
-        ax.set_ylabel(plot["z"])
+        ax.set_xlabel(x_label)
+        ax.set_ylabel(z_label)
         ax.grid(True, alpha=0.3)
         if pkey or plot.get("marks"):
             ax.legend()
@@ -107,7 +129,7 @@ def write_plots(design, records: dict, plot: dict, out_dir: Path) -> list[Path]:
     n = len(panel_values)
     fig, axes = plt.subplots(1, n, figsize=(4.6 * n + 0.8, 4.4), squeeze=False, sharey=True)
     for ax, pv in zip(axes[0], panel_values):
-        pts = [(_value(r, plot["x"]), _value(r, plot["y"]), _value(r, plot["z"])) for r in ok
+        pts = [(x_of(r), _value(r, plot["y"]), _value(r, plot["z"])) for r in ok
                if not pkey or json.dumps(r["factors"].get(pkey)) == pv]
         pts = np.array([p for p in pts if None not in p], dtype=float).reshape(-1, 3)
         if len(pts) >= 3 and len(set(pts[:, 0])) > 1 and len(set(pts[:, 1])) > 1:
@@ -116,12 +138,12 @@ def write_plots(design, records: dict, plot: dict, out_dir: Path) -> list[Path]:
             lines = ax.tricontour(pts[:, 0], pts[:, 1], pts[:, 2], levels=line_levels, colors="k", linewidths=0.6)
             ax.clabel(lines, fmt="%.4g", fontsize=7)
         ax.plot(pts[:, 0], pts[:, 1], "k.", ms=2)
-        ax.set_xlabel(_axis_label(design, plot["x"]))
-        ax.set_title(f"{pkey} = {json.loads(pv)}" if pkey else plot["z"], fontsize=10)
+        ax.set_xlabel(x_label)
+        ax.set_title(_panel_label(pkey, pv) if pkey else z_label, fontsize=10)
     axes[0][0].set_ylabel(_axis_label(design, plot["y"]))
     if "cs" in locals():
-        fig.colorbar(cs, ax=list(axes[0]), label=f"log10 {plot['z']}" if log else plot["z"])
-    fig.suptitle(f"{design.name}: {plot['z']}", fontsize=11)
+        fig.colorbar(cs, ax=list(axes[0]), label=f"log10 {z_label}" if log else z_label)
+    fig.suptitle(f"{design.name}: {z_label}", fontsize=11)
     path = out_dir / f"{plot['z']}_contours.png"
     fig.savefig(path, dpi=110)
     plt.close(fig)

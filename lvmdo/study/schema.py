@@ -280,10 +280,14 @@ class DoeSpec(StrictModel):
     case_reports: bool | None = Field(None, description="write a full report per case (default: "
                                       "trajectory studies yes, staging no)")
     plot: dict[str, str] = Field(default_factory=dict, description="trade plot: x, y, z (columns of the "
-                                 "case table), panels (optional column: one panel per value)")
+                                 "case table), panels (optional column: one panel per value), x_axis "
+                                 "(optional: value (default), or altitude = a - R_E, perigee_altitude = "
+                                 "a(1 - e) - R_E, apogee_altitude = a(1 + e) - R_E in km from each case's "
+                                 "target orbit, R_E = 6378.137 km)")
     marks: list[tuple[float, float, str]] = Field(default_factory=list, description="published points drawn on "
                                                   "the z(x) curves: [x, z, label] in the case table's units "
-                                                  "(a factor's unit as written, e.g. km)")
+                                                  "(a factor's unit as written, e.g. km; with plot.x_axis, "
+                                                  "km on that axis)")
     #: the expanded, validated design (lvmdo.doe.design.Design), attached by the loader
     _design: object = PrivateAttr(None)
 
