@@ -20,6 +20,7 @@ def test_labels_in_words_with_units():
     assert value_label("target.inc", [5.4, "deg"]) == "target inclination 5.4°"
     assert value_label("vehicle.payload_mass", [4.5, "t"]) == "payload mass 4.5 t"  # the unit as written
     assert value_label("stages", 3) == "stages 3"  # a linked factor's own label
+    assert value_label("design.approach", "coupled") == "design approach coupled"
     assert axis_label("target.a", "km") == "target semi-major axis [km]"
     assert axis_label("payload_mass") == "payload mass [kg]"  # a case-table number, SI kg
     assert axis_label("apogee_km") == "apogee [km]"  # a trailing unit of a linked factor's label

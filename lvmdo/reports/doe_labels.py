@@ -39,6 +39,8 @@ NAMES = {
     "staging.payload_mass": "payload mass",
     "staging.delta_v": "mission delta-V",
     "solve.transfer_injection": "transfer injection",
+    "design.payload_mass": "payload mass",
+    "design.approach": "design approach",
     "objective": "objective",
     "glom": "gross lift-off mass",
     "payload_mass": "payload mass",
