@@ -4,7 +4,8 @@ strings (DOE cases) and the documents of a run's recorded ``study.toml``
 
 Why tomlkit, not tomli-w (measured with ``python -X importtime``, Python 3.11, this machine):
 tomli-w 1.2 imports in 1.8 ms and tomlkit 0.15 in 18-21 ms (6 ms once numpy, OpenMDAO, matplotlib
-and pydantic are loaded, as they are in every lvmdo command), but tomli-w has no public writer of
+and pydantic are loaded, as in a trajectory, design or DOE run; a staging run, which loads no
+OpenMDAO, pays the 18-21 ms, measured 31 ms at load 4 in its importtime), but tomli-w has no public writer of
 an inline value, and it writes every array one element per line, so ``[5.4, "deg"]`` would become
 four lines: a ``--set`` argument, a DOE case label and a DOE design's fingerprint need the value
 on one line, and a recorded study's ``[value, "unit"]`` pairs and number tables read best the way
