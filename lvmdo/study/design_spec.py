@@ -25,9 +25,9 @@ from lvmdo.study.fields import OrderedPair, Quantity, StrictModel
 class StructuralMERSpec(StrictModel):
     """A mass-estimating relation m_s = a · m_p^b + c (kg), instead of the structural ratio."""
 
-    a: Quantity(None, gt=0)
-    b: Quantity(None, gt=0, le=2) = 1.0
-    c: Quantity("kg") = 0.0
+    a: Quantity(None, gt=0, description="factor a of m_s = a · m_p^b + c (m_p in kg)")
+    b: Quantity(None, gt=0, le=2, description="exponent b") = 1.0
+    c: Quantity("kg", description="constant c") = 0.0
 
 
 class DesignStageSpec(StrictModel):
@@ -38,7 +38,7 @@ class DesignStageSpec(StrictModel):
     structural_ratio: Quantity(None, gt=0, lt=1, description="ε = m_s/(m_s + m_p), Eq 3.12 "
                                 "(default: the vehicle stage's)") | None = None
     structural_mer: StructuralMERSpec | None = None
-    thrust_model: Literal["constant", "shaped"] = "constant"
+    thrust_model: Literal["constant", "shaped"] = Field("constant", description="constant thrust, or a piecewise-linear shape of segments pieces (Sec 5.2.1)")
     segments: int = Field(1, ge=1, le=40, description="shaped: linear pieces on evenly spaced intervals "
                           "of the burn time (Fig 5.13)")
     burn_time: Quantity("s", gt=0, description="fixed burn time (constant thrust: Sec 5.2.2.1); with neither "
@@ -78,12 +78,12 @@ class DecoupledSpec(StrictModel):
 
     delta_v_bracket: OrderedPair("m/s", gt=0) | None = Field(
         None, description="hard limits of the ΔV searched (default ±30 % of the reference ΔV)")
-    payload_tolerance: Quantity("kg", gt=0) = 1.0
-    max_iter: int = Field(12, ge=1, le=50)
+    payload_tolerance: Quantity("kg", gt=0, description="the loop ends when |max payload - desired payload| <= this") = 1.0
+    max_iter: int = Field(12, ge=1, le=50, description="loop evaluations (inner trajectory optimizations) at most")
 
 
 class DesignSpec(StrictModel):
-    approach: Literal["coupled", "decoupled"] = "coupled"
+    approach: Literal["coupled", "decoupled"] = Field("coupled", description="coupled: one NLP, min GLOM (Sec 5.2); decoupled: the staging-trajectory loop on ΔV (Sec 5.1)")
     payload_mass: Quantity("kg", gt=0, description="desired payload (fixed)")
     stages: list[DesignStageSpec] = Field(min_length=1)
     equal_burn_times: list[list[str]] = Field(default_factory=list,
