@@ -19,7 +19,6 @@ ROOT = DOCS.parent
 sys.path[:0] = [str(ROOT), str(DOCS / "_ext")]
 os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")]))
 os.environ.setdefault("OPENMDAO_USE_MPI", "0")   # serial OpenMDAO, as lvmdo's CLI
-os.environ.setdefault("MPLBACKEND", "Agg")
 
 import lvmdo  # noqa: E402  (after the path set-up above)
 

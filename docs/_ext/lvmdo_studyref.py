@@ -59,7 +59,7 @@ def _table(rows: list[schema_rows.FieldRow], refs: dict[str, str]) -> nodes.tabl
         desc = _inline(r.description)
         if r.table:
             ref = nodes.reference("", "", nodes.literal(text=r.table), refid=refs[r.table])
-            desc += ([nodes.Text(" ")] if desc else []) + [nodes.Text("see "), ref]
+            desc += [nodes.Text("; see " if desc else "see "), ref]
         row += _entry(*desc)
         body += row
     return table
