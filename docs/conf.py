@@ -48,7 +48,7 @@ nb_execution_show_tb = True
 nb_merge_streams = True
 
 # API reference from the docstrings
-autodoc_default_options = {"members": True, "show-inheritance": False}
+autodoc_default_options = {"members": True}
 autodoc_member_order = "bysource"
 autodoc_typehints = "description"
 napoleon_google_docstring = True
