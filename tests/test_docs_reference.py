@@ -23,7 +23,8 @@ import lvmdo.study.sensitivity_spec
 from lvmdo.study.fields import StrictModel
 from lvmdo.study.schema import Study
 
-ROOT = Path(__file__).resolve().parents[1]
+#: the repository root, wherever under tests/ this file sits
+ROOT = next(p for p in Path(__file__).resolve().parents if (p / "pyproject.toml").is_file())
 SCHEMA_MODULES = (lvmdo.study.schema, lvmdo.study.design_spec, lvmdo.study.sensitivity_spec)
 
 
