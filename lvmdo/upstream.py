@@ -318,7 +318,7 @@ COLORED_SCATTER = Patch(
 # or all entries of a dense subjac) and every connection (with its ``src_indices``) is an edge
 # between entries of the model's flat output vector, and the pattern is the reachability from the
 # design variable entries to the response entries, by sparse boolean products until nothing new
-# is reached. Same pattern entry for entry (tests/test_drivers.py compares it with OpenMDAO's on
+# is reached. Same pattern entry for entry (tests/integration/test_drivers.py compares it with OpenMDAO's on
 # Delta III, Vega LETO, the coupled constant and shaped designs and small models); its cost
 # 0.55-1.35 s -> 8-16 ms (Delta III ... PEO).
 #

@@ -6,7 +6,7 @@ and returns one :class:`Section` per TOML table (``[vehicle]``, ``[[vehicle.stag
 its type, SI unit (from the :class:`lvmdo.study.fields.SIUnit` marker of ``Quantity``,
 ``QuantityList`` and ``OrderedPair``), allowed range (pydantic's ``gt/ge/lt/le``, lengths,
 patterns, ``Literal`` choices), default and description. The Sphinx extension
-``lvmdo_studyref`` renders them; ``tests/test_docs_reference.py`` checks that every field of
+``lvmdo_studyref`` renders them; ``tests/unit/test_docs_reference.py`` checks that every field of
 every schema model is covered, so the reference cannot drift from the code.
 """
 from __future__ import annotations

@@ -30,7 +30,7 @@ Model
   uniform 100 m grid from 0 to 1000 km, built once on first use.  It is C1 (indeed C2)
   across the layer boundaries where the standard itself has slope kinks; the price is a
   relative deviation from the piecewise reference of < 1e-3 within ~0.5 km of a kink and
-  < 1e-6 elsewhere (see tests/test_us76.py).
+  < 1e-6 elsewhere (see tests/unit/test_us76.py).
 * **Outside 0-1000 km**: below 0 the values are clamped to sea level (zero derivative);
   above 1000 km ``ln rho``, ``ln p`` and ``T`` continue linearly with their slope at
   1000 km (exponential decay with the local scale height, T ~ constant).

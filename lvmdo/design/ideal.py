@@ -11,7 +11,7 @@ equal to everything above the designed stages, and the same items dropped with e
 (ideal − actual)/ideal × 100 % (the sign convention of Tables 5.10 and 5.11: Vega's stage 1
 2779.5 m/s vs ideal 3217.6 m/s is +13.62 %).
 
-Reproduction (tests/test_design_ideal.py): Tables 5.9–5.11 follow with ε1 = 8533/96243,
+Reproduction (tests/unit/test_design_ideal.py): Tables 5.9–5.11 follow with ε1 = 8533/96243,
 ε2 = (2486 + 540)/26300, ε3 = 1433/12000 (:data:`lvmdo.design.sizing.VEGA_STRUCTURAL_RATIOS`) and
 an ideal payload of 1265 + 1488 kg for *both* vehicles: the thesis's bookkeeping, the fairing
 inside ε2 of the ideal vehicle (no separate drop there, ``ideal_drops`` = 0) while the actual

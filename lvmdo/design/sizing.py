@@ -11,7 +11,7 @@ complex-step safe). Two implementations:
   Orion 38: French Wikipedia citing the ATK catalogue): m_inert ≈ 0.360 m_p^0.860,
   scatter −13 … +14 %. It is a *motor* inert mass; a stage adds interstage, avionics etc.
 
-Which ε reproduce the thesis's design tables (tests/test_design_sizing.py): Vega stage 1
+Which ε reproduce the thesis's design tables (tests/unit/test_design_sizing.py): Vega stage 1
 ε1 = 8533/96243 (P80 stage, Table 4.5: m_s/(m_s + m_p)), stage 3 ε3 = 1433/12000 (Zefiro 9 stage),
 and stage 2 ε2 = (2486 + 540)/26300: the 540 kg fairing counted as stage-2 structure but divided by
 the stage mass *without* it. With these, m_k = m_p,k/(1 − ε_k) gives every stage mass of Tables 5.3,

@@ -18,7 +18,7 @@ The loaded propellant ``m_load`` of the last stage is split into (Sec. 4.1.1.2):
 With these two choices of ``m0`` the thesis's Vega budgets close exactly: Table 4.9 (LETO)
 deorbit 13.3289 kg and Table 4.13 (PEO, deorbit from the 700 km target circle) 55.2907 kg
 are reproduced to 1e-4 kg, and ``m0 = m_payload + 688 + 577`` equals the AVUM-ignition mass
-implied by the tables (e.g. 3351 kg for LETO).  See tests/test_budget.py for what is not
+implied by the tables (e.g. 3351 kg for LETO).  See tests/unit/test_budget.py for what is not
 reproduced (SSO deorbit, the lower-stage delta-V behind the corrections).
 """
 from __future__ import annotations

@@ -18,7 +18,7 @@ A field that has a default counts as given only when the file (or ``--set``) set
 :func:`given` reads pydantic's ``model_fields_set``. Tables inherited through ``[study] base``
 are given as well (the loader merges the files before validation).
 
-``tests/test_study_fields.py`` enumerates every leaf field of the schema and shows, per study
+``tests/unit/test_study_fields.py`` enumerates every leaf field of the schema and shows, per study
 kind, that it changes the built model or the output, or is rejected here, or is inert for a
 reason stated there.
 """

@@ -142,5 +142,5 @@ def test_installed_examples_run(installed):
     # thesis Table 3.2, first column: GLOM 11508.4 kg (printed to 0.1 kg)
     assert float(re.search(r"SLSQP on VehicleDesignGroup\): ([\d.]+) kg", p.stdout).group(1)) == pytest.approx(11508.4, abs=0.05)
     p = _run([py, ROOT / "examples" / "embed_delta3.py"], cwd=run_dir, timeout=900)
-    # tests/test_delta3.py's reference: the thesis / GPOPS Delta III optimum, 7529.70 kg
+    # tests/integration/test_delta3.py's reference: the thesis / GPOPS Delta III optimum, 7529.70 kg
     assert float(re.search(r"final mass: ([\d.]+) kg", p.stdout).group(1)) == pytest.approx(7529.70, abs=0.01)

@@ -26,7 +26,7 @@ from lvmdo.ode.fused import STATIC_INPUTS, AscentModel, AscentODEComp, evaluate
 from lvmdo.study.loader import read_study_dict, validate_study
 from lvmdo.trajectory.builder import build_trajectory_problem
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 H_STEP = 1e-30
 #: an entry is a non-zero if |J| > REL * max |J| of its (output, input) block (and > 0 if the
 #: block is not declared at all); complex step is exact to round-off, so 1e-12 leaves a margin

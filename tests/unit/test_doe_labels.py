@@ -11,7 +11,7 @@ from lvmdo.reports.doe_labels import axis_label, value_label
 from lvmdo.reports.doe_report import _x_of, plot_spec, write_plots
 from lvmdo.study import load_study
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PERFMAP = ROOT / "studies" / "doe_vega_perfmap.toml"
 APOGEE = ROOT / "studies" / "doe_delta3_apogee.toml"
 

@@ -27,7 +27,7 @@ from lvmdo.study import default_study_path, load_study
 from lvmdo.trajectory.builder import build_trajectory_problem
 from lvmdo.trajectory.guess import apply_guess
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 STUDIES = ROOT / "studies"
 
 
@@ -376,7 +376,7 @@ def test_structural_sparsity_small_models():
 
 # -- the same solves with and without them ------------------------------------------------------
 
-#: coarse mesh of the coupled design in the default test run (as tests/test_design_study.py)
+#: coarse mesh of the coupled design in the default test run (as tests/integration/test_design_study.py)
 COARSE = {0: 5, 1: 4, 2: 4, 3: 5}
 
 
@@ -408,10 +408,10 @@ def _solve_coupled(tmp):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("case, reference, tolerance", [
-    # Delta III GTO final mass: Betts (SOCS) 7529.712 kg, PSOPT 7529.661 kg (tests/test_delta3.py)
+    # Delta III GTO final mass: Betts (SOCS) 7529.712 kg, PSOPT 7529.661 kg (tests/integration/test_delta3.py)
     ("delta3", 7529.712, 0.5),
     # coupled constant-thrust Vega design, coarse mesh: thesis Table 5.5 GLOM 127,245 kg, 2 % goal
-    # (tests/test_design_study.py)
+    # (tests/integration/test_design_study.py)
     ("coupled", 127245.0, 0.02 * 127245.0),
 ])
 def test_same_iterates_with_and_without_speedups(tmp_path, monkeypatch, case, reference, tolerance):

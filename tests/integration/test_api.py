@@ -12,19 +12,19 @@ from pathlib import Path
 
 import openmdao.api as om
 import pytest
-from openmdao.utils.assert_utils import assert_check_partials
+from partials_check import assert_partials
 
 from lvmdo import api
 from lvmdo.errors import StudyError
 from lvmdo.study.loader import read_study_dict
 from lvmdo.trajectory.outputs import HeadlineMassesComp
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 STUDIES = ROOT / "studies"
 EXAMPLES = ROOT / "examples"
 #: thesis Table 3.2, first column (150 kg, Isp [270, 305] s, eps [0.15, 0.14], dV 8007.14 m/s)
 GLOM_TABLE_3_2 = 11508.4
-#: tests/test_delta3.py's reference: the thesis / GPOPS Delta III optimum (Betts SOCS 7529.712 kg)
+#: tests/integration/test_delta3.py's reference: the thesis / GPOPS Delta III optimum (Betts SOCS 7529.712 kg)
 DELTA3_FINAL_MASS = 7529.70
 
 
@@ -139,7 +139,7 @@ def test_solve_staging_writes_nothing(empty_places):
 def test_solve_delta3_writes_nothing(empty_places):
     res = api.solve(api.load_study("delta3_gto"))
     assert res.kind == "trajectory" and res.status == "optimal" and res.converged
-    assert res.summary["final_mass"] == pytest.approx(DELTA3_FINAL_MASS, abs=0.01)  # tests/test_delta3.py reference
+    assert res.summary["final_mass"] == pytest.approx(DELTA3_FINAL_MASS, abs=0.01)  # tests/integration/test_delta3.py reference
     assert "Jacobian shape" in res.data["log"]  # OpenMDAO's coloring report, kept as text
     for place in empty_places:
         assert _tree(place) == [], place
@@ -183,7 +183,7 @@ def test_build_model_is_not_set_up_and_embeds():
         model.apply_guess(prob)
     model.apply_guess(prob, path="lv")
     prob.run_model()
-    # the guess starts at lift-off: GLOM 301454 kg (Eq 4.52 with Table 4.2 masses, tests/test_delta3.py)
+    # the guess starts at lift-off: GLOM 301454 kg (Eq 4.52 with Table 4.2 masses, tests/integration/test_delta3.py)
     assert prob.get_val("lv." + model.outputs["glom"], units="kg")[0] == pytest.approx(301454.0, abs=1e-6)
     assert prob.get_val("lv." + model.outputs["payload_mass"], units="kg")[0] == study.vehicle.payload_mass
     last = model.phase_names[-1]
@@ -222,7 +222,7 @@ def test_build_model_of_a_coupled_design():
 def test_embedded_coupled_design_solves_like_the_study():
     """A coupled design embedded in a user's problem, solved with the study's IPOPT options: thesis
     Table 5.5 (coupled, constant thrust, t_b = 90 s) GLOM 127,245 kg within the 2 % goal of
-    tests/test_design_study.py, on its coarse mesh (measured 127,006.66 kg, 54 iterations: the
+    tests/integration/test_design_study.py, on its coarse mesh (measured 127,006.66 kg, 54 iterations: the
     same digits and count as ``lvmdo run`` of that study, 2026-12-18)."""
     from lvmdo.drivers.study_driver import STUDY_IPOPT_SETTINGS
 
@@ -252,7 +252,7 @@ def test_headline_masses_partials():
     prob.model.add_subsystem("c", HeadlineMassesComp())
     prob.setup(force_alloc_complex=True)
     prob.set_val("c.m_final", 7529.7)
-    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-12, rtol=1e-12)
+    assert_partials(prob, method="cs", atol=1e-12, rtol=1e-12)
     prob.run_model()
     assert prob.get_val("c.final_mass")[0] == 7529.7
 
@@ -289,7 +289,7 @@ def test_example_components_partials(name, comp):
         prob.set_val("c.stage_mass", [9993.5, 1364.9])
         prob.set_val("c.propellant_mass", [8494.5, 1173.8])
         prob.set_val("c.payload_mass", 150.0)
-    assert_check_partials(prob.check_partials(method="cs", out_stream=None), atol=1e-8, rtol=1e-8)
+    assert_partials(prob, method="cs", atol=1e-8, rtol=1e-8, packages=("lvmdo", "embed_"))
 
 
 def test_embed_staging_design_example(tmp_path):
@@ -308,7 +308,7 @@ def test_embed_delta3_example(tmp_path):
     p = _python([str(EXAMPLES / "embed_delta3.py")], cwd=tmp_path, timeout=900)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     final = float(re.search(r"final mass: ([\d.]+) kg", p.stdout).group(1))
-    assert final == pytest.approx(DELTA3_FINAL_MASS, abs=0.01)  # tests/test_delta3.py: thesis / GPOPS optimum
+    assert final == pytest.approx(DELTA3_FINAL_MASS, abs=0.01)  # tests/integration/test_delta3.py: thesis / GPOPS optimum
     revenue = float(re.search(r"payload revenue: ([\d.]+) M\$", p.stdout).group(1))
     assert revenue == pytest.approx(final * 20_000.0 / 1e6, abs=0.01)  # the user's component: 20,000 $/kg
 
