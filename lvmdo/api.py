@@ -163,12 +163,12 @@ def solve(study: Study, run_dir=None, progress=None) -> Result:
     if run_dir is not None:
         path = Path(run_dir)
         path.mkdir(parents=True, exist_ok=True)
-        with pipeline._run_log(path / pipeline.RUN_LOG):
+        with pipeline.run_log(path / pipeline.RUN_LOG):
             result = approach.solve(study, path, progress=progress)
     else:
         tmp = Path(tempfile.mkdtemp(prefix="lvmdo-"))
         try:
-            with coloring_cache.read_only(), pipeline._run_log(tmp / pipeline.RUN_LOG):
+            with coloring_cache.read_only(), pipeline.run_log(tmp / pipeline.RUN_LOG):
                 result = approach.solve(study, tmp, progress=progress)
             log = tmp / pipeline.RUN_LOG
             result.data["log"] = log.read_text(encoding="utf-8") if log.is_file() else ""
