@@ -4,7 +4,10 @@ Computing the total sparsity and coloring of a Dymos problem costs seconds (Delt
 a ~12 s solve) and depends only on the model's structure, not on its numbers. The cache key
 hashes everything the sparsity can depend on: lvmdo's own source, the OpenMDAO and Dymos
 versions, every system's path and class, every variable's name and size, and the driver's
-design variables and responses. Values (masses, thrusts, targets) are not in the key, so
+design variables and responses, and every component's declared partials (which (output, input)
+pairs, and their rows/cols: two models with the same variables can differ in sparsity, e.g. the
+fused ODE with an exponential atmosphere, whose speed of sound does not depend on r, and with
+US76). Values (masses, thrusts, targets) are not in the key, so
 what-if runs and sweeps reuse the coloring. Set ``LVMDO_NO_COLORING_CACHE=1`` to disable.
 """
 from __future__ import annotations
@@ -15,6 +18,9 @@ import os
 import shutil
 from functools import lru_cache
 from pathlib import Path
+
+import numpy as np
+from openmdao.core.component import Component
 
 from lvmdo import upstream
 
@@ -56,6 +62,13 @@ def structure_key(prob) -> str:
     h.update(f"speedups {upstream.applicable()}".encode())
     for system in prob.model.system_iter(include_self=True, recurse=True):
         h.update(f"{system.pathname}:{type(system).__name__}".encode())
+    for system in prob.model.system_iter(include_self=False, recurse=True, typ=Component):
+        for (of, wrt), meta in sorted(system._subjacs_info.items()):
+            h.update(f"jac:{of}:{wrt}:{meta.get('shape')}:{meta.get('diagonal')}".encode())
+            for k in ("rows", "cols"):
+                idx = meta.get(k)
+                if idx is not None:
+                    h.update(np.ascontiguousarray(idx, dtype=np.int64).tobytes())
     for io in ("input", "output"):
         for name, meta in prob.model._var_allprocs_abs2meta[io].items():
             h.update(f"{io}:{name}:{meta['size']}".encode())
