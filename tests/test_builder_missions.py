@@ -12,7 +12,7 @@ from lvmdo.errors import StudyError
 from lvmdo.propulsion.motors import load_motor
 from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
 from lvmdo.trajectory.path_terms import AlphaPolygonComp
-from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
+from lvmdo.mass.phase_terms import PhaseMassTermsComp
 from lvmdo.trajectory.phases import segment_ends
 from lvmdo.vehicle.sequence import flight_plan
 

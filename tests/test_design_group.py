@@ -6,7 +6,7 @@ from openmdao.utils.assert_utils import assert_check_totals
 
 from lvmdo.constants import G0
 from lvmdo.design.group import DesignedStage, VehicleDesignGroup
-from lvmdo.design.sizing import VEGA_STRUCTURAL_RATIOS, StructuralRatio
+from lvmdo.mass.sizing import VEGA_STRUCTURAL_RATIOS, StructuralRatio
 
 VEGA_ISP = (280.0, 287.5, 295.9)
 

@@ -1,5 +1,5 @@
 """Limits of the designed stages, their sources and the active ones (thesis Sec 5.2.1, Eqs 5.3-5.10;
-lvmdo.design.limits). The limits are read from the shipped design studies (no solve) and checked
+lvmdo.vehicle.limits). The limits are read from the shipped design studies (no solve) and checked
 against the rules by hand; the active-bound detection runs on hand-made optimal designs whose
 active set is known by construction."""
 from __future__ import annotations
@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from lvmdo.design.limits import RELATIVE_TOL, active_bounds, default_thrust_bounds, describe_active, stage_limits
-from lvmdo.design.vehicle import designed_stages, resolve_design_study
+from lvmdo.vehicle.limits import RELATIVE_TOL, active_bounds, default_thrust_bounds, describe_active, stage_limits
+from lvmdo.vehicle.design import designed_stages, resolve_design_study
 from lvmdo.study.loader import read_study_dict, validate_study
 
 STUDIES = Path(__file__).resolve().parents[1] / "studies"

@@ -5,7 +5,7 @@ from scipy.integrate import quad
 
 from lvmdo.constants import G0
 from lvmdo.design.profile_compare import compare_thrust_profile
-from lvmdo.design.thrust_shape import thrust_at
+from lvmdo.propulsion.thrust_shape_comp import thrust_at
 from lvmdo.propulsion.motors import load_motor
 from lvmdo.propulsion.thrust_table import ThrustTable
 

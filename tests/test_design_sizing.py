@@ -4,8 +4,8 @@ import openmdao.api as om
 import pytest
 from openmdao.utils.assert_utils import assert_check_partials
 
-from lvmdo.design.sizing import (PUBLIC_SRM_INERT, VEGA_STRUCTURAL_RATIOS, GlomComp, PowerLawMER, StageMassComp,
-                                 StructuralRatio, public_srm_mer)
+from lvmdo.mass.sizing import PUBLIC_SRM_INERT, VEGA_STRUCTURAL_RATIOS, PowerLawMER, StructuralRatio, public_srm_mer
+from lvmdo.mass.sizing_comp import GlomComp, StageMassComp
 
 AVUM = 577.0 + 688.0  # kg loaded, Table 4.5 (components/motors/AVUM.toml); Table 5.8 "4th stage" 1265 kg
 PAYLOAD = 1488.0  # kg, desired payload (Sec 5.1.3)
@@ -37,7 +37,7 @@ VEGA = [StructuralRatio(e) for e in VEGA_STRUCTURAL_RATIOS]
     ("5.7", [79705.0, 20275.0, 5928.0], [87459.0, 22911.0, 6732.0], 119860.0, 5.0),
 ])
 def test_vega_design_tables(table, mp, stage_mass, glom, printed_sum_error):
-    """m_k = m_p,k/(1 - ε_k) with Vega's ε (ε2 counting the 540 kg fairing, see lvmdo.design.sizing)
+    """m_k = m_p,k/(1 - ε_k) with Vega's ε (ε2 counting the 540 kg fairing, see lvmdo.mass.sizing)
     and GLOM = m1 + m2 + m3 + 1265 + 1488 (Table 5.12 bookkeeping). Tolerance: the printed m_p
     (5 significant digits: ±0.5 kg, ±0.05 kg for 5375.7) propagate ×1/(1-ε) ≤ 1.14 into m_k, plus
     the 0.5 kg rounding of the printed m_k; GLOM within the sum of those (≤ 3.3 kg, 0.003 %) of the

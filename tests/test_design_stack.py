@@ -25,7 +25,7 @@ def _study(*overrides, path=CONST):
 
 
 def _stages(study):
-    from lvmdo.design.vehicle import designed_stages
+    from lvmdo.vehicle.design import designed_stages
 
     return designed_stages(study)
 
@@ -42,7 +42,7 @@ def _rocket(payload, fairing_stage):
 
 
 def test_vega_stack_places_the_fairing_with_z23():
-    from lvmdo.design.vehicle import fixed_items, staging_stack
+    from lvmdo.vehicle.design import fixed_items, staging_stack
 
     study = _study()
     stages = _stages(study)
@@ -60,7 +60,7 @@ def test_base_delta_v_is_table_5_9():
     """Vega's stages with its own 1430 kg (Table 5.8) and the fairing dropped with stage 2: Table 5.9's
     2779.5 / 2401.5 / 3684.4 m/s within 0.2 m/s each (measured 0.03 / 0.04 / 0.04: the printed digit),
     and the hand-written rocket equation to 1e-9 m/s; the design's 1488 kg gives 8829.15 m/s."""
-    from lvmdo.design.vehicle import base_delta_v, base_stage_delta_v
+    from lvmdo.vehicle.design import base_delta_v, base_stage_delta_v
 
     study = _study("design.payload_mass=1430")
     split = base_stage_delta_v(study, _stages(study))
@@ -76,7 +76,7 @@ def test_reference_design_drops_the_fairing_in_the_staging():
     """The reference vehicle is the staging with the fairing as stage 2's drop (Eq 3.37 with C_k/a_k):
     its propellant masses are lvmdo.staging.optimal_staging's with drop_mass = (0, 540, 0), and its
     GLOM is that staging's GLOM (which holds the fairing once)."""
-    from lvmdo.design.vehicle import base_delta_v, glom, reference_design
+    from lvmdo.vehicle.design import base_delta_v, glom, reference_design
     from lvmdo.staging import optimal_staging
 
     study = _study()
@@ -103,7 +103,7 @@ def test_in_stage_is_the_thesis_bookkeeping():
     item, no drop on the stack, and the trajectory study flies the vehicle of the three --set lines
     (stage-2 ratio 0.115057, fairing_mass 0, no jettison): for the same design values the same
     flight-plan masses and drops to 1e-9 kg."""
-    from lvmdo.design.vehicle import (base_delta_v, fixed_items, reference_design, staging_stack,
+    from lvmdo.vehicle.design import (base_delta_v, fixed_items, reference_design, staging_stack,
                                       trajectory_study)
     from lvmdo.vehicle.sequence import flight_plan
 
@@ -159,7 +159,7 @@ def test_summary_and_ideal_check_carry_the_stack():
     drop, and the actual ΔV split is the hand-written rocket equation of the design."""
     from lvmdo.approaches.compare import RunRecord, ideal_check
     from lvmdo.approaches.design_study import design_summary
-    from lvmdo.design.vehicle import reference_design
+    from lvmdo.vehicle.design import reference_design
     from lvmdo.staging import optimal_staging
 
     for bookkeeping in ("separate", "in_stage"):
@@ -208,7 +208,7 @@ def test_in_stage_keeps_the_fairing_heat_flux_limit():
                                                ("in_stage", "structure of the stage it leaves with")])
 def test_report_states_the_bookkeeping(bookkeeping, text):
     from lvmdo.approaches.design_study import design_summary
-    from lvmdo.design.vehicle import reference_design
+    from lvmdo.vehicle.design import reference_design
     from lvmdo.reports.design_report import design_section
 
     study = _study(f'design.fairing="{bookkeeping}"')

@@ -6,7 +6,7 @@ from openmdao.utils.assert_utils import assert_check_partials
 from scipy.integrate import quad
 
 from lvmdo.constants import G0
-from lvmdo.design.thrust_shape import (ConstantThrustComp, EqualBurnTimeComp, ThrustShapeComp, knot_fractions,
+from lvmdo.propulsion.thrust_shape_comp import (ConstantThrustComp, EqualBurnTimeComp, ThrustShapeComp, knot_fractions,
                                        slope_bounds, thrust_at)
 
 

@@ -422,7 +422,7 @@ def test_study_coloring_sparsity_is_the_full_sparsity(study_name):
     extension = None
     if study.study.kind == "design":
         from lvmdo.design.coupling import DesignCoupling
-        from lvmdo.design.vehicle import designed_stages, reference_design, trajectory_study
+        from lvmdo.vehicle.design import designed_stages, reference_design, trajectory_study
 
         stages = designed_stages(study)
         values = reference_design(study, stages)

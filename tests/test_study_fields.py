@@ -219,7 +219,7 @@ def _build_trajectory(study, extension=None):
 
 def _design_parts(study):
     """(resolved study, designed stages, reference values, the trajectory study its problem is built from)."""
-    from lvmdo.design.vehicle import designed_stages, reference_design, resolve_design_study, trajectory_study
+    from lvmdo.vehicle.design import designed_stages, reference_design, resolve_design_study, trajectory_study
 
     resolved, equivalent = resolve_design_study(study)
     stages = designed_stages(resolved)
@@ -324,7 +324,7 @@ def probe_strategy(study, tmp, monkeypatch):
 
 def _coupled_strategy(study, tmp, monkeypatch):
     from lvmdo.approaches import design_study
-    from lvmdo.design.vehicle import resolve_design_study, trajectory_study
+    from lvmdo.vehicle.design import resolve_design_study, trajectory_study
 
     calls = []
 
@@ -333,9 +333,9 @@ def _coupled_strategy(study, tmp, monkeypatch):
         return {"status": "optimal", "info": {"iterations": 0}, "timing": {"solve": 0.0}, "tp": None,
                 "started_from": "guess"}, values
 
-    import lvmdo.doe.warm
+    import lvmdo.trajectory.warm
 
-    monkeypatch.setattr(lvmdo.doe.warm, "snapshot", lambda tp: {"phases": {}})  # a later step starts warm
+    monkeypatch.setattr(lvmdo.trajectory.warm, "snapshot", lambda tp: {"phases": {}})  # a later step starts warm
     monkeypatch.setattr(design_study, "solve_design_nlp", fake_solve)
     monkeypatch.setattr(design_study, "_glom_of", lambda run: 0.0)
     monkeypatch.setattr(design_study, "design_result", lambda *args: None)

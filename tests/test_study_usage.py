@@ -125,7 +125,7 @@ def test_shipped_design_studies_keep_their_numbers():
     """The shipped files edited for these rules lost only inert entries: the decoupled Vega study's
     stages keep the 90 s burns (Sec 5.1.3 item 9) and fly T = Isp g0 m_p / t_b (Eqs 5.1-5.2), and
     the DOE over both approaches still has 6 cases whose decoupled ones have no thrust bounds."""
-    from lvmdo.design.vehicle import designed_stages
+    from lvmdo.vehicle.design import designed_stages
 
     study = load_study(DECOUPLED)
     assert [(d.name, d.t_b, d.fixed_thrust, d.thrust_bounds) for d in designed_stages(study)] == [

@@ -6,7 +6,8 @@ from openmdao.utils.assert_utils import assert_check_partials
 
 from lvmdo.constants import G0
 from lvmdo.propulsion.motors import list_motors, load_motor
-from lvmdo.propulsion.thrust_table import ThrustTable, ThrustTableComp
+from lvmdo.propulsion.thrust_table import ThrustTable
+from lvmdo.propulsion.thrust_table_comp import ThrustTableComp
 
 # (name, propellant kg, Isp s, burn time s, exit diameter m, trim s): thesis Tables 4.5/4.6
 # (Vega) and 4.19/4.20 (Taurus).

@@ -22,7 +22,7 @@ import numpy as np
 import openmdao.api as om
 
 from lvmdo.catalog import AERO_DIR  # components/aero (installed as package data)
-from lvmdo.propulsion.thrust_table import PiecewiseCubic
+from lvmdo.numerics import PiecewiseCubic
 
 __all__ = ["CdTable", "CdMachComp", "load_cd_table", "list_cd_tables", "AERO_DIR"]
 

@@ -8,7 +8,7 @@ C_D enters as an (nn,) input so a C_D(Mach) table component can feed it.
 import numpy as np
 import openmdao.api as om
 
-from lvmdo.ode._sparsity import scalar_to_vec, vec_diag
+from lvmdo.numerics import scalar_to_vec, vec_diag
 
 
 def drag_force(rho, cd, s_ref, vm, v_rel, jac=True):

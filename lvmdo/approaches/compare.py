@@ -157,7 +157,7 @@ def ideal_check(rec: RunRecord) -> dict | None:
     d = rec.design
     if d is None:
         return None
-    from lvmdo.design.ideal import ideal_cross_check
+    from lvmdo.vehicle.ideal import ideal_cross_check
 
     st = d["stages"]
     stack = d.get("staging_stack")

@@ -22,7 +22,7 @@ from lvmdo.result import Result
 
 
 def solve(study, run_dir, progress=None) -> Result:
-    from lvmdo.design.vehicle import resolve_design_study
+    from lvmdo.vehicle.design import resolve_design_study
 
     study, equivalent = resolve_design_study(study)
     if study.design.approach == "decoupled":
@@ -37,10 +37,10 @@ def constant_step_study(study):
     90 s burn (Sec 5.2.2.2: 'thrust levels were optimized without any trajectory constraints and
     assuming constant thrust and fixed burn time, which is equal to 90 sec'), no path constraints.
     A stage without ``thrust_bounds`` flies its constant thrust within the default knot bounds
-    [T_max/(2 TR), T_max] of the full problem (:func:`lvmdo.design.limits.default_thrust_bounds`);
+    [T_max/(2 TR), T_max] of the full problem (:func:`lvmdo.vehicle.limits.default_thrust_bounds`);
     the step's entry in ``design.strategy_steps`` records the bounds used."""
-    from lvmdo.design.limits import default_thrust_bounds
-    from lvmdo.design.vehicle import DEFAULT_BURN_TIME
+    from lvmdo.vehicle.limits import default_thrust_bounds
+    from lvmdo.vehicle.design import DEFAULT_BURN_TIME
     from lvmdo.trajectory.strategy import relaxed_study
 
     stages = []
@@ -58,7 +58,7 @@ def constant_step_study(study):
 def solve_coupled(study, run_dir, progress=None, strategy=None) -> Result:
     """``strategy(tstudy, tp, values)`` (default: ``run_driver``) solves the final NLP, built from
     the design ``values`` (``lvmdo sens`` computes its sensitivities there, before the cleanup)."""
-    from lvmdo.design.vehicle import achieved_delta_v, designed_stages, reference_design
+    from lvmdo.vehicle.design import achieved_delta_v, designed_stages, reference_design
 
     t_start = time.perf_counter()
     stages = designed_stages(study)
@@ -77,7 +77,7 @@ def solve_coupled(study, run_dir, progress=None, strategy=None) -> Result:
     values = reference_design(study, stages, delta_v=dv_ref)
     warm = None
     if steps:  # the design starts from step 1's trajectory (with the re-staged vehicle's own masses)
-        from lvmdo.doe.warm import snapshot
+        from lvmdo.trajectory.warm import snapshot
 
         warm = snapshot(run1["tp"])
     run, final = solve_design_nlp(study, stages, values, run_dir, progress, strategy=strategy, warm=warm)
@@ -100,7 +100,7 @@ def solve_design_nlp(study, stages, values, run_dir, progress=None, strategy=Non
     re-simulation, impacts and reports)."""
     from lvmdo.approaches.trajectory_study import solve_nlp_warm
     from lvmdo.design.coupling import DesignCoupling, design_plan
-    from lvmdo.design.vehicle import trajectory_study
+    from lvmdo.vehicle.design import trajectory_study
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.vehicle.sequence import flight_plan
 
@@ -121,7 +121,7 @@ def solve_design_nlp(study, stages, values, run_dir, progress=None, strategy=Non
 
 
 def design_values(prob, stages):
-    from lvmdo.design.vehicle import DesignValues
+    from lvmdo.vehicle.design import DesignValues
 
     get = prob.get_val
     return DesignValues(
@@ -133,8 +133,8 @@ def design_values(prob, stages):
 def design_summary(study, stages, values) -> dict:
     """Per designed stage m_p, m_s, stage mass, T_avg, t_b, knots; GLOM and its split (Table 5.12);
     the fairing bookkeeping (``[design] fairing``) and the staging stack of the fixed items
-    (:func:`lvmdo.design.vehicle.staging_stack`: what drops with each stage, the stack's payload)."""
-    from lvmdo.design.vehicle import fixed_items, staging_stack
+    (:func:`lvmdo.vehicle.design.staging_stack`: what drops with each stage, the stack's payload)."""
+    from lvmdo.vehicle.design import fixed_items, staging_stack
 
     stack = staging_stack(study, stages)
     out = {"approach": study.design.approach, "payload_mass": study.design.payload_mass,
@@ -177,7 +177,7 @@ def design_result(study, stages, run, final, steps, wall) -> Result:
     s["objective"] = s["glom"]
     s["objective_kind"] = "min_glom"
     s["design"]["wall_time"] = wall
-    from lvmdo.design.limits import annotate_design
+    from lvmdo.vehicle.limits import annotate_design
 
     annotate_design(study, stages, final, s["design"])  # limits, their sources, the active ones
     last = study.phases[-1]

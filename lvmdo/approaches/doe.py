@@ -85,7 +85,7 @@ def _finish_dir(path: Path) -> Path:
 
 
 def _warm_starts(study, design):
-    from lvmdo.doe.warm import WarmStarts, usable
+    from lvmdo.trajectory.warm import WarmStarts, usable
 
     if study.doe.warm_start and design.cases and usable(design.cases[0].study):
         return WarmStarts(design)

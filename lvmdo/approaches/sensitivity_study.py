@@ -79,7 +79,7 @@ def solve_design(study, run_dir, progress=None, check: bool = False) -> Result:
     """A coupled design: the design result with dGLOM*/dθ in ``summary["sensitivity"]``; the
     checks re-optimize the design problem built from the same design values as the solved one."""
     from lvmdo.approaches.design_study import solve_coupled
-    from lvmdo.design.vehicle import designed_stages, resolve_design_study
+    from lvmdo.vehicle.design import designed_stages, resolve_design_study
     from lvmdo.post.design_sensitivity import design_named_sensitivity
     from lvmdo.post.sensitivity import parse_parameter
 
@@ -133,7 +133,7 @@ def _build_perturbed(study, ref, delta: float, drv, values=None):
         st = perturbed_study(study, ref, delta)
         return st, build_trajectory_problem(st, driver=drv), lambda tp: apply_model_perturbation(st, tp, ref, delta)
     from lvmdo.design.coupling import DesignCoupling
-    from lvmdo.design.vehicle import designed_stages, trajectory_study
+    from lvmdo.vehicle.design import designed_stages, trajectory_study
     from lvmdo.post.design_sensitivity import apply_design_perturbation, perturbed_design_study
 
     ds = perturbed_design_study(study, ref, delta)

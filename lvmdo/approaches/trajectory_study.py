@@ -53,7 +53,7 @@ def _nlp_size(driver) -> tuple[int, int]:
 
 def solve(study, run_dir, progress=None, initial=None, guess=True, lean=False, on_solution=None) -> Result:
     """``initial(tp)``, if given, runs after the guess (``guess=False``: instead of it; a DOE's
-    warm start, lvmdo.doe.warm); ``on_solution``: see :func:`summarize`. ``lean`` (a DOE case
+    warm start, lvmdo.trajectory.warm); ``on_solution``: see :func:`summarize`. ``lean`` (a DOE case
     without a report of its own): no per-iteration ``cases.db`` and no post-processing that
     integrates the flight again (re-simulation, stage impact points); the numbers of the case
     table are the same."""
@@ -104,14 +104,14 @@ def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initia
 
 def solve_nlp_warm(study, run_dir, build, strategy, progress=None, warm=None, warm_label: str = "warm",
                    record: bool = True) -> dict:
-    """:func:`solve_nlp` started from ``warm`` — a :func:`lvmdo.doe.warm.snapshot` of a solved
+    """:func:`solve_nlp` started from ``warm`` — a :func:`lvmdo.trajectory.warm.snapshot` of a solved
     trajectory with the same phases, stretched onto this problem's phase times with its own masses,
     payload start and launch state — instead of the guess; a warm start that does not converge is
     solved again from the guess (and with ``warm`` None only that). ``run["started_from"]`` is
     ``warm_label`` or ``"guess"``."""
     run = None
     if warm is not None:
-        from lvmdo.doe.warm import initializer
+        from lvmdo.trajectory.warm import initializer
 
         run = solve_nlp(study, run_dir, build, strategy, progress, guess=False, initial=initializer(warm),
                         record=record)

@@ -35,7 +35,7 @@ from scipy.interpolate import CubicSpline
 
 from lvmdo.atmosphere.us76 import us76_pressure
 from lvmdo.constants import GAMMA_AIR, R_AIR
-from lvmdo.propulsion.thrust_table import PiecewiseCubic
+from lvmdo.numerics import PiecewiseCubic
 
 __all__ = ["NRLMSISTable", "build_nrlmsis_table", "msis00_direct", "NRLMSISTableAtmosphereComp"]
 

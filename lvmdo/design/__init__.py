@@ -5,11 +5,11 @@ OpenMDAO components (exact sparse partials, complex-step safe; units on every va
 =========================  =====================================================================
 component                  module / role
 =========================  =====================================================================
-ThrustShapeComp            thrust_shape: piecewise-linear thrust of one solid motor (Sec 5.2.1)
-ConstantThrustComp         thrust_shape: decoupled approach, T and ṁ from m_p and t_b (Eqs 5.1-5.2)
-EqualBurnTimeComp          thrust_shape: t_b,i − t_b,first = 0 (Taurus, Sec 5.2.3 item 5)
-StageMassComp              sizing: m_s and m_stage from m_p, one StructuralMassModel per stage
-GlomComp                   sizing: GLOM = Σ stage masses + fixed items
+ThrustShapeComp            propulsion.thrust_shape_comp: piecewise-linear thrust of one solid motor (Sec 5.2.1)
+ConstantThrustComp         propulsion.thrust_shape_comp: decoupled approach, T and ṁ from m_p and t_b (Eqs 5.1-5.2)
+EqualBurnTimeComp          propulsion.thrust_shape_comp: t_b,i − t_b,first = 0 (Taurus, Sec 5.2.3 item 5)
+StageMassComp              mass.sizing_comp: m_s and m_stage from m_p, one StructuralMassModel per stage
+GlomComp                   mass.sizing_comp: GLOM = Σ stage masses + fixed items
 VehicleDesignGroup         group: the above wired for N designed stages (+ an om.MuxComp)
 =========================  =====================================================================
 
@@ -73,6 +73,6 @@ Functions (plain Python):
 
 Nothing is imported here: the components need ``openmdao.api``, which imports matplotlib, and
 the plain functions (``ideal``, ``serial_equivalent``) should stay importable without it (as
-:mod:`lvmdo.staging`). Import the modules, e.g. ``from lvmdo.design.thrust_shape import
+:mod:`lvmdo.staging`). Import the modules, e.g. ``from lvmdo.propulsion.thrust_shape_comp import
 ThrustShapeComp``.
 """

@@ -22,7 +22,7 @@ import math
 import numpy as np
 import openmdao.api as om
 
-from lvmdo.design.vehicle import DesignValues, fixed_items, glom
+from lvmdo.vehicle.design import DesignValues, fixed_items, glom
 from lvmdo.mass.separation import SeparationMassComp
 from lvmdo.trajectory.builder import mass_ref
 
@@ -65,8 +65,8 @@ class DesignCoupling:
                                    duration_ref=None)
 
     def add_pre(self, model) -> None:
-        from lvmdo.design.sizing import GlomComp, StageMassComp
-        from lvmdo.design.thrust_shape import ThrustShapeComp
+        from lvmdo.mass.sizing_comp import GlomComp, StageMassComp
+        from lvmdo.propulsion.thrust_shape_comp import ThrustShapeComp
 
         design = model.add_subsystem("design", om.Group())
         for d in self.stages:
@@ -126,7 +126,7 @@ class DesignCoupling:
             if d.free_burn_time:
                 model.add_design_var(f"{src}.dv.burn_time", lower=d.t_b_bounds[0], upper=d.t_b_bounds[1], ref=100.0)
         for g, group in enumerate(self.study.design.equal_burn_times):  # Sec 5.2.3 item 5
-            from lvmdo.design.thrust_shape import EqualBurnTimeComp
+            from lvmdo.propulsion.thrust_shape_comp import EqualBurnTimeComp
 
             name = f"equal_burn_times_{g}"
             model.add_subsystem(name, EqualBurnTimeComp(stages=list(group)))

@@ -61,7 +61,7 @@ class InnerTrajectoryComp(om.ExplicitComponent):
 
     def inner_study(self, m_p):
         """The maximum-payload trajectory study of the vehicle with propellant masses ``m_p``."""
-        from lvmdo.design.vehicle import trajectory_study
+        from lvmdo.vehicle.design import trajectory_study
 
         study, stages = self.options["study"], self.options["stages"]
         values = constant_thrust_values(stages, m_p)
@@ -82,12 +82,12 @@ class InnerTrajectoryComp(om.ExplicitComponent):
         t0 = time.perf_counter()
         # after the first, from the previous vehicle's optimum: its positions, velocities and steering
         # stretched onto this vehicle's phase times, with THIS vehicle's mass states, payload start and
-        # launch state (lvmdo.doe.warm). Copying the previous optimum whole (its mass states: a 2 %
+        # launch state (lvmdo.trajectory.warm). Copying the previous optimum whole (its mass states: a 2 %
         # lighter vehicle) started Vega's second evaluation at inf_pr 89 and IPOPT did not recover in
         # 500 iterations; a warm start that does not converge is solved again from the guess.
         warm = None
         if self.last is not None:
-            from lvmdo.doe.warm import snapshot
+            from lvmdo.trajectory.warm import snapshot
 
             warm = snapshot(self.last["tp"])
         run = solve_nlp_warm(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
@@ -203,7 +203,7 @@ class BracketError(om.AnalysisError):
 
 def build_outer_problem(study, stages, run_dir, progress=None, bracket=None):
     """The outer OpenMDAO problem of the decoupled loop (set up, not run)."""
-    from lvmdo.design.vehicle import base_delta_v, staging_stack
+    from lvmdo.vehicle.design import base_delta_v, staging_stack
     from lvmdo.staging import max_delta_v
     from lvmdo.staging.component import StagingComp
 
@@ -244,7 +244,7 @@ def solve_decoupled(study, run_dir, progress=None, equivalent=None):
     vehicle, its trajectory) with the loop's history."""
     from lvmdo.approaches.design_study import design_result
     from lvmdo.approaches.trajectory_study import openmdao_workdir
-    from lvmdo.design.vehicle import designed_stages
+    from lvmdo.vehicle.design import designed_stages
 
     t0 = time.perf_counter()
     stages = designed_stages(study)
@@ -286,7 +286,7 @@ def solve_decoupled(study, run_dir, progress=None, equivalent=None):
     res.summary["design"]["payload_max"] = inner.history[-1]["payload_max"]
     res.summary["design"]["n2"] = ["n2_outer.html", "n2_inner.html"]
     if equivalent is not None:  # back to boosters + core (Table 5.2), and the 2SLV flown
-        from lvmdo.doe.warm import snapshot
+        from lvmdo.trajectory.warm import snapshot
 
         res.summary["design"]["parallel"] = parallel_summary(equivalent, values, stages, study=study,
                                                              run_dir=run_dir / "parallel_2slv", progress=progress,
@@ -297,7 +297,7 @@ def solve_decoupled(study, run_dir, progress=None, equivalent=None):
 def constant_thrust_values(stages, m_p) -> "DesignValues":
     """The constant-thrust design of propellant masses ``m_p``: T = Isp g0 m_p / t_b with t_b fixed,
     or t_b = Isp g0 m_p / T with the thrust (ṁ) fixed (Eqs 5.1–5.2)."""
-    from lvmdo.design.vehicle import DesignValues
+    from lvmdo.vehicle.design import DesignValues
 
     m = {d.name: float(x) for d, x in zip(stages, m_p)}
     return DesignValues(m, {d.name: d.burn_time_of(m[d.name]) for d in stages},
@@ -306,12 +306,12 @@ def constant_thrust_values(stages, m_p) -> "DesignValues":
 
 def parallel_summary(equivalent, values, stages, study=None, run_dir=None, progress=None, warm=None) -> dict:
     """The optimal serial vehicle converted back to the original's boosters and core (Table 5.2):
-    the 2SLV (identical units, :func:`lvmdo.design.serial_equivalent.parallel_from_serial`) with its
+    the 2SLV (identical units, :func:`lvmdo.vehicle.serial_equivalent.parallel_from_serial`) with its
     phases and their propellant against the serial vehicle's, the exact ``per_group`` variant beside
     it, and — with ``study`` and ``run_dir`` — the 2SLV flown (:func:`fly_parallel`, ``flight``;
     ``warm``: the serial optimum's trajectory to start from). A conversion that identical units
     cannot fly is reported (``error``), not raised."""
-    from lvmdo.design.serial_equivalent import parallel_from_serial
+    from lvmdo.vehicle.serial_equivalent import parallel_from_serial
 
     m_p = [values.m_p[d.name] for d in stages]
     m_s = [d.structural_mass(values.m_p[d.name]) for d in stages]
@@ -348,7 +348,7 @@ def _design_dict(par) -> dict:
 
 def fly_parallel(study, equivalent, design, run_dir, progress=None, name_suffix: str = "_2slv", warm=None) -> dict:
     """One maximum-payload trajectory optimization of the converted vehicle ``design`` (the 2SLV),
-    built and solved as the loop's inner problems are. ``warm`` (a :func:`lvmdo.doe.warm.snapshot`
+    built and solved as the loop's inner problems are. ``warm`` (a :func:`lvmdo.trajectory.warm.snapshot`
     of the serial optimum's trajectory, same phases): start from it stretched onto the converted
     phase times, with the converted vehicle's own masses and launch state, instead of the automatic
     guess (Delta III: 177 IPOPT iterations from the guess); if that does not converge, solve again
@@ -356,7 +356,7 @@ def fly_parallel(study, equivalent, design, run_dir, progress=None, name_suffix:
     flight that does not converge or cannot be built is reported in ``status`` / ``message``, not
     raised."""
     from lvmdo.approaches.trajectory_study import solve_nlp_warm
-    from lvmdo.design.serial_equivalent import parallel_trajectory_study
+    from lvmdo.vehicle.serial_equivalent import parallel_trajectory_study
     from lvmdo.study.checks import check_trajectory
     from lvmdo.trajectory.builder import build_trajectory_problem
 

@@ -1,9 +1,9 @@
 """The design disciplines of one vehicle wired together: thrust shape → stage mass → GLOM.
 
 :class:`VehicleDesignGroup` holds, per designed stage ``<name>``, a
-:class:`~lvmdo.design.thrust_shape.ThrustShapeComp` ``thrust_<name>``; one vectorized
-:class:`~lvmdo.design.sizing.StageMassComp` ``mass``; a :class:`~lvmdo.design.sizing.GlomComp`
-``glom``; and, if asked, an :class:`~lvmdo.design.thrust_shape.EqualBurnTimeComp` ``equal_burn_time``.
+:class:`~lvmdo.propulsion.thrust_shape_comp.ThrustShapeComp` ``thrust_<name>``; one vectorized
+:class:`~lvmdo.mass.sizing_comp.StageMassComp` ``mass``; a :class:`~lvmdo.mass.sizing_comp.GlomComp`
+``glom``; and, if asked, an :class:`~lvmdo.propulsion.thrust_shape_comp.EqualBurnTimeComp` ``equal_burn_time``.
 Each stage's propellant mass feeds ``mass.propellant_mass[k]`` through an ``om.MuxComp`` ``mux``;
 ``mass.stage_mass`` feeds ``glom``.
 
@@ -21,8 +21,9 @@ from dataclasses import dataclass
 
 import openmdao.api as om
 
-from lvmdo.design.sizing import GlomComp, StageMassComp, StructuralMassModel
-from lvmdo.design.thrust_shape import SLOPE_LOWER, SLOPE_UPPER, EqualBurnTimeComp, ThrustShapeComp
+from lvmdo.mass.sizing import StructuralMassModel
+from lvmdo.mass.sizing_comp import GlomComp, StageMassComp
+from lvmdo.propulsion.thrust_shape_comp import SLOPE_LOWER, SLOPE_UPPER, EqualBurnTimeComp, ThrustShapeComp
 
 __all__ = ["DesignedStage", "VehicleDesignGroup"]
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lvmdo.design.thrust_shape import knot_fractions, thrust_at
+from lvmdo.propulsion.thrust_shape_comp import knot_fractions, thrust_at
 from lvmdo.propulsion.thrust_table import ThrustTable
 
 __all__ = ["ProfileComparison", "compare_thrust_profile"]

@@ -74,7 +74,7 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
     """Run ``case`` (a :class:`lvmdo.doe.design.Case`); returns its record (JSON-able dict).
 
     ``solve_hook(case, study, run_dir)`` replaces the approach's solve (tests inject failures);
-    ``warm`` (:class:`lvmdo.doe.warm.WarmStarts`) starts trajectory cases from a solved neighbour."""
+    ``warm`` (:class:`lvmdo.trajectory.warm.WarmStarts`) starts trajectory cases from a solved neighbour."""
     from lvmdo.pipeline import APPROACHES
 
     study = case.study
@@ -97,7 +97,7 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
             result = None
             source = warm.neighbour(case) if warm is not None and solve_hook is None else None
             if source is not None:
-                from lvmdo.doe.warm import initializer
+                from lvmdo.trajectory.warm import initializer
 
                 result = importlib.import_module(approach_name).solve(study, work, progress=None, guess=False,
                                                                       initial=initializer(source[1]), **lean)

@@ -48,7 +48,7 @@ def _case_runner_class():
             self.options.declare("on_case", default=None, allow_none=True, recordable=False, desc="callback(record)")
             self.options.declare("solve_hook", default=None, allow_none=True, recordable=False)
             self.options.declare("warm", default=None, allow_none=True, recordable=False,
-                                 desc="lvmdo.doe.warm.WarmStarts, or None for the guess alone")
+                                 desc="lvmdo.trajectory.warm.WarmStarts, or None for the guess alone")
 
         def setup(self):
             self.add_input("case_index", 0.0)

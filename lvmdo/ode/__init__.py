@@ -1,7 +1,7 @@
 """Ascent ODE (3-DOF, ECI Cartesian) and its components.
 
 Names are resolved lazily (PEP 562) so that lvmdo.aero / lvmdo.propulsion can import
-lvmdo.ode._sparsity without a circular import through AscentODE.
+lvmdo.numerics without a circular import through AscentODE.
 """
 import importlib
 

@@ -19,7 +19,7 @@ import numpy as np
 import openmdao.api as om
 
 from lvmdo.constants import ALPHA_EPS_VREL
-from lvmdo.ode._sparsity import vec_to_scalar
+from lvmdo.numerics import vec_to_scalar
 
 
 def _atan2_nonneg(y, x):

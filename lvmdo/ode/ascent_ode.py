@@ -117,7 +117,7 @@ class AscentODE(om.Group):
             self.add_subsystem('thrust_shape', PiecewiseLinearThrustComp(num_nodes=nn, segments=knots),
                                promotes=['*'])
         if table is not None:
-            from lvmdo.propulsion.thrust_table import ThrustTableComp
+            from lvmdo.propulsion.thrust_table_comp import ThrustTableComp
             units = self.options['thrust_units']
             self.add_subsystem('thrust_table', ThrustTableComp(num_nodes=nn, table=table),
                                promotes_inputs=[('time', 't_phase'), 'ignition_time'],

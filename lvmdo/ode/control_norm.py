@@ -2,7 +2,7 @@
 import numpy as np
 import openmdao.api as om
 
-from lvmdo.ode._sparsity import vec_to_scalar
+from lvmdo.numerics import vec_to_scalar
 from lvmdo.ode.earth_relative import vector_norm
 
 

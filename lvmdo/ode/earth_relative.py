@@ -7,7 +7,7 @@ import numpy as np
 import openmdao.api as om
 
 from lvmdo.constants import OMEGA_EARTH, R_EQUATOR
-from lvmdo.ode._sparsity import vec_diag, vec_to_scalar
+from lvmdo.numerics import vec_diag, vec_to_scalar
 
 
 def spherical_altitude(r, earth_radius=R_EQUATOR, jac=True):

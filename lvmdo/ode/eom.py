@@ -9,7 +9,7 @@ is False).
 import numpy as np
 import openmdao.api as om
 
-from lvmdo.ode._sparsity import scalar_to_vec, vec_diag
+from lvmdo.numerics import scalar_to_vec, vec_diag
 
 
 def acceleration(g, thrust, u, m, drag=None):

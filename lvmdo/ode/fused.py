@@ -29,7 +29,7 @@ from lvmdo.aero.flight_conditions import heat_flux, mach_number
 from lvmdo.atmosphere import atmosphere_function, pressure_function
 from lvmdo.constants import ALPHA_EPS_VREL, EXP_SCALE_HEIGHT, OMEGA_EARTH, R_EQUATOR, RHO0_SEA_LEVEL
 from lvmdo.ode._chain import Jet, block_pattern, independent, lin, static
-from lvmdo.ode._geometry import POLYGON_SIDES, polygon_directions
+from lvmdo.numerics import POLYGON_SIDES, polygon_directions
 from lvmdo.ode.angle_of_attack import angle_of_attack
 from lvmdo.ode.axial_accel import axial_acceleration
 from lvmdo.ode.earth_relative import altitude, relative_velocity, rotation_matrix, vector_norm

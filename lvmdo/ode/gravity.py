@@ -10,7 +10,7 @@ import numpy as np
 import openmdao.api as om
 
 from lvmdo.constants import J2_EARTH, MU_EARTH, R_EQUATOR
-from lvmdo.ode._sparsity import vec_block
+from lvmdo.numerics import vec_block
 
 
 def gravity_acceleration(r, model='spherical', mu=MU_EARTH, j2=J2_EARTH, r_equator=R_EQUATOR, jac=True):

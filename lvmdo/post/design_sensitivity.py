@@ -9,7 +9,7 @@ way. What differs is where a named quantity enters the model:
   ``design.<stage>.shape.isp`` (m_p = ∫T dt / (Isp g0), Eq 5.4) and the phase's ``isp`` parameter
   (ṁ = T / (Isp g0)); an undesigned stage's (AVUM) is the phase parameter alone, as for a trajectory;
 * ``structural_ratio:<designed stage>`` — ε of Eq 3.12 (m_s = ε/(1 − ε) m_p) is an option of
-  :class:`lvmdo.design.sizing.StageMassComp`, not an input: ε moves its outputs ``structural_mass``
+  :class:`lvmdo.mass.sizing_comp.StageMassComp`, not an input: ε moves its outputs ``structural_mass``
   (to the separations) and ``stage_mass`` (to the GLOM) by ∂m_s/∂ε = m_p/(1 − ε)² at fixed m_p,
   and the totals are taken with respect to those outputs (OpenMDAO seeds an explicit output's
   residual: the derivative with respect to an additive change of the output);
@@ -73,7 +73,7 @@ def held_constants(study, values) -> dict[str, float] | None:
     circularisation fraction (Eqs A.14-A.15), from the design study and the build values; None
     when the problem has none (:func:`lvmdo.trajectory.builder.transfer_reserve`)."""
     from lvmdo.design.coupling import design_plan
-    from lvmdo.design.vehicle import designed_stages, trajectory_study
+    from lvmdo.vehicle.design import designed_stages, trajectory_study
     from lvmdo.trajectory.builder import circularisation_fraction, transfer_reserve
     from lvmdo.vehicle.sequence import flight_plan
 
@@ -93,7 +93,7 @@ def perturbed_design_study(study, ref: ParamRef, delta: float):
         return study.model_copy(update={"design": study.design.model_copy(
             update={"payload_mass": study.design.payload_mass + delta})})
     if ref.kind == "structural_ratio":
-        from lvmdo.design.vehicle import designed_stages
+        from lvmdo.vehicle.design import designed_stages
 
         eps = _designed(designed_stages(study), ref.arg)[1].eps
         stages = [s.model_copy(update={"structural_ratio": eps + delta}) if s.name == ref.arg else s

@@ -19,7 +19,7 @@ def _reference_table(motor: str | None):
     if not motor:
         return None
     try:
-        from lvmdo.vehicle.motors import motor_from_path
+        from lvmdo.propulsion.motor_catalog import motor_from_path
 
         m = motor_from_path(motor)
     except (ValueError, OSError):

@@ -1,6 +1,6 @@
 """Sections of the design report read from ``summary.json``'s ``design`` table: the limits of each
 designed stage with their sources and the ones active at the optimum (thesis Sec 5.2.1,
-Eqs 5.3–5.10; :mod:`lvmdo.design.limits`), and the propellant / thrust / burn-time split beside
+Eqs 5.3–5.10; :mod:`lvmdo.vehicle.limits`), and the propellant / thrust / burn-time split beside
 the published one (``[reference]`` entries ``design.stages.<k>.m_p``, ``.T_avg``, ``.t_b``:
 Tables 5.2, 5.3, 5.5–5.7, 5.13).
 
@@ -51,7 +51,7 @@ def _burn_text(lim: dict) -> str:
 
 def active_text(stage: dict) -> str:
     """The active bounds of one designed stage as one phrase ('none' if none, '' if not recorded)."""
-    from lvmdo.design.limits import describe_active
+    from lvmdo.vehicle.limits import describe_active
 
     if "active_bounds" not in stage:
         return ""

@@ -26,7 +26,7 @@ def _staging_problem(study):
 def _design_problem(study):
     """The coupled design problem (design group, trajectory phases, separations, GLOM) at the
     reference vehicle, or the decoupled loop's outer model."""
-    from lvmdo.design.vehicle import designed_stages, reference_design, resolve_design_study, trajectory_study
+    from lvmdo.vehicle.design import designed_stages, reference_design, resolve_design_study, trajectory_study
 
     study, _ = resolve_design_study(study)
     stages = designed_stages(study)

@@ -35,7 +35,7 @@ def check_study(study) -> None:
         for name in ("vehicle", "launch", "phases", "target", "design"):
             if getattr(study, name) is None:
                 raise StudyError(name, "missing section for a design study", f"[{name}] table")
-        from lvmdo.design.vehicle import (check_design, designed_stages, reference_design, resolve_design_study,
+        from lvmdo.vehicle.design import (check_design, designed_stages, reference_design, resolve_design_study,
                                           trajectory_study)
 
         if study.sensitivity is not None:  # lvmdo sens needs the coupled approach: said before the rest
@@ -177,7 +177,7 @@ def check_trajectory(study, final_orbit: bool = False) -> None:
 
 def _check_mission_structure(study, stages, final_orbit: bool = False) -> None:
     """Thrust tables, fairing, budget, intermediate orbits, NRLMSIS inputs, C_D files."""
-    from lvmdo.vehicle.motors import stage_table
+    from lvmdo.propulsion.motor_catalog import stage_table
 
     phases = study.phases
     table_phases = {}

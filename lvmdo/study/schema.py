@@ -93,7 +93,7 @@ class StageSpec(StrictModel):
     @model_validator(mode="after")
     def _fill_from_motor(self):
         if self.motor is not None:
-            from lvmdo.vehicle.motors import fill_stage_from_motor
+            from lvmdo.propulsion.motor_catalog import fill_stage_from_motor
 
             fill_stage_from_motor(self)
         for name in ("propellant_mass", "structural_mass"):

@@ -153,7 +153,7 @@ def _check_phases(study, designed: dict) -> None:
 
 
 def _check_vehicle(study, designed: dict) -> None:
-    from lvmdo.vehicle.motors import motor_from_path, stage_table
+    from lvmdo.propulsion.motor_catalog import motor_from_path, stage_table
 
     vehicle, phases = study.vehicle, study.phases
     serial = study.design is not None and study.design.serial_equivalent
@@ -313,7 +313,7 @@ def check_doe_fields(spec) -> None:
 
 def check_doe_design(study, design) -> None:
     """Checks of ``[doe]`` against its expanded cases: warm starts, marks on the trade plot."""
-    from lvmdo.doe.warm import usable
+    from lvmdo.trajectory.warm import usable
     from lvmdo.reports.doe_report import plot_spec
 
     spec = study.doe

@@ -26,7 +26,7 @@ from lvmdo.orbits.components import ApsisPolygonComp, EccentricityPolygonComp, F
 from lvmdo.trajectory.dynamics import altitude_model
 from lvmdo.trajectory.heat_load import add_heat_load
 from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, make_phase
-from lvmdo.trajectory.mass_terms import PhaseMassTermsComp
+from lvmdo.mass.phase_terms import PhaseMassTermsComp
 from lvmdo.trajectory.targets import (phase_orbit_constraints, plane_constraints, target_elements,
                                       terminal_constraints, transfer_radii)
 from lvmdo.vehicle.sequence import FlightPlan, flight_plan
@@ -79,7 +79,7 @@ def phase_aero(study, phase_spec):
     """(cd, s_ref, CdTable or None) of a phase: its C_D(Mach) file, else the study's [aero]."""
     if phase_spec.cd_table is not None:
         from lvmdo.aero.cd_table import AERO_DIR, load_cd_table
-        from lvmdo.vehicle.motors import resolve_component
+        from lvmdo.propulsion.motor_catalog import resolve_component
 
         table = load_cd_table(str(resolve_component(phase_spec.cd_table, AERO_DIR)))
         return 0.0, table.s_ref, table

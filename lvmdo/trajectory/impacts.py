@@ -17,7 +17,7 @@ def stage_impacts(study, tp, solution) -> list[dict]:
     from lvmdo.aero.cd_table import AERO_DIR, load_cd_table
     from lvmdo.post.impact import impact_point
     from lvmdo.trajectory.dynamics import density_function, sos_function
-    from lvmdo.vehicle.motors import resolve_component
+    from lvmdo.propulsion.motor_catalog import resolve_component
 
     density = density_function(study.environment, study.launch)
     sos = sos_function(study.environment, study.launch)

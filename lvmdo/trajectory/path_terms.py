@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import openmdao.api as om
 
-from lvmdo.ode._geometry import (POLYGON_SIDES, blocks_of_3, declare_sides, inscribed_factor,
+from lvmdo.numerics import (POLYGON_SIDES, blocks_of_3, declare_sides, inscribed_factor,
                                   polygon_directions, skew)
 
 #: regularisation of |v_rel| (m/s) at v_rel = 0

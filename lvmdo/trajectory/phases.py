@@ -13,7 +13,7 @@ import dymos as dm
 import numpy as np
 
 from lvmdo.constants import R_EQUATOR
-from lvmdo.ode._geometry import POLYGON_SIDES
+from lvmdo.numerics import POLYGON_SIDES
 from lvmdo.ode.ascent_ode import AscentODE
 from lvmdo.trajectory.path_terms import AlphaPolygonComp
 

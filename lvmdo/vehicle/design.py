@@ -34,7 +34,7 @@ class DesignedStage:
     thrust_max: float | None
     thrust_ratio_max: float | None
     slope_bounds: tuple[float, float]
-    model: object = None  # lvmdo.design.sizing.StructuralMassModel: ε (Eq 3.12) or an MER
+    model: object = None  # lvmdo.mass.sizing.StructuralMassModel: ε (Eq 3.12) or an MER
     exit_area: float = 0.0
     fixed_thrust: float | None = None  # decoupled with ṁ fixed: t_b = Isp g0 m_p / T
     m_p_bounds: tuple[float, float] | None = None  # coupled: propellant within [low, high] (kg)
@@ -80,10 +80,10 @@ def resolve_design_study(study):
     With ``[design] serial_equivalent`` the vehicle is replaced by its serial equivalent
     (Sec 5.1.2): one stage ``serial<k>`` per phase, with the phase's Isp, fixed mass flow and
     thrust (Table 5.1), the phases keeping their other settings; the equivalent
-    (:class:`~lvmdo.design.serial_equivalent.SerialEquivalent`) converts the optimum back."""
+    (:class:`~lvmdo.vehicle.serial_equivalent.SerialEquivalent`) converts the optimum back."""
     if not study.design.serial_equivalent:
         return study, None
-    from lvmdo.design.serial_equivalent import serial_equivalent, serial_study_tables
+    from lvmdo.vehicle.serial_equivalent import serial_equivalent, serial_study_tables
     from lvmdo.study.schema import StageSpec
 
     try:
@@ -154,8 +154,8 @@ def designed_stages(study) -> list[DesignedStage]:
             raise StudyError(f"{where}.thrust_max", "a shaped thrust needs T_max (Eqs 5.5, 5.8)", "> 0 N")
         if ds.thrust_bounds is not None:
             tb = tuple(ds.thrust_bounds)
-        elif shaped:  # [T_max/(2 TR), T_max], TR default 2: the rule and its reasons in lvmdo.design.limits
-            from lvmdo.design.limits import default_thrust_bounds
+        elif shaped:  # [T_max/(2 TR), T_max], TR default 2: the rule and its reasons in lvmdo.vehicle.limits
+            from lvmdo.vehicle.limits import default_thrust_bounds
 
             tb = default_thrust_bounds(ds.thrust_max, ds.thrust_ratio_max)
         elif spec.approach == "decoupled":  # the staging sizes the stage, the burn time sets T
@@ -170,7 +170,7 @@ def designed_stages(study) -> list[DesignedStage]:
         if not slopes[0] <= 0.0 <= slopes[1]:
             raise StudyError(f"{where}.slope_bounds", "must contain 0 (a constant thrust is always allowed)",
                              "[low <= 0, high >= 0] per second")
-        from lvmdo.design.sizing import PowerLawMER, StructuralRatio
+        from lvmdo.mass.sizing import PowerLawMER, StructuralRatio
 
         fixed_thrust = ds.thrust
         if (fixed_thrust is None and spec.approach == "decoupled" and ds.burn_time is None
@@ -240,7 +240,7 @@ def _fairing_in_stage(study, stages: list[DesignedStage]) -> list[DesignedStage]
                          "which is sized by a structural_mer", "a structural ratio for that stage, or 'separate'")
     if spec.structural_ratio is not None:
         return stages
-    from lvmdo.design.sizing import StructuralRatio
+    from lvmdo.mass.sizing import StructuralRatio
 
     st = next(s for s in study.vehicle.stages if s.name == d.name)
     eps = (st.structural_mass + m_f) / (st.structural_mass + st.propellant_mass)
@@ -341,7 +341,7 @@ def stage_delta_v_split(study, stages: list[DesignedStage], m_p, m_s) -> list[fl
     """Ideal ΔV of each designed stage (rocket equation, Eq 3.4) with these masses on the stack of
     :func:`staging_stack`: stage k drops m_s,k and the items leaving with it (Table 5.9 with the
     fairing dropped with stage 2)."""
-    from lvmdo.design.ideal import stage_delta_v
+    from lvmdo.vehicle.ideal import stage_delta_v
 
     stack = staging_stack(study, stages)
     return [float(v) for v in stage_delta_v([d.isp for d in stages], m_p, m_s, stack.payload_mass,

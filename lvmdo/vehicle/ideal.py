@@ -12,7 +12,7 @@ equal to everything above the designed stages, and the same items dropped with e
 2779.5 m/s vs ideal 3217.6 m/s is +13.62 %).
 
 Reproduction (tests/test_design_ideal.py): Tables 5.9–5.11 follow with ε1 = 8533/96243,
-ε2 = (2486 + 540)/26300, ε3 = 1433/12000 (:data:`lvmdo.design.sizing.VEGA_STRUCTURAL_RATIOS`) and
+ε2 = (2486 + 540)/26300, ε3 = 1433/12000 (:data:`lvmdo.mass.sizing.VEGA_STRUCTURAL_RATIOS`) and
 an ideal payload of 1265 + 1488 kg for *both* vehicles: the thesis's bookkeeping, the fairing
 inside ε2 of the ideal vehicle (no separate drop there, ``ideal_drops`` = 0) while the actual
 vehicle's Table 5.11 mass of stage 2 (26300 kg) leaves it out. For Vega the thesis's printed ideal

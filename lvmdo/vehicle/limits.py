@@ -1,7 +1,7 @@
 """The thrust-shape and burn-time limits of each designed stage, where each came from, and which of
 them the optimum sits on (thesis Sec 5.2.1, Eqs 5.3–5.10).
 
-Limits (:func:`stage_limits`), as :func:`lvmdo.design.vehicle.designed_stages` resolves them and
+Limits (:func:`stage_limits`), as :func:`lvmdo.vehicle.design.designed_stages` resolves them and
 :class:`lvmdo.design.coupling.DesignCoupling` imposes them:
 
 * thrust: ``thrust_bounds`` if given (a constant thrust's [low, high], Sec 5.2.1: "the upper and
@@ -64,7 +64,7 @@ def _kn(x: float) -> str:
 
 
 def stage_limits(spec, d, approach: str = "coupled") -> dict:
-    """The limits of designed stage ``d`` (:class:`lvmdo.design.vehicle.DesignedStage`) and their
+    """The limits of designed stage ``d`` (:class:`lvmdo.vehicle.design.DesignedStage`) and their
     sources, from its ``[[design.stages]]`` entry ``spec`` (SI units: N, N/s, s). The decoupled
     loop imposes no thrust bounds (T = Isp g0 m_p / t_b follows from the staging, Eqs 5.1-5.2; a
     decoupled study that gives them is rejected, :mod:`lvmdo.study.usage`)."""

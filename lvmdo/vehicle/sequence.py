@@ -124,7 +124,7 @@ def flight_plan(vehicle, phases) -> FlightPlan:
 
     Assumes the inputs passed :func:`lvmdo.study.checks.check_trajectory` (names exist, counts fit).
     """
-    from lvmdo.vehicle.motors import stage_table
+    from lvmdo.propulsion.motor_catalog import stage_table
 
     stages = {s.name: s for s in vehicle.stages}
     # propellant burnt per attached unit (burning and jettisoning take the first attached units)

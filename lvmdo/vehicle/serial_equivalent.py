@@ -432,7 +432,7 @@ def parallel_study_tables(equivalent: SerialEquivalent, design: ParallelDesign, 
 def parallel_trajectory_study(study, equivalent: SerialEquivalent, design: ParallelDesign, name_suffix: str = "_2slv"):
     """The maximum-payload trajectory study of a converted vehicle (thesis Sec 5.1.2: the 2SLV flown).
 
-    ``study`` is the design study on the serial equivalent (:func:`lvmdo.design.vehicle.resolve_design_study`):
+    ``study`` is the design study on the serial equivalent (:func:`lvmdo.vehicle.design.resolve_design_study`):
     its phases keep their other settings (mesh, aero, constraints) and take the converted burn,
     jettison and durations of :func:`parallel_study_tables`; the payload starts at the desired one
     and is maximised (objective ``max_payload``, Eq 4.89), as the decoupled loop's inner problems."""
