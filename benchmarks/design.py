@@ -44,7 +44,7 @@ BASELINE = 'delta3_default'
 
 def run_one(name):
     """In this process: solve one study (cold coloring cache), return its numbers."""
-    from lvmdo.study.loader import default_study_path, load_study
+    from lvmdo.study import default_study_path, load_study
 
     study = load_study(default_study_path() if name == BASELINE else ROOT / 'studies' / f'{name}.toml')
     with tempfile.TemporaryDirectory() as tmp:

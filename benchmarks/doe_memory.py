@@ -48,7 +48,7 @@ def main():
     with tempfile.TemporaryDirectory(prefix="lvmdo-bench-doe-mem-") as tmpname:
         tmp = Path(tmpname)
         os.environ["LVMDO_CACHE"] = str(tmp / "cache")
-        from lvmdo.approaches.doe import run_doe
+        from lvmdo.pipeline.doe import run_doe
         from lvmdo.study import load_study
 
         study = load_study(str(_doe_file(tmp, args.cases, args.reports, args.warm)), [])

@@ -46,7 +46,7 @@ def guess_problems(study):
 
 
 def bench_mission(name, repeats, resim):
-    from lvmdo.study.loader import load_study
+    from lvmdo.study import load_study
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.guess import apply_guess
 

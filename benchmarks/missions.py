@@ -43,7 +43,8 @@ def run_one(name, max_iter, cache=None):
     """In this process: solve one mission, return its numbers (child side). ``cache``: the
     coloring cache directory (None: a fresh, cold one)."""
     from lvmdo.approaches.trajectory_study import solve
-    from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
+    from lvmdo.catalog import read_study_dict
+    from lvmdo.study.loader import apply_overrides, validate_study
 
     from lvmdo.study.loader import default_study_path
 

@@ -1,3 +1,5 @@
 """lvmdo — conceptual design of multistage launch vehicles on OpenMDAO + Dymos."""
 
-__version__ = "0.1.0"
+from lvmdo._version import __version__
+
+__all__ = ["__version__"]

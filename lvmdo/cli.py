@@ -104,7 +104,7 @@ def cmd_run(args, required_kind: str | tuple[str, ...] | None = None, sens: bool
     from lvmdo.pipeline import run_study
     from lvmdo.reports import console
     from lvmdo.reports.rundir import default_reports_root
-    from lvmdo.reports.writers import to_json
+    from lvmdo.writers import to_json
 
     progress = None if args.quiet else console.progress_printer()
     # stdout carries only --json; what OpenMDAO/Dymos print goes to run.log (lvmdo.pipeline)
@@ -175,9 +175,9 @@ def cmd_doe(args) -> int:
     if study.study.kind != "doe":
         raise StudyError("study.kind", f"is '{study.study.kind}', this command runs 'doe' studies",
                          "doe").with_file(args.study)
-    from lvmdo.approaches.doe import run_doe
+    from lvmdo.pipeline.doe import run_doe
     from lvmdo.reports.rundir import default_reports_root
-    from lvmdo.reports.writers import to_json
+    from lvmdo.writers import to_json
 
     with contextlib.redirect_stdout(sys.stderr):
         outcome = run_doe(study, args.out or default_reports_root(), resume=args.resume, progress=not args.quiet)
@@ -260,7 +260,7 @@ def _main(argv: list[str] | None) -> int:
         print(f"error: {exc.one_line()}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except LvmdoError as exc:
-        from lvmdo.drivers.factory import DriverError
+        from lvmdo.drivers.names import DriverError
 
         if not isinstance(exc, DriverError):
             raise

@@ -52,7 +52,7 @@ def vec_block(nn):
 # --- geometry: Shared geometry of the per-node components: cross-product matrices, and the inscribed
 # regular polygons that replace a disc limit |x| ≤ ρ by linear bounds on projections of x
 # (:class:`~lvmdo.orbits.components.EccentricityPolygonComp`,
-# :class:`~lvmdo.trajectory.path_terms.AlphaPolygonComp`).
+# :class:`~lvmdo.ode.path_terms.AlphaPolygonComp`).
 
 
 #: sides of the inscribed polygons (an octagon keeps cos(π/8) = 92 % of the disc's radius)

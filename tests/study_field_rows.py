@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from lvmdo.study.loader import read_study_dict
+from lvmdo.catalog import read_study_dict
 
 STUDIES = Path(__file__).resolve().parents[1] / "studies"
 
@@ -168,7 +168,7 @@ def _other_tables(kind, keep):
 
 TRAJECTORY = {
     "study.name": a('study.name="fields_other"', probe="report"),
-    "study.kind": I("selects the pipeline (lvmdo.pipeline.APPROACHES): each kind's rows here are its effect"),
+    "study.kind": I("selects the pipeline (lvmdo.kinds.KINDS): each kind's rows here are its effect"),
     "study.description": a('study.description="a tiny vehicle"', probe="report"),
     "vehicle.payload_mass": a("vehicle.payload_mass=400.0"),
     "vehicle.stages.name": a('vehicle.stages.1.name="u2"', "phases.2.burn={u2 = 1}"),

@@ -10,8 +10,9 @@ from openmdao.utils.assert_utils import assert_check_partials
 from lvmdo.constants import G0, P0_SEA_LEVEL
 from lvmdo.errors import StudyError
 from lvmdo.propulsion.motors import load_motor
-from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
-from lvmdo.trajectory.path_terms import AlphaPolygonComp
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import apply_overrides, validate_study
+from lvmdo.ode.path_terms import AlphaPolygonComp
 from lvmdo.mass.phase_terms import PhaseMassTermsComp
 from lvmdo.trajectory.phases import segment_ends
 from lvmdo.vehicle.sequence import flight_plan

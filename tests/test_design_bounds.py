@@ -9,7 +9,8 @@ from pathlib import Path
 import pytest
 
 from lvmdo.errors import StudyError
-from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import apply_overrides, validate_study
 
 STUDIES = Path(__file__).resolve().parents[1] / "studies"
 CONST = STUDIES / "design_vega_peo_coupled_const.toml"

@@ -12,7 +12,8 @@ import pytest
 
 from lvmdo.vehicle.limits import RELATIVE_TOL, active_bounds, default_thrust_bounds, describe_active, stage_limits
 from lvmdo.vehicle.design import designed_stages, resolve_design_study
-from lvmdo.study.loader import read_study_dict, validate_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import validate_study
 
 STUDIES = Path(__file__).resolve().parents[1] / "studies"
 

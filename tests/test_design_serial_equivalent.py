@@ -8,7 +8,9 @@ from lvmdo.constants import G0
 from lvmdo.vehicle.serial_equivalent import parallel_from_serial, serial_equivalent, serial_study_tables
 from lvmdo.staging import evaluate_serial, optimal_staging
 from lvmdo.staging.parallel import average_isp
-from lvmdo.study.loader import load_study, read_study_dict, validate_study
+from lvmdo.study import load_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import validate_study
 from lvmdo.vehicle.sequence import flight_plan
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -259,7 +261,7 @@ def test_parallel_summary_and_report():
     desired payload (here 3000 kg, not the base study's 4164 kg), its phases' Δm_p sum to 0 and the
     exact variant's are 0; the report states the flight, and a flight that did not converge or was
     not flown says so (report.md section and the terminal table's title)."""
-    from lvmdo.design.decoupled import constant_thrust_values, parallel_summary
+    from lvmdo.approaches.decoupled_design import constant_thrust_values, parallel_summary
     from lvmdo.vehicle.design import designed_stages, resolve_design_study
     from lvmdo.reports.design_report import parallel_section, parallel_table
     from lvmdo.study.loader import apply_overrides

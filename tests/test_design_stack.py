@@ -11,7 +11,8 @@ import pytest
 
 from lvmdo.constants import G0
 from lvmdo.errors import StudyError
-from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import apply_overrides, validate_study
 
 STUDIES = Path(__file__).resolve().parents[1] / "studies"
 CONST = STUDIES / "design_vega_peo_coupled_const.toml"
@@ -90,7 +91,7 @@ def test_reference_design_drops_the_fairing_in_the_staging():
 
 
 def test_decoupled_staging_gets_the_drops(tmp_path):
-    from lvmdo.design.decoupled import build_outer_problem
+    from lvmdo.approaches.decoupled_design import build_outer_problem
 
     study = _study(path=STUDIES / "design_vega_peo_decoupled.toml")
     prob = build_outer_problem(study, _stages(study), tmp_path)
@@ -158,7 +159,7 @@ def test_summary_and_ideal_check_carry_the_stack():
     the fairing with stage 2 as the actual one does: its stage masses are optimal_staging with the same
     drop, and the actual ΔV split is the hand-written rocket equation of the design."""
     from lvmdo.approaches.compare import RunRecord, ideal_check
-    from lvmdo.approaches.design_study import design_summary
+    from lvmdo.approaches.design_result import design_summary
     from lvmdo.vehicle.design import reference_design
     from lvmdo.staging import optimal_staging
 
@@ -207,7 +208,7 @@ def test_in_stage_keeps_the_fairing_heat_flux_limit():
 @pytest.mark.parametrize("bookkeeping, text", [("separate", "a fixed mass dropped with Z23"),
                                                ("in_stage", "structure of the stage it leaves with")])
 def test_report_states_the_bookkeeping(bookkeeping, text):
-    from lvmdo.approaches.design_study import design_summary
+    from lvmdo.approaches.design_result import design_summary
     from lvmdo.vehicle.design import reference_design
     from lvmdo.reports.design_report import design_section
 

@@ -14,7 +14,8 @@ from openmdao.utils.assert_utils import assert_check_partials
 from lvmdo.constants import G0
 from lvmdo.errors import StudyError
 from lvmdo.mass.separation import SeparationMassComp
-from lvmdo.study.loader import read_study_dict, validate_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import validate_study
 
 STUDIES = Path(__file__).resolve().parents[1] / "studies"
 CONST = STUDIES / "design_vega_peo_coupled_const.toml"

@@ -139,7 +139,7 @@ def _failing_hook(fail_at, exc):
 
 
 def test_failing_case_is_recorded_and_the_sweep_goes_on(tmp_path):
-    from lvmdo.approaches.doe import run_doe
+    from lvmdo.pipeline.doe import run_doe
 
     study = load_study(write_doe(tmp_path, TABLE_3_2_CASES))
     hook, calls = _failing_hook(1, RuntimeError("injected failure"))
@@ -155,7 +155,7 @@ def test_failing_case_is_recorded_and_the_sweep_goes_on(tmp_path):
 
 
 def test_resume_after_interrupt_runs_only_the_missing_cases(tmp_path):
-    from lvmdo.approaches.doe import run_doe
+    from lvmdo.pipeline.doe import run_doe
 
     study = load_study(write_doe(tmp_path, TABLE_3_2_CASES))
     hook, calls = _failing_hook(2, KeyboardInterrupt())  # not a case failure: the run dies here

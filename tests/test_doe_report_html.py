@@ -94,7 +94,7 @@ def test_report_command_refuses_an_edited_design(trade_run, tmp_path, capsys):
 
 
 def test_failed_case_highlighted_and_case_reports_linked(tmp_path):
-    from lvmdo.approaches.doe import run_doe
+    from lvmdo.pipeline.doe import run_doe
 
     body = TABLE_3_2_CASES.replace('unset = ["staging.sweeps"]', 'unset = ["staging.sweeps"]\ncase_reports = true')
     body = body[:body.index("[[doe.cases]]\n\"staging.isp\" = [[360, 450, 400]")]  # the first 3 cases

@@ -8,7 +8,8 @@ from dymos.transcriptions.grid_data import RadauGrid
 from numpy.polynomial import legendre as L
 from openmdao.utils.assert_utils import assert_check_partials
 
-from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import apply_overrides, validate_study
 from lvmdo.trajectory.heat_load import HeatLoadComp, radau_heat_load
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from lvmdo.constants import R_EQUATOR
-from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import apply_overrides, validate_study
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -68,7 +69,7 @@ LETO_COARSE = tuple(f"phases.{k}.segments={n}" for k, n in enumerate((6, 4, 2, 3
 
 
 def _leto_path_values(study, solution):
-    """α, w sin α (w = V²/(V² + 10²), lvmdo.trajectory.path_terms.AlphaPolygonComp), qα, q sin α and
+    """α, w sin α (w = V²/(V² + 10²), lvmdo.ode.path_terms.AlphaPolygonComp), qα, q sin α and
     the heat flux
     ½ρV³ recomputed at every node from the timeseries r, v, u with the numpy models of
     lvmdo.trajectory.dynamics (not the OpenMDAO components the NLP used)."""
@@ -151,7 +152,7 @@ def test_vega_leto_unconstrained_optimal(tmp_path):
 def test_vega_leto_payload(tmp_path):
     """Thesis Sec 4.3.4: 2086 kg with path constraints, AVUM 624.6 s, coast 39.6 s (±3 % goal).
 
-    Measured (2 shared cores, Dec 2026; α / qα limits as octagons, lvmdo.trajectory.path_terms;
+    Measured (2 shared cores, Dec 2026; α / qα limits as octagons, lvmdo.ode.path_terms;
     motor tail-offs ending at the thesis phase ends, lvmdo.propulsion.motors): optimal in 89
     iterations, NLP ~21 s; 2112.3 kg (+1.3 %), AVUM 615.5 s (−1.5 %), coast 46.7 s (+18 %: it ends
     where the heat flux reaches 1135 W/m², which depends on the generic C_D tables and the

@@ -8,7 +8,7 @@ from lvmdo.aero import DragComp, DynamicPressureComp, FlightConditionsComp
 from lvmdo.atmosphere.exponential import ExponentialAtmosphereComp
 from lvmdo.ode import (AngleOfAttackComp, AscentODE, AxialAccelComp, ControlNormComp,
                        EarthRelativeComp, EOMComp, GravityComp)
-from lvmdo.propulsion import PropulsionComp
+from lvmdo.propulsion.thrust import PropulsionComp
 
 NN = 5
 RNG = np.random.default_rng(1234)

@@ -4,7 +4,7 @@ import openmdao.api as om
 import pytest
 
 from lvmdo.constants import G0, P0_SEA_LEVEL
-from lvmdo.propulsion import PropulsionComp
+from lvmdo.propulsion.thrust import PropulsionComp
 
 # Delta III 1st stage, thesis Table 4.2: Isp 301.7 s; T = Isp g0 m_p / t_b (Eqs. 4.42-4.43)
 T_VAC = 301.7 * G0 * 95550.0 / 261.0

@@ -116,7 +116,7 @@ def study_data(base: str, sets=(), unsets=(), tiny_file=None) -> dict:
 def load(data: dict):
     study = validate_study(data, [STUDIES])
     if study.study.kind == "doe":
-        from lvmdo.doe.design import attach_design
+        from lvmdo.study.doe_design import attach_design
 
         attach_design(study, ROOT / "fields_doe.toml")
     return study
@@ -225,7 +225,7 @@ def _design_parts(study):
     stages = designed_stages(resolved)
     values = reference_design(resolved, stages, delta_v=resolved.design.reference_delta_v)
     if resolved.design.approach == "decoupled":
-        from lvmdo.design.decoupled import InnerTrajectoryComp
+        from lvmdo.approaches.decoupled_design import InnerTrajectoryComp
 
         inner = InnerTrajectoryComp(study=resolved, stages=stages, run_dir=".")
         return resolved, stages, values, inner.inner_study(np.array([values.m_p[d.name] for d in stages]))
@@ -243,7 +243,7 @@ def probe_problem(study, tmp):
 
         tp = _build_trajectory(tstudy, DesignCoupling(resolved, stages, values))
         return problem_fingerprint(tp.prob, _tp_extra(tp))
-    from lvmdo.design.decoupled import build_outer_problem
+    from lvmdo.approaches.decoupled_design import build_outer_problem
 
     outer = build_outer_problem(resolved, stages, tmp)
     fp = {f"outer:{k}": v for k, v in problem_fingerprint(outer).items()}
@@ -275,9 +275,9 @@ def probe_guess(study, tmp):
 
 
 def probe_impacts(study, tmp):
-    """The separated stages' impact points from the guess (lvmdo.trajectory.impacts)."""
+    """The separated stages' impact points from the guess (lvmdo.post.stage_impacts)."""
     from lvmdo.post.solution import extract_solution
-    from lvmdo.trajectory.impacts import stage_impacts
+    from lvmdo.post.stage_impacts import stage_impacts
 
     tp = _evaluated(study)
     return {"impacts": stable(stage_impacts(study, tp, extract_solution(tp)))}
@@ -381,9 +381,9 @@ def probe_report(study, tmp):
 
 
 def probe_doe(study, tmp):
-    from lvmdo.approaches.doe import _default_case_reports, _warm_starts
-    from lvmdo.doe.design import design_of
-    from lvmdo.reports.doe_report import plot_spec
+    from lvmdo.pipeline.doe import _default_case_reports, _warm_starts
+    from lvmdo.study.doe_design import design_of
+    from lvmdo.study.doe_design import plot_spec
 
     design = design_of(study)
     return {"name": design.name, "base": str(design.base_path), "kind": design.base_kind,
@@ -395,7 +395,7 @@ def probe_doe(study, tmp):
 
 def probe_doe_report(study, tmp):
     """report.md and the trade plot of the DOE with a made-up result per case (glom = 1e5 + case)."""
-    from lvmdo.doe.design import design_of
+    from lvmdo.study.doe_design import design_of
     from lvmdo.reports.doe_report import write_report
     from lvmdo.result import Result
 
@@ -414,7 +414,7 @@ def probe_sens(study, tmp):
     the --check plan (lvmdo.approaches.sensitivity_study.checked_parameters) and the summary's
     settings."""
     from lvmdo.approaches.sensitivity_study import checked_parameters
-    from lvmdo.post.sensitivity import parse_parameter
+    from lvmdo.study.sensitivity_spec import parse_parameter
 
     from types import SimpleNamespace
 

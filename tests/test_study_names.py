@@ -98,9 +98,9 @@ def test_driver_aliases_still_accepted():
 
 
 def test_pyoptsparse_driver_without_pyoptsparse(monkeypatch):
-    import lvmdo.drivers.factory as factory
+    import lvmdo.study.driver_checks as driver_checks
 
-    monkeypatch.setattr(factory, "pyoptsparse_available", lambda: False)
+    monkeypatch.setattr(driver_checks, "pyoptsparse_available", lambda: False)
     e = _err(LETO, 'driver.name="pyoptsparse:SNOPT"')
     assert e.field == "driver.name" and "needs pyOptSparse" in e.problem and e.allowed == "ipopt, slsqp"
 

@@ -8,7 +8,9 @@ import copy
 import pytest
 
 from lvmdo.errors import StudyError
-from lvmdo.study.loader import apply_overrides, load_study, read_study_dict, validate_study
+from lvmdo.study import load_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import apply_overrides, validate_study
 from study_field_rows import STUDIES, _design, _tiny
 
 LETO = STUDIES / "vega_leto.toml"  # NRLMSISE-00, C_D tables, solid motors, fairing, budget

@@ -145,10 +145,10 @@ def test_orbit_rows_target_vs_achieved_wraps_angles():
 
 def _ballistic_impacts():
     """Two real vacuum descents (lvmdo.post.impact) from sub-orbital states above the launch
-    meridian, in the summary format of lvmdo.trajectory.impacts.stage_impacts."""
+    meridian, in the summary format of lvmdo.post.stage_impacts.stage_impacts."""
     from lvmdo.constants import R_EQUATOR
     from lvmdo.post.impact import impact_point
-    from lvmdo.trajectory.impacts import _track
+    from lvmdo.post.stage_impacts import _track
 
     lat0, lon0 = 28.5 * DEG, -80.6 * DEG
     out = []

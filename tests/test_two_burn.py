@@ -11,7 +11,8 @@ import pytest
 from lvmdo.constants import G0, MU_EARTH, R_EQUATOR
 from lvmdo.errors import StudyError
 from lvmdo.study.checks import check_study
-from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import apply_overrides, validate_study
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -147,7 +148,7 @@ def test_stage_impacts_reports_a_separation_below_the_surface():
     (impact False, the reason) instead of the run crashing after the solve."""
     from types import SimpleNamespace
 
-    from lvmdo.trajectory.impacts import stage_impacts
+    from lvmdo.post.stage_impacts import stage_impacts
     from lvmdo.vehicle.sequence import flight_plan
 
     st = _study("vega_leto")
@@ -211,7 +212,7 @@ def test_vega_two_burn_payload(tmp_path, name, payload, avum1, avum2):
     perigee); SSO optimal, 35 + 192 iterations, ~70 s, 1390.1 kg (+2.7 %), AVUM 416.8 s + 153.5 s
     (thesis 436 + 141.8: −4.4 % / +8.3 %, total −1.3 %), coast 2605 s (2157.6). With the earlier
     motor tables: 1451.0 / 1339.2 kg. Before the polygon forms of e <= e_max and of the α / qα
-    limits (lvmdo.orbits.components.EccentricityPolygonComp, lvmdo.trajectory.path_terms) neither
+    limits (lvmdo.orbits.components.EccentricityPolygonComp, lvmdo.ode.path_terms) neither
     converged in 500 iterations."""
     from lvmdo.approaches.trajectory_study import solve
     from lvmdo.orbits.elements import rv_to_elements

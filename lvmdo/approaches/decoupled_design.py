@@ -242,7 +242,7 @@ def build_outer_problem(study, stages, run_dir, progress=None, bracket=None):
 def solve_decoupled(study, run_dir, progress=None, equivalent=None):
     """Run the decoupled loop; the result is the design of the last inner optimization (its
     vehicle, its trajectory) with the loop's history."""
-    from lvmdo.approaches.design_study import design_result
+    from lvmdo.approaches.design_result import design_result
     from lvmdo.approaches.trajectory_study import openmdao_workdir
     from lvmdo.vehicle.design import designed_stages
 

@@ -9,15 +9,15 @@ vehicle is the optimal staging of the designed stages (Ch. 3); with ``[solve] st
 constraints gives the ΔV each stage achieves, the staging is solved again for that ΔV, and the
 full problem starts from that vehicle with constant thrust.
 
-Decoupled (Sec 5.1): :mod:`lvmdo.design.decoupled`.
+Decoupled (Sec 5.1): :mod:`lvmdo.approaches.decoupled_design`.
 """
 from __future__ import annotations
 
 import time
 from pathlib import Path
 
-import numpy as np
 
+from lvmdo.approaches.design_result import design_result, design_values
 from lvmdo.result import Result
 
 
@@ -26,7 +26,7 @@ def solve(study, run_dir, progress=None) -> Result:
 
     study, equivalent = resolve_design_study(study)
     if study.design.approach == "decoupled":
-        from lvmdo.design.decoupled import solve_decoupled
+        from lvmdo.approaches.decoupled_design import solve_decoupled
 
         return solve_decoupled(study, run_dir, progress, equivalent)
     return solve_coupled(study, run_dir, progress)
@@ -118,79 +118,3 @@ def solve_design_nlp(study, stages, values, run_dir, progress=None, strategy=Non
     run["tp"].plan = design_plan(flight_plan(fstudy.vehicle, fstudy.phases), stages, final)
     run["study"] = fstudy
     return run, final
-
-
-def design_values(prob, stages):
-    from lvmdo.vehicle.design import DesignValues
-
-    get = prob.get_val
-    return DesignValues(
-        m_p={d.name: float(get(f"design.{d.name}.shape.propellant_mass", units="kg")[0]) for d in stages},
-        t_b={d.name: float(get(f"design.{d.name}.dv.burn_time", units="s")[0]) for d in stages},
-        knots={d.name: [float(x) for x in get(f"design.{d.name}.shape.knots", units="N")] for d in stages})
-
-
-def design_summary(study, stages, values) -> dict:
-    """Per designed stage m_p, m_s, stage mass, T_avg, t_b, knots; GLOM and its split (Table 5.12);
-    the fairing bookkeeping (``[design] fairing``) and the staging stack of the fixed items
-    (:func:`lvmdo.vehicle.design.staging_stack`: what drops with each stage, the stack's payload)."""
-    from lvmdo.vehicle.design import fixed_items, staging_stack
-
-    stack = staging_stack(study, stages)
-    out = {"approach": study.design.approach, "payload_mass": study.design.payload_mass,
-           "fairing": study.design.fairing, "stages": []}
-    total = 0.0
-    motors = {s.name: s.motor for s in study.vehicle.stages}
-    for d, extra in zip(stages, stack.drop_mass):
-        mp = values.m_p[d.name]
-        ms = d.structural_mass(mp)
-        total += mp + ms
-        # Table 5.12 counts the fairing in the mass of the stage it leaves with (m2 of Vega): with
-        # "in_stage" it is inside m_s already, with "separate" it is one of the stage's drops
-        fairing = sum(m for item, where, m in stack.parts if item == "fairing" and where == d.name)
-        out["stages"].append({"name": d.name, "m_p": mp, "m_s": ms, "m_stage": mp + ms, "isp": d.isp,
-                              "extra_drop": extra, "m_stage_table_5_12": mp + ms + fairing,
-                              "reference_motor": motors.get(d.name),
-                              # a decoupled stage sized by the staging has no thrust bounds (0, inf)
-                              "thrust_bounds": list(d.thrust_bounds) if np.isfinite(d.thrust_bounds[1]) else None,
-                              "thrust_max_design": d.thrust_max,
-                              "burn_time_bounds": list(d.t_b_bounds) if d.t_b_bounds else None,
-                              "structural_ratio": ms / (mp + ms), "thrust_model": d.thrust_model,
-                              "segments": d.segments, "t_b": values.t_b[d.name],
-                              "T_avg": values.average_thrust(d.name), "knots": list(values.knots[d.name]),
-                              "T_max": float(np.max(values.knots[d.name])),
-                              "T_min": float(np.min(values.knots[d.name]))})
-    items = fixed_items(study, stages)
-    out["fixed_items"] = items
-    out["staging_stack"] = stack.as_dict()
-    out["glom"] = total + sum(items.values())
-    return out
-
-
-def design_result(study, stages, run, final, steps, wall) -> Result:
-    from lvmdo.approaches.trajectory_study import summarize
-
-    res = summarize(run["study"], run)
-    s = res.summary
-    s["design"] = design_summary(study, stages, final)
-    s["glom"] = s["design"]["glom"]
-    s["objective"] = s["glom"]
-    s["objective_kind"] = "min_glom"
-    s["design"]["wall_time"] = wall
-    from lvmdo.vehicle.limits import annotate_design
-
-    annotate_design(study, stages, final, s["design"])  # limits, their sources, the active ones
-    last = study.phases[-1]
-    if last.orbit is not None:  # flown to its transfer orbit (Sec 5.1.3 item 7): that is the target shown
-        from lvmdo.trajectory.targets import transfer_radii
-
-        r_p, r_a = transfer_radii(last.orbit, study.target)
-        s["target"] = {"a": 0.5 * (r_p + r_a), "e": (r_a - r_p) / (r_a + r_p), "transfer_orbit": True,
-                       **({"i": float(np.degrees(study.target.inc))} if study.target.inc is not None else {})}
-    if steps:
-        s["design"]["strategy_steps"] = steps
-    if study.reference:
-        from lvmdo.approaches.trajectory_study import reference_summary
-
-        s["reference"] = reference_summary(study)
-    return Result("design", res.status, s, dict(res.data, study=run["study"]))

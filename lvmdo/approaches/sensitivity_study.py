@@ -16,7 +16,8 @@ def solve(study, run_dir, progress=None, check: bool = False) -> Result:
     if study.study.kind == "design":
         return solve_design(study, run_dir, progress, check)
     from lvmdo.approaches.trajectory_study import solve_nlp, summarize
-    from lvmdo.post.sensitivity import named_sensitivity, parse_parameter
+    from lvmdo.post.sensitivity import named_sensitivity
+    from lvmdo.study.sensitivity_spec import parse_parameter
     from lvmdo.trajectory.builder import build_trajectory_problem
     from lvmdo.trajectory.strategy import run_strategy
 
@@ -81,7 +82,7 @@ def solve_design(study, run_dir, progress=None, check: bool = False) -> Result:
     from lvmdo.approaches.design_study import solve_coupled
     from lvmdo.vehicle.design import designed_stages, resolve_design_study
     from lvmdo.post.design_sensitivity import design_named_sensitivity
-    from lvmdo.post.sensitivity import parse_parameter
+    from lvmdo.study.sensitivity_spec import parse_parameter
 
     study, _ = resolve_design_study(study)  # check_sensitivity refused serial_equivalent
     spec = study.sensitivity

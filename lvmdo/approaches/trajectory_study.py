@@ -135,7 +135,7 @@ def summarize(study, run: dict, on_solution=None, lean: bool = False) -> Result:
     from lvmdo.post.resimulate import resimulate
     from lvmdo.post.solution import extract_solution
     from lvmdo.trajectory.heat_load import heat_load_summary
-    from lvmdo.trajectory.impacts import budget_summary, stage_impacts
+    from lvmdo.post.stage_impacts import budget_summary, stage_impacts
 
     tp, driver, status, info, timing = run["tp"], run["driver"], run["status"], run["info"], run["timing"]
     coloring_hit = run["coloring_hit"]

@@ -13,9 +13,12 @@ directory, or to the catalog root (the repository root in a checkout, so the shi
 """
 from __future__ import annotations
 
+import copy
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
+
+from lvmdo.errors import StudyError
 
 _HERE = Path(__file__).resolve().parent
 
@@ -125,10 +128,52 @@ def aero_tables() -> list[Entry]:
 
 def studies() -> list[Entry]:
     """The example studies; kind and description follow a ``[study] base`` chain."""
-    from lvmdo.study.loader import read_study_dict
-
     out = []
     for n in study_names():
         meta = read_study_dict(STUDIES_DIR / f"{n}.toml").get("study", {})
         out.append(Entry(n, str(meta.get("kind", "")), str(meta.get("description", ""))))
     return out
+
+
+# ----------------------------------------------------------------------------- study files
+def read_toml(path: str | Path) -> dict:
+    """A study file's TOML; a missing, unreadable or invalid file is a one-line StudyError."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise StudyError("", "file not found", "a study file, or an example study: " + ", ".join(study_names()),
+                         file=str(path)) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise StudyError("", f"cannot read file ({exc.__class__.__name__})", file=str(path)) from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise StudyError("", f"invalid TOML: {exc}", file=str(path)) from None
+
+
+def _merge(base: dict, over: dict) -> dict:
+    """``over`` on top of ``base``: tables merge key by key, everything else (lists too) replaces."""
+    out = copy.deepcopy(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def read_study_dict(path: str | Path, _seen: tuple = ()) -> dict:
+    """Parse a study file; ``[study] base = "other.toml"`` (relative to this file) is read first
+    and this file's tables are merged over it, so a variant states only what differs."""
+    data = read_toml(path)
+    study = data.get("study")
+    if isinstance(study, dict) and "base" in study:
+        base_name = study.pop("base")
+        if not isinstance(base_name, str):
+            raise StudyError("study.base", "must be a file name", "a path relative to this study file", file=str(path))
+        base_path = (Path(path).parent / base_name).resolve()
+        if base_path in _seen:
+            raise StudyError("study.base", f"'{base_name}' includes itself", "a chain without cycles", file=str(path))
+        data = _merge(read_study_dict(base_path, _seen + (base_path,)), data)
+    return data

@@ -17,11 +17,12 @@ import time
 import traceback
 from pathlib import Path
 
-from lvmdo.reports.writers import _jsonable
+from lvmdo.writers import _jsonable
+from lvmdo.kinds import KINDS
 from lvmdo.result import STATUSES
+from lvmdo.study.doe_design import NUMERIC
 
 #: numeric outputs recorded for every case (NaN where a kind does not have them)
-NUMERIC = ("objective", "glom", "payload_mass", "final_mass", "iterations")
 STATUS_CODE = {s: float(k) for k, s in enumerate(STATUSES)}
 
 
@@ -71,12 +72,10 @@ def release_caches() -> int:
 
 
 def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None) -> dict:
-    """Run ``case`` (a :class:`lvmdo.doe.design.Case`); returns its record (JSON-able dict).
+    """Run ``case`` (a :class:`lvmdo.study.doe_design.Case`); returns its record (JSON-able dict).
 
     ``solve_hook(case, study, run_dir)`` replaces the approach's solve (tests inject failures);
     ``warm`` (:class:`lvmdo.trajectory.warm.WarmStarts`) starts trajectory cases from a solved neighbour."""
-    from lvmdo.pipeline import APPROACHES
-
     study = case.study
     kind = study.study.kind
     t0 = time.perf_counter()
@@ -85,7 +84,7 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
     final = cases_root / case_dir_name(case.index)
     work = None
     try:
-        approach_name, report_name = APPROACHES[kind]
+        approach_name, report_name = KINDS[kind]
         lean = {"lean": True} if kind == "trajectory" and not case_reports else {}
         solve = solve_hook or (lambda c, s, d: importlib.import_module(approach_name).solve(s, d, progress=None, **lean))
         if kind == "staging" and not case_reports:

@@ -22,7 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from lvmdo.doe.cases import NUMERIC, STATUS_CODE, run_case
+from lvmdo.doe.cases import STATUS_CODE, run_case
+from lvmdo.study.doe_design import NUMERIC
 
 
 def mpi_comm():
@@ -42,7 +43,7 @@ def _case_runner_class():
         """Runs one DOE case (a complete base-study run) per evaluation; no derivatives."""
 
         def initialize(self):
-            self.options.declare("cases", types=dict, recordable=False, desc="case index -> lvmdo.doe.design.Case")
+            self.options.declare("cases", types=dict, recordable=False, desc="case index -> lvmdo.study.doe_design.Case")
             self.options.declare("doe_dir", desc="the DOE run directory")
             self.options.declare("case_reports", types=bool)
             self.options.declare("on_case", default=None, allow_none=True, recordable=False, desc="callback(record)")

@@ -11,7 +11,7 @@ import json
 import os
 from pathlib import Path
 
-from lvmdo.doe.cases import NUMERIC
+from lvmdo.study.doe_design import NUMERIC
 
 RECORDS = "records"
 #: columns whose values depend on the machine, not on the design (left out of comparisons)
@@ -78,7 +78,7 @@ def _replace_atomically(path: Path, write) -> Path:
 
 
 def write_table(design, records: dict[int, dict], doe_dir: Path) -> list[Path]:
-    from lvmdo.reports.writers import write_csv
+    from lvmdo.writers import write_csv
 
     columns, rows = table_rows(design, records)
     doe_dir = Path(doe_dir)

@@ -1,11 +1,25 @@
-"""Optimization drivers: an OpenMDAO IPOPT driver on cyipopt, and driver selection by name."""
-from lvmdo.drivers.ipopt_driver import PYOPTSPARSE_DEFAULTS, IpoptDriver
-from lvmdo.drivers.result import IpoptResult, classify_status
-from lvmdo.drivers.factory import (DRIVER_NAMES, DriverError, DriverNotAvailable, UnknownDriver,
-                                   canonical_name, make_driver, pyoptsparse_available)
-from lvmdo.drivers.study_driver import STUDY_IPOPT_SETTINGS, make_study_driver
+"""Optimization drivers: an OpenMDAO IPOPT driver on cyipopt, and driver selection by name.
 
-__all__ = ['IpoptDriver', 'IpoptResult', 'PYOPTSPARSE_DEFAULTS', 'STUDY_IPOPT_SETTINGS',
-           'classify_status', 'make_driver', 'make_study_driver', 'canonical_name',
-           'DRIVER_NAMES', 'DriverError', 'DriverNotAvailable', 'UnknownDriver',
-           'pyoptsparse_available']
+Names are resolved lazily (PEP 562), like :mod:`lvmdo.ode`: the study schema reads the driver names
+(:mod:`lvmdo.drivers.names`) without importing OpenMDAO. Inside lvmdo, modules import from the
+defining module.
+"""
+import importlib
+
+_EXPORTS = {
+    'IpoptDriver': 'lvmdo.drivers.ipopt_driver', 'PYOPTSPARSE_DEFAULTS': 'lvmdo.drivers.ipopt_driver',
+    'IpoptResult': 'lvmdo.drivers.result', 'classify_status': 'lvmdo.drivers.result',
+    'make_driver': 'lvmdo.drivers.factory',
+    'DRIVER_NAMES': 'lvmdo.drivers.names', 'DriverError': 'lvmdo.drivers.names',
+    'DriverNotAvailable': 'lvmdo.drivers.names', 'UnknownDriver': 'lvmdo.drivers.names',
+    'canonical_name': 'lvmdo.drivers.names', 'pyoptsparse_available': 'lvmdo.drivers.names',
+    'STUDY_IPOPT_SETTINGS': 'lvmdo.drivers.study_driver', 'make_study_driver': 'lvmdo.drivers.study_driver',
+}
+
+__all__ = list(_EXPORTS)
+
+
+def __getattr__(name):
+    if name in _EXPORTS:
+        return getattr(importlib.import_module(_EXPORTS[name]), name)
+    raise AttributeError(f"module 'lvmdo.drivers' has no attribute {name!r}")

@@ -27,10 +27,8 @@ def enabled() -> bool:
 
 @lru_cache(maxsize=1)
 def _source_hash() -> str:
-    import lvmdo
-
     h = hashlib.sha256()
-    base = Path(lvmdo.__file__).parent
+    base = Path(__file__).resolve().parent.parent  # the lvmdo package
     for path in sorted(base.rglob("*.py")):
         h.update(str(path.relative_to(base)).encode())
         h.update(path.read_bytes())

@@ -1,12 +1,8 @@
 """Driver selection by name: ``make_driver('ipopt' | 'pyoptsparse:IPOPT' | ... , **settings)``."""
-import importlib.util
-
 import openmdao.api as om
 
-from lvmdo.errors import LvmdoError
-
-#: Names make_driver accepts (case-insensitive).
-DRIVER_NAMES = ('ipopt', 'pyoptsparse:IPOPT', 'pyoptsparse:SNOPT', 'slsqp')
+from lvmdo.drivers.ipopt_driver import IpoptDriver
+from lvmdo.drivers.names import DriverError, DriverNotAvailable, canonical_name, pyoptsparse_available
 
 _PYOPTSPARSE_HINT = ("pyOptSparse is not installed; it is not on PyPI as a wheel. Install it with "
                      "`conda install -c conda-forge pyoptsparse` (SNOPT additionally needs a "
@@ -19,37 +15,6 @@ _COMMON = {
                           'max_iter': 'Major iterations limit',
                           'print_level': 'Major print level'},
 }
-
-
-class DriverError(LvmdoError, ValueError):
-    """A driver was asked for by a name or with settings lvmdo cannot honour."""
-
-
-class DriverNotAvailable(DriverError):
-    """The requested driver needs a package that is not installed."""
-
-
-class UnknownDriver(DriverError):
-    """No driver of that name."""
-
-
-def canonical_name(name):
-    """The DRIVER_NAMES entry ``name`` stands for (aliases, any case); UnknownDriver if none."""
-    key = name.strip().lower()
-    aliases = {'ipopt': 'ipopt', 'lvmdo:ipopt': 'ipopt', 'cyipopt': 'ipopt',
-               'slsqp': 'slsqp', 'scipy:slsqp': 'slsqp',
-               'pyoptsparse:ipopt': 'pyoptsparse:IPOPT', 'pyoptsparse:snopt': 'pyoptsparse:SNOPT'}
-    if key not in aliases:
-        raise UnknownDriver(f"Unknown driver {name!r}; choose one of {', '.join(DRIVER_NAMES)}.")
-    return aliases[key]
-
-
-_canonical = canonical_name
-
-
-def pyoptsparse_available():
-    """True if pyoptsparse can be imported."""
-    return importlib.util.find_spec('pyoptsparse') is not None
 
 
 def make_driver(name='ipopt', *, coloring=True, **settings):
@@ -73,7 +38,6 @@ def make_driver(name='ipopt', *, coloring=True, **settings):
     settings = dict(settings)
     extra = dict(settings.pop('opt_settings', None) or {})
     if canon == 'ipopt':
-        from lvmdo.drivers.ipopt_driver import IpoptDriver
         driver = IpoptDriver()
     elif canon == 'slsqp':
         driver = om.ScipyOptimizeDriver(optimizer='SLSQP')
@@ -105,8 +69,3 @@ def make_driver(name='ipopt', *, coloring=True, **settings):
     if coloring:
         driver.declare_coloring()
     return driver
-
-
-def validate_driver_name(name):
-    """The canonical form of ``name`` (one of :data:`DRIVER_NAMES`); :class:`UnknownDriver` if none."""
-    return _canonical(name)

@@ -14,6 +14,7 @@ from openmdao.core.driver import Driver, RecordingDebugging
 from openmdao.utils.om_warnings import issue_warning, DriverWarning
 from openmdao.vectors.optimizer_vector import OptimizerVector
 
+from lvmdo.drivers.names import ipopt_value as _ipopt_value
 from lvmdo.drivers._layout import IPOPT_INF, LinearBlock, SparseTotals, ipopt_bounds, voi_size
 from lvmdo.drivers.result import (INTERRUPTED, NOT_CONVERGED, IpoptResult, classify_status, ipopt_code_name)
 
@@ -495,14 +496,3 @@ class _Callbacks:
 def _check_callable(name, value):
     if value is not None and not callable(value):
         raise ValueError(f"Option '{name}' must be callable or None, got {value!r}.")
-
-
-def _ipopt_value(v):
-    """Python/numpy value -> what cyipopt's add_option accepts (str, int or float)."""
-    if isinstance(v, (bool, np.bool_)):
-        return 'yes' if v else 'no'
-    if isinstance(v, (int, np.integer)):
-        return int(v)
-    if isinstance(v, (float, np.floating)):
-        return float(v)
-    return str(v)

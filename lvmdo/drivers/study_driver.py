@@ -7,7 +7,8 @@ IPOPT options of :data:`STUDY_IPOPT_SETTINGS` on top; a key in the study's
 """
 import cyipopt
 
-from lvmdo.drivers.factory import canonical_name, make_driver
+from lvmdo.drivers.factory import make_driver
+from lvmdo.drivers.names import canonical_name
 
 #: IPOPT options lvmdo's studies are solved with (either IPOPT backend), unless the study's
 #: driver.settings say otherwise. Measured on the five missions (IPOPT iterations Delta III GTO /

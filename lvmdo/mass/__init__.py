@@ -1,7 +1,4 @@
-"""Mass budgets (thesis Sec. 4.1.1.2: upper-stage propellant budget)."""
-from lvmdo.mass.budget import (UpperStageBudgetComp, corrections_propellant, deorbit_dv_circular,
-                               deorbit_dv_elliptical, deorbit_propellant, lower_stage_dv,
-                               upper_stage_budget)
-
-__all__ = ["UpperStageBudgetComp", "corrections_propellant", "deorbit_dv_circular",
-           "deorbit_dv_elliptical", "deorbit_propellant", "lower_stage_dv", "upper_stage_budget"]
+"""Mass disciplines: upper-stage propellant budget (:mod:`~lvmdo.mass.budget`, thesis Sec. 4.1.1.2),
+separation masses (:mod:`~lvmdo.mass.separation`), stage sizing models (:mod:`~lvmdo.mass.sizing`, numpy)
+and their components (:mod:`~lvmdo.mass.sizing_comp`), the phases' mass bookkeeping
+(:mod:`~lvmdo.mass.phase_terms`). Nothing is imported here (the sizing models load without OpenMDAO)."""

@@ -1,7 +1,7 @@
 """Ascent ODE (3-DOF, ECI Cartesian) and its components.
 
-Names are resolved lazily (PEP 562) so that lvmdo.aero / lvmdo.propulsion can import
-lvmdo.numerics without a circular import through AscentODE.
+Names are resolved lazily (PEP 562): importing one component module (``lvmdo.ode.gravity``)
+does not import the whole ODE. Inside lvmdo, modules import from the defining module.
 """
 import importlib
 

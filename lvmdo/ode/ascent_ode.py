@@ -138,7 +138,7 @@ class AscentODE(om.Group):
             self.add_subsystem('flight_conditions', FlightConditionsComp(num_nodes=nn), promotes=['*'])
         self.add_subsystem('angle_of_attack', AngleOfAttackComp(num_nodes=nn), promotes=['*'])
         if self.options['alpha_limits']:
-            from lvmdo.trajectory.path_terms import AlphaPolygonComp  # α limits (Eqs 4.81-4.83)
+            from lvmdo.ode.path_terms import AlphaPolygonComp  # α limits (Eqs 4.81-4.83)
             self.add_subsystem('alpha_polygon', AlphaPolygonComp(num_nodes=nn), promotes=['*'])
         self.add_subsystem('control_norm', ControlNormComp(num_nodes=nn), promotes=['*'])
 

@@ -268,7 +268,7 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
     un, dun = vector_norm(u, jac)
     q_["u_norm"] = lin(un, (dun[:, None, :] if jac else None, U))
     if model.alpha_limits:
-        from lvmdo.trajectory.path_terms import alpha_polygon
+        from lvmdo.ode.path_terms import alpha_polygon
 
         dirs = polygon_directions(model.polygon_sides)
         pp, w, dpp, dw = alpha_polygon(u, v_rel, r, v, dirs, model.blend_speed, jac)

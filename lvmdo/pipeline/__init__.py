@@ -1,6 +1,6 @@
 """The fixed pipeline every command runs: load → solve → report, dispatched on study kind.
 
-A study kind maps to an *approach* module with ``solve(study, run_dir, progress) -> Result``
+A study kind maps (:data:`lvmdo.kinds.KINDS`) to an *approach* module with ``solve(study, run_dir, progress) -> Result``
 and a *report* module with ``write_report(result, study, run_dir) -> list[Path]`` (and
 optionally ``PLOT_MODULES``, the modules its plot workers import while the solve runs, see
 :mod:`lvmdo.reports.render`).  The run directory also records the resolved study
@@ -25,15 +25,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from lvmdo.errors import StudyError
+from lvmdo.kinds import KINDS
 from lvmdo.reports.rundir import run_directory
 from lvmdo.result import Result
 
-APPROACHES = {
-    "staging": ("lvmdo.approaches.staging_study", "lvmdo.reports.staging_report"),
-    "trajectory": ("lvmdo.approaches.trajectory_study", "lvmdo.reports.trajectory_report"),
-    "design": ("lvmdo.approaches.design_study", "lvmdo.reports.design_report"),
-    "doe": ("lvmdo.approaches.doe", "lvmdo.reports.doe_report"),
-}
 
 
 @dataclass
@@ -49,7 +44,7 @@ class Outcome:
 
 
 def report_module(kind: str):
-    return importlib.import_module(APPROACHES[kind][1])
+    return importlib.import_module(KINDS[kind][1])
 
 
 #: file in the run directory that receives what OpenMDAO / Dymos print, and the warnings
@@ -114,7 +109,7 @@ def run_study(study, reports_root: str | Path, progress=None, modules: tuple[str
     from lvmdo.reports import render
     from lvmdo.reports.study_file import write_study_file
 
-    approach_name, report_name = modules or APPROACHES[study.study.kind]
+    approach_name, report_name = modules or KINDS[study.study.kind]
     report = importlib.import_module(report_name)
     errors = []
     # the plot workers start (and import matplotlib) now, while the solve runs

@@ -15,7 +15,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from lvmdo.doe.design import design_of
+from lvmdo.study.doe_design import design_of
 from lvmdo.doe.table import RECORDS, read_records, record_files, write_table
 from lvmdo.errors import StudyError
 from lvmdo.result import Result
@@ -85,7 +85,8 @@ def _finish_dir(path: Path) -> Path:
 
 
 def _warm_starts(study, design):
-    from lvmdo.trajectory.warm import WarmStarts, usable
+    from lvmdo.study.doe_design import usable
+    from lvmdo.trajectory.warm import WarmStarts
 
     if study.doe.warm_start and design.cases and usable(design.cases[0].study):
         return WarmStarts(design)

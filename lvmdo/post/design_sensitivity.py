@@ -32,36 +32,9 @@ are set on the built problem: the constants are held, in both.
 """
 from __future__ import annotations
 
-from lvmdo.errors import StudyError
-from lvmdo.post.sensitivity import (VOCABULARY, KKT, ParamRef, Sensitivity, apply_model_perturbation, named_sensitivity,
+from lvmdo.post.sensitivity import (KKT, Sensitivity, apply_model_perturbation, named_sensitivity,
                                     parameter_sensitivities, perturbed_study, structural_mass_inputs)
-
-#: quantities of design studies only (name -> (argument, unit, description)), merged into VOCABULARY
-DESIGN_VOCABULARY = {
-    "structural_ratio": ("designed stage", "1", "structural ratio eps = m_s/(m_s + m_p) of a designed stage (Eq 3.12)"),
-    "payload_mass": (None, "kg", "desired payload of the design"),
-}
-#: kinds not available in a design study (a designed stage's structural mass is its ε)
-DESIGN_ONLY = tuple(DESIGN_VOCABULARY)
-
-
-def check_design_parameter(ref: ParamRef, study, field_name: str) -> None:
-    """Design-specific checks of a parsed name (after the common ones of ``parse_parameter``)."""
-    designed = {d.name: d for d in study.design.stages}
-    if ref.kind == "structural_ratio":
-        if ref.arg not in designed:
-            raise StudyError(field_name, f"'{ref.name}': no such designed stage",
-                             ", ".join(f"structural_ratio:{n}" for n in designed))
-        if designed[ref.arg].structural_mer is not None:
-            raise StudyError(field_name, f"'{ref.name}': stage {ref.arg} is sized by a structural MER, not eps",
-                             "designed stages sized by a structural ratio")
-    if ref.kind == "structural_mass" and ref.arg in designed:
-        raise StudyError(field_name, f"'{ref.name}': the structural mass of a designed stage follows from its "
-                         "propellant", f"structural_ratio:{ref.arg}")
-    if ref.kind == "structural_mass" and any(ph.jettison.get(ref.arg) for ph in study.phases[:-1]):
-        raise StudyError(field_name, f"'{ref.name}': undesigned stage {ref.arg} drops before the end",
-                         "an undesigned stage attached to the end (e.g. the upper stage)")
-
+from lvmdo.study.sensitivity_spec import DESIGN_VOCABULARY, VOCABULARY, ParamRef
 
 def _designed(stages, name):
     return next((i, d) for i, d in enumerate(stages) if d.name == name)

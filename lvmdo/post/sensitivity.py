@@ -14,7 +14,7 @@ active set (cₐ(x*(p), p) = bₐ(p)):
 * a named study quantity θ that moves several of them: ``dJ*/dθ = Σ_p ∂p/∂θ · dJ*/dp +
   Σ_i ∂b_i/∂θ · λ_i`` (:class:`Sensitivity` keeps each term).
 
-The vocabulary of named quantities (:func:`parse_parameter`) is what a ``[sensitivity]`` table
+The vocabulary of named quantities (:func:`lvmdo.study.sensitivity_spec.parse_parameter`) is what a ``[sensitivity]`` table
 lists: ``isp:<phase|stage>``, ``cd_scale``, ``structural_mass:<stage>``, ``q_max:<phase>``,
 ``axial_accel_max:<phase>``, ``heat_flux_max[:<phase>]``, ``alpha_max:<phase>``,
 ``q_alpha_max:<phase>``, ``target.a``, ``target.altitude``, ``target.a_tolerance``; a design
@@ -29,73 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lvmdo.errors import StudyError
-
-#: the vocabulary: name (before ':') -> (needs a phase or stage argument, unit, description)
-VOCABULARY = {
-    "isp": ("phase or stage", "s", "vacuum Isp of a phase (or of a stage that burns alone), thrust fixed"),
-    "cd_scale": (None, "1", "factor on every phase's drag coefficient (C_D S_ref), at 1"),
-    "structural_mass": ("stage", "kg", "structural (dry) mass of one unit of a stage"),
-    "q_max": ("phase", "Pa", "dynamic-pressure limit of a phase"),
-    "axial_accel_max": ("phase", "m/s**2", "axial-acceleration limit of a phase"),
-    "heat_flux_max": ("optional phase", "W/m**2", "fairing heat-flux limit (Eq 4.80), or a phase's"),
-    "alpha_max": ("phase", "rad", "angle-of-attack limit of a phase (polygon bound, Eqs 4.81/4.83)"),
-    "q_alpha_max": ("phase", "Pa*rad", "q alpha limit of a phase (polygon bound, Eq 4.82)"),
-    "target.a": (None, "m", "target semi-major axis (and a transfer apogee tied to it)"),
-    "target.altitude": (None, "m", "target altitude: a of an a-target, both apsides of a circular one"),
-    "target.a_tolerance": (None, "m", "tolerance of |a - a_target| (Eq 4.101)"),
-}
-
-
-@dataclass
-class ParamRef:
-    """A parsed vocabulary name: ``kind`` (a VOCABULARY key) and its phase / stage argument."""
-
-    name: str
-    kind: str
-    arg: str | None = None
-
-
-def parse_parameter(text: str, study, field_name: str = "sensitivity.parameters") -> ParamRef:
-    """``"isp:upper"`` → ParamRef; a one-line StudyError naming the field if unknown."""
-    from lvmdo.post.design_sensitivity import DESIGN_VOCABULARY, check_design_parameter
-
-    kind, _, arg = text.partition(":")
-    arg = arg or None
-    design = study.study.kind == "design"
-    vocab = {**VOCABULARY, **DESIGN_VOCABULARY} if design else VOCABULARY
-    if kind not in vocab:
-        raise StudyError(field_name, f"unknown parameter '{text}'", ", ".join(f"{k}[:...]" if v[0] else k
-                                                                           for k, v in vocab.items()))
-    need = vocab[kind][0]
-    phases = [p.name for p in study.phases or []]
-    stages = [s.name for s in (study.vehicle.stages if study.vehicle else [])]
-    if need is None and arg is not None:
-        raise StudyError(field_name, f"'{text}': {kind} takes no ':' argument", kind)
-    if need in ("phase", "phase or stage") or (need == "optional phase" and arg is not None):
-        allowed = phases + (stages if need == "phase or stage" else [])
-        if arg not in allowed:
-            raise StudyError(field_name, f"'{text}': no such {need}", ", ".join(f"{kind}:{a}" for a in allowed))
-    if need == "stage" and arg not in stages:
-        raise StudyError(field_name, f"'{text}': no such stage", ", ".join(f"{kind}:{a}" for a in stages))
-    if kind == "heat_flux_max" and arg is None and study.vehicle.fairing_heat_flux_max is None:
-        raise StudyError(field_name, f"'{text}': the study has no vehicle.fairing_heat_flux_max",
-                         "heat_flux_max:<phase> with a phase limit")
-    if kind in ("q_max", "axial_accel_max", "alpha_max", "q_alpha_max") or (kind == "heat_flux_max" and arg):
-        spec = next(p for p in study.phases if p.name == arg)
-        if getattr(spec.constraints, kind) is None:
-            raise StudyError(field_name, f"'{text}': phase '{arg}' has no {kind} constraint",
-                             f"phases with constraints.{kind}")
-    if kind == "target.a_tolerance" and (study.target.a is None or study.target.a_tolerance <= 0):
-        raise StudyError(field_name, f"'{text}': the target has no a with a_tolerance > 0", "target.a")
-    if kind == "target.a" and study.target.a is None:
-        raise StudyError(field_name, f"'{text}': the target has no a", "target.altitude")
-    if kind == "cd_scale" and not any(p.aero for p in study.phases):
-        raise StudyError(field_name, f"'{text}': no phase has aero", "studies with aerodynamic phases")
-    ref = ParamRef(text, kind, arg)
-    if design:
-        check_design_parameter(ref, study, field_name)
-    return ref
-
+from lvmdo.study.sensitivity_spec import DESIGN_VOCABULARY, VOCABULARY, ParamRef
 
 # --------------------------------------------------------------------------- KKT multipliers
 @dataclass
@@ -427,7 +361,7 @@ def named_sensitivity(study, tp, kkt: KKT, ref: ParamRef) -> Sensitivity:
         value = float(study.vehicle.fairing_heat_flux_max)
         terms = _bound_terms(kkt, _fairing_heat_con(study, tp, kkt), 1.0, 0.0)
     elif ref.kind in ("alpha_max", "q_alpha_max"):  # polygon bound ±limit·cos(π/sides) (on sin α_max)
-        from lvmdo.trajectory.path_terms import AlphaPolygonComp
+        from lvmdo.ode.path_terms import AlphaPolygonComp
 
         spec = next(p for p in study.phases if p.name == ref.arg)
         value = float(getattr(spec.constraints, ref.kind))
@@ -515,8 +449,6 @@ def apply_model_perturbation(study, tp, ref: ParamRef, delta: float) -> None:
 
 def default_step(study, ref: ParamRef, value: float) -> float:
     """Central-difference step for θ: 0.1 % of |θ| (1e-3 for cd_scale), at least a small absolute."""
-    from lvmdo.post.design_sensitivity import DESIGN_VOCABULARY
-
     unit = {**VOCABULARY, **DESIGN_VOCABULARY}[ref.kind][1]
     floor = {"m": 100.0, "kg": 1.0, "s": 0.01, "rad": 1e-4}.get(unit, 1e-6)
     if ref.kind in ("target.a", "target.altitude"):

@@ -1,4 +1,6 @@
-"""Propulsion models for the ascent ODE."""
-from lvmdo.propulsion.thrust import PropulsionComp
-
-__all__ = ['PropulsionComp']
+"""Propulsion: motor files (:mod:`~lvmdo.propulsion.motors`) and how a stage takes one
+(:mod:`~lvmdo.propulsion.motor_catalog`), thrust tables (:mod:`~lvmdo.propulsion.thrust_table`, numpy;
+:mod:`~lvmdo.propulsion.thrust_table_comp`), piecewise-linear thrust shapes
+(:mod:`~lvmdo.propulsion.thrust_shape`) and their design component
+(:mod:`~lvmdo.propulsion.thrust_shape_comp`), the ODE's thrust and mass flow
+(:mod:`~lvmdo.propulsion.thrust`). Nothing is imported here (motor files load without OpenMDAO)."""

@@ -19,7 +19,8 @@ import json
 import math
 from pathlib import Path
 
-from lvmdo.reports.writers import md_table, write_json
+from lvmdo.study.doe_design import plot_spec
+from lvmdo.writers import md_table, write_json
 
 OK = ("optimal", "acceptable")
 
@@ -41,25 +42,6 @@ def _value(rec: dict, key: str):
     if key in rec["factors"]:
         return _numeric(rec["factors"][key])
     return _numeric(rec.get(key))
-
-
-def plot_spec(design, spec: dict, base_kind: str) -> dict | None:
-    """x, y (or None), z, panels (or None) of the trade plot, from ``[doe.plot]`` or the factors."""
-    records = list(design.cases)
-    keys = list(dict.fromkeys(k for k, _ in design.columns()))
-    numeric = [k for k in keys
-               if all(_numeric(c.factors.get(k)) is not None for c in records)
-               and len({_numeric(c.factors.get(k)) for c in records}) > 1]
-    others = [k for k in keys if k not in numeric]
-    z = spec.get("z") or ("glom" if base_kind == "staging" else "objective")
-    if spec.get("x"):
-        return {"x": spec["x"], "y": spec.get("y"), "z": z, "panels": spec.get("panels")}
-    if not numeric:
-        return None
-    if len(numeric) >= 2:
-        rest = numeric[2:] + others
-        return {"x": numeric[0], "y": numeric[1], "z": z, "panels": rest[0] if rest else None}
-    return {"x": numeric[0], "y": None, "z": z, "panels": others[0] if others else None}
 
 
 def write_plots(design, records: dict, plot: dict, out_dir: Path) -> list[Path]:
@@ -196,7 +178,7 @@ def load_result(run_dir, summary: dict, study=None):
     """The DOE result from its run directory (``lvmdo report``): the design expanded again from
     ``study.toml`` and the case records read from ``records/*.db``; a base study edited since the
     run (another design fingerprint than ``doe.json``'s) is refused."""
-    from lvmdo.doe.design import design_of
+    from lvmdo.study.doe_design import design_of
     from lvmdo.doe.table import read_records
     from lvmdo.errors import StudyError
     from lvmdo.result import Result

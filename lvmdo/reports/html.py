@@ -33,7 +33,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from lvmdo.reports.writers import finite_number as _num
+from lvmdo.writers import finite_number as _num
 
 __all__ = ["Section", "markdown_sections", "status_section", "inputs_section", "files_section",
            "table_section", "render_page", "write_html_report"]

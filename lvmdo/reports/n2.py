@@ -33,7 +33,7 @@ def _design_problem(study):
     if study.design.approach == "decoupled":
         import tempfile
 
-        from lvmdo.design.decoupled import build_outer_problem
+        from lvmdo.approaches.decoupled_design import build_outer_problem
 
         return build_outer_problem(study, stages, tempfile.mkdtemp(prefix="lvmdo_n2_"))
     from lvmdo.design.coupling import DesignCoupling

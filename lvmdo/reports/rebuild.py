@@ -23,7 +23,8 @@ def rebuild_report(run_dir) -> list[Path]:
     directory, and :class:`lvmdo.reports.render.PlotError` when a plot fails (the rest is
     written).
     """
-    from lvmdo.pipeline import APPROACHES, report_module
+    from lvmdo.kinds import KINDS
+    from lvmdo.pipeline import report_module
     from lvmdo.reports import render
     from lvmdo.reports.study_file import read_study_file
 
@@ -40,8 +41,8 @@ def rebuild_report(run_dir) -> list[Path]:
         raise StudyError("summary.json", f"cannot read ({type(exc).__name__})", file=str(run_dir)) from None
     study = read_study_file(run_dir)
     kind = summary.get("kind") or (study.study.kind if study is not None else None)
-    if kind not in APPROACHES:
-        raise StudyError("summary.json:kind", f"is {kind!r}", ", ".join(APPROACHES), file=str(run_dir))
+    if kind not in KINDS:
+        raise StudyError("summary.json:kind", f"is {kind!r}", ", ".join(KINDS), file=str(run_dir))
     report = report_module(kind)
     if not hasattr(report, "load_result"):
         raise StudyError("summary.json:kind", f"'{kind}' reports cannot be rebuilt yet", file=str(run_dir))

@@ -4,7 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from lvmdo.reports.trajectory_report import PLOT_MODULES  # noqa: F401  (the pipeline's plot workers)
-from lvmdo.reports.writers import md_table, write_csv, write_json
+from lvmdo.writers import md_table, write_csv, write_json
 
 
 def rows(sens: dict) -> list[list]:

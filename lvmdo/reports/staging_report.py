@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lvmdo.reports.writers import md_table, write_csv, write_json
+from lvmdo.writers import md_table, write_csv, write_json
 
 #: no plot workers for staging: the solve takes milliseconds, so a worker's start-up (a fresh
 #: interpreter importing matplotlib) cannot overlap anything and only adds its IPC (measured:

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lvmdo.reports.writers import write_csv
+from lvmdo.writers import write_csv
 
 __all__ = ["COLUMNS", "history_table", "write_trajectory_csv", "write_trajectory_xlsx",
            "summary_rows"]

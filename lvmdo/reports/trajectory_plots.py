@@ -157,7 +157,7 @@ def write_plots(solution, derived, out_dir, *, target: dict | None = None,
     ``derived`` is :func:`lvmdo.post.derived.derive` of ``solution``; ``target`` optionally
     gives target orbit elements drawn as dashed lines on the orbit-elements plot, in the
     units of the summary (``a`` m, ``e``, ``i``/``raan``/``argp`` degrees).
-    ``impact_points`` is ``summary["impact_points"]`` (:mod:`lvmdo.trajectory.impacts`): the
+    ``impact_points`` is ``summary["impact_points"]`` (:mod:`lvmdo.post.stage_impacts`): the
     separated stages' impact points and descent tracks on the ground-track and the
     altitude-downrange plots (thesis Figs 4.40, 4.58, 4.59).
     ``only`` (stems of :data:`PLOT_NAMES`) draws a subset, e.g. one plot worker's share

@@ -16,7 +16,7 @@ import numpy as np
 
 from lvmdo.constants import G0
 from lvmdo.reports.trajectory_figures import PLOT_NAMES, plot_groups
-from lvmdo.reports.writers import finite_number, md_table, write_json
+from lvmdo.writers import finite_number, md_table, write_json
 
 __all__ = ["write_report", "EarlyPlots", "summary_tables", "orbit_rows", "ORBIT_ELEMENTS", "PLOT_MODULES", "RESIMULATION_FILE"]
 

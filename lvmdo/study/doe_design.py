@@ -10,12 +10,17 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from lvmdo.errors import StudyError
-from lvmdo.study.loader import apply_overrides, parse_override, read_study_dict, validate_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import apply_overrides, parse_override, validate_study
 from lvmdo.study.toml_text import toml_value
+
+#: the numeric outputs of a case (columns of the case table, z of the trade plot)
+NUMERIC = ("objective", "glom", "payload_mass", "final_mass", "iterations")
 
 WILDCARD = "*"
 #: the key of a linked factor that labels its levels in the case table (not a study field)
@@ -257,8 +262,6 @@ def build_design(study, doe_file: str | Path) -> Design:
 
 
 def _check_plot(plot: dict, columns: list[str]) -> None:
-    from lvmdo.doe.cases import NUMERIC
-
     for name, value in plot.items():
         allowed = {"x": columns, "y": columns, "panels": columns, "z": list(NUMERIC) + columns}.get(name)
         if allowed is None:
@@ -267,9 +270,59 @@ def _check_plot(plot: dict, columns: list[str]) -> None:
             raise StudyError(f"doe.plot.{name}", f"'{value}' is not a column of the case table", ", ".join(allowed))
 
 
-def attach_design(study, doe_file) -> None:
-    from lvmdo.study.usage import check_doe_design
+# ----------------------------------------------------------------------------- checks of the expanded design
+def numeric_value(value):
+    if isinstance(value, list) and len(value) == 2 and isinstance(value[1], str):
+        value = value[0]
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    return float(value) if math.isfinite(value) else None
 
+
+def plot_spec(design, spec: dict, base_kind: str) -> dict | None:
+    """x, y (or None), z, panels (or None) of the trade plot, from ``[doe.plot]`` or the factors."""
+    records = list(design.cases)
+    keys = list(dict.fromkeys(k for k, _ in design.columns()))
+    numeric = [k for k in keys
+               if all(numeric_value(c.factors.get(k)) is not None for c in records)
+               and len({numeric_value(c.factors.get(k)) for c in records}) > 1]
+    others = [k for k in keys if k not in numeric]
+    z = spec.get("z") or ("glom" if base_kind == "staging" else "objective")
+    if spec.get("x"):
+        return {"x": spec["x"], "y": spec.get("y"), "z": z, "panels": spec.get("panels")}
+    if not numeric:
+        return None
+    if len(numeric) >= 2:
+        rest = numeric[2:] + others
+        return {"x": numeric[0], "y": numeric[1], "z": z, "panels": rest[0] if rest else None}
+    return {"x": numeric[0], "y": None, "z": z, "panels": others[0] if others else None}
+
+
+def usable(study) -> bool:
+    """A case a warm start can start: a trajectory study, strategy direct, no refinement."""
+    return (study.study.kind == "trajectory" and study.solve.strategy == "direct"
+            and study.solve.refine_iterations == 0)
+
+
+def check_doe_design(study, design) -> None:
+    """Checks of ``[doe]`` against its expanded cases: warm starts, marks on the trade plot."""
+    spec = study.doe
+    if spec.warm_start:
+        bad = next((c for c in design.cases if not usable(c.study)), None)
+        if bad is not None:
+            raise StudyError("doe.warm_start", f"starts trajectory cases of strategy direct without refinement from "
+                             f"a solved neighbour, and case {bad.index} is a {bad.study.study.kind} study"
+                             + (f" with strategy {bad.study.solve.strategy}" if bad.study.study.kind == "trajectory"
+                                else ""), "warm_start = false, or a base of such trajectory cases")
+    if spec.marks:
+        plot = plot_spec(design, dict(spec.plot), design.base_kind)
+        if plot is None or plot["y"] is not None:
+            raise StudyError("doe.marks", "are drawn on the z(x) curves, and this design's plot is "
+                             + ("none" if plot is None else "a z(x, y) contour plot"),
+                             "a design with one numeric axis (plot.x without plot.y), or leave marks out")
+
+
+def attach_design(study, doe_file) -> None:
     design = build_design(study, doe_file)
     check_doe_design(study, design)  # warm starts and marks against the expanded cases
     study.doe._design = design

@@ -17,19 +17,21 @@ import sys
 import tempfile
 from functools import lru_cache
 
+from lvmdo.drivers.names import DriverError, ipopt_value, pyoptsparse_available, validate_driver_name
 from lvmdo.errors import StudyError
 
 
 def check_driver(spec) -> None:
     """Raise StudyError for a driver that is not installed or a setting it rejects."""
-    from lvmdo.drivers.factory import DriverError, make_driver, pyoptsparse_available, validate_driver_name
-
     canon = validate_driver_name(spec.name)  # the schema has checked the name already
     if canon.startswith("pyoptsparse:") and not pyoptsparse_available():
         raise StudyError("driver.name", f"'{spec.name}' needs pyOptSparse, which is not installed "
                          "(conda install -c conda-forge pyoptsparse)", "ipopt, slsqp")
     if not spec.settings:
         return
+    # deferred: make_driver imports openmdao.api (0.5 s); `lvmdo check` pays it only for driver.settings
+    from lvmdo.drivers.factory import make_driver
+
     try:
         driver = make_driver(spec.name, coloring=False)
     except DriverError as exc:
@@ -120,9 +122,7 @@ def ipopt_option_problem(key: str, value) -> tuple[str, str | None] | None:
     """None if IPOPT accepts ``key = value``, else (problem, allowed) from IPOPT's message."""
     import cyipopt
 
-    from lvmdo.drivers.ipopt_driver import _ipopt_value  # the conversion the driver applies
-
-    out, text = _captured_c_stdout(lambda: _probe().add_option(key, _ipopt_value(value)))
+    out, text = _captured_c_stdout(lambda: _probe().add_option(key, ipopt_value(value)))
     if not isinstance(out, Exception):
         return None
     version = ".".join(map(str, cyipopt.IPOPT_VERSION))

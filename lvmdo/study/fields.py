@@ -121,7 +121,7 @@ def DriverName() -> Any:
     """An optimizer name :func:`lvmdo.drivers.make_driver` accepts (case-insensitive, aliases)."""
 
     def check(value: str) -> str:
-        from lvmdo.drivers.factory import DRIVER_NAMES, UnknownDriver, validate_driver_name
+        from lvmdo.drivers.names import DRIVER_NAMES, UnknownDriver, validate_driver_name
 
         try:
             validate_driver_name(value)

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
+from lvmdo.catalog import read_toml
 from lvmdo.errors import StudyError
 from lvmdo.study.errors import study_error_from_validation
 from lvmdo.study.schema import Study
@@ -102,40 +103,13 @@ def validate_study(data: dict, study_dirs=()) -> Study:
     return study
 
 
-def _merge(base: dict, over: dict) -> dict:
-    """``over`` on top of ``base``: tables merge key by key, everything else (lists too) replaces."""
-    out = copy.deepcopy(base)
-    for key, value in over.items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = _merge(out[key], value)
-        else:
-            out[key] = copy.deepcopy(value)
-    return out
-
-
-def read_study_dict(path: str | Path, _seen: tuple = ()) -> dict:
-    """Parse a study file; ``[study] base = "other.toml"`` (relative to this file) is read first
-    and this file's tables are merged over it, so a variant states only what differs."""
-    data = _read_toml(path)
-    study = data.get("study")
-    if isinstance(study, dict) and "base" in study:
-        base_name = study.pop("base")
-        if not isinstance(base_name, str):
-            raise StudyError("study.base", "must be a file name", "a path relative to this study file", file=str(path))
-        base_path = (Path(path).parent / base_name).resolve()
-        if base_path in _seen:
-            raise StudyError("study.base", f"'{base_name}' includes itself", "a chain without cycles", file=str(path))
-        data = _merge(read_study_dict(base_path, _seen + (base_path,)), data)
-    return data
-
-
 def study_dirs(path: str | Path) -> list[Path]:
     """The directories of a study file and of its ``[study] base`` chain (nearest first)."""
     out, path = [], Path(path).resolve()
     while path not in out and len(out) < 32:
         out.append(path)
         try:
-            meta = _read_toml(path).get("study")
+            meta = read_toml(path).get("study")
         except StudyError:
             break
         base = meta.get("base") if isinstance(meta, dict) else None
@@ -143,35 +117,3 @@ def study_dirs(path: str | Path) -> list[Path]:
             break
         path = (path.parent / base).resolve()
     return list(dict.fromkeys(p.parent for p in out))
-
-
-def _read_toml(path: str | Path) -> dict:
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        from lvmdo.catalog import study_names
-
-        raise StudyError("", "file not found", "a study file, or an example study: " + ", ".join(study_names()),
-                         file=str(path)) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise StudyError("", f"cannot read file ({exc.__class__.__name__})", file=str(path)) from None
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise StudyError("", f"invalid TOML: {exc}", file=str(path)) from None
-
-
-def load_study(path: str | Path | None = None, overrides: list[str] | None = None) -> Study:
-    """Read, override and validate a study file; every error is a one-line StudyError."""
-    path = study_path(path)
-    data = read_study_dict(path)
-    try:
-        study = validate_study(apply_overrides(data, overrides or []), study_dirs(path))
-        if study.study.kind == "doe":  # expand and validate every case before anything runs
-            from lvmdo.doe.design import attach_design
-
-            attach_design(study, path)
-        return study
-    except StudyError as exc:
-        raise exc.with_file(str(path)) from None

@@ -284,7 +284,7 @@ class DoeSpec(StrictModel):
     marks: list[tuple[float, float, str]] = Field(default_factory=list, description="published points drawn on "
                                                   "the z(x) curves: [x, z, label] in the case table's units "
                                                   "(a factor's unit as written, e.g. km)")
-    #: the expanded, validated design (lvmdo.doe.design.Design), attached by the loader
+    #: the expanded, validated design (lvmdo.study.doe_design.Design), attached by the loader
     _design: object = PrivateAttr(None)
 
 

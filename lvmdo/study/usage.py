@@ -309,24 +309,3 @@ def check_doe_fields(spec) -> None:
         if name in plot and "x" not in plot:
             raise StudyError(f"doe.plot.{name}", "is used with plot.x (without it the axes come from the factors)",
                              "x with it, or leave it out")
-
-
-def check_doe_design(study, design) -> None:
-    """Checks of ``[doe]`` against its expanded cases: warm starts, marks on the trade plot."""
-    from lvmdo.trajectory.warm import usable
-    from lvmdo.reports.doe_report import plot_spec
-
-    spec = study.doe
-    if spec.warm_start:
-        bad = next((c for c in design.cases if not usable(c.study)), None)
-        if bad is not None:
-            raise StudyError("doe.warm_start", f"starts trajectory cases of strategy direct without refinement from "
-                             f"a solved neighbour, and case {bad.index} is a {bad.study.study.kind} study"
-                             + (f" with strategy {bad.study.solve.strategy}" if bad.study.study.kind == "trajectory"
-                                else ""), "warm_start = false, or a base of such trajectory cases")
-    if spec.marks:
-        plot = plot_spec(design, dict(spec.plot), design.base_kind)
-        if plot is None or plot["y"] is not None:
-            raise StudyError("doe.marks", "are drawn on the z(x) curves, and this design's plot is "
-                             + ("none" if plot is None else "a z(x, y) contour plot"),
-                             "a design with one numeric axis (plot.x without plot.y), or leave marks out")

@@ -15,7 +15,7 @@ import numpy as np
 from lvmdo.constants import R_EQUATOR
 from lvmdo.numerics import POLYGON_SIDES
 from lvmdo.ode.ascent_ode import AscentODE
-from lvmdo.trajectory.path_terms import AlphaPolygonComp
+from lvmdo.ode.path_terms import AlphaPolygonComp
 
 #: State scaling (ref = defect_ref): a unit of r is an Earth radius, of v a km/s.
 R_REF = R_EQUATOR
@@ -218,7 +218,7 @@ def _add_path_constraints(phase, spec, coast: bool):
         limit = getattr(spec, field_name)
         if limit is None or (coast and output in ("alpha", "q_alpha")):
             continue
-        if output in _POLYGON:  # inscribed polygons, linear in u (lvmdo.trajectory.path_terms)
+        if output in _POLYGON:  # inscribed polygons, linear in u (lvmdo.ode.path_terms)
             name = _POLYGON[output]
             b = AlphaPolygonComp.bound(np.sin(limit) if output == "alpha" else limit)
             add_unique_path_constraint(phase, name, width=POLYGON_SIDES // 2, lower=-b, upper=b,

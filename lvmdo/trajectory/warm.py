@@ -32,11 +32,6 @@ def _numeric(value):
     return float(value)
 
 
-def usable(study) -> bool:
-    return (study.study.kind == "trajectory" and study.solve.strategy == "direct"
-            and study.solve.refine_iterations == 0)
-
-
 class WarmStarts:
     """The solved cases of this process and their solutions (timeseries only, ~20 kB a case)."""
 

@@ -37,7 +37,7 @@ proportion to their original structure. Two variants, total mass conserved exact
   (thrust, ṁ, durations, drops per phase) is the serial vehicle's, so it flies the loop's optimum.
 
 :func:`parallel_study_tables` / :func:`parallel_trajectory_study` write a converted vehicle as a
-trajectory study, so the decoupled design flies its 2SLV (:func:`lvmdo.design.decoupled.fly_parallel`).
+trajectory study, so the decoupled design flies its 2SLV (:func:`lvmdo.approaches.decoupled_design.fly_parallel`).
 
 :func:`lvmdo.staging.parallel.convert_serial_to_parallel` (one booster group, upper stages
 re-sized) does not apply here: Delta III's boosters burn in two groups in two phases.
