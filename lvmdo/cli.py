@@ -25,7 +25,9 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 warnings.filterwarnings("ignore", message="The INF_BOUND sentinel")
 
 from lvmdo import __version__  # noqa: E402
+from lvmdo import catalog  # noqa: E402
 from lvmdo.errors import LvmdoError, StudyError  # noqa: E402
+from lvmdo.reports.rundir import default_reports_root, run_directory  # noqa: E402
 
 EXIT_OK, EXIT_NOT_CONVERGED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -82,7 +84,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _load(args):
-    from lvmdo.study import load_study
+    from lvmdo.study import load_study  # deferred: pydantic + scipy (0.3 s); `lvmdo --version` / `list` do not need it
 
     return load_study(args.study, args.overrides)
 
@@ -101,10 +103,9 @@ def cmd_run(args, required_kind: str | tuple[str, ...] | None = None, sens: bool
     if kinds and study.study.kind not in kinds:
         raise StudyError("study.kind", f"is '{study.study.kind}', this command runs "
                          f"{' / '.join(repr(k) for k in kinds)} studies", ", ".join(kinds)).with_file(args.study or "default study")
-    from lvmdo.pipeline import run_study
-    from lvmdo.reports import console
-    from lvmdo.reports.rundir import default_reports_root
-    from lvmdo.writers import to_json
+    from lvmdo.pipeline import run_study  # deferred: per-command module (the report modules it loads)
+    from lvmdo.reports import console  # deferred: rich, only for commands that print tables
+    from lvmdo.writers import to_json  # deferred: numpy, only for commands that write JSON
 
     progress = None if args.quiet else console.progress_printer()
     # stdout carries only --json; what OpenMDAO/Dymos print goes to run.log (lvmdo.pipeline)
@@ -129,9 +130,8 @@ def cmd_run(args, required_kind: str | tuple[str, ...] | None = None, sens: bool
 
 
 def cmd_compare(args) -> int:
-    from lvmdo.approaches.compare import load_run
-    from lvmdo.reports.compare_report import write_compare_report
-    from lvmdo.reports.rundir import default_reports_root, run_directory
+    from lvmdo.approaches.compare import load_run  # deferred: per-command module (runs studies: OpenMDAO)
+    from lvmdo.reports.compare_report import write_compare_report  # deferred: per-command module (matplotlib)
 
     root = args.out or default_reports_root()
     with contextlib.redirect_stdout(sys.stderr):
@@ -145,8 +145,7 @@ def cmd_compare(args) -> int:
 
 
 def cmd_list(args) -> int:
-    from lvmdo import catalog
-    from lvmdo.reports.console import format_catalog
+    from lvmdo.reports.console import format_catalog  # deferred: rich, only for commands that print tables
 
     print(format_catalog([
         ("motors", 'motor = "NAME"', catalog.motors()),
@@ -157,8 +156,8 @@ def cmd_list(args) -> int:
 
 
 def cmd_report(args) -> int:
-    from lvmdo.reports.rebuild import rebuild_report
-    from lvmdo.reports.render import PlotError
+    from lvmdo.reports.rebuild import rebuild_report  # deferred: per-command module (the report modules)
+    from lvmdo.reports.render import PlotError  # deferred: per-command module (plot workers)
 
     try:
         files = rebuild_report(args.run_dir)
@@ -175,9 +174,8 @@ def cmd_doe(args) -> int:
     if study.study.kind != "doe":
         raise StudyError("study.kind", f"is '{study.study.kind}', this command runs 'doe' studies",
                          "doe").with_file(args.study)
-    from lvmdo.pipeline.doe import run_doe
-    from lvmdo.reports.rundir import default_reports_root
-    from lvmdo.writers import to_json
+    from lvmdo.pipeline.doe import run_doe  # deferred: per-command module (OpenMDAO's DOEDriver)
+    from lvmdo.writers import to_json  # deferred: numpy, only for commands that write JSON
 
     with contextlib.redirect_stdout(sys.stderr):
         outcome = run_doe(study, args.out or default_reports_root(), resume=args.resume, progress=not args.quiet)
@@ -192,7 +190,7 @@ def cmd_doe(args) -> int:
 
 
 def _mpi_rank() -> int:
-    from lvmdo.doe.runner import mpi_comm
+    from lvmdo.doe.runner import mpi_comm  # deferred: per-command module (OpenMDAO, mpi4py if present)
 
     comm = mpi_comm()
     return comm.rank if comm is not None else 0
@@ -200,8 +198,7 @@ def _mpi_rank() -> int:
 
 def cmd_n2(args) -> int:
     study = _load(args)
-    from lvmdo.reports.n2 import write_n2
-    from lvmdo.reports.rundir import default_reports_root
+    from lvmdo.reports.n2 import write_n2  # deferred: per-command module (builds the OpenMDAO model)
 
     path = write_n2(study, args.out or default_reports_root())
     print(f"n2: {path}")
@@ -260,7 +257,7 @@ def _main(argv: list[str] | None) -> int:
         print(f"error: {exc.one_line()}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except LvmdoError as exc:
-        from lvmdo.drivers.names import DriverError
+        from lvmdo.drivers.names import DriverError  # deferred: numpy, only when a driver error is raised
 
         if not isinstance(exc, DriverError):
             raise

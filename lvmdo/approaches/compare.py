@@ -18,6 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
+from lvmdo.errors import StudyError
+from lvmdo.pipeline import run_study
+from lvmdo.study import load_study
+from lvmdo.vehicle.ideal import ideal_cross_check
+
 
 @dataclass
 class RunRecord:
@@ -35,15 +40,10 @@ def load_run(path: Path, reports_root: Path | None = None, progress=None) -> Run
     """A run directory, or a study file that is run first (into ``reports_root``)."""
     path = Path(path)
     if path.is_file() and path.suffix == ".toml":
-        from lvmdo.pipeline import run_study
-        from lvmdo.study import load_study
-
         outcome = run_study(load_study(path), reports_root or Path("reports"), progress=progress)
         path = outcome.run_dir
     summary_path = path / "summary.json"
     if not summary_path.is_file():
-        from lvmdo.errors import StudyError
-
         raise StudyError(str(path), "is neither a study file nor a run directory with summary.json",
                          "a *.toml study or a reports/<study>/<timestamp> directory")
     summary = json.loads(summary_path.read_text(encoding="utf-8"))
@@ -157,7 +157,6 @@ def ideal_check(rec: RunRecord) -> dict | None:
     d = rec.design
     if d is None:
         return None
-    from lvmdo.vehicle.ideal import ideal_cross_check
 
     st = d["stages"]
     stack = d.get("staging_stack")

@@ -30,6 +30,15 @@ import openmdao.api as om
 from openmdao.solvers.solver import NonlinearSolver
 
 from lvmdo.errors import StudyError
+from lvmdo.approaches.design_result import design_result
+from lvmdo.approaches.trajectory_study import openmdao_workdir, solve_nlp_warm
+from lvmdo.staging import max_delta_v
+from lvmdo.staging.component import StagingComp
+from lvmdo.study.checks import check_trajectory
+from lvmdo.trajectory.builder import build_trajectory_problem
+from lvmdo.trajectory.warm import snapshot
+from lvmdo.vehicle.design import DesignValues, base_delta_v, designed_stages, staging_stack, trajectory_study
+from lvmdo.vehicle.serial_equivalent import parallel_from_serial, parallel_trajectory_study
 
 
 class InnerSolveFailed(om.AnalysisError):
@@ -61,16 +70,12 @@ class InnerTrajectoryComp(om.ExplicitComponent):
 
     def inner_study(self, m_p):
         """The maximum-payload trajectory study of the vehicle with propellant masses ``m_p``."""
-        from lvmdo.vehicle.design import trajectory_study
-
         study, stages = self.options["study"], self.options["stages"]
         values = constant_thrust_values(stages, m_p)
         tstudy = trajectory_study(study, stages, values, name_suffix=f"_inner{len(self.history)}")
         return tstudy.model_copy(update={"objective": tstudy.objective.model_copy(update={"kind": "max_payload"})})
 
     def compute(self, inputs, outputs):
-        from lvmdo.approaches.trajectory_study import solve_nlp_warm
-        from lvmdo.trajectory.builder import build_trajectory_problem
         m_p = np.array(inputs["propellant_mass"], dtype=float)
         if self.last is not None and np.array_equal(m_p, self.last["m_p"]):  # the same vehicle: its optimum
             outputs["payload_max"] = self.history[-1]["payload_max"]
@@ -87,8 +92,6 @@ class InnerTrajectoryComp(om.ExplicitComponent):
         # 500 iterations; a warm start that does not converge is solved again from the guess.
         warm = None
         if self.last is not None:
-            from lvmdo.trajectory.warm import snapshot
-
             warm = snapshot(self.last["tp"])
         run = solve_nlp_warm(tstudy, run_dir, lambda drv: build_trajectory_problem(tstudy, drv),
                              lambda s, tp: tp.prob.run_driver(), self.options["progress"], warm=warm,
@@ -203,10 +206,6 @@ class BracketError(om.AnalysisError):
 
 def build_outer_problem(study, stages, run_dir, progress=None, bracket=None):
     """The outer OpenMDAO problem of the decoupled loop (set up, not run)."""
-    from lvmdo.vehicle.design import base_delta_v, staging_stack
-    from lvmdo.staging import max_delta_v
-    from lvmdo.staging.component import StagingComp
-
     n = len(stages)
     spec = study.design.decoupled
     dv_ref = study.design.reference_delta_v or base_delta_v(study, stages)
@@ -242,10 +241,6 @@ def build_outer_problem(study, stages, run_dir, progress=None, bracket=None):
 def solve_decoupled(study, run_dir, progress=None, equivalent=None):
     """Run the decoupled loop; the result is the design of the last inner optimization (its
     vehicle, its trajectory) with the loop's history."""
-    from lvmdo.approaches.design_result import design_result
-    from lvmdo.approaches.trajectory_study import openmdao_workdir
-    from lvmdo.vehicle.design import designed_stages
-
     t0 = time.perf_counter()
     stages = designed_stages(study)
     run_dir = Path(run_dir)
@@ -286,7 +281,6 @@ def solve_decoupled(study, run_dir, progress=None, equivalent=None):
     res.summary["design"]["payload_max"] = inner.history[-1]["payload_max"]
     res.summary["design"]["n2"] = ["n2_outer.html", "n2_inner.html"]
     if equivalent is not None:  # back to boosters + core (Table 5.2), and the 2SLV flown
-        from lvmdo.trajectory.warm import snapshot
 
         res.summary["design"]["parallel"] = parallel_summary(equivalent, values, stages, study=study,
                                                              run_dir=run_dir / "parallel_2slv", progress=progress,
@@ -297,8 +291,6 @@ def solve_decoupled(study, run_dir, progress=None, equivalent=None):
 def constant_thrust_values(stages, m_p) -> "DesignValues":
     """The constant-thrust design of propellant masses ``m_p``: T = Isp g0 m_p / t_b with t_b fixed,
     or t_b = Isp g0 m_p / T with the thrust (ṁ) fixed (Eqs 5.1–5.2)."""
-    from lvmdo.vehicle.design import DesignValues
-
     m = {d.name: float(x) for d, x in zip(stages, m_p)}
     return DesignValues(m, {d.name: d.burn_time_of(m[d.name]) for d in stages},
                         {d.name: [d.thrust_of(m[d.name])] * 2 for d in stages})
@@ -311,8 +303,6 @@ def parallel_summary(equivalent, values, stages, study=None, run_dir=None, progr
     it, and — with ``study`` and ``run_dir`` — the 2SLV flown (:func:`fly_parallel`, ``flight``;
     ``warm``: the serial optimum's trajectory to start from). A conversion that identical units
     cannot fly is reported (``error``), not raised."""
-    from lvmdo.vehicle.serial_equivalent import parallel_from_serial
-
     m_p = [values.m_p[d.name] for d in stages]
     m_s = [d.structural_mass(values.m_p[d.name]) for d in stages]
     payload = study.design.payload_mass if study is not None else None
@@ -355,11 +345,6 @@ def fly_parallel(study, equivalent, design, run_dir, progress=None, name_suffix:
     from the guess. Returns its status, maximum payload, the desired payload and the difference; a
     flight that does not converge or cannot be built is reported in ``status`` / ``message``, not
     raised."""
-    from lvmdo.approaches.trajectory_study import solve_nlp_warm
-    from lvmdo.vehicle.serial_equivalent import parallel_trajectory_study
-    from lvmdo.study.checks import check_trajectory
-    from lvmdo.trajectory.builder import build_trajectory_problem
-
     desired = float(study.design.payload_mass)
     out = {"study": study.study.name + name_suffix, "run_dir": Path(run_dir).name, "payload_desired": desired}
     t0 = time.perf_counter()

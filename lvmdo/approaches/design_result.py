@@ -5,11 +5,13 @@ from __future__ import annotations
 import numpy as np
 
 from lvmdo.result import Result
+from lvmdo.approaches.trajectory_study import reference_summary, summarize
+from lvmdo.trajectory.targets import transfer_radii
+from lvmdo.vehicle.design import DesignValues, fixed_items, staging_stack
+from lvmdo.vehicle.limits import annotate_design
 
 
 def design_values(prob, stages):
-    from lvmdo.vehicle.design import DesignValues
-
     get = prob.get_val
     return DesignValues(
         m_p={d.name: float(get(f"design.{d.name}.shape.propellant_mass", units="kg")[0]) for d in stages},
@@ -21,8 +23,6 @@ def design_summary(study, stages, values) -> dict:
     """Per designed stage m_p, m_s, stage mass, T_avg, t_b, knots; GLOM and its split (Table 5.12);
     the fairing bookkeeping (``[design] fairing``) and the staging stack of the fixed items
     (:func:`lvmdo.vehicle.design.staging_stack`: what drops with each stage, the stack's payload)."""
-    from lvmdo.vehicle.design import fixed_items, staging_stack
-
     stack = staging_stack(study, stages)
     out = {"approach": study.design.approach, "payload_mass": study.design.payload_mass,
            "fairing": study.design.fairing, "stages": []}
@@ -55,8 +55,6 @@ def design_summary(study, stages, values) -> dict:
 
 
 def design_result(study, stages, run, final, steps, wall) -> Result:
-    from lvmdo.approaches.trajectory_study import summarize
-
     res = summarize(run["study"], run)
     s = res.summary
     s["design"] = design_summary(study, stages, final)
@@ -64,12 +62,10 @@ def design_result(study, stages, run, final, steps, wall) -> Result:
     s["objective"] = s["glom"]
     s["objective_kind"] = "min_glom"
     s["design"]["wall_time"] = wall
-    from lvmdo.vehicle.limits import annotate_design
 
     annotate_design(study, stages, final, s["design"])  # limits, their sources, the active ones
     last = study.phases[-1]
     if last.orbit is not None:  # flown to its transfer orbit (Sec 5.1.3 item 7): that is the target shown
-        from lvmdo.trajectory.targets import transfer_radii
 
         r_p, r_a = transfer_radii(last.orbit, study.target)
         s["target"] = {"a": 0.5 * (r_p + r_a), "e": (r_a - r_p) / (r_a + r_p), "transfer_orbit": True,
@@ -77,7 +73,5 @@ def design_result(study, stages, run, final, steps, wall) -> Result:
     if steps:
         s["design"]["strategy_steps"] = steps
     if study.reference:
-        from lvmdo.approaches.trajectory_study import reference_summary
-
         s["reference"] = reference_summary(study)
     return Result("design", res.status, s, dict(res.data, study=run["study"]))

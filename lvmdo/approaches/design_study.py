@@ -19,15 +19,21 @@ from pathlib import Path
 
 from lvmdo.approaches.design_result import design_result, design_values
 from lvmdo.result import Result
+from lvmdo.approaches.decoupled_design import solve_decoupled
+from lvmdo.approaches.trajectory_study import solve_nlp_warm
+from lvmdo.design.coupling import DesignCoupling, design_plan
+from lvmdo.trajectory.builder import build_trajectory_problem
+from lvmdo.trajectory.strategy import relaxed_study
+from lvmdo.trajectory.warm import snapshot
+from lvmdo.vehicle.design import (DEFAULT_BURN_TIME, achieved_delta_v, designed_stages, reference_design,
+                                  resolve_design_study, trajectory_study)
+from lvmdo.vehicle.limits import default_thrust_bounds
+from lvmdo.vehicle.sequence import flight_plan
 
 
 def solve(study, run_dir, progress=None) -> Result:
-    from lvmdo.vehicle.design import resolve_design_study
-
     study, equivalent = resolve_design_study(study)
     if study.design.approach == "decoupled":
-        from lvmdo.approaches.decoupled_design import solve_decoupled
-
         return solve_decoupled(study, run_dir, progress, equivalent)
     return solve_coupled(study, run_dir, progress)
 
@@ -39,10 +45,6 @@ def constant_step_study(study):
     A stage without ``thrust_bounds`` flies its constant thrust within the default knot bounds
     [T_max/(2 TR), T_max] of the full problem (:func:`lvmdo.vehicle.limits.default_thrust_bounds`);
     the step's entry in ``design.strategy_steps`` records the bounds used."""
-    from lvmdo.vehicle.limits import default_thrust_bounds
-    from lvmdo.vehicle.design import DEFAULT_BURN_TIME
-    from lvmdo.trajectory.strategy import relaxed_study
-
     stages = []
     for ds in study.design.stages:
         upd = {"thrust_model": "constant", "segments": 1, "burn_time": DEFAULT_BURN_TIME, "burn_time_bounds": None}
@@ -58,8 +60,6 @@ def constant_step_study(study):
 def solve_coupled(study, run_dir, progress=None, strategy=None) -> Result:
     """``strategy(tstudy, tp, values)`` (default: ``run_driver``) solves the final NLP, built from
     the design ``values`` (``lvmdo sens`` computes its sensitivities there, before the cleanup)."""
-    from lvmdo.vehicle.design import achieved_delta_v, designed_stages, reference_design
-
     t_start = time.perf_counter()
     stages = designed_stages(study)
     steps = []
@@ -77,7 +77,6 @@ def solve_coupled(study, run_dir, progress=None, strategy=None) -> Result:
     values = reference_design(study, stages, delta_v=dv_ref)
     warm = None
     if steps:  # the design starts from step 1's trajectory (with the re-staged vehicle's own masses)
-        from lvmdo.trajectory.warm import snapshot
 
         warm = snapshot(run1["tp"])
     run, final = solve_design_nlp(study, stages, values, run_dir, progress, strategy=strategy, warm=warm)
@@ -98,12 +97,6 @@ def solve_design_nlp(study, stages, values, run_dir, progress=None, strategy=Non
     :func:`lvmdo.approaches.trajectory_study.solve_nlp`, with ``started_from``) and the optimal
     design values, with the problem's flight plan replaced by the optimal vehicle's (for the
     re-simulation, impacts and reports)."""
-    from lvmdo.approaches.trajectory_study import solve_nlp_warm
-    from lvmdo.design.coupling import DesignCoupling, design_plan
-    from lvmdo.vehicle.design import trajectory_study
-    from lvmdo.trajectory.builder import build_trajectory_problem
-    from lvmdo.vehicle.sequence import flight_plan
-
     tstudy = trajectory_study(study, stages, values)
 
     def build(drv):

@@ -9,17 +9,26 @@ import time
 import numpy as np
 
 from lvmdo.result import Result
+from lvmdo.approaches.design_study import solve_coupled
+from lvmdo.approaches.trajectory_study import _status, openmdao_workdir, solve_nlp, summarize
+from lvmdo.design.coupling import DesignCoupling
+from lvmdo.drivers import coloring_cache
+from lvmdo.drivers.study_driver import make_study_driver
+from lvmdo.post.design_sensitivity import (apply_design_perturbation, design_named_sensitivity,
+                                           perturbed_design_study)
+from lvmdo.post.sensitivity import (apply_model_perturbation, default_step, driver_multipliers,
+                                    kkt_multipliers, named_sensitivity, perturbed_study)
+from lvmdo.study.sensitivity_spec import parse_parameter
+from lvmdo.trajectory.builder import build_trajectory_problem
+from lvmdo.trajectory.guess import apply_guess
+from lvmdo.trajectory.strategy import run_strategy
+from lvmdo.vehicle.design import designed_stages, resolve_design_study, trajectory_study
 
 
 def solve(study, run_dir, progress=None, check: bool = False) -> Result:
     """The study's result with ``summary["sensitivity"]`` (KKT quality, one entry per name)."""
     if study.study.kind == "design":
         return solve_design(study, run_dir, progress, check)
-    from lvmdo.approaches.trajectory_study import solve_nlp, summarize
-    from lvmdo.post.sensitivity import named_sensitivity
-    from lvmdo.study.sensitivity_spec import parse_parameter
-    from lvmdo.trajectory.builder import build_trajectory_problem
-    from lvmdo.trajectory.strategy import run_strategy
 
     spec = study.sensitivity
     refs = [parse_parameter(n, study) for n in spec.parameters]
@@ -51,8 +60,6 @@ def checked_parameters(spec, refs) -> dict:
 
 def _at_optimum(found: dict, tp, spec, items) -> None:
     """KKT multipliers and the named sensitivities at the solved point, before the driver cleans up."""
-    from lvmdo.post.sensitivity import driver_multipliers, kkt_multipliers
-
     t0 = time.perf_counter()
     kkt = kkt_multipliers(tp.prob, active_tol=spec.active_tol)
     found["kkt"] = kkt
@@ -79,11 +86,6 @@ def _sensitivity_summary(objective_kind: str, spec, found: dict, converged: bool
 def solve_design(study, run_dir, progress=None, check: bool = False) -> Result:
     """A coupled design: the design result with dGLOM*/dθ in ``summary["sensitivity"]``; the
     checks re-optimize the design problem built from the same design values as the solved one."""
-    from lvmdo.approaches.design_study import solve_coupled
-    from lvmdo.vehicle.design import designed_stages, resolve_design_study
-    from lvmdo.post.design_sensitivity import design_named_sensitivity
-    from lvmdo.study.sensitivity_spec import parse_parameter
-
     study, _ = resolve_design_study(study)  # check_sensitivity refused serial_equivalent
     spec = study.sensitivity
     refs = [parse_parameter(n, study) for n in spec.parameters]
@@ -126,16 +128,9 @@ def _build_perturbed(study, ref, delta: float, drv, values=None):
     model parameters θ + delta on the built problem (after the guess and the base optimum's
     values); a design (``values``: the design values the solved problem was built from) is built
     from the same values, so that the problem's constants (mass scaling, reserve) differ only by θ."""
-    from lvmdo.trajectory.builder import build_trajectory_problem
-
     if values is None:
-        from lvmdo.post.sensitivity import apply_model_perturbation, perturbed_study
-
         st = perturbed_study(study, ref, delta)
         return st, build_trajectory_problem(st, driver=drv), lambda tp: apply_model_perturbation(st, tp, ref, delta)
-    from lvmdo.design.coupling import DesignCoupling
-    from lvmdo.vehicle.design import designed_stages, trajectory_study
-    from lvmdo.post.design_sensitivity import apply_design_perturbation, perturbed_design_study
 
     ds = perturbed_design_study(study, ref, delta)
     stages = designed_stages(ds)
@@ -147,11 +142,6 @@ def _build_perturbed(study, ref, delta: float, drv, values=None):
 def reoptimize(study, base_tp, ref, delta: float, values=None) -> dict:
     """Optimum of the study with θ + delta: built afresh, guess, then the base optimum's design
     values, then one direct solve (the run directory is the OpenMDAO workdir)."""
-    from lvmdo.approaches.trajectory_study import _status
-    from lvmdo.drivers.study_driver import make_study_driver
-    from lvmdo.drivers import coloring_cache
-    from lvmdo.trajectory.guess import apply_guess
-
     t0 = time.perf_counter()
     drv = make_study_driver(study.driver)
     st, tp, perturb = _build_perturbed(study, ref, delta, drv, values)
@@ -170,9 +160,6 @@ def reoptimize(study, base_tp, ref, delta: float, values=None) -> dict:
 
 def fd_check(study, base_tp, ref, value: float, run_dir, step: float | None = None, values=None) -> dict:
     """Central difference (J*(θ + h) − J*(θ − h)) / 2h of two re-optimizations (``values``: of a design)."""
-    from lvmdo.approaches.trajectory_study import openmdao_workdir
-    from lvmdo.post.sensitivity import default_step
-
     h = step if step is not None else default_step(study, ref, value)
     with openmdao_workdir(run_dir):
         plus = reoptimize(study, base_tp, ref, h, values)

@@ -9,6 +9,18 @@ from pathlib import Path
 import numpy as np
 
 from lvmdo.result import Result
+from lvmdo.drivers import coloring_cache
+from lvmdo.drivers.recorder import history_recorder
+from lvmdo.drivers.study_driver import make_study_driver
+from lvmdo.orbits.elements import rv_to_elements
+from lvmdo.post.resimulate import resimulate
+from lvmdo.post.solution import extract_solution
+from lvmdo.post.stage_impacts import budget_summary, stage_impacts
+from lvmdo.trajectory.builder import build_trajectory_problem
+from lvmdo.trajectory.guess import apply_guess
+from lvmdo.trajectory.heat_load import heat_load_summary
+from lvmdo.trajectory.strategy import run_strategy
+from lvmdo.trajectory.warm import initializer
 
 
 @contextmanager
@@ -57,9 +69,6 @@ def solve(study, run_dir, progress=None, initial=None, guess=True, lean=False, o
     without a report of its own): no per-iteration ``cases.db`` and no post-processing that
     integrates the flight again (re-simulation, stage impact points); the numbers of the case
     table are the same."""
-    from lvmdo.trajectory.builder import build_trajectory_problem
-    from lvmdo.trajectory.strategy import run_strategy
-
     run = solve_nlp(study, run_dir, lambda driver: build_trajectory_problem(study, driver=driver),
                     run_strategy, progress, guess=guess, initial=initial, record=not lean)
     return summarize(study, run, on_solution=on_solution, lean=lean)
@@ -69,11 +78,6 @@ def solve_nlp(study, run_dir, build, strategy, progress=None, guess=True, initia
     """Driver → ``build(driver)`` (a TrajectoryProblem) → cached coloring → guess (then ``initial(tp)``,
     a warm start) → ``strategy(study, tp)`` inside the run directory; returns what :func:`summarize` needs.
     ``record``: the optimization history into ``run_dir/cases.db``."""
-    from lvmdo.drivers import coloring_cache
-    from lvmdo.drivers.recorder import history_recorder
-    from lvmdo.drivers.study_driver import make_study_driver
-    from lvmdo.trajectory.guess import apply_guess
-
     timing = {}
     with openmdao_workdir(run_dir):
         t0 = time.perf_counter()
@@ -111,8 +115,6 @@ def solve_nlp_warm(study, run_dir, build, strategy, progress=None, warm=None, wa
     ``warm_label`` or ``"guess"``."""
     run = None
     if warm is not None:
-        from lvmdo.trajectory.warm import initializer
-
         run = solve_nlp(study, run_dir, build, strategy, progress, guess=False, initial=initializer(warm),
                         record=record)
         run["started_from"] = warm_label
@@ -131,12 +133,6 @@ def summarize(study, run: dict, on_solution=None, lean: bool = False) -> Result:
     (:class:`lvmdo.reports.trajectory_report.EarlyPlots`), so that they are drawn while the
     re-simulation runs. ``lean``: without the re-simulation and the stage impact points (the two
     that fly the trajectory again; ``resimulation_error`` is then None and ``impact_points`` absent)."""
-    from lvmdo.orbits.elements import rv_to_elements
-    from lvmdo.post.resimulate import resimulate
-    from lvmdo.post.solution import extract_solution
-    from lvmdo.trajectory.heat_load import heat_load_summary
-    from lvmdo.post.stage_impacts import budget_summary, stage_impacts
-
     tp, driver, status, info, timing = run["tp"], run["driver"], run["status"], run["info"], run["timing"]
     coloring_hit = run["coloring_hit"]
     solution = extract_solution(tp)

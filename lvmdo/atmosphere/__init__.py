@@ -16,6 +16,9 @@ from __future__ import annotations
 import importlib
 
 from lvmdo.atmosphere.us76 import US76AtmosphereComp
+from lvmdo.atmosphere.exponential import exponential_atmosphere
+from lvmdo.atmosphere.us76 import us76_pressure, us76_with_derivatives
+from lvmdo.constants import EXP_SCALE_HEIGHT, RHO0_SEA_LEVEL
 
 __all__ = ["US76AtmosphereComp", "make_atmosphere", "atmosphere_function", "pressure_function", "ATMOSPHERE_MODELS"]
 
@@ -48,8 +51,6 @@ def atmosphere_function(name, table=None, rho0=None, scale_height=None):
     """
     key = str(name).lower()
     if key == "us76":
-        from lvmdo.atmosphere.us76 import us76_with_derivatives
-
         return us76_with_derivatives
     if key == "nrlmsis":
         if table is None:
@@ -57,9 +58,6 @@ def atmosphere_function(name, table=None, rho0=None, scale_height=None):
         return table.evaluate
     if key == "exponential":
         from functools import partial
-
-        from lvmdo.atmosphere.exponential import exponential_atmosphere
-        from lvmdo.constants import EXP_SCALE_HEIGHT, RHO0_SEA_LEVEL
 
         return partial(exponential_atmosphere, rho0=RHO0_SEA_LEVEL if rho0 is None else rho0,
                        scale_height=EXP_SCALE_HEIGHT if scale_height is None else scale_height)
@@ -74,7 +72,6 @@ def pressure_function(name, table=None, rho0=None, scale_height=None):
     if key in ("us76", "nrlmsis"):
         if key == "nrlmsis" and table is None:
             raise ValueError("atmosphere 'nrlmsis' needs its table")
-        from lvmdo.atmosphere.us76 import us76_pressure  # NRLMSISE-00 tables take US76's pressure
 
         return us76_pressure
     full = atmosphere_function(name, table, rho0, scale_height)

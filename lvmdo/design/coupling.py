@@ -25,6 +25,9 @@ import openmdao.api as om
 from lvmdo.vehicle.design import DesignValues, fixed_items, glom
 from lvmdo.mass.separation import SeparationMassComp
 from lvmdo.trajectory.builder import mass_ref
+from lvmdo.mass.sizing_comp import GlomComp, StageMassComp
+from lvmdo.propulsion.thrust_shape import PiecewiseLinearThrust
+from lvmdo.propulsion.thrust_shape_comp import EqualBurnTimeComp, ThrustShapeComp
 
 
 class DesignCoupling:
@@ -65,9 +68,6 @@ class DesignCoupling:
                                    duration_ref=None)
 
     def add_pre(self, model) -> None:
-        from lvmdo.mass.sizing_comp import GlomComp, StageMassComp
-        from lvmdo.propulsion.thrust_shape_comp import ThrustShapeComp
-
         design = model.add_subsystem("design", om.Group())
         for d in self.stages:
             g = design.add_subsystem(d.name, om.Group())
@@ -126,7 +126,6 @@ class DesignCoupling:
             if d.free_burn_time:
                 model.add_design_var(f"{src}.dv.burn_time", lower=d.t_b_bounds[0], upper=d.t_b_bounds[1], ref=100.0)
         for g, group in enumerate(self.study.design.equal_burn_times):  # Sec 5.2.3 item 5
-            from lvmdo.propulsion.thrust_shape_comp import EqualBurnTimeComp
 
             name = f"equal_burn_times_{g}"
             model.add_subsystem(name, EqualBurnTimeComp(stages=list(group)))
@@ -152,8 +151,6 @@ class DesignCoupling:
 def design_plan(plan, stages, values: DesignValues):
     """The flight plan with each designed phase's thrust replaced by the design's knots."""
     from dataclasses import replace
-
-    from lvmdo.propulsion.thrust_shape import PiecewiseLinearThrust
 
     phases = list(plan.phases)
     for d in stages:

@@ -21,6 +21,7 @@ from lvmdo.writers import _jsonable
 from lvmdo.kinds import KINDS
 from lvmdo.result import STATUSES
 from lvmdo.study.doe_design import NUMERIC
+from lvmdo.trajectory.warm import initializer
 
 #: numeric outputs recorded for every case (NaN where a kind does not have them)
 STATUS_CODE = {s: float(k) for k, s in enumerate(STATUSES)}
@@ -96,8 +97,6 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
             result = None
             source = warm.neighbour(case) if warm is not None and solve_hook is None else None
             if source is not None:
-                from lvmdo.trajectory.warm import initializer
-
                 result = importlib.import_module(approach_name).solve(study, work, progress=None, guess=False,
                                                                       initial=initializer(source[1]), **lean)
                 warm_info = {"from_case": source[0].index, "iterations": _numbers(kind, result.summary)["iterations"],

@@ -24,6 +24,7 @@ import numpy as np
 
 from lvmdo.doe.cases import STATUS_CODE, run_case
 from lvmdo.study.doe_design import NUMERIC
+from lvmdo.approaches.trajectory_study import openmdao_workdir
 
 
 def mpi_comm():
@@ -97,8 +98,6 @@ def run_cases(cases: list, doe_dir: Path, db_path: Path, case_reports: bool, on_
     if not cases:
         return 0
     import openmdao.api as om
-
-    from lvmdo.approaches.trajectory_study import openmdao_workdir
 
     with openmdao_workdir(doe_dir), warnings.catch_warnings():
         # the case index is not differentiated: no partials is intended, not a modelling slip

@@ -12,6 +12,7 @@ import os
 from pathlib import Path
 
 from lvmdo.study.doe_design import NUMERIC
+from lvmdo.writers import write_csv
 
 RECORDS = "records"
 #: columns whose values depend on the machine, not on the design (left out of comparisons)
@@ -78,8 +79,6 @@ def _replace_atomically(path: Path, write) -> Path:
 
 
 def write_table(design, records: dict[int, dict], doe_dir: Path) -> list[Path]:
-    from lvmdo.writers import write_csv
-
     columns, rows = table_rows(design, records)
     doe_dir = Path(doe_dir)
     files = [_replace_atomically(doe_dir / "cases.csv", lambda p: write_csv(p, columns, rows))]

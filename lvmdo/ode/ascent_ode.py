@@ -25,6 +25,13 @@ from lvmdo.ode.earth_relative import EarthRelativeComp
 from lvmdo.ode.eom import EOMComp
 from lvmdo.ode.gravity import GravityComp
 from lvmdo.propulsion.thrust import PropulsionComp
+from lvmdo.aero.cd_table import CdMachComp
+from lvmdo.atmosphere.nrlmsis_table import NRLMSISTableAtmosphereComp
+from lvmdo.atmosphere.us76 import US76AtmosphereComp
+from lvmdo.ode.fused import AscentModel, AscentODEComp
+from lvmdo.ode.path_terms import AlphaPolygonComp
+from lvmdo.propulsion.thrust_shape import PiecewiseLinearThrustComp
+from lvmdo.propulsion.thrust_table_comp import ThrustTableComp
 
 ATMOSPHERE_OUTPUTS = ['rho', 'p', 'T', 'sos']
 
@@ -66,8 +73,6 @@ class AscentODE(om.Group):
 
     def model(self):
         """The options as an :class:`lvmdo.ode.fused.AscentModel`."""
-        from lvmdo.ode.fused import AscentModel
-
         o = self.options
         return AscentModel(atmosphere=o['atmosphere'], atmosphere_table=o['atmosphere_table'],
                            thrust_table=o['thrust_table'], thrust_units=o['thrust_units'],
@@ -81,8 +86,6 @@ class AscentODE(om.Group):
         nn = self.options['num_nodes']
         aero = self.options['aero']
         if self.options['fused']:
-            from lvmdo.ode.fused import AscentODEComp
-
             self.add_subsystem('ode', AscentODEComp(num_nodes=nn, model=self.model(),
                                                     extra_outputs=self.options['extra_outputs']),
                                promotes=['*'])
@@ -102,7 +105,6 @@ class AscentODE(om.Group):
         self.add_subsystem('dynamic_pressure', DynamicPressureComp(num_nodes=nn), promotes=['*'])
         cd_table = self.options['cd_table']
         if cd_table is not None:  # Mach before drag (Eqs 4.17-4.18)
-            from lvmdo.aero.cd_table import CdMachComp
             self.add_subsystem('flight_conditions', FlightConditionsComp(num_nodes=nn), promotes=['*'])
             if aero:
                 self.add_subsystem('cd_mach', CdMachComp(num_nodes=nn, table=cd_table), promotes=['*'])
@@ -113,11 +115,9 @@ class AscentODE(om.Group):
         if knots is not None:
             if table is not None:
                 raise ValueError('AscentODE: thrust_table and thrust_knots are exclusive')
-            from lvmdo.propulsion.thrust_shape import PiecewiseLinearThrustComp
             self.add_subsystem('thrust_shape', PiecewiseLinearThrustComp(num_nodes=nn, segments=knots),
                                promotes=['*'])
         if table is not None:
-            from lvmdo.propulsion.thrust_table_comp import ThrustTableComp
             units = self.options['thrust_units']
             self.add_subsystem('thrust_table', ThrustTableComp(num_nodes=nn, table=table),
                                promotes_inputs=[('time', 't_phase'), 'ignition_time'],
@@ -138,7 +138,6 @@ class AscentODE(om.Group):
             self.add_subsystem('flight_conditions', FlightConditionsComp(num_nodes=nn), promotes=['*'])
         self.add_subsystem('angle_of_attack', AngleOfAttackComp(num_nodes=nn), promotes=['*'])
         if self.options['alpha_limits']:
-            from lvmdo.ode.path_terms import AlphaPolygonComp  # α limits (Eqs 4.81-4.83)
             self.add_subsystem('alpha_polygon', AlphaPolygonComp(num_nodes=nn), promotes=['*'])
         self.add_subsystem('control_norm', ControlNormComp(num_nodes=nn), promotes=['*'])
 
@@ -148,10 +147,8 @@ class AscentODE(om.Group):
 
     def _make_atmosphere(self, nn):
         if self.options['atmosphere'] == 'nrlmsis':
-            from lvmdo.atmosphere.nrlmsis_table import NRLMSISTableAtmosphereComp
             return NRLMSISTableAtmosphereComp(num_nodes=nn, table=self.options['atmosphere_table'])
         if self.options['atmosphere'] == 'us76':
-            from lvmdo.atmosphere.us76 import US76AtmosphereComp  # lazy: other engineer's module
             return US76AtmosphereComp(num_nodes=nn)
         return ExponentialAtmosphereComp(num_nodes=nn, rho0=self.options['exp_rho0'],
                                          scale_height=self.options['exp_scale_height'])

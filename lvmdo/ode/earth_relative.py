@@ -8,6 +8,7 @@ import openmdao.api as om
 
 from lvmdo.constants import OMEGA_EARTH, R_EQUATOR
 from lvmdo.numerics import vec_diag, vec_to_scalar
+from lvmdo.earth.geodesy import geodetic_height
 
 
 def spherical_altitude(r, earth_radius=R_EQUATOR, jac=True):
@@ -21,8 +22,6 @@ def altitude(r, model="spherical", earth_radius=R_EQUATOR, jac=True):
     height above the WGS-84 ellipsoid (:func:`lvmdo.earth.geodesy.geodetic_height`, the
     oblate launch site of App C.3)."""
     if model == "geodetic":
-        from lvmdo.earth.geodesy import geodetic_height
-
         return geodetic_height(r, jac)
     return spherical_altitude(r, earth_radius, jac)
 

@@ -36,6 +36,10 @@ from lvmdo.ode.earth_relative import altitude, relative_velocity, rotation_matri
 from lvmdo.ode.eom import acceleration
 from lvmdo.ode.gravity import gravity_acceleration
 from lvmdo.propulsion.thrust import thrust_and_mass_flow
+from lvmdo.aero.cd_table import CdTable
+from lvmdo.ode.path_terms import alpha_polygon
+from lvmdo.propulsion.thrust_shape import piecewise_linear_thrust
+from lvmdo.propulsion.thrust_table import ThrustTable
 
 #: name -> (units, width per node or None = k of the polygon, description) of every output
 OUTPUTS = {
@@ -113,13 +117,9 @@ class AscentModel:
             raise ValueError("AscentODE: thrust_table and thrust_knots are exclusive")
         tab = self.thrust_table
         if tab is not None and not hasattr(tab, "evaluate"):
-            from lvmdo.propulsion.thrust_table import ThrustTable
-
             object.__setattr__(self, "thrust_table", ThrustTable(*tab))
         cd = self.cd_table
         if cd is not None and not hasattr(cd, "evaluate"):
-            from lvmdo.aero.cd_table import CdTable
-
             object.__setattr__(self, "cd_table", CdTable(*cd))
         object.__setattr__(self, "_atm", atmosphere_function(self.atmosphere, self.atmosphere_table,
                                                              self.exp_rho0, self.exp_scale_height))
@@ -268,8 +268,6 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
     un, dun = vector_norm(u, jac)
     q_["u_norm"] = lin(un, (dun[:, None, :] if jac else None, U))
     if model.alpha_limits:
-        from lvmdo.ode.path_terms import alpha_polygon
-
         dirs = polygon_directions(model.polygon_sides)
         pp, w, dpp, dw = alpha_polygon(u, v_rel, r, v, dirs, model.blend_speed, jac)
         if jac:
@@ -290,8 +288,6 @@ def _vacuum_thrust(model: AscentModel, x: dict, n: int, jac: bool) -> Jet:
         return lin(k * val, (k * der, independent("t_phase", x["t_phase"], jac)),
                    (-k * der[:, None], static("ignition_time", t_ign, n, jac)))
     if model.thrust_knots is not None:
-        from lvmdo.propulsion.thrust_shape import piecewise_linear_thrust
-
         val, d_t, d_tb, d_k = piecewise_linear_thrust(x["t_phase"], x["t_duration"][0], x["thrust_knots"])
         return lin(val, (d_t, independent("t_phase", x["t_phase"], jac)),
                    (d_tb[:, None], static("t_duration", x["t_duration"], n, jac)),

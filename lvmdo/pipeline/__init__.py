@@ -28,6 +28,8 @@ from lvmdo.errors import StudyError
 from lvmdo.kinds import KINDS
 from lvmdo.reports.rundir import run_directory
 from lvmdo.result import Result
+from lvmdo.reports import render
+from lvmdo.reports.study_file import write_study_file
 
 
 
@@ -106,9 +108,6 @@ def run_study(study, reports_root: str | Path, progress=None, modules: tuple[str
               **options) -> Outcome:
     """``modules`` (approach, report) replaces the kind's pair (``lvmdo sens``); ``options`` go to
     the approach's ``solve``."""
-    from lvmdo.reports import render
-    from lvmdo.reports.study_file import write_study_file
-
     approach_name, report_name = modules or KINDS[study.study.kind]
     report = importlib.import_module(report_name)
     errors = []

@@ -19,6 +19,11 @@ from lvmdo.study.doe_design import design_of
 from lvmdo.doe.table import RECORDS, read_records, record_files, write_table
 from lvmdo.errors import StudyError
 from lvmdo.result import Result
+from lvmdo.doe.runner import mpi_comm, run_cases
+from lvmdo.reports.doe_report import write_report
+from lvmdo.reports.rundir import _timestamp
+from lvmdo.study.doe_design import usable
+from lvmdo.trajectory.warm import WarmStarts
 
 MANIFEST = "doe.json"
 _RUNS = iter(range(1, 1 << 30))  # OpenMDAO problem names must be unique within a process
@@ -63,8 +68,6 @@ def find_resumable(reports_root: Path, name: str) -> Path:
 
 
 def _fresh_dir(reports_root: Path, name: str) -> Path:
-    from lvmdo.reports.rundir import _timestamp
-
     base = Path(reports_root) / name
     base.mkdir(parents=True, exist_ok=True)
     path = base / f".{_timestamp()}.{os.getpid()}.partial"
@@ -85,9 +88,6 @@ def _finish_dir(path: Path) -> Path:
 
 
 def _warm_starts(study, design):
-    from lvmdo.study.doe_design import usable
-    from lvmdo.trajectory.warm import WarmStarts
-
     if study.doe.warm_start and design.cases and usable(design.cases[0].study):
         return WarmStarts(design)
     return None
@@ -105,8 +105,6 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
     ``resume``: False (fresh directory), True (the newest run of this study under
     ``reports_root``) or a directory. Under ``mpirun`` every rank calls this; rank 0 owns the
     directory, the table and the report."""
-    from lvmdo.doe.runner import mpi_comm
-
     design = design_of(study)
     comm = mpi_comm()
     rank, size = (comm.rank, comm.size) if comm is not None else (0, 1)
@@ -149,8 +147,6 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
 
 def _run_share(study, design, path, done, attempt, comm, rank, size, progress, solve_hook, t0, owns_dir,
                on_case=None):
-    from lvmdo.doe.runner import run_cases
-
     todo = [c for c in design.cases if c.index not in done]
     mine = todo[rank::size]
     db = path / RECORDS / (f"attempt{attempt:03d}_r{rank}.db" if size > 1 else f"attempt{attempt:03d}.db")
@@ -195,7 +191,6 @@ def _conclude(study, design, path: Path, wall: float, n_run: int, ranks: int, ow
                "statuses": {s: sum(1 for r in records.values() if r["status"] == s)
                             for s in sorted({r["status"] for r in records.values()})}}
     result = Result("doe", status, summary, {"design": design, "records": records})
-    from lvmdo.reports.doe_report import write_report
 
     write_report(result, study, path)
     return DoeOutcome(result, path)

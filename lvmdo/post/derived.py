@@ -37,6 +37,7 @@ from lvmdo.earth.frames import (
 )
 from lvmdo.earth.geodesy import ecef_to_geodetic, ground_distance
 from lvmdo.orbits.elements import apsis_altitudes, rv_to_elements
+from lvmdo.post.solution import TIMESERIES
 
 __all__ = ["DerivedHistory", "derive", "DERIVED_UNITS", "wrap_pi", "V_REL_UNDEFINED"]
 
@@ -174,8 +175,6 @@ def derive(solution, launch_longitude: float = 0.0, launch_latitude: float | Non
     DerivedHistory with the solution's timeseries (``time``, ``r``, ``v``, ``m``, ``u``, ...)
     and the quantities of :data:`DERIVED_UNITS`.
     """
-    from lvmdo.post.solution import TIMESERIES
-
     names = [p.name for p in solution.phases]
     slices, k = {}, 0
     for p in solution.phases:

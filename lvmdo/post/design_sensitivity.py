@@ -35,6 +35,11 @@ from __future__ import annotations
 from lvmdo.post.sensitivity import (KKT, Sensitivity, apply_model_perturbation, named_sensitivity,
                                     parameter_sensitivities, perturbed_study, structural_mass_inputs)
 from lvmdo.study.sensitivity_spec import DESIGN_VOCABULARY, VOCABULARY, ParamRef
+from lvmdo.design.coupling import design_plan
+from lvmdo.post.sensitivity import _has_var, default_step
+from lvmdo.trajectory.builder import circularisation_fraction, transfer_reserve
+from lvmdo.vehicle.design import designed_stages, trajectory_study
+from lvmdo.vehicle.sequence import flight_plan
 
 def _designed(stages, name):
     return next((i, d) for i, d in enumerate(stages) if d.name == name)
@@ -45,11 +50,6 @@ def held_constants(study, values) -> dict[str, float] | None:
     study field moves: ``remaining.m_dry``'s transfer reserve (kg) and ``remaining.k``, the
     circularisation fraction (Eqs A.14-A.15), from the design study and the build values; None
     when the problem has none (:func:`lvmdo.trajectory.builder.transfer_reserve`)."""
-    from lvmdo.design.coupling import design_plan
-    from lvmdo.vehicle.design import designed_stages, trajectory_study
-    from lvmdo.trajectory.builder import circularisation_fraction, transfer_reserve
-    from lvmdo.vehicle.sequence import flight_plan
-
     if study.phases[-1].orbit is None or study.vehicle.budget is None:
         return None
     stages = designed_stages(study)
@@ -66,8 +66,6 @@ def perturbed_design_study(study, ref: ParamRef, delta: float):
         return study.model_copy(update={"design": study.design.model_copy(
             update={"payload_mass": study.design.payload_mass + delta})})
     if ref.kind == "structural_ratio":
-        from lvmdo.vehicle.design import designed_stages
-
         eps = _designed(designed_stages(study), ref.arg)[1].eps
         stages = [s.model_copy(update={"structural_ratio": eps + delta}) if s.name == ref.arg else s
                   for s in study.design.stages]
@@ -84,15 +82,11 @@ def apply_design_perturbation(study, stages, tp, ref: ParamRef, delta: float) ->
 
 
 def _has(prob, name):
-    from lvmdo.post.sensitivity import _has_var
-
     return _has_var(prob, name)
 
 
 def held_terms(study, values, tp, kkt: KKT, ref: ParamRef, value: float) -> list[dict]:
     """``Σ ∂c/∂θ · dGLOM*/dc`` over the held constants c (:func:`held_constants`) for a study field θ."""
-    from lvmdo.post.sensitivity import default_step
-
     if ref.kind in ("isp", "cd_scale") or not _has(tp.prob, "remaining.m_dry"):
         return []
     if held_constants(study, values) is None:

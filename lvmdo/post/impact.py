@@ -37,6 +37,9 @@ from scipy.integrate import solve_ivp
 from lvmdo.constants import MU_EARTH, OMEGA_EARTH, R_EQUATOR
 from lvmdo.earth.frames import eci_to_ecef, launch_theta_g0
 from lvmdo.earth.geodesy import ecef_to_geodetic, geodetic_altitude, ground_distance
+from lvmdo.aero.drag import drag_force
+from lvmdo.ode.earth_relative import relative_velocity
+from lvmdo.ode.gravity import gravity_acceleration
 
 __all__ = ["ImpactPoint", "descent_derivative", "descent_track", "impact_point"]
 
@@ -61,10 +64,6 @@ def descent_derivative(t, y, mass, cd, s_ref, density, speed_of_sound=None,
                        omega=OMEGA_EARTH, mu=MU_EARTH, r_ref=R_EQUATOR):
     """d/dt [r, v] of the unpowered stage; ``cd`` a float or a callable of Mach. The physics
     functions of the ascent ODE: gravity (Eq 4.21), v_rel (Eq 4.16), drag (Eq 4.15)."""
-    from lvmdo.aero.drag import drag_force
-    from lvmdo.ode.earth_relative import relative_velocity
-    from lvmdo.ode.gravity import gravity_acceleration
-
     r, v = y[:3], y[3:6]
     acc = gravity_acceleration(r, mu=mu, jac=False)[0]
     if density is not None:

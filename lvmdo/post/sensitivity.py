@@ -30,6 +30,8 @@ import numpy as np
 
 from lvmdo.errors import StudyError
 from lvmdo.study.sensitivity_spec import DESIGN_VOCABULARY, VOCABULARY, ParamRef
+from lvmdo.constants import R_EQUATOR
+from lvmdo.ode.path_terms import AlphaPolygonComp
 
 # --------------------------------------------------------------------------- KKT multipliers
 @dataclass
@@ -361,7 +363,6 @@ def named_sensitivity(study, tp, kkt: KKT, ref: ParamRef) -> Sensitivity:
         value = float(study.vehicle.fairing_heat_flux_max)
         terms = _bound_terms(kkt, _fairing_heat_con(study, tp, kkt), 1.0, 0.0)
     elif ref.kind in ("alpha_max", "q_alpha_max"):  # polygon bound ±limit·cos(π/sides) (on sin α_max)
-        from lvmdo.ode.path_terms import AlphaPolygonComp
 
         spec = next(p for p in study.phases if p.name == ref.arg)
         value = float(getattr(spec.constraints, ref.kind))
@@ -393,8 +394,6 @@ def named_sensitivity(study, tp, kkt: KKT, ref: ParamRef) -> Sensitivity:
 
 
 def _target_altitude(target) -> float:
-    from lvmdo.constants import R_EQUATOR
-
     if target.perigee_altitude is not None:
         return 0.5 * (target.perigee_altitude + target.apogee_altitude)
     return target.a - R_EQUATOR

@@ -12,13 +12,13 @@ import math
 
 import numpy as np
 
+from lvmdo.aero.cd_table import AERO_DIR, load_cd_table
+from lvmdo.post.impact import descent_track, impact_point
+from lvmdo.propulsion.motor_catalog import resolve_component
+from lvmdo.trajectory.dynamics import density_function, sos_function
+
 
 def stage_impacts(study, tp, solution) -> list[dict]:
-    from lvmdo.aero.cd_table import AERO_DIR, load_cd_table
-    from lvmdo.post.impact import impact_point
-    from lvmdo.trajectory.dynamics import density_function, sos_function
-    from lvmdo.propulsion.motor_catalog import resolve_component
-
     density = density_function(study.environment, study.launch)
     sos = sos_function(study.environment, study.launch)
     stages = {s.name: s for s in study.vehicle.stages}
@@ -53,8 +53,6 @@ def stage_impacts(study, tp, solution) -> list[dict]:
 def _track(ip, launch_lon) -> dict:
     """Downsampled descent ground track for the plots: t (s), lat / lon (deg, geodetic /
     geographic, as the impact point), h (m above R_e, the ascent's altitude), alt_geodetic (m)."""
-    from lvmdo.post.impact import descent_track
-
     tr = descent_track(ip, launch_lon=launch_lon)
     scale = {"lat": 180.0 / math.pi, "lon": 180.0 / math.pi}
     return {k: [float(x) * scale.get(k, 1.0) for x in v] for k, v in tr.items()}

@@ -48,6 +48,7 @@ import numpy as np
 import openmdao.api as om
 
 from lvmdo.constants import G0
+from lvmdo.propulsion.thrust_shape import piecewise_linear_thrust
 
 __all__ = ["ThrustShapeComp", "ConstantThrustComp", "EqualBurnTimeComp", "slope_bounds", "knot_fractions",
            "thrust_at"]
@@ -65,8 +66,6 @@ def knot_fractions(n_segments: int) -> np.ndarray:
 def thrust_at(knots, burn_time: float, t):
     """Piecewise-linear vacuum thrust at times ``t`` since ignition (0 outside the burn): the
     trajectory's own model, :func:`lvmdo.propulsion.thrust_shape.piecewise_linear_thrust`."""
-    from lvmdo.propulsion.thrust_shape import piecewise_linear_thrust
-
     knots = np.asarray(knots, dtype=float)
     tt = np.asarray(t, dtype=float)
     val = piecewise_linear_thrust(tt, burn_time, knots)[0]

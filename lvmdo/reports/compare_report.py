@@ -7,11 +7,11 @@ import csv
 import json
 from pathlib import Path
 
+from lvmdo.approaches.compare import fmt, ideal_check, reference_columns, table_rows
+from lvmdo.reports.design_plots import plot_overlays, plot_thrust_profiles
+
 
 def write_compare_report(records, out_dir: Path) -> list[Path]:
-    from lvmdo.approaches.compare import fmt, ideal_check, reference_columns, table_rows
-    from lvmdo.reports.design_plots import plot_overlays, plot_thrust_profiles
-
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     _unique_labels(records)

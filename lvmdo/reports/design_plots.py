@@ -11,6 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from lvmdo.propulsion.motor_catalog import motor_from_path
+
 _SIZE = (7.0, 4.2)
 _DPI = 100
 
@@ -19,8 +21,6 @@ def _reference_table(motor: str | None):
     if not motor:
         return None
     try:
-        from lvmdo.propulsion.motor_catalog import motor_from_path
-
         m = motor_from_path(motor)
     except (ValueError, OSError):
         return None

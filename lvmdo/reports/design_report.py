@@ -9,20 +9,20 @@ import csv
 from pathlib import Path
 
 from lvmdo.reports.trajectory_report import PLOT_MODULES  # noqa: F401  (the plot workers' imports)
+from lvmdo.reports import trajectory_report
+from lvmdo.reports.design_plots import plot_thrust_profiles
+from lvmdo.reports.design_sections import active_text, limits_section, split_section
+from lvmdo.reports.trajectory_report import load_result as trajectory_result
+from lvmdo.result import Result
 
 
 def write_report(result, study, run_dir) -> list[Path]:
-    from lvmdo.reports import trajectory_report
-
     design = result.summary["design"]
 
     def design_part(run_dir: Path):
-        from lvmdo.reports.design_plots import plot_thrust_profiles
-
         plots = plot_thrust_profiles([(result.summary.get("study", "design"), design)], run_dir / "plots",
                                      prefix="design_thrust")
         figs = [f"![{p.stem}](plots/{p.name})" for p in plots] + [""]
-        from lvmdo.reports.design_sections import limits_section, split_section
 
         text = design_section(result.summary) + split_section(result.summary) + limits_section(result.summary)
         return text + figs, [_write_design_csv(design, run_dir / "design.csv"), *plots]
@@ -36,9 +36,6 @@ def write_report(result, study, run_dir) -> list[Path]:
 def load_result(run_dir, summary: dict, study=None):
     """The design run's Result from its run directory (``lvmdo report``): the trajectory of the
     optimal vehicle as :func:`lvmdo.reports.trajectory_report.load_result` reads it."""
-    from lvmdo.reports.trajectory_report import load_result as trajectory_result
-    from lvmdo.result import Result
-
     res = trajectory_result(run_dir, summary, study)
     return Result("design", res.status, res.summary, res.data)
 
@@ -163,8 +160,6 @@ def _fairing_lines(d: dict) -> list[str]:
 def design_table(d: dict):
     """(title, columns, rows) of the designed vehicle for the terminal (with the active bounds,
     :func:`lvmdo.reports.design_sections.active_text`)."""
-    from lvmdo.reports.design_sections import active_text
-
     rows = [(s["name"], s["m_p"], s["m_s"], s["T_avg"] / 1e3, s["t_b"], active_text(s)) for s in d["stages"]]
     rows += [(name + " (fixed)", "", "", "", "", "") for name in d["fixed_items"]]
     rows.append(("GLOM", d["glom"], "", "", "", ""))

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 
+from lvmdo.vehicle.limits import describe_active
+
 #: (summary key of a designed stage, column label, scale to the label's unit)
 SPLIT_QUANTITIES = (("m_p", "m_p (kg)", 1.0), ("T_avg", "T_avg (kN)", 1e-3), ("t_b", "t_b (s)", 1.0))
 
@@ -51,8 +53,6 @@ def _burn_text(lim: dict) -> str:
 
 def active_text(stage: dict) -> str:
     """The active bounds of one designed stage as one phrase ('none' if none, '' if not recorded)."""
-    from lvmdo.vehicle.limits import describe_active
-
     if "active_bounds" not in stage:
         return ""
     return "; ".join(describe_active(a) for a in stage["active_bounds"]) or "none"

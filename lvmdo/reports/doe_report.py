@@ -21,6 +21,12 @@ from pathlib import Path
 
 from lvmdo.study.doe_design import plot_spec
 from lvmdo.writers import md_table, write_json
+from lvmdo.doe.table import read_records, table_rows
+from lvmdo.errors import StudyError
+from lvmdo.reports.html import Section, write_html_report
+from lvmdo.reports.study_file import write_study_file
+from lvmdo.result import Result
+from lvmdo.study.doe_design import design_of
 
 OK = ("optimal", "acceptable")
 
@@ -168,8 +174,6 @@ def write_report(result, study, run_dir) -> list[Path]:
 def _write_study(study, design, run_dir: Path) -> Path:
     """``study.toml``: the DOE study with its base as an absolute path, so that ``lvmdo report``
     expands the same design from the run directory (the manifest's fingerprint checks that)."""
-    from lvmdo.reports.study_file import write_study_file
-
     doe = study.doe.model_copy(update={"base": str(design.base_path)})
     return write_study_file(study.model_copy(update={"doe": doe}), run_dir)
 
@@ -178,11 +182,6 @@ def load_result(run_dir, summary: dict, study=None):
     """The DOE result from its run directory (``lvmdo report``): the design expanded again from
     ``study.toml`` and the case records read from ``records/*.db``; a base study edited since the
     run (another design fingerprint than ``doe.json``'s) is refused."""
-    from lvmdo.study.doe_design import design_of
-    from lvmdo.doe.table import read_records
-    from lvmdo.errors import StudyError
-    from lvmdo.result import Result
-
     run_dir = Path(run_dir)
     if study is None:
         raise StudyError("study.toml", "missing; a DOE report needs its study", file=str(run_dir))
@@ -213,8 +212,6 @@ def factors_section(result, study):
     """The design's inputs: base study, method, each factor's levels, the common overrides."""
     import html
 
-    from lvmdo.reports.html import Section
-
     design, s = result.data["design"], result.summary
     rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{len(_levels_of(design, k))}</td>"
                    f"<td>{html.escape(', '.join(_levels_of(design, k)))}</td></tr>" for k in design.factor_keys)
@@ -231,9 +228,6 @@ def cases_section(result, run_dir: Path):
     """Every recorded case: factors, status (failed / not converged rows highlighted), numbers, the
     solver message and a link to the case's own report.html when the case wrote one."""
     import html
-
-    from lvmdo.doe.table import table_rows
-    from lvmdo.reports.html import Section
 
     design, records = result.data["design"], result.data["records"]
     columns, rows = table_rows(design, records)
@@ -262,8 +256,6 @@ def cases_section(result, run_dir: Path):
 def write_doe_html(result, study, run_dir) -> Path:
     """``report.html`` of the DOE: report.md's sections (design, statuses, plots embedded), the
     factors, the case table and the recorded inputs, one self-contained file."""
-    from lvmdo.reports.html import write_html_report
-
     run_dir = Path(run_dir)
     return write_html_report(run_dir, result.summary, [factors_section(result, study), cases_section(result, run_dir)],
                              title=f"lvmdo DOE {result.data['design'].name}")

@@ -4,13 +4,18 @@ from __future__ import annotations
 from pathlib import Path
 
 from lvmdo.reports.rundir import run_directory
+from lvmdo.approaches.decoupled_design import build_outer_problem
+from lvmdo.approaches.staging_study import mission_delta_v
+from lvmdo.approaches.trajectory_study import openmdao_workdir
+from lvmdo.design.coupling import DesignCoupling
+from lvmdo.staging.component import StagingComp
+from lvmdo.trajectory.builder import build_trajectory_problem
+from lvmdo.trajectory.guess import apply_guess
+from lvmdo.vehicle.design import designed_stages, reference_design, resolve_design_study, trajectory_study
 
 
 def _staging_problem(study):
     import openmdao.api as om
-
-    from lvmdo.approaches.staging_study import mission_delta_v
-    from lvmdo.staging.component import StagingComp
 
     spec = study.staging
     prob = om.Problem(name=study.study.name, reports=None)
@@ -26,19 +31,12 @@ def _staging_problem(study):
 def _design_problem(study):
     """The coupled design problem (design group, trajectory phases, separations, GLOM) at the
     reference vehicle, or the decoupled loop's outer model."""
-    from lvmdo.vehicle.design import designed_stages, reference_design, resolve_design_study, trajectory_study
-
     study, _ = resolve_design_study(study)
     stages = designed_stages(study)
     if study.design.approach == "decoupled":
         import tempfile
 
-        from lvmdo.approaches.decoupled_design import build_outer_problem
-
         return build_outer_problem(study, stages, tempfile.mkdtemp(prefix="lvmdo_n2_"))
-    from lvmdo.design.coupling import DesignCoupling
-    from lvmdo.trajectory.builder import build_trajectory_problem
-    from lvmdo.trajectory.guess import apply_guess
 
     values = reference_design(study, stages)
     tstudy = trajectory_study(study, stages, values)
@@ -53,8 +51,6 @@ def build_model(study):
         return _staging_problem(study)
     if study.study.kind == "design":
         return _design_problem(study)
-    from lvmdo.trajectory.builder import build_trajectory_problem
-    from lvmdo.trajectory.guess import apply_guess
 
     tp = build_trajectory_problem(study)
     apply_guess(study, tp)
@@ -63,8 +59,6 @@ def build_model(study):
 
 def write_n2(study, reports_root) -> Path:
     import openmdao.api as om
-
-    from lvmdo.approaches.trajectory_study import openmdao_workdir
 
     with run_directory(reports_root, study.study.name) as rd:
         with openmdao_workdir(rd.path):

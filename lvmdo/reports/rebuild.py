@@ -12,6 +12,10 @@ import json
 from pathlib import Path
 
 from lvmdo.errors import StudyError
+from lvmdo.kinds import KINDS
+from lvmdo.pipeline import report_module
+from lvmdo.reports import render
+from lvmdo.reports.study_file import read_study_file
 
 __all__ = ["rebuild_report"]
 
@@ -23,11 +27,6 @@ def rebuild_report(run_dir) -> list[Path]:
     directory, and :class:`lvmdo.reports.render.PlotError` when a plot fails (the rest is
     written).
     """
-    from lvmdo.kinds import KINDS
-    from lvmdo.pipeline import report_module
-    from lvmdo.reports import render
-    from lvmdo.reports.study_file import read_study_file
-
     run_dir = Path(run_dir)
     path = run_dir / "summary.json"
     if not run_dir.is_dir():

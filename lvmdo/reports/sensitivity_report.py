@@ -5,6 +5,9 @@ from pathlib import Path
 
 from lvmdo.reports.trajectory_report import PLOT_MODULES  # noqa: F401  (the pipeline's plot workers)
 from lvmdo.writers import md_table, write_csv, write_json
+from lvmdo.reports import design_report, trajectory_report
+from lvmdo.reports.html import write_html_report
+from lvmdo.reports.sensitivity_plots import plot_tornado
 
 
 def rows(sens: dict) -> list[list]:
@@ -25,10 +28,6 @@ COLUMNS = ["parameter", "unit", "value", "dJ/dp (multipliers)", "elasticity", "f
 def write_report(result, study, run_dir) -> list[Path]:
     """The sensitivity files first, then the trajectory (or design) report, then its report.md
     section and report.html again with it (also when a plot of the trajectory report failed)."""
-    from lvmdo.reports import design_report, trajectory_report
-    from lvmdo.reports.html import write_html_report
-    from lvmdo.reports.sensitivity_plots import plot_tornado
-
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     sens = result.summary["sensitivity"]

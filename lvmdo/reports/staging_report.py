@@ -4,6 +4,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from lvmdo.writers import md_table, write_csv, write_json
+from lvmdo.reports import render
+from lvmdo.reports.html import write_html_report
+from lvmdo.result import Result
+from lvmdo.staging.sweeps import Sweep
 
 #: no plot workers for staging: the solve takes milliseconds, so a worker's start-up (a fresh
 #: interpreter importing matplotlib) cannot overlap anything and only adds its IPC (measured:
@@ -30,9 +34,6 @@ def sweep_csv_name(sweep) -> str:
 
 
 def write_report(result, study, run_dir: Path) -> list[Path]:
-    from lvmdo.reports import render
-    from lvmdo.reports.html import write_html_report
-
     run_dir = Path(run_dir)
     files = [write_json(run_dir / "summary.json", result.summary)]
     sweeps = result.data.get("sweeps") or []
@@ -122,9 +123,6 @@ def load_result(run_dir, summary: dict, study=None):
     ``summary.json`` (given), the result tables from their CSV files (titles from
     :data:`TABLE_FILES`) and the sweeps from ``sweep_*.csv`` (x, GLOM, λ_t per point)."""
     import numpy as np
-
-    from lvmdo.result import Result
-    from lvmdo.staging.sweeps import Sweep
 
     run_dir = Path(run_dir)
     titles = {"staging": "Optimal serial staging (min GLOM)", "budget": "Delta-V budget",

@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from lvmdo.study.toml_text import toml_key, toml_value
+from lvmdo.study import load_study
 
 __all__ = ["STUDY_FILE", "dumps_toml", "write_study_file", "read_study_file"]
 
@@ -63,6 +64,5 @@ def read_study_file(run_dir):
     path = Path(run_dir) / STUDY_FILE
     if not path.is_file():
         return None
-    from lvmdo.study import load_study
 
     return load_study(path)

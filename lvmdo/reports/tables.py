@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from lvmdo.writers import write_csv
+from lvmdo.reports.xlsx import write_xlsx
 
 __all__ = ["COLUMNS", "history_table", "write_trajectory_csv", "write_trajectory_xlsx",
            "summary_rows"]
@@ -138,8 +139,6 @@ def _sheet_name(name: str, used: set) -> str:
 
 def write_trajectory_xlsx(derived, path: Path, summary: dict | None = None) -> Path:
     """Workbook with a ``summary`` sheet and one sheet per phase (:mod:`lvmdo.reports.xlsx`)."""
-    from lvmdo.reports.xlsx import write_xlsx
-
     used = {"summary"}
     sheets = [("summary", [["key", "value"], *([k, _cell(v)] for k, v in summary_rows(summary or {}))])]
     for name in derived.phase_names:

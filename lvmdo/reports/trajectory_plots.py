@@ -19,6 +19,7 @@ import numpy as np  # noqa: E402
 
 from lvmdo.constants import G0  # noqa: E402
 from lvmdo.reports.trajectory_figures import PLOT_NAMES  # noqa: E402
+from lvmdo.earth.geodesy import ground_distance
 
 __all__ = ["write_plots", "orbit_phases", "PLOT_NAMES"]
 
@@ -307,8 +308,6 @@ def _ground_track(p, impact_points=None):
 def _descent_downrange(p, track) -> np.ndarray:
     """Downrange (km) of a descent track from the derived history's reference point (the
     ascent's), so each arc starts on the ascent curve at its separation."""
-    from lvmdo.earth.geodesy import ground_distance
-
     lat0, lon0 = p.d.launch["latitude"], p.d.launch["longitude"]
     lat, lon = np.radians(track["lat"]), np.radians(track["lon"])
     return np.asarray(ground_distance(lat0, lon0, lat, lon)[0], dtype=float) * 1e-3

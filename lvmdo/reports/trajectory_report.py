@@ -17,6 +17,12 @@ import numpy as np
 from lvmdo.constants import G0
 from lvmdo.reports.trajectory_figures import PLOT_NAMES, plot_groups
 from lvmdo.writers import finite_number, md_table, write_json
+from lvmdo.post.derived import derive
+from lvmdo.post.solution import PhaseSolution, TIMESERIES, TrajectorySolution
+from lvmdo.reports import render
+from lvmdo.reports.html import write_html_report
+from lvmdo.reports.tables import COLUMNS, write_trajectory_csv, write_trajectory_xlsx
+from lvmdo.result import Result
 
 __all__ = ["write_report", "EarlyPlots", "summary_tables", "orbit_rows", "ORBIT_ELEMENTS", "PLOT_MODULES", "RESIMULATION_FILE"]
 
@@ -457,8 +463,6 @@ PLOT_MODULES = ("lvmdo.reports.trajectory_plots",)
 
 def submit_plots(derived, run_dir: Path, target=None, impact_points=None) -> list:
     """Submit the trajectory figure set to the plot workers, one job per worker's share."""
-    from lvmdo.reports import render
-
     return [render.submit("lvmdo.reports.trajectory_plots:write_plots", None, derived, run_dir / "plots", target=target,
                           impact_points=impact_points, only=group, label=f"trajectory plots ({', '.join(group)})")
             for group in plot_groups(render.workers() if render.active() else 1)]
@@ -488,8 +492,6 @@ class EarlyPlots:
             return
         import time
 
-        from lvmdo.post.derived import derive
-
         t0 = time.perf_counter()
         derived = derive(solution, _launch_longitude(self.study, solution))
         self.jobs = submit_plots(derived, self.run_dir, target=_target_orbit(summary, self.study),
@@ -512,9 +514,6 @@ def write_report(result, study, run_dir, extra=None, early: EarlyPlots | None = 
     :class:`lvmdo.reports.render.PlotError` (every other file is written by then).
     ``early``: the plots already submitted for this result's solution (:class:`EarlyPlots`).
     """
-    from lvmdo.reports import render
-    from lvmdo.reports.html import write_html_report
-
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     files = [write_json(run_dir / "summary.json", result.summary)]
@@ -523,9 +522,6 @@ def write_report(result, study, run_dir, extra=None, early: EarlyPlots | None = 
     solution = result.data.get("solution")
     derived, jobs, plot_paths, plot_error = None, [], [], None
     if solution is not None and solution.phases:
-        from lvmdo.post.derived import derive
-        from lvmdo.reports.tables import write_trajectory_csv, write_trajectory_xlsx
-
         if early is not None and early.solution is solution and Path(early.run_dir) == run_dir:
             derived, jobs = early.derived, early.jobs
         else:
@@ -603,10 +599,6 @@ def load_result(run_dir, summary: dict, study=None):
     failed run's."""
     import csv
     import json
-
-    from lvmdo.post.solution import TIMESERIES, PhaseSolution, TrajectorySolution
-    from lvmdo.reports.tables import COLUMNS
-    from lvmdo.result import Result
 
     run_dir = Path(run_dir)
     data = {}

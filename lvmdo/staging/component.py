@@ -22,6 +22,7 @@ import openmdao.api as om
 from lvmdo.constants import G0
 from lvmdo.staging.errors import StagingInputError
 from lvmdo.staging.lagrange import optimal_staging
+from lvmdo.staging.drops import backward_pass, columns
 
 __all__ = ["StagingComp", "staging_sensitivities"]
 
@@ -32,8 +33,6 @@ def staging_sensitivities(res):
     Returns a dict of arrays with 3N + 2 columns: 'q' (3N+2,), 'mass_ratio', 'delta_v_split',
     'stage_mass', 'structural_mass', 'propellant_mass', 'initial_mass' (N, 3N+2), 'glom' (3N+2,).
     """
-    from lvmdo.staging.drops import backward_pass, columns
-
     n = res.num_stages
     c, eps, f = res.exhaust_velocity, res.structural_ratio, res.drop_mass
     q = -1.0 / res.multiplier

@@ -8,13 +8,18 @@ import math
 
 from lvmdo.constants import G0, MU_EARTH, OMEGA_EARTH, R_EQUATOR
 from lvmdo.errors import StudyError
+from lvmdo.propulsion.motor_catalog import stage_table
+from lvmdo.study import usage
+from lvmdo.study.driver_checks import check_driver
+from lvmdo.study.sensitivity_spec import check_sensitivity
+from lvmdo.vehicle.design import (check_design, designed_stages, reference_design, resolve_design_study,
+                                  trajectory_study)
+from lvmdo.vehicle.sequence import ISP_CONSISTENCY, flight_plan, unit_thrust_and_mdot
 
 
 def check_study(study) -> None:
     """Cross-field checks; what the kind would accept and not use is rejected by
     :mod:`lvmdo.study.usage`."""
-    from lvmdo.study import usage
-
     kind = study.study.kind
     usage.check_tables(study)
     if kind == "staging":
@@ -28,18 +33,14 @@ def check_study(study) -> None:
                 raise StudyError(name, "missing section for a trajectory study", f"[{name}] table")
         usage.check_trajectory_fields(study)  # first: a field that would not act is the error to report
         check_trajectory(study)
-        from lvmdo.study.driver_checks import check_driver
 
         check_driver(study.driver)
     elif kind == "design":
         for name in ("vehicle", "launch", "phases", "target", "design"):
             if getattr(study, name) is None:
                 raise StudyError(name, "missing section for a design study", f"[{name}] table")
-        from lvmdo.vehicle.design import (check_design, designed_stages, reference_design, resolve_design_study,
-                                          trajectory_study)
 
         if study.sensitivity is not None:  # lvmdo sens needs the coupled approach: said before the rest
-            from lvmdo.study.sensitivity_spec import check_sensitivity
 
             check_sensitivity(study)
         usage.check_design_fields(study)  # before the stages are resolved: what the approach does not use
@@ -49,7 +50,6 @@ def check_study(study) -> None:
         ref = reference_design(resolved, stages)
         check_trajectory(trajectory_study(resolved, stages, ref), final_orbit=True)
         check_design(resolved, stages, ref)
-        from lvmdo.study.driver_checks import check_driver
 
         check_driver(study.driver)
     elif kind == "doe":
@@ -57,7 +57,6 @@ def check_study(study) -> None:
             raise StudyError("doe", "missing section for a doe study", "[doe] table")
         usage.check_doe_fields(study.doe)
     if study.sensitivity is not None and kind != "design":  # lvmdo sens: the names against phases/stages
-        from lvmdo.study.sensitivity_spec import check_sensitivity
 
         check_sensitivity(study)
 
@@ -113,8 +112,6 @@ def check_trajectory(study, final_orbit: bool = False) -> None:
         if s.burn_time is not None and s.propellant_mass <= 0:
             raise StudyError(f"vehicle.stages[{k}].propellant_mass", "must be > 0 with a burn_time", "> 0 kg")
         if len(given) == 3:
-            from lvmdo.vehicle.sequence import ISP_CONSISTENCY
-
             implied = s.thrust * s.burn_time / (s.propellant_mass * G0)
             if abs(implied - s.isp) > ISP_CONSISTENCY * s.isp:
                 raise StudyError(f"vehicle.stages[{k}].isp",
@@ -127,7 +124,6 @@ def check_trajectory(study, final_orbit: bool = False) -> None:
     dropped = {n: 0 for n in stages}
     used_prop = {n: 0.0 for n in stages}
     budget = study.vehicle.budget
-    from lvmdo.vehicle.sequence import unit_thrust_and_mdot
 
     for k, ph in enumerate(phases):
         where = f"phases[{k}]"
@@ -177,8 +173,6 @@ def check_trajectory(study, final_orbit: bool = False) -> None:
 
 def _check_mission_structure(study, stages, final_orbit: bool = False) -> None:
     """Thrust tables, fairing, budget, intermediate orbits, NRLMSIS inputs, C_D files."""
-    from lvmdo.propulsion.motor_catalog import stage_table
-
     phases = study.phases
     table_phases = {}
     for k, ph in enumerate(phases):
@@ -264,8 +258,6 @@ def _check_energy(study) -> None:
     so dE = v dv <= sqrt(2(E + mu/r0)) dv and integrating gives E_f <= (v0 + ΔV_ideal)²/2 - mu/r0,
     with ΔV_ideal = Σ Isp g0 ln(m_start/m_end) over the phases at their longest durations.
     """
-    from lvmdo.vehicle.sequence import flight_plan
-
     plan = flight_plan(study.vehicle, study.phases)
     dv_ideal = 0.0
     for ph, (m0, m1) in zip(plan.phases, plan.mass_bounds()):

@@ -18,6 +18,7 @@ from lvmdo.errors import StudyError
 from lvmdo.catalog import read_study_dict
 from lvmdo.study.loader import apply_overrides, parse_override, validate_study
 from lvmdo.study.toml_text import toml_value
+from lvmdo.catalog import resolve_study
 
 #: the numeric outputs of a case (columns of the case table, z of the trade plot)
 NUMERIC = ("objective", "glom", "payload_mass", "final_mass", "iterations")
@@ -211,8 +212,6 @@ def _unset(data: dict, key: str) -> None:
 
 def resolve_base(base: str, doe_file: Path) -> Path:
     """``[doe] base`` relative to the DOE file, else a shipped example study (the catalog)."""
-    from lvmdo.catalog import resolve_study
-
     here = (Path(doe_file).parent / base).resolve()
     if here.is_file():
         return here

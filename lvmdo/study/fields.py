@@ -27,6 +27,8 @@ from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Fie
 from pydantic_core import PydanticCustomError
 
 from lvmdo.units import to_si
+from lvmdo.catalog import UnknownComponent, resolve_component
+from lvmdo.drivers.names import DRIVER_NAMES, UnknownDriver, validate_driver_name
 
 
 @dataclass(frozen=True)
@@ -106,8 +108,6 @@ def ComponentRef(kind: str) -> Any:
     """A motor (``kind='motor'``) or C_D table (``'aero'``) reference, stored as its absolute path."""
 
     def resolve(value: str, info) -> str:
-        from lvmdo.catalog import UnknownComponent, resolve_component
-
         dirs = (info.context or {}).get("study_dirs", ()) if info.context else ()
         try:
             return str(resolve_component(value, kind, dirs))
@@ -121,8 +121,6 @@ def DriverName() -> Any:
     """An optimizer name :func:`lvmdo.drivers.make_driver` accepts (case-insensitive, aliases)."""
 
     def check(value: str) -> str:
-        from lvmdo.drivers.names import DRIVER_NAMES, UnknownDriver, validate_driver_name
-
         try:
             validate_driver_name(value)
         except UnknownDriver:

@@ -15,14 +15,14 @@ from lvmdo.catalog import read_toml
 from lvmdo.errors import StudyError
 from lvmdo.study.errors import study_error_from_validation
 from lvmdo.study.schema import Study
+from lvmdo.catalog import STUDIES_DIR, resolve_study
+from lvmdo.study.checks import check_study
 
 #: The example study that ``lvmdo run`` solves when no file is given (studies/, shipped).
 DEFAULT_STUDY = "delta3_gto.toml"
 
 
 def default_study_path() -> Path:
-    from lvmdo.catalog import STUDIES_DIR
-
     return STUDIES_DIR / DEFAULT_STUDY
 
 
@@ -32,8 +32,6 @@ def study_path(ref: str | Path | None) -> Path:
         return default_study_path()
     path = Path(ref)
     if not path.exists():
-        from lvmdo.catalog import resolve_study
-
         found = resolve_study(str(ref))
         if found is not None:
             return found
@@ -91,8 +89,6 @@ def validate_study(data: dict, study_dirs=()) -> Study:
 
     ``study_dirs``: directories that relative component paths may be relative to (the file's).
     """
-    from lvmdo.study.checks import check_study
-
     if not isinstance(data, dict):
         raise StudyError("", "a study must be a TOML table")
     try:

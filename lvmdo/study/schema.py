@@ -13,6 +13,7 @@ from pydantic import Field, PrivateAttr, model_validator
 from lvmdo.study.design_spec import DesignSpec
 from lvmdo.study.fields import ComponentRef, DriverName, OrderedPair, Quantity, QuantityList, StrictModel
 from lvmdo.study.sensitivity_spec import SensitivitySpec
+from lvmdo.propulsion.motor_catalog import fill_stage_from_motor
 
 StudyKind = Literal["staging", "trajectory", "design", "doe"]
 
@@ -93,8 +94,6 @@ class StageSpec(StrictModel):
     @model_validator(mode="after")
     def _fill_from_motor(self):
         if self.motor is not None:
-            from lvmdo.propulsion.motor_catalog import fill_stage_from_motor
-
             fill_stage_from_motor(self)
         for name in ("propellant_mass", "structural_mass"):
             if getattr(self, name) is None:

@@ -25,6 +25,7 @@ reason stated there.
 from __future__ import annotations
 
 from lvmdo.errors import StudyError
+from lvmdo.propulsion.motor_catalog import motor_from_path, stage_table
 
 #: the tables each study kind reads ([study] always; [sensitivity] is checked by check_sensitivity)
 KIND_TABLES = {
@@ -153,8 +154,6 @@ def _check_phases(study, designed: dict) -> None:
 
 
 def _check_vehicle(study, designed: dict) -> None:
-    from lvmdo.propulsion.motor_catalog import motor_from_path, stage_table
-
     vehicle, phases = study.vehicle, study.phases
     serial = study.design is not None and study.design.serial_equivalent
     if given(vehicle, "fairing_heat_flux_max") and not any(ph.jettison_fairing for ph in phases):

@@ -22,7 +22,8 @@ import openmdao.api as om
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.earth.frames import launch_state
-from lvmdo.orbits.components import ApsisPolygonComp, EccentricityPolygonComp, FlightPathSineComp, OrbitElementsComp
+from lvmdo.orbits.components import (ApsisPolygonComp, EccentricityPolygonComp, FlightPathSineComp,
+                                     OrbitElementsComp)
 from lvmdo.trajectory.dynamics import altitude_model
 from lvmdo.trajectory.heat_load import add_heat_load
 from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, make_phase
@@ -30,6 +31,11 @@ from lvmdo.mass.phase_terms import PhaseMassTermsComp
 from lvmdo.trajectory.targets import (phase_orbit_constraints, plane_constraints, target_elements,
                                       terminal_constraints, transfer_radii)
 from lvmdo.vehicle.sequence import FlightPlan, flight_plan
+from lvmdo.aero.cd_table import AERO_DIR, load_cd_table
+from lvmdo.constants import G0
+from lvmdo.mass.budget import UpperStageBudgetComp, lower_stage_dv, upper_stage_budget
+from lvmdo.propulsion.motor_catalog import resolve_component
+from lvmdo.trajectory.dynamics import nrlmsis_table
 
 # the problems are set up in forward mode (colored: 17-18 solves, against ~210 in reverse); before
 # the coloring exists OpenMDAO counts the design variables and warns whenever they outnumber the
@@ -78,9 +84,6 @@ def reference_area(aero) -> float:
 def phase_aero(study, phase_spec):
     """(cd, s_ref, CdTable or None) of a phase: its C_D(Mach) file, else the study's [aero]."""
     if phase_spec.cd_table is not None:
-        from lvmdo.aero.cd_table import AERO_DIR, load_cd_table
-        from lvmdo.propulsion.motor_catalog import resolve_component
-
         table = load_cd_table(str(resolve_component(phase_spec.cd_table, AERO_DIR)))
         return 0.0, table.s_ref, table
     return study.aero.cd, reference_area(study.aero), None
@@ -89,7 +92,6 @@ def phase_aero(study, phase_spec):
 def atmosphere_table(study):
     if study.environment.atmosphere != "nrlmsis":
         return None
-    from lvmdo.trajectory.dynamics import nrlmsis_table
 
     return nrlmsis_table(study.environment, study.launch)
 
@@ -228,8 +230,6 @@ def circularisation_fraction(study) -> float:
     upper stage's. Used by the first step of ``transfer_first`` (Sec 4.3.5), where the burn is not
     flown and its propellant is held back (:func:`_add_remaining`).
     """
-    from lvmdo.constants import G0
-
     a, e, *_ = target_elements(study.target)
     r_circ = a * (1 + e)
     r_p, r_a = transfer_radii(study.phases[-1].orbit, study.target)
@@ -248,8 +248,6 @@ def transfer_reserve(study, plan: FlightPlan) -> float:
     orbit, besides the circularisation (kg): unusable, trajectory corrections and deorbit from
     the target orbit (Eqs 4.10–4.14), evaluated at the payload estimate with the lower stages'
     ideal ΔV at their longest burns (Eq 4.10)."""
-    from lvmdo.mass.budget import lower_stage_dv, upper_stage_budget
-
     spec = study.vehicle.budget
     stage = budget_stage(study)
     first_upper = next(k for k, ph in enumerate(plan.phases) if spec.stage in ph.burn)
@@ -291,8 +289,6 @@ def _add_by_perigee(model, last: str):
 
 def _add_budget(model, study, plan: FlightPlan, names: list[str]):
     """Upper-stage propellant budget (Eqs 4.10–4.14, 4.91): margin ≥ 0 on the final orbit."""
-    from lvmdo.mass.budget import UpperStageBudgetComp
-
     spec = study.vehicle.budget
     stage = budget_stage(study)
     upper = [n for n, ph in zip(names, plan.phases) if spec.stage in ph.burn]

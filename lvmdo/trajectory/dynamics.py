@@ -17,6 +17,12 @@ import numpy as np
 
 from lvmdo.constants import G0
 from lvmdo.ode.earth_relative import relative_velocity  # noqa: F401  (v − ω×r of one state or many)
+from lvmdo.atmosphere import atmosphere_function
+from lvmdo.atmosphere.exponential import exponential_atmosphere
+from lvmdo.atmosphere.nrlmsis_table import build_nrlmsis_table
+from lvmdo.ode.earth_relative import altitude
+from lvmdo.ode.fused import AscentModel, STATIC_INPUTS, rates, rates_nodes
+from lvmdo.propulsion.thrust_shape import piecewise_linear_thrust
 
 
 def nrlmsis_table(environment, launch):
@@ -27,8 +33,6 @@ def nrlmsis_table(environment, launch):
 
 @lru_cache(maxsize=8)
 def _nrlmsis_cached(date, lat, lon, f107, f107a, ap):
-    from lvmdo.atmosphere.nrlmsis_table import build_nrlmsis_table
-
     return build_nrlmsis_table(date, lat, lon, f107, f107a, ap)
 
 
@@ -42,8 +46,6 @@ def altitude_model(study) -> str:
 def altitude_function(study):
     """h(r) (m) over the study's Earth model (:func:`altitude_model`): a float for one position
     (3,), an array (n,) for positions (n, 3)."""
-    from lvmdo.ode.earth_relative import altitude
-
     model = altitude_model(study)
 
     def height(r):
@@ -56,16 +58,12 @@ def altitude_function(study):
 
 def atmosphere_model(environment, launch=None):
     """The study's atmosphere ``h -> (rho, p, T, sos, d/dh …)``, vectorised (the ODE's function)."""
-    from lvmdo.atmosphere import atmosphere_function
-
     table = nrlmsis_table(environment, launch) if environment.atmosphere == "nrlmsis" else None
     return atmosphere_function(environment.atmosphere, table, environment.rho0, environment.scale_height)
 
 
 def exponential_density(rho0: float, scale_height: float):
     """ρ(h) of the exponential atmosphere (Eq 4.41)."""
-    from lvmdo.atmosphere.exponential import exponential_atmosphere
-
     return lambda h: exponential_atmosphere(h, rho0, scale_height)[0]
 
 
@@ -150,8 +148,6 @@ class PhaseForces:
         arrays, kept per n (the guess evaluates its flights at a few n many times)."""
         cache = self.__dict__.setdefault("_node_inputs", {})
         if n not in cache:
-            from lvmdo.ode.fused import STATIC_INPUTS
-
             thrust = _thrust_input(self)
             vals = {"isp": self.isp, **({} if thrust is None else {"thrust_vac": thrust})}
             cache[n] = {k: np.full(n, float(v)) for k, v in vals.items()}
@@ -166,8 +162,6 @@ def vacuum_thrust(forces: PhaseForces, t_phase):
     if m.thrust_table is not None:
         thrust = m.thrust_units * m.thrust_table(t_phase)
     elif m.thrust_knots is not None:
-        from lvmdo.propulsion.thrust_shape import piecewise_linear_thrust
-
         thrust = piecewise_linear_thrust(t_phase, forces.burn_time, forces.knots)[0]
     else:
         return forces.thrust_vac, forces.mdot
@@ -185,8 +179,6 @@ def state_derivative(r, v, m, u, forces: PhaseForces, t_phase=0.0):
     """(ṙ, v̇, ṁ) for one state (r, v, m) and thrust direction u (Eqs 4.1, 4.2, 4.9):
     :func:`lvmdo.ode.fused.rates` of the phase's model; ``t_phase`` (s since the phase start)
     reads a thrust table or the thrust knots."""
-    from lvmdo.ode.fused import rates
-
     v_dot, m_dot = rates(forces.model, r, v, m, u, forces.isp, _thrust_input(forces), t_phase, **forces.params)
     return v, v_dot, m_dot
 
@@ -194,8 +186,6 @@ def state_derivative(r, v, m, u, forces: PhaseForces, t_phase=0.0):
 def state_derivatives(y, u, forces: PhaseForces, t_phase=0.0):
     """ẏ (n, 7) of n states y = (r, v, m) (n, 7) with thrust directions u (n, 3) at once: the same
     :func:`lvmdo.ode.fused.evaluate` at n nodes (:func:`lvmdo.ode.fused.rates_nodes`)."""
-    from lvmdo.ode.fused import rates_nodes
-
     v_dot, m_dot = rates_nodes(forces.model, y[:, :3], y[:, 3:6], y[:, 6], u, t_phase=t_phase,
                                **forces.node_inputs(len(y)))
     return np.concatenate([y[:, 3:6], v_dot, m_dot[:, None]], axis=1)
@@ -204,8 +194,6 @@ def state_derivatives(y, u, forces: PhaseForces, t_phase=0.0):
 def phase_forces(study, tp) -> list[PhaseForces]:
     """The numpy force models of every phase of a built problem: each phase's ODE model and
     parameter values, read from the Dymos phase (guess and re-simulation)."""
-    from lvmdo.ode.fused import AscentModel
-
     out = []
     for name, plan in zip(tp.phase_names, tp.plan.phases):
         phase = tp.phase(name)

@@ -47,6 +47,10 @@ from pathlib import Path
 
 import numpy as np
 
+from lvmdo.drivers import coloring_cache
+from lvmdo.drivers.study_driver import STUDY_COLORING
+from lvmdo.trajectory.phases import node_value_indices, unique_path_nodes
+
 __all__ = ["refine", "phase_errors", "METHODS"]
 
 METHODS = ("hp",)
@@ -158,8 +162,6 @@ def _reindex_unique_path_constraints(phase, old_grid):
     """Re-index the phase's unique-node path constraints (``timeseries.*`` with node indices)
     for the phase's new grid; an indexed timeseries constraint that is not a unique-node one
     is an error (its meaning on the new grid is unknown)."""
-    from lvmdo.trajectory.phases import node_value_indices, unique_path_nodes
-
     tx = phase.options["transcription"]
     ends_old = old_grid.subset_node_indices["segment_ends"]
     old_unique = np.setdiff1d(np.arange(old_grid.num_nodes), ends_old[1:-1:2])
@@ -221,7 +223,6 @@ def _use_dynamic_coloring(driver):
     info = getattr(driver, "_coloring_info", None)
     if info is not None and (info.static is not None or info.dynamic):
         info.static = None
-        from lvmdo.drivers.study_driver import STUDY_COLORING
 
         driver.declare_coloring(**STUDY_COLORING)  # dynamic, and forgets the previous grid's coloring
 
@@ -250,8 +251,6 @@ def refine(study, tp, method: str = "hp", initial=None):
     solve and, per phase, the segments, orders, nodes, segment ends, Dymos's error estimate
     per segment and its maximum, and whether the tolerance is met.
     """
-    from lvmdo.drivers import coloring_cache
-
     if method not in METHODS:
         raise ValueError(f"refinement method must be one of {METHODS}")
     from dymos.grid_refinement.hp_adaptive.hp_adaptive import HPAdaptive

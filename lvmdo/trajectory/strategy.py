@@ -33,6 +33,16 @@ import os
 import time
 from pathlib import Path
 
+from lvmdo.constants import MU_EARTH
+from lvmdo.drivers import coloring_cache
+from lvmdo.drivers.study_driver import make_study_driver
+from lvmdo.errors import StudyError
+from lvmdo.ode.gravity import gravity_acceleration
+from lvmdo.study.schema import PathConstraintSpec
+from lvmdo.trajectory.builder import build_trajectory_problem
+from lvmdo.trajectory.guess import PhaseHistory, apply_guess, fly_phases, set_phase_guess
+from lvmdo.trajectory.refine import refine
+
 STRATEGIES = ("direct", "relax_then_constrain", "transfer_first")
 #: first step of transfer_first (a guess): IPOPT tolerance floor and iteration cap. Vega PEO's step 1
 #: reaches 1458.9 kg (thesis 1482) by ~100 iterations, then stalls at dual infeasibility ~1e-4
@@ -43,8 +53,6 @@ STEP1_MAX_ITER = 150
 
 def relaxed_study(study):
     """The study without the per-phase path constraints (a validated copy)."""
-    from lvmdo.study.schema import PathConstraintSpec
-
     phases = [ph.model_copy(update={"constraints": PathConstraintSpec()}) for ph in study.phases]
     return study.model_copy(update={"phases": phases, "study": _renamed(study, "relaxed")})
 
@@ -86,8 +94,6 @@ def transfer_study(study):
     """Step 1 of ``transfer_first``: the phases up to the first with an ``orbit`` (a copy)."""
     j = next((k for k, ph in enumerate(study.phases[:-1]) if ph.orbit is not None), None)
     if j is None:
-        from lvmdo.errors import StudyError
-
         raise StudyError("solve.strategy", "transfer_first needs a phase with an orbit (the transfer orbit)",
                          "an intermediate [[phases]] with orbit = {...}, or strategy direct")
     return study.model_copy(update={"phases": study.phases[:j + 1], "study": _renamed(study, "transfer")}), j
@@ -95,11 +101,6 @@ def transfer_study(study):
 
 def _solve_step(study, name: str):
     """Build, guess and solve ``study`` on its own driver; returns the problem and the step's info."""
-    from lvmdo.drivers import coloring_cache
-    from lvmdo.drivers.study_driver import make_study_driver
-    from lvmdo.trajectory.builder import build_trajectory_problem
-    from lvmdo.trajectory.guess import apply_guess
-
     t0 = time.perf_counter()
     drv = make_study_driver(study.driver)
     tp = build_trajectory_problem(study, driver=drv)
@@ -113,8 +114,6 @@ def _solve_step(study, name: str):
 
 def _transfer_first(study, tp):
     import numpy as np
-
-    from lvmdo.trajectory.guess import set_phase_guess
 
     first_study, j = transfer_study(study)
     # step 1 only makes the guess: a looser tolerance and at most STEP1_MAX_ITER iterations
@@ -147,9 +146,6 @@ def _to_perigee(y, t: float):
     import numpy as np
     from scipy.integrate import solve_ivp
 
-    from lvmdo.constants import MU_EARTH
-    from lvmdo.ode.gravity import gravity_acceleration
-
     def f(_, x):  # Eq 4.21, point mass (the ascent ODE's spherical gravity)
         return np.concatenate([x[3:6], gravity_acceleration(x[None, :3], jac=False)[0][0], [0.0]])
 
@@ -171,8 +167,6 @@ def _fly_after_transfer(study, tp, y, t: float, k_first: int):
     after its shortest duration, which for a descending start is that shortest duration (100 s)
     instead of the apogee half an orbit later."""
     import numpy as np
-
-    from lvmdo.trajectory.guess import PhaseHistory, fly_phases
 
     if not (tp.plan.phases[k_first].is_coast and float(np.dot(y[:3], y[3:6])) < 0.0):
         return fly_phases(study, tp, y, t, k_first)[0]
@@ -196,7 +190,5 @@ def run_strategy(study, tp):
     else:
         out = None if study.solve.refine_iterations > 0 else tp.prob.run_driver()
     if study.solve.refine_iterations > 0:
-        from lvmdo.trajectory.refine import refine
-
         return refine(study, tp, initial=out)
     return out

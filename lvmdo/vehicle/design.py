@@ -15,6 +15,13 @@ from dataclasses import dataclass, field
 
 from lvmdo.constants import G0, P0_SEA_LEVEL
 from lvmdo.errors import StudyError
+from lvmdo.mass.sizing import PowerLawMER, StructuralRatio
+from lvmdo.staging import optimal_staging
+from lvmdo.study.schema import StageSpec
+from lvmdo.vehicle.ideal import stage_delta_v
+from lvmdo.vehicle.limits import default_thrust_bounds
+from lvmdo.vehicle.sequence import unit_thrust_and_mdot
+from lvmdo.vehicle.serial_equivalent import serial_equivalent, serial_study_tables
 
 
 @dataclass(frozen=True)
@@ -83,8 +90,6 @@ def resolve_design_study(study):
     (:class:`~lvmdo.vehicle.serial_equivalent.SerialEquivalent`) converts the optimum back."""
     if not study.design.serial_equivalent:
         return study, None
-    from lvmdo.vehicle.serial_equivalent import serial_equivalent, serial_study_tables
-    from lvmdo.study.schema import StageSpec
 
     try:
         eq = serial_equivalent(study.vehicle, study.phases)
@@ -145,7 +150,6 @@ def designed_stages(study) -> list[DesignedStage]:
             eps = st.structural_mass / (st.structural_mass + st.propellant_mass)
         isp = ds.isp if ds.isp is not None else st.isp
         if isp is None:  # thrust and burn time given: Isp = T / (g0 m_p / t_b) (Eqs 4.42–4.43)
-            from lvmdo.vehicle.sequence import unit_thrust_and_mdot
 
             thrust, mdot = unit_thrust_and_mdot(st)
             isp = thrust / (G0 * mdot)
@@ -155,7 +159,6 @@ def designed_stages(study) -> list[DesignedStage]:
         if ds.thrust_bounds is not None:
             tb = tuple(ds.thrust_bounds)
         elif shaped:  # [T_max/(2 TR), T_max], TR default 2: the rule and its reasons in lvmdo.vehicle.limits
-            from lvmdo.vehicle.limits import default_thrust_bounds
 
             tb = default_thrust_bounds(ds.thrust_max, ds.thrust_ratio_max)
         elif spec.approach == "decoupled":  # the staging sizes the stage, the burn time sets T
@@ -170,13 +173,10 @@ def designed_stages(study) -> list[DesignedStage]:
         if not slopes[0] <= 0.0 <= slopes[1]:
             raise StudyError(f"{where}.slope_bounds", "must contain 0 (a constant thrust is always allowed)",
                              "[low <= 0, high >= 0] per second")
-        from lvmdo.mass.sizing import PowerLawMER, StructuralRatio
 
         fixed_thrust = ds.thrust
         if (fixed_thrust is None and spec.approach == "decoupled" and ds.burn_time is None
                 and ds.burn_time_bounds is None and st.thrust is not None):
-            from lvmdo.vehicle.sequence import unit_thrust_and_mdot
-
             fixed_thrust = unit_thrust_and_mdot(st)[0]  # the stage's own ṁ (Sec 5.1.1, Table 5.1)
 
         mer = ds.structural_mer
@@ -240,7 +240,6 @@ def _fairing_in_stage(study, stages: list[DesignedStage]) -> list[DesignedStage]
                          "which is sized by a structural_mer", "a structural ratio for that stage, or 'separate'")
     if spec.structural_ratio is not None:
         return stages
-    from lvmdo.mass.sizing import StructuralRatio
 
     st = next(s for s in study.vehicle.stages if s.name == d.name)
     eps = (st.structural_mass + m_f) / (st.structural_mass + st.propellant_mass)
@@ -341,8 +340,6 @@ def stage_delta_v_split(study, stages: list[DesignedStage], m_p, m_s) -> list[fl
     """Ideal ΔV of each designed stage (rocket equation, Eq 3.4) with these masses on the stack of
     :func:`staging_stack`: stage k drops m_s,k and the items leaving with it (Table 5.9 with the
     fairing dropped with stage 2)."""
-    from lvmdo.vehicle.ideal import stage_delta_v
-
     stack = staging_stack(study, stages)
     return [float(v) for v in stage_delta_v([d.isp for d in stages], m_p, m_s, stack.payload_mass,
                                             stack.drop_mass)]
@@ -377,8 +374,6 @@ def reference_design(study, stages: list[DesignedStage], delta_v: float | None =
     ``propellant_mass_bounds``, with constant thrust T = Isp g0 m_p / t_b at the initial burn times
     (Eqs 5.1–5.2), clipped to the thrust bounds (the m_p then follows the clipped thrust; the NLP
     restores the m_p bounds)."""
-    from lvmdo.staging import optimal_staging
-
     dv = delta_v if delta_v is not None else (study.design.reference_delta_v or base_delta_v(study, stages))
     stack = staging_stack(study, stages)
     res = optimal_staging([d.isp for d in stages], [d.eps for d in stages], stack.payload_mass, dv,
@@ -414,8 +409,6 @@ def trajectory_study(study, stages: list[DesignedStage], values: DesignValues, *
     payload is the desired one (objective ``max_final_mass``: a design fixes the payload). With
     ``fairing = "in_stage"`` the fairing mass is 0 (it is in the structure of the stage it leaves
     with) and its jettison phase is kept for the heat-flux limit (Eq 4.80)."""
-    from lvmdo.study.schema import StageSpec
-
     by_name = {d.name: d for d in stages}
     new_stages = []
     for s in study.vehicle.stages:
@@ -450,8 +443,6 @@ def check_design(study, stages: list[DesignedStage], ref: DesignValues) -> None:
         if name in designed:
             thrust += designed[name].thrust_bounds[1] - P0_SEA_LEVEL * designed[name].exit_area
         else:
-            from lvmdo.vehicle.sequence import unit_thrust_and_mdot
-
             st = next(s for s in study.vehicle.stages if s.name == name)
             thrust += n * unit_thrust_and_mdot(st)[0]
     m0 = glom(study, stages, ref)

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lvmdo.constants import G0, P0_SEA_LEVEL
+from lvmdo.propulsion.motor_catalog import stage_table
 
 
 #: relative disagreement allowed between a given Isp and the one implied by thrust and burn time
@@ -124,8 +125,6 @@ def flight_plan(vehicle, phases) -> FlightPlan:
 
     Assumes the inputs passed :func:`lvmdo.study.checks.check_trajectory` (names exist, counts fit).
     """
-    from lvmdo.propulsion.motor_catalog import stage_table
-
     stages = {s.name: s for s in vehicle.stages}
     # propellant burnt per attached unit (burning and jettisoning take the first attached units)
     units_burned = {s.name: [0.0] * s.count for s in vehicle.stages}

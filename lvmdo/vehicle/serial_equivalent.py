@@ -55,6 +55,7 @@ import numpy as np
 from lvmdo.constants import G0
 from lvmdo.staging.parallel import evaluate_serial
 from lvmdo.vehicle.sequence import flight_plan, unit_thrust_and_mdot
+from lvmdo.study.schema import StageSpec
 
 __all__ = ["SerialStage", "SerialEquivalent", "ConvertedStage", "ParallelDesign", "VARIANTS", "serial_equivalent",
            "parallel_from_serial", "serial_study_tables", "parallel_study_tables", "parallel_trajectory_study"]
@@ -436,8 +437,6 @@ def parallel_trajectory_study(study, equivalent: SerialEquivalent, design: Paral
     its phases keep their other settings (mesh, aero, constraints) and take the converted burn,
     jettison and durations of :func:`parallel_study_tables`; the payload starts at the desired one
     and is maximised (objective ``max_payload``, Eq 4.89), as the decoupled loop's inner problems."""
-    from lvmdo.study.schema import StageSpec
-
     tables = parallel_study_tables(equivalent, design, payload_mass=study.design.payload_mass)
     stages = [StageSpec(**st) for st in tables["vehicle"]["stages"]]
     phases = [old.model_copy(update={"burn": new["burn"], "jettison": new["jettison"], "duration": new.get("duration"),
