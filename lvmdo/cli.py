@@ -130,7 +130,7 @@ def cmd_run(args, required_kind: str | tuple[str, ...] | None = None, sens: bool
 
 
 def cmd_compare(args) -> int:
-    from lvmdo.approaches.compare import load_run  # deferred: per-command module (runs studies: OpenMDAO)
+    from lvmdo.pipeline.compare import load_run  # deferred: per-command module (runs studies: OpenMDAO)
     from lvmdo.reports.compare_report import write_compare_report  # deferred: per-command module (matplotlib)
 
     root = args.out or default_reports_root()

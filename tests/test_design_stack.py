@@ -158,7 +158,7 @@ def test_summary_and_ideal_check_carry_the_stack():
     """design_summary records the bookkeeping and the stack; compare.ideal_check's ideal vehicle drops
     the fairing with stage 2 as the actual one does: its stage masses are optimal_staging with the same
     drop, and the actual ΔV split is the hand-written rocket equation of the design."""
-    from lvmdo.approaches.compare import RunRecord, ideal_check
+    from lvmdo.pipeline.compare import RunRecord, ideal_check
     from lvmdo.approaches.design_result import design_summary
     from lvmdo.vehicle.design import reference_design
     from lvmdo.staging import optimal_staging

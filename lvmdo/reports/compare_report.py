@@ -7,7 +7,7 @@ import csv
 import json
 from pathlib import Path
 
-from lvmdo.approaches.compare import fmt, ideal_check, reference_columns, table_rows
+from lvmdo.pipeline.compare import fmt, ideal_check, reference_columns, table_rows
 from lvmdo.reports.design_plots import plot_overlays, plot_thrust_profiles
 
 
