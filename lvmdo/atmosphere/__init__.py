@@ -15,9 +15,8 @@ from __future__ import annotations
 
 import importlib
 
-from lvmdo.atmosphere.us76 import US76AtmosphereComp
+from lvmdo.atmosphere.us76 import US76AtmosphereComp, us76_pressure, us76_with_derivatives
 from lvmdo.atmosphere.exponential import exponential_atmosphere
-from lvmdo.atmosphere.us76 import us76_pressure, us76_with_derivatives
 from lvmdo.constants import EXP_SCALE_HEIGHT, RHO0_SEA_LEVEL
 
 __all__ = ["US76AtmosphereComp", "make_atmosphere", "atmosphere_function", "pressure_function", "ATMOSPHERE_MODELS"]

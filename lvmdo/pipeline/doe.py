@@ -15,14 +15,13 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from lvmdo.study.doe_design import design_of
+from lvmdo.study.doe_design import design_of, usable
 from lvmdo.doe.table import RECORDS, read_records, record_files, write_table
 from lvmdo.errors import StudyError
 from lvmdo.result import Result
 from lvmdo.doe.runner import mpi_comm, run_cases
 from lvmdo.reports.doe_report import write_report
 from lvmdo.reports.rundir import _timestamp
-from lvmdo.study.doe_design import usable
 from lvmdo.trajectory.warm import WarmStarts
 
 MANIFEST = "doe.json"

@@ -19,14 +19,13 @@ import json
 import math
 from pathlib import Path
 
-from lvmdo.study.doe_design import plot_spec
+from lvmdo.study.doe_design import design_of, plot_spec
 from lvmdo.writers import md_table, write_json
 from lvmdo.doe.table import read_records, table_rows
 from lvmdo.errors import StudyError
 from lvmdo.reports.html import Section, write_html_report
 from lvmdo.reports.study_file import write_study_file
 from lvmdo.result import Result
-from lvmdo.study.doe_design import design_of
 
 OK = ("optimal", "acceptable")
 

@@ -15,10 +15,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from lvmdo.errors import StudyError
-from lvmdo.catalog import read_study_dict
+from lvmdo.catalog import read_study_dict, resolve_study
 from lvmdo.study.loader import apply_overrides, parse_override, validate_study
 from lvmdo.study.toml_text import toml_value
-from lvmdo.catalog import resolve_study
 
 #: the numeric outputs of a case (columns of the case table, z of the trade plot)
 NUMERIC = ("objective", "glom", "payload_mass", "final_mass", "iterations")

@@ -11,11 +11,10 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from lvmdo.catalog import read_toml
+from lvmdo.catalog import STUDIES_DIR, read_toml, resolve_study
 from lvmdo.errors import StudyError
 from lvmdo.study.errors import study_error_from_validation
 from lvmdo.study.schema import Study
-from lvmdo.catalog import STUDIES_DIR, resolve_study
 from lvmdo.study.checks import check_study
 
 #: The example study that ``lvmdo run`` solves when no file is given (studies/, shipped).

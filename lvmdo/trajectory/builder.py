@@ -20,11 +20,11 @@ import dymos as dm
 import numpy as np
 import openmdao.api as om
 
-from lvmdo.constants import MU_EARTH, R_EQUATOR
+from lvmdo.constants import G0, MU_EARTH, R_EQUATOR
 from lvmdo.earth.frames import launch_state
 from lvmdo.orbits.components import (ApsisPolygonComp, EccentricityPolygonComp, FlightPathSineComp,
                                      OrbitElementsComp)
-from lvmdo.trajectory.dynamics import altitude_model
+from lvmdo.trajectory.dynamics import altitude_model, nrlmsis_table
 from lvmdo.trajectory.heat_load import add_heat_load
 from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, make_phase
 from lvmdo.mass.phase_terms import PhaseMassTermsComp
@@ -32,10 +32,8 @@ from lvmdo.trajectory.targets import (phase_orbit_constraints, plane_constraints
                                       terminal_constraints, transfer_radii)
 from lvmdo.vehicle.sequence import FlightPlan, flight_plan
 from lvmdo.aero.cd_table import AERO_DIR, load_cd_table
-from lvmdo.constants import G0
 from lvmdo.mass.budget import UpperStageBudgetComp, lower_stage_dv, upper_stage_budget
 from lvmdo.propulsion.motor_catalog import resolve_component
-from lvmdo.trajectory.dynamics import nrlmsis_table
 
 # the problems are set up in forward mode (colored: 17-18 solves, against ~210 in reverse); before
 # the coloring exists OpenMDAO counts the design variables and warns whenever they outnumber the
