@@ -6,7 +6,7 @@ from setuptools import find_namespace_packages, setup
 
 CATALOG = {"lvmdo.catalog.components": "components", "lvmdo.catalog.studies": "studies"}
 
-# namespace packages too: several lvmdo subpackages (reports, trajectory, ...) have no __init__.py
+# namespace packages too: the data folder lvmdo/atmosphere/data has no __init__.py
 PACKAGES = find_namespace_packages(include=["lvmdo", "lvmdo.*"], exclude=["*.__pycache__"])
 
 setup(packages=PACKAGES + sorted(CATALOG), package_dir=CATALOG)
