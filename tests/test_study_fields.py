@@ -333,9 +333,7 @@ def _coupled_strategy(study, tmp, monkeypatch):
         return {"status": "optimal", "info": {"iterations": 0}, "timing": {"solve": 0.0}, "tp": None,
                 "started_from": "guess"}, values
 
-    import lvmdo.trajectory.warm
-
-    monkeypatch.setattr(lvmdo.trajectory.warm, "snapshot", lambda tp: {"phases": {}})  # a later step starts warm
+    monkeypatch.setattr(design_study, "snapshot", lambda tp: {"phases": {}})  # a later step starts warm
     monkeypatch.setattr(design_study, "solve_design_nlp", fake_solve)
     monkeypatch.setattr(design_study, "_glom_of", lambda run: 0.0)
     monkeypatch.setattr(design_study, "design_result", lambda *args: None)
@@ -470,7 +468,8 @@ def coarse_nrlmsis(monkeypatch):
     from lvmdo.atmosphere import nrlmsis_table as mod
     from lvmdo.trajectory import dynamics
 
-    monkeypatch.setattr(mod, "build_nrlmsis_table", functools.partial(mod.build_nrlmsis_table, dh=20.0e3))
+    # dynamics builds the tables (its module-level name is the one to replace)
+    monkeypatch.setattr(dynamics, "build_nrlmsis_table", functools.partial(mod.build_nrlmsis_table, dh=20.0e3))
     dynamics._nrlmsis_cached.cache_clear()
     yield
     dynamics._nrlmsis_cached.cache_clear()
