@@ -84,7 +84,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _load(args):
-    from lvmdo.study import load_study  # deferred: pydantic + scipy (0.3 s); `lvmdo --version` / `list` do not need it
+    from lvmdo.study.load import load_study  # deferred: pydantic + scipy (0.3 s); `lvmdo --version` / `list` do not need it
 
     return load_study(args.study, args.overrides)
 

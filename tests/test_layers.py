@@ -105,10 +105,28 @@ def parse_imports(module: str, source: str, is_package: bool, modules) -> list[d
     return found
 
 
+def add_package_imports(graph: dict[str, list[dict]]) -> dict[str, list[dict]]:
+    """Importing ``a.b.c`` first runs the ``__init__`` of ``a`` and ``a.b``: when such a package
+    itself imports lvmdo modules at its top, the importer depends on it too (an implicit edge,
+    ``"via"`` the module named). A module's own packages are running already, not an edge."""
+    eager = {m for m, imps in graph.items() if any(not i["local"] for i in imps)}
+    for module, imports in graph.items():
+        own = {module.rsplit(".", k)[0] for k in range(1, module.count(".") + 1)}
+        seen = {i["target"] for i in imports}
+        for imp in list(imports):
+            parts = imp["target"].split(".")
+            for k in range(1, len(parts)):
+                package = ".".join(parts[:k])
+                if package in eager and package not in own and package != module and package not in seen:
+                    seen.add(package)
+                    imports.append(dict(imp, target=package, via=imp["target"]))
+    return graph
+
+
 def import_graph(root: Path = ROOT) -> dict[str, list[dict]]:
     files = module_files(root)
-    return {m: parse_imports(m, p.read_text(encoding="utf-8"), p.name == "__init__.py", files)
-            for m, p in files.items()}
+    return add_package_imports({m: parse_imports(m, p.read_text(encoding="utf-8"), p.name == "__init__.py", files)
+                                for m, p in files.items()})
 
 
 # ----------------------------------------------------------------------------- the checks
@@ -131,7 +149,8 @@ def layer_violations(graph, layers=LAYERS) -> list[str]:
         for imp in imports:
             theirs = layer_of(imp["target"], layers)
             if theirs is not None and theirs[0] > mine[0]:
-                out.append(f"{module}:{imp['line']} imports {imp['target']} (layer {theirs[0]} {theirs[1]}) "
+                via = f" (its package, via {imp['via']})" if "via" in imp else ""
+                out.append(f"{module}:{imp['line']} imports {imp['target']}{via} (layer {theirs[0]} {theirs[1]}) "
                            f"from layer {mine[0]} {mine[1]}")
     return out
 
@@ -265,6 +284,18 @@ def test_checker_reads_a_deferred_reason_on_the_line_or_above():
                                  "    from pkg.low.b import h  # deferred: heavy too\n    from pkg.low.b import k\n",
                     "pkg.low.b": "def g():\n    pass\n"})
     assert [r for *_, r in deferred_imports(g)] == [True, True, False]
+
+
+def test_checker_sees_the_package_init_an_import_runs():
+    """The loop this found in lvmdo itself: vehicle.design imported study.schema, which ran
+    lvmdo/study/__init__.py, which imported the loader -> checks -> vehicle.design."""
+    mods = {"pkg.low", "pkg.low.schema", "pkg.low.other", "pkg.high.b"}
+    g = add_package_imports({m: parse_imports(m, src, m == "pkg.low", mods) for m, src in {
+        "pkg.low": "from pkg.high.b import f\n", "pkg.low.schema": "X = 1\n", "pkg.low.other": "from pkg.low.schema import X\n",
+        "pkg.high.b": "from pkg.low.schema import X\ndef f():\n    pass\n"}.items()})
+    assert cycles(g) == [["pkg.high.b", "pkg.low"]]  # pkg.low.other is inside pkg.low: no edge to it
+    assert layer_violations(g, ((0, "low", ("pkg.low",)), (1, "high", ("pkg.high",)))) == [
+        "pkg.low:1 imports pkg.high.b (layer 1 high) from layer 0 low"]
 
 
 def test_lvmdo_layers_reject_an_import_from_the_catalog_up_to_the_loader():

@@ -20,7 +20,7 @@ import numpy as np
 
 from lvmdo.errors import StudyError
 from lvmdo.pipeline import run_study
-from lvmdo.study import load_study
+from lvmdo.study.load import load_study
 from lvmdo.vehicle.ideal import ideal_cross_check
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from lvmdo.study.toml_text import toml_key, toml_value
-from lvmdo.study import load_study
+from lvmdo.study.load import load_study
 
 __all__ = ["STUDY_FILE", "dumps_toml", "write_study_file", "read_study_file"]
 

@@ -1,26 +1,24 @@
 """Study files: schema (:mod:`~lvmdo.study.schema`), reading and validation (:mod:`~lvmdo.study.loader`,
-:mod:`~lvmdo.study.checks`), and :func:`load_study`: read, override, validate, and expand a DOE."""
-from __future__ import annotations
+:mod:`~lvmdo.study.checks`), and :func:`~lvmdo.study.load.load_study`: read, override, validate, expand a DOE.
 
-from pathlib import Path
+Names are resolved lazily (PEP 562), like :mod:`lvmdo.ode`: the schema modules sit below the vehicle
+description that the checks read, so importing ``lvmdo.study.schema`` must not run the loader.
+Inside lvmdo, modules import from the defining module.
+"""
+import importlib
 
-from lvmdo.catalog import read_study_dict
-from lvmdo.errors import StudyError
-from lvmdo.study.doe_design import attach_design
-from lvmdo.study.loader import apply_overrides, default_study_path, study_dirs, study_path, validate_study
-from lvmdo.study.schema import Study
+_EXPORTS = {
+    'Study': 'lvmdo.study.schema',
+    'load_study': 'lvmdo.study.load',
+    'validate_study': 'lvmdo.study.loader',
+    'default_study_path': 'lvmdo.study.loader',
+    'apply_overrides': 'lvmdo.study.loader',
+}
 
-__all__ = ["Study", "load_study", "validate_study", "default_study_path", "apply_overrides"]
+__all__ = list(_EXPORTS)
 
 
-def load_study(path: str | Path | None = None, overrides: list[str] | None = None) -> Study:
-    """Read, override and validate a study file; every error is a one-line StudyError."""
-    path = study_path(path)
-    data = read_study_dict(path)
-    try:
-        study = validate_study(apply_overrides(data, overrides or []), study_dirs(path))
-        if study.study.kind == "doe":  # expand and validate every case before anything runs
-            attach_design(study, path)
-        return study
-    except StudyError as exc:
-        raise exc.with_file(str(path)) from None
+def __getattr__(name):
+    if name in _EXPORTS:
+        return getattr(importlib.import_module(_EXPORTS[name]), name)
+    raise AttributeError(f"module 'lvmdo.study' has no attribute {name!r}")
