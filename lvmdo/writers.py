@@ -63,8 +63,6 @@ def md_table(columns: list[str], rows: list[list], fmt: str = ".6g") -> str:
 
 def finite_number(x):
     """float(x) if x is a finite real number, else None (bools and None are not numbers)."""
-    import math
-
     if isinstance(x, bool) or x is None:
         return None
     try:

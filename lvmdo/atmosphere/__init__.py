@@ -14,9 +14,10 @@ Use :func:`make_atmosphere` to build one by name; models are imported on demand.
 from __future__ import annotations
 
 import importlib
+from functools import partial
 
-from lvmdo.atmosphere.us76 import US76AtmosphereComp, us76_pressure, us76_with_derivatives
 from lvmdo.atmosphere.exponential import exponential_atmosphere
+from lvmdo.atmosphere.us76 import US76AtmosphereComp, us76_pressure, us76_with_derivatives
 from lvmdo.constants import EXP_SCALE_HEIGHT, RHO0_SEA_LEVEL
 
 __all__ = ["US76AtmosphereComp", "make_atmosphere", "atmosphere_function", "pressure_function", "ATMOSPHERE_MODELS"]
@@ -56,8 +57,6 @@ def atmosphere_function(name, table=None, rho0=None, scale_height=None):
             raise ValueError("atmosphere 'nrlmsis' needs its table")
         return table.evaluate
     if key == "exponential":
-        from functools import partial
-
         return partial(exponential_atmosphere, rho0=RHO0_SEA_LEVEL if rho0 is None else rho0,
                        scale_height=EXP_SCALE_HEIGHT if scale_height is None else scale_height)
     raise ValueError(f"unknown atmosphere model {name!r}; choose from {sorted(ATMOSPHERE_MODELS)}")

@@ -47,7 +47,7 @@ DH = 500.0
 def msis00_direct(date, lat, lon, h, f107, f107a, ap):
     """(rho kg/m**3, T K) from NRLMSISE-00 at geodetic ``lat``, ``lon`` (deg), altitudes
     ``h`` (m, array), UTC ``date`` (numpy.datetime64 or ISO string).  No downloads."""
-    from pymsis import msis
+    from pymsis import msis  # deferred: the compiled NRLMSISE-00 model, only while a table is built
 
     for name, val in (("f107", f107), ("f107a", f107a), ("ap", ap)):
         if val is None:

@@ -18,16 +18,17 @@ dropped mass), the GLOM to the first phase's initial mass. The objective is min 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import openmdao.api as om
 
-from lvmdo.vehicle.design import DesignValues, fixed_items, glom
 from lvmdo.mass.separation import SeparationMassComp
-from lvmdo.trajectory.builder import mass_ref
 from lvmdo.mass.sizing_comp import GlomComp, StageMassComp
 from lvmdo.propulsion.thrust_shape import PiecewiseLinearThrust
 from lvmdo.propulsion.thrust_shape_comp import EqualBurnTimeComp, ThrustShapeComp
+from lvmdo.trajectory.builder import mass_ref
+from lvmdo.vehicle.design import DesignValues, fixed_items, glom
 
 
 class DesignCoupling:
@@ -150,8 +151,6 @@ class DesignCoupling:
 
 def design_plan(plan, stages, values: DesignValues):
     """The flight plan with each designed phase's thrust replaced by the design's knots."""
-    from dataclasses import replace
-
     phases = list(plan.phases)
     for d in stages:
         k = np.asarray(values.knots[d.name], dtype=float)

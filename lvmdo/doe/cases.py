@@ -61,7 +61,7 @@ def release_caches() -> int:
     case (199.5 -> 250.2 MB from case 2 to case 20, 1.25x; benchmarks/doe_memory.py). The caches
     only spare recomputing three flags during a run, so they are emptied after each case."""
     try:
-        from dymos.transcriptions.common.control_comp import ControlInterpComp
+        from dymos.transcriptions.common.control_comp import ControlInterpComp  # deferred: a Dymos internal, guarded
     except ImportError:  # another Dymos layout: nothing of ours to clear
         return 0
     n = 0

@@ -25,7 +25,7 @@ def record_files(doe_dir: Path) -> list[Path]:
 
 def read_records(doe_dir: Path) -> dict[int, dict]:
     """case index -> record, from every database of every attempt and rank (later ones win)."""
-    import openmdao.api as om
+    import openmdao.api as om  # deferred: openmdao.api (0.5 s) only to read the case databases
 
     out: dict[int, dict] = {}
     for path in record_files(doe_dir):
@@ -83,7 +83,7 @@ def write_table(design, records: dict[int, dict], doe_dir: Path) -> list[Path]:
     doe_dir = Path(doe_dir)
     files = [_replace_atomically(doe_dir / "cases.csv", lambda p: write_csv(p, columns, rows))]
     try:
-        import openpyxl
+        import openpyxl  # deferred: optional dependency (the xlsx extra)
     except ImportError:
         return files
 

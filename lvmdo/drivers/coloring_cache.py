@@ -15,6 +15,9 @@ import shutil
 from functools import lru_cache
 from pathlib import Path
 
+import dymos
+import openmdao
+
 
 def cache_dir() -> Path:
     root = os.environ.get("LVMDO_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "lvmdo")
@@ -37,9 +40,6 @@ def _source_hash() -> str:
 
 def structure_key(prob) -> str:
     """Hash of the model structure; call after ``prob.final_setup()``."""
-    import dymos
-    import openmdao
-
     h = hashlib.sha256()
     h.update(_source_hash().encode())
     h.update(f"openmdao {openmdao.__version__} dymos {dymos.__version__}".encode())

@@ -8,7 +8,7 @@ BRACHISTOCHRONE_TF = 1.8016
 
 def brachistochrone(num_segments, driver, order=3):
     """The Dymos documentation brachistochrone (Radau), set up with its initial guesses."""
-    from dymos.examples.brachistochrone.brachistochrone_ode import BrachistochroneODE
+    from dymos.examples.brachistochrone.brachistochrone_ode import BrachistochroneODE  # deferred: only this example
 
     p = om.Problem(reports=None)
     p.driver = driver

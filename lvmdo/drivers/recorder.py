@@ -23,6 +23,9 @@ from __future__ import annotations
 import sqlite3
 from pathlib import Path
 
+import openmdao.api as om
+from openmdao.recorders import sqlite_recorder
+
 __all__ = ["history_recorder"]
 
 
@@ -45,9 +48,6 @@ class _FastSqlite3:
 
 def history_recorder(path: str | Path):
     """A recorder for ``driver.add_recorder`` writing the optimization history into ``path``."""
-    import openmdao.api as om
-    from openmdao.recorders import sqlite_recorder
-
     class HistoryRecorder(om.SqliteRecorder):
         def _initialize_database(self, comm):
             module_sqlite3 = getattr(sqlite_recorder, "sqlite3", None)

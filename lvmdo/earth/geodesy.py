@@ -17,6 +17,7 @@ agrees with the rounded ``R_POLAR`` of Table 4.1 to 0.02 m.
 from __future__ import annotations
 
 import numpy as np
+from geographiclib.geodesic import Geodesic
 
 from lvmdo.constants import ECC_EARTH, R_EQUATOR
 
@@ -163,8 +164,6 @@ def ground_distance(lat1, lon1, lat2, lon2):
     the Vincenty formulas of App. B.2.3 / Matlab ``distance``).  Latitudes are *geodetic*.
     Inputs broadcast; returns ``(s12, azi1)`` arrays.
     """
-    from geographiclib.geodesic import Geodesic
-
     lat1, lon1, lat2, lon2 = np.broadcast_arrays(
         *(np.degrees(np.asarray(v, dtype=float)) for v in (lat1, lon1, lat2, lon2))
     )

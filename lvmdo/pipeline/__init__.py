@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import importlib
+import inspect
 import io
 import time
 import warnings
@@ -26,11 +27,10 @@ from pathlib import Path
 
 from lvmdo.errors import StudyError
 from lvmdo.kinds import KINDS
-from lvmdo.reports.rundir import run_directory
-from lvmdo.result import Result
 from lvmdo.reports import render
+from lvmdo.reports.rundir import run_directory
 from lvmdo.reports.study_file import write_study_file
-
+from lvmdo.result import Result
 
 
 @dataclass
@@ -97,8 +97,6 @@ def _run_log(path: Path):
 def _early_plots(approach, report, study, run_dir):
     """The report's ``EarlyPlots(study, run_dir)`` hook when the approach's ``solve`` takes an
     ``on_solution`` callback (a trajectory study), else None."""
-    import inspect
-
     if not hasattr(report, "EarlyPlots") or "on_solution" not in inspect.signature(approach.solve).parameters:
         return None
     return report.EarlyPlots(study, run_dir)

@@ -12,16 +12,20 @@ import json
 import os
 import shutil
 import time
+import traceback
 from dataclasses import dataclass
 from pathlib import Path
 
-from lvmdo.study.doe_design import design_of, usable
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+from lvmdo.doe.runner import mpi_comm, run_cases
 from lvmdo.doe.table import RECORDS, read_records, record_files, write_table
 from lvmdo.errors import StudyError
-from lvmdo.result import Result
-from lvmdo.doe.runner import mpi_comm, run_cases
 from lvmdo.reports.doe_report import write_report
 from lvmdo.reports.rundir import _timestamp
+from lvmdo.result import Result
+from lvmdo.study.doe_design import design_of, usable
 from lvmdo.trajectory.warm import WarmStarts
 
 MANIFEST = "doe.json"
@@ -137,7 +141,6 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
                           t0, run_dir is None, on_case)
     except BaseException:
         if comm is not None:  # one rank failing must not leave the others waiting at a barrier
-            import traceback
 
             traceback.print_exc()
             comm.Abort(1)
@@ -209,9 +212,6 @@ class _progress_bar:
     """cases done / failed / ETA on stderr (rich); under MPI each rank shows its own share."""
 
     def __init__(self, total: int, already: int, n_cases: int, rank: int, size: int):
-        from rich.console import Console
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
-
         self.failed = 0
         label = f"rank {rank}/{size}" if size > 1 else "cases"
         self.progress = Progress(TextColumn(f"[bold]{label}[/bold]"), BarColumn(), MofNCompleteColumn(),

@@ -27,11 +27,13 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from openmdao.core.total_jac import _TotalJacInfo
 
-from lvmdo.errors import StudyError
-from lvmdo.study.sensitivity_spec import DESIGN_VOCABULARY, VOCABULARY, ParamRef
 from lvmdo.constants import R_EQUATOR
+from lvmdo.errors import StudyError
 from lvmdo.ode.path_terms import AlphaPolygonComp
+from lvmdo.study.sensitivity_spec import DESIGN_VOCABULARY, VOCABULARY, ParamRef
+
 
 # --------------------------------------------------------------------------- KKT multipliers
 @dataclass
@@ -216,7 +218,6 @@ def parameter_sensitivities(prob, kkt: KKT, inputs: list[tuple[str, int | None]]
         # an entry of a design variable's source outside its indices (a fixed initial state):
         # OpenMDAO's total-Jacobian object with explicit wrt indices (Problem.compute_totals would
         # use the design variable's own indices)
-        from openmdao.core.total_jac import _TotalJacInfo
 
         info = _TotalJacInfo(prob, kkt.of, names, "dict", driver_scaling=False, coloring_info=False,
                              wrt_indices=[None if idx_of[n] is None else [idx_of[n]] for n in names])

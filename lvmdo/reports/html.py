@@ -33,6 +33,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from markdown_it import MarkdownIt
+
 from lvmdo.writers import finite_number as _num
 
 __all__ = ["Section", "markdown_sections", "status_section", "inputs_section", "files_section",
@@ -53,8 +55,6 @@ class Section:
 
 
 def _markdown(base_dir: Path):
-    from markdown_it import MarkdownIt
-
     md = MarkdownIt("commonmark").enable("table")
 
     def image(renderer, tokens, idx, options, env):

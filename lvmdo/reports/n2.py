@@ -1,13 +1,16 @@
 """``lvmdo n2``: the N2 diagram of a study's OpenMDAO model, written into a run directory."""
 from __future__ import annotations
 
+import tempfile
 from pathlib import Path
 
-from lvmdo.reports.rundir import run_directory
+import openmdao.api as om
+
 from lvmdo.approaches.decoupled_design import build_outer_problem
 from lvmdo.approaches.staging_study import mission_delta_v
 from lvmdo.approaches.trajectory_study import openmdao_workdir
 from lvmdo.design.coupling import DesignCoupling
+from lvmdo.reports.rundir import run_directory
 from lvmdo.staging.component import StagingComp
 from lvmdo.trajectory.builder import build_trajectory_problem
 from lvmdo.trajectory.guess import apply_guess
@@ -15,8 +18,6 @@ from lvmdo.vehicle.design import designed_stages, reference_design, resolve_desi
 
 
 def _staging_problem(study):
-    import openmdao.api as om
-
     spec = study.staging
     prob = om.Problem(name=study.study.name, reports=None)
     prob.model.add_subsystem("staging", StagingComp(num_stages=len(spec.isp)), promotes=["*"])
@@ -34,8 +35,6 @@ def _design_problem(study):
     study, _ = resolve_design_study(study)
     stages = designed_stages(study)
     if study.design.approach == "decoupled":
-        import tempfile
-
         return build_outer_problem(study, stages, tempfile.mkdtemp(prefix="lvmdo_n2_"))
 
     values = reference_design(study, stages)
@@ -58,8 +57,6 @@ def build_model(study):
 
 
 def write_n2(study, reports_root) -> Path:
-    import openmdao.api as om
-
     with run_directory(reports_root, study.study.name) as rd:
         with openmdao_workdir(rd.path):
             prob = build_model(study)

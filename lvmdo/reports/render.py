@@ -23,10 +23,13 @@ Nothing here imports matplotlib: the main process of a run never does.
 """
 from __future__ import annotations
 
+import importlib
+import io
 import multiprocessing
 import os
 from concurrent.futures import Future, ProcessPoolExecutor
 from contextlib import contextmanager
+from multiprocessing import forkserver
 from pathlib import Path
 
 __all__ = ["PlotError", "plot_pool", "submit", "gather", "workers", "active", "Job"]
@@ -99,7 +102,6 @@ def plot_pool(modules=()):
     ctx = _context()
     if ctx.get_start_method() == "forkserver":
         ctx.set_forkserver_preload(list(modules))
-        from multiprocessing import forkserver
 
         forkserver.ensure_running()  # starts the server (and its imports) now, returns at once
     pool = ProcessPoolExecutor(max_workers=n, mp_context=ctx)
@@ -120,11 +122,9 @@ def plot_pool(modules=()):
 def _warm_up(modules) -> None:
     """Runs in each new worker: import ``modules`` (already imported when the forkserver
     preloaded them) and render one small figure (fonts, Agg canvas)."""
-    import importlib
-    import io
-
     for name in modules:
         importlib.import_module(name)
+    # deferred: matplotlib.pyplot only in the process that draws (a plot worker)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -158,8 +158,6 @@ class Job:
 def _call(target: str, /, *args, **kwargs):
     """Import ``"module:function"`` and call it (in the worker: the main process never imports
     the plot module, and with it matplotlib.pyplot)."""
-    import importlib
-
     module, _, name = target.partition(":")
     return getattr(importlib.import_module(module), name)(*args, **kwargs)
 

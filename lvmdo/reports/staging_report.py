@@ -1,13 +1,16 @@
 """Report of a staging study: summary.json, CSV tables, sweep plots, report.md, report.html."""
 from __future__ import annotations
 
+import csv
 from pathlib import Path
 
-from lvmdo.writers import md_table, write_csv, write_json
+import numpy as np
+
 from lvmdo.reports import render
 from lvmdo.reports.html import write_html_report
 from lvmdo.result import Result
 from lvmdo.staging.sweeps import Sweep
+from lvmdo.writers import md_table, write_csv, write_json
 
 #: no plot workers for staging: the solve takes milliseconds, so a worker's start-up (a fresh
 #: interpreter importing matplotlib) cannot overlap anything and only adds its IPC (measured:
@@ -111,8 +114,6 @@ def _cell(text: str):
 
 
 def _read_csv(path: Path):
-    import csv
-
     with path.open(newline="", encoding="utf-8") as fh:
         rows = list(csv.reader(fh))
     return rows[0], [[_cell(x) for x in r] for r in rows[1:]]
@@ -122,8 +123,6 @@ def load_result(run_dir, summary: dict, study=None):
     """The :class:`~lvmdo.result.Result` of a finished staging run from its run directory:
     ``summary.json`` (given), the result tables from their CSV files (titles from
     :data:`TABLE_FILES`) and the sweeps from ``sweep_*.csv`` (x, GLOM, λ_t per point)."""
-    import numpy as np
-
     run_dir = Path(run_dir)
     titles = {"staging": "Optimal serial staging (min GLOM)", "budget": "Delta-V budget",
               "parallel": "Parallel staging (converted from the serial optimum)"}

@@ -9,20 +9,23 @@ console summary (:func:`lvmdo.reports.console.print_summary`).
 """
 from __future__ import annotations
 
+import csv
+import json
 import math
+import time
 from pathlib import Path
 
 import numpy as np
 
 from lvmdo.constants import G0
-from lvmdo.reports.trajectory_figures import PLOT_NAMES, plot_groups
-from lvmdo.writers import finite_number, md_table, write_json
 from lvmdo.post.derived import derive
-from lvmdo.post.solution import PhaseSolution, TIMESERIES, TrajectorySolution
+from lvmdo.post.solution import TIMESERIES, PhaseSolution, TrajectorySolution
 from lvmdo.reports import render
 from lvmdo.reports.html import write_html_report
 from lvmdo.reports.tables import COLUMNS, write_trajectory_csv, write_trajectory_xlsx
+from lvmdo.reports.trajectory_figures import PLOT_NAMES, plot_groups
 from lvmdo.result import Result
+from lvmdo.writers import finite_number, md_table, write_json
 
 __all__ = ["write_report", "EarlyPlots", "summary_tables", "orbit_rows", "ORBIT_ELEMENTS", "PLOT_MODULES", "RESIMULATION_FILE"]
 
@@ -490,7 +493,6 @@ class EarlyPlots:
     def __call__(self, solution, summary: dict) -> None:
         if solution is None or not solution.phases:
             return
-        import time
 
         t0 = time.perf_counter()
         derived = derive(solution, _launch_longitude(self.study, solution))
@@ -597,9 +599,6 @@ def load_result(run_dir, summary: dict, study=None):
     :data:`lvmdo.post.solution.TIMESERIES` is a column of it, written with ``repr`` precision)
     and ``resimulation.json``.  Without ``trajectory.csv`` the result has no solution, as a
     failed run's."""
-    import csv
-    import json
-
     run_dir = Path(run_dir)
     data = {}
     path = run_dir / "trajectory.csv"

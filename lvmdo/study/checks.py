@@ -6,14 +6,15 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from lvmdo.constants import G0, MU_EARTH, OMEGA_EARTH, R_EQUATOR
 from lvmdo.errors import StudyError
 from lvmdo.propulsion.motor_catalog import stage_table
 from lvmdo.study import usage
 from lvmdo.study.driver_checks import check_driver
 from lvmdo.study.sensitivity_spec import check_sensitivity
-from lvmdo.vehicle.design import (check_design, designed_stages, reference_design, resolve_design_study,
-                                  trajectory_study)
+from lvmdo.vehicle.design import check_design, designed_stages, reference_design, resolve_design_study, trajectory_study
 from lvmdo.vehicle.sequence import ISP_CONSISTENCY, flight_plan, unit_thrust_and_mdot
 
 
@@ -206,7 +207,6 @@ def _check_mission_structure(study, stages, final_orbit: bool = False) -> None:
             raise StudyError("vehicle.budget.stage", f"stage '{b.stage}' burns in no phase", "a burning stage")
     env = study.environment
     if env.atmosphere == "nrlmsis":
-        import numpy as np
         try:
             np.datetime64(env.date)
         except (TypeError, ValueError):

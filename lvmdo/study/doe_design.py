@@ -133,7 +133,7 @@ def factor_sets(spec) -> list[tuple[dict, dict]]:
             raise StudyError("doe.ranges", "empty design: no ranges", "[doe.ranges] key = [low, high]")
         if spec.samples is None:
             raise StudyError("doe.samples", "missing for method lhs", ">= 1")
-        from scipy.stats import qmc
+        from scipy.stats import qmc  # deferred: scipy.stats (0.3 s) only for method lhs, not in every lvmdo check
 
         ranges = [(k, *_range(f"doe.ranges.{k}", v)) for k, v in spec.ranges.items()]
         unit_cube = qmc.LatinHypercube(d=len(ranges), seed=spec.seed).random(spec.samples)

@@ -17,6 +17,8 @@ import sys
 import tempfile
 from functools import lru_cache
 
+import numpy as np
+
 from lvmdo.drivers.names import DriverError, ipopt_value, pyoptsparse_available, validate_driver_name
 from lvmdo.errors import StudyError
 
@@ -61,7 +63,7 @@ def _one_line(text: str) -> str:
 @lru_cache(maxsize=1)
 def slsqp_option_names() -> tuple[str, ...]:
     """The options scipy's SLSQP documents, plus OpenMDAO's keep_feasible_bounds."""
-    from scipy.optimize import show_options
+    from scipy.optimize import show_options  # deferred: only for SLSQP settings
 
     doc = show_options("minimize", "SLSQP", disp=False).split("Returns\n-------")[0]
     return tuple(re.findall(r"^(\w+) : ", doc, flags=re.M)) + ("keep_feasible_bounds",)
@@ -74,8 +76,7 @@ def _probe():
 
 def _probe_problem():
     """A one-variable cyipopt problem on which options are tried (never solved, but for the docs)."""
-    import cyipopt
-    import numpy as np
+    import cyipopt  # deferred: loads the IPOPT library, only when IPOPT settings are checked
 
     class _Zero:
         def objective(self, x):
@@ -90,8 +91,6 @@ def _probe_problem():
 @lru_cache(maxsize=1)
 def ipopt_option_names() -> tuple[str, ...]:
     """The option names IPOPT documents (``print_options_documentation``, advanced ones too)."""
-    import numpy as np
-
     nlp = _probe_problem()
     for key, value in (("print_options_documentation", "yes"), ("print_advanced_options", "yes"),
                        ("max_iter", 0), ("sb", "yes")):
@@ -120,7 +119,7 @@ def _captured_c_stdout(fn) -> tuple[object, str]:
 
 def ipopt_option_problem(key: str, value) -> tuple[str, str | None] | None:
     """None if IPOPT accepts ``key = value``, else (problem, allowed) from IPOPT's message."""
-    import cyipopt
+    import cyipopt  # deferred: loads the IPOPT library, only when IPOPT settings are checked
 
     out, text = _captured_c_stdout(lambda: _probe().add_option(key, ipopt_value(value)))
     if not isinstance(out, Exception):

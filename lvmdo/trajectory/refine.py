@@ -46,6 +46,10 @@ import time
 from pathlib import Path
 
 import numpy as np
+from dymos.grid_refinement.error_estimation import check_error
+from dymos.grid_refinement.hp_adaptive.hp_adaptive import HPAdaptive
+from dymos.utils.lagrange import lagrange_matrices
+from openmdao.api import Group
 
 from lvmdo.drivers import coloring_cache
 from lvmdo.drivers.study_driver import STUDY_COLORING
@@ -72,8 +76,6 @@ def _grid_info(phase) -> dict:
 def phase_errors(tp) -> dict:
     """Dymos's error estimate of every phase on its current grid: phase path -> check_error
     result (``max_rel_error`` per segment, ``need_refinement`` per segment, ...)."""
-    from dymos.grid_refinement.error_estimation import check_error
-
     return check_error(_phases(tp))
 
 
@@ -117,8 +119,6 @@ def _snapshot(prob, phase) -> dict:
 def transfer_matrix(old_grid, new_grid) -> np.ndarray:
     """(new nodes × old nodes) matrix evaluating the old grid's segment polynomials (Lagrange
     through each segment's nodes) at the new grid's nodes, both in phase time τ ∈ [-1, 1]."""
-    from dymos.utils.lagrange import lagrange_matrices
-
     ends = np.asarray(old_grid.segment_ends, dtype=float)
     seg_idx = old_grid.subset_segment_indices["all"]
     new_tau = np.asarray(new_grid.node_ptau, dtype=float)
@@ -199,8 +199,6 @@ def _reset_src_indices(model):
         for sub in getattr(idx, "_idx_list", None) or ():
             clear(sub)
 
-    from openmdao.api import Group
-
     for group in model.system_iter(include_self=True, recurse=True, typ=Group):
         for _src, idx in group._static_manual_connections.values():
             clear(idx)
@@ -253,7 +251,6 @@ def refine(study, tp, method: str = "hp", initial=None):
     """
     if method not in METHODS:
         raise ValueError(f"refinement method must be one of {METHODS}")
-    from dymos.grid_refinement.hp_adaptive.hp_adaptive import HPAdaptive
 
     prob = tp.prob
     tol = float(study.solve.refine_tolerance)

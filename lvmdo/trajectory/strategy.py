@@ -33,6 +33,9 @@ import os
 import time
 from pathlib import Path
 
+import numpy as np
+from scipy.integrate import solve_ivp
+
 from lvmdo.constants import MU_EARTH
 from lvmdo.drivers import coloring_cache
 from lvmdo.drivers.study_driver import make_study_driver
@@ -113,8 +116,6 @@ def _solve_step(study, name: str):
 
 
 def _transfer_first(study, tp):
-    import numpy as np
-
     first_study, j = transfer_study(study)
     # step 1 only makes the guess: a looser tolerance and at most STEP1_MAX_ITER iterations
     drv = first_study.driver
@@ -143,9 +144,6 @@ def _transfer_first(study, tp):
 def _to_perigee(y, t: float):
     """Two-body arc from a descending state ``y = (r, v, m)`` at ``t`` to the periapsis (r·v = 0
     from below); returns (times, states (n, 7))."""
-    import numpy as np
-    from scipy.integrate import solve_ivp
-
     def f(_, x):  # Eq 4.21, point mass (the ascent ODE's spherical gravity)
         return np.concatenate([x[3:6], gravity_acceleration(x[None, :3], jac=False)[0][0], [0.0]])
 
@@ -166,8 +164,6 @@ def _fly_after_transfer(study, tp, y, t: float, k_first: int):
     two-body arc, which heads the coast's history: the guess's coast stops at the first r·v <= 0
     after its shortest duration, which for a descending start is that shortest duration (100 s)
     instead of the apogee half an orbit later."""
-    import numpy as np
-
     if not (tp.plan.phases[k_first].is_coast and float(np.dot(y[:3], y[3:6])) < 0.0):
         return fly_phases(study, tp, y, t, k_first)[0]
     ts, ys = _to_perigee(y, t)

@@ -11,7 +11,7 @@ table, and the phase that burns it lasts its burn time.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from lvmdo.constants import G0, P0_SEA_LEVEL
 from lvmdo.errors import StudyError
@@ -221,8 +221,6 @@ def _fairing_in_stage(study, stages: list[DesignedStage]) -> list[DesignedStage]
     (Vega Z23: (2486 + 540)/26300 = 0.115057) unless the study gives its structural_ratio (then that
     ratio holds the fairing). Raises StudyError on ``design.fairing`` when the fairing does not drop
     with a designed stage's structure, or that stage is sized by an MER (no ratio to hold it)."""
-    from dataclasses import replace
-
     if not fairing_in_stage(study):
         return stages
     m_f, k = study.vehicle.fairing_mass, _fairing_phase(study)

@@ -22,10 +22,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.optimize import brentq
 
 from lvmdo.constants import G0, P0_SEA_LEVEL
 from lvmdo.propulsion.motor_catalog import stage_table
-
 
 #: relative disagreement allowed between a given Isp and the one implied by thrust and burn time
 ISP_CONSISTENCY = 1e-3
@@ -114,8 +114,6 @@ def liftoff_delay(table, units: int, exit_area: float, mass: float) -> float:
     grid = np.linspace(0.0, float(table.t[-1]), 2001)
     for a, b in zip(grid[:-1], grid[1:]):
         if excess(b) >= 0:
-            from scipy.optimize import brentq
-
             return float(brentq(excess, a, b, xtol=1e-9))
     raise ValueError("the first-phase thrust never exceeds the lift-off weight")
 
