@@ -23,7 +23,6 @@ All values are passed to OpenMDAO as ``values.ravel()``.
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator, PPoly
 
 
 def vec_to_scalar(nn):
@@ -123,6 +122,9 @@ class PiecewiseCubic:
     @classmethod
     def pchip(cls, x, y, extrapolate="clamp"):
         """Monotone cubic Hermite (PCHIP) through (x, y)."""
+        # deferred: scipy.interpolate (25 ms) only where a table is built, not on the `lvmdo staging` path
+        from scipy.interpolate import PchipInterpolator
+
         p = PchipInterpolator(np.asarray(x, float), np.asarray(y, float), extrapolate=False)
         return cls(p.x, p.c, extrapolate)
 
@@ -159,6 +161,8 @@ class PiecewiseCubic:
 
     def integral(self, a=None, b=None):
         """Exact integral of the cubic pieces over ``[a, b]`` within the breaks (default: all)."""
+        from scipy.interpolate import PPoly  # deferred: as in pchip
+
         p = PPoly(self.coef, self.x, extrapolate=False)
         a = self.x[0] if a is None else max(a, self.x[0])
         b = self.x[-1] if b is None else min(b, self.x[-1])

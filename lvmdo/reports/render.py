@@ -29,7 +29,6 @@ import multiprocessing
 import os
 from concurrent.futures import Future, ProcessPoolExecutor
 from contextlib import contextmanager
-from multiprocessing import forkserver
 from pathlib import Path
 
 __all__ = ["PlotError", "plot_pool", "submit", "gather", "workers", "active", "Job"]
@@ -102,6 +101,7 @@ def plot_pool(modules=()):
     ctx = _context()
     if ctx.get_start_method() == "forkserver":
         ctx.set_forkserver_preload(list(modules))
+        from multiprocessing import forkserver  # deferred: only when plot workers start (0 when busy)
 
         forkserver.ensure_running()  # starts the server (and its imports) now, returns at once
     pool = ProcessPoolExecutor(max_workers=n, mp_context=ctx)
