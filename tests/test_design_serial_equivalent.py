@@ -137,7 +137,7 @@ def test_table_5_2_per_group_is_the_serial_flight_plan(eq):
     by phase (thrust, ṁ, durations, drops, lift-off mass), so it flies the 4SLV's trajectory (Figs
     5.2–5.3). The 2SLV's tables validate too, and burn all their propellant (check_trajectory)."""
     from lvmdo.vehicle.serial_equivalent import parallel_study_tables
-    from lvmdo.study.checks import check_trajectory
+    from lvmdo.study.trajectory_checks import check_trajectory
 
     p = parallel_from_serial(eq, T52_MP, T52_MS, variant="per_group")
     g, a = p.stage("booster_boost6"), p.stage("booster_boost3")

@@ -30,7 +30,7 @@ def test_inclination_below_latitude():
 
 def test_unreachable_orbit_energy():
     # with a 60 t payload the stages' ideal delta-V (rocket equation, no losses) cannot reach GTO
-    # energy from the pad: the bound E_f <= (v0 + dV)^2/2 - mu/r0 of checks._check_energy
+    # energy from the pad: the bound E_f <= (v0 + dV)^2/2 - mu/r0 of trajectory_checks._check_energy
     e = _err(lambda d: d["vehicle"].update(payload_mass=[60.0, "t"]))
     assert e.field == "target.a" and "unreachable" in e.problem
 

@@ -34,7 +34,7 @@ from lvmdo.approaches.design_result import design_result
 from lvmdo.approaches.trajectory_study import openmdao_workdir, solve_nlp_warm
 from lvmdo.staging import max_delta_v
 from lvmdo.staging.component import StagingComp
-from lvmdo.study.checks import check_trajectory
+from lvmdo.study.trajectory_checks import check_trajectory
 from lvmdo.trajectory.builder import build_trajectory_problem
 from lvmdo.trajectory.warm import snapshot
 from lvmdo.vehicle.design import DesignValues, base_delta_v, designed_stages, staging_stack, trajectory_study

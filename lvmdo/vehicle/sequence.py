@@ -121,7 +121,7 @@ def liftoff_delay(table, units: int, exit_area: float, mass: float) -> float:
 def flight_plan(vehicle, phases) -> FlightPlan:
     """Combine vehicle stages and phase list into per-phase propulsion and mass drops.
 
-    Assumes the inputs passed :func:`lvmdo.study.checks.check_trajectory` (names exist, counts fit).
+    Assumes the inputs passed :func:`lvmdo.study.trajectory_checks.check_trajectory` (names exist, counts fit).
     """
     stages = {s.name: s for s in vehicle.stages}
     # propellant burnt per attached unit (burning and jettisoning take the first attached units)
