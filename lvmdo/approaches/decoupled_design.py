@@ -1,7 +1,6 @@
 """The decoupled design approach (thesis Sec 5.1, Fig 5.1) as an OpenMDAO model and solver.
 
 Outer model (N2: ``n2_outer.html``)::
-
     balance.delta_v ──► staging (StagingComp: ΔV_mission → m_p of the designed stages, Eq 3.39)
           ▲                 │
           │                 ▼
@@ -281,7 +280,6 @@ def solve_decoupled(study, run_dir, progress=None, equivalent=None):
     res.summary["design"]["payload_max"] = inner.history[-1]["payload_max"]
     res.summary["design"]["n2"] = ["n2_outer.html", "n2_inner.html"]
     if equivalent is not None:  # back to boosters + core (Table 5.2), and the 2SLV flown
-
         res.summary["design"]["parallel"] = parallel_summary(equivalent, values, stages, study=study,
                                                              run_dir=run_dir / "parallel_2slv", progress=progress,
                                                              warm=snapshot(run["tp"]))

@@ -66,7 +66,6 @@ def design_result(study, stages, run, final, steps, wall) -> Result:
     annotate_design(study, stages, final, s["design"])  # limits, their sources, the active ones
     last = study.phases[-1]
     if last.orbit is not None:  # flown to its transfer orbit (Sec 5.1.3 item 7): that is the target shown
-
         r_p, r_a = transfer_radii(last.orbit, study.target)
         s["target"] = {"a": 0.5 * (r_p + r_a), "e": (r_a - r_p) / (r_a + r_p), "transfer_orbit": True,
                        **({"i": float(np.degrees(study.target.inc))} if study.target.inc is not None else {})}

@@ -77,7 +77,6 @@ def solve_coupled(study, run_dir, progress=None, strategy=None) -> Result:
     values = reference_design(study, stages, delta_v=dv_ref)
     warm = None
     if steps:  # the design starts from step 1's trajectory (with the re-staged vehicle's own masses)
-
         warm = snapshot(run1["tp"])
     run, final = solve_design_nlp(study, stages, values, run_dir, progress, strategy=strategy, warm=warm)
     if steps:

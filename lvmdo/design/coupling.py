@@ -127,7 +127,6 @@ class DesignCoupling:
             if d.free_burn_time:
                 model.add_design_var(f"{src}.dv.burn_time", lower=d.t_b_bounds[0], upper=d.t_b_bounds[1], ref=100.0)
         for g, group in enumerate(self.study.design.equal_burn_times):  # Sec 5.2.3 item 5
-
             name = f"equal_burn_times_{g}"
             model.add_subsystem(name, EqualBurnTimeComp(stages=list(group)))
             for st in group:

@@ -141,7 +141,6 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
                           t0, run_dir is None, on_case)
     except BaseException:
         if comm is not None:  # one rank failing must not leave the others waiting at a barrier
-
             traceback.print_exc()
             comm.Abort(1)
         raise

@@ -364,7 +364,6 @@ def named_sensitivity(study, tp, kkt: KKT, ref: ParamRef) -> Sensitivity:
         value = float(study.vehicle.fairing_heat_flux_max)
         terms = _bound_terms(kkt, _fairing_heat_con(study, tp, kkt), 1.0, 0.0)
     elif ref.kind in ("alpha_max", "q_alpha_max"):  # polygon bound ±limit·cos(π/sides) (on sin α_max)
-
         spec = next(p for p in study.phases if p.name == ref.arg)
         value = float(getattr(spec.constraints, ref.kind))
         db = AlphaPolygonComp.bound(math.cos(value) if ref.kind == "alpha_max" else 1.0)

@@ -37,7 +37,6 @@ def check_study(study) -> None:
                 raise StudyError(name, "missing section for a design study", f"[{name}] table")
 
         if study.sensitivity is not None:  # lvmdo sens needs the coupled approach: said before the rest
-
             check_sensitivity(study)
         usage.check_design_fields(study)  # before the stages are resolved: what the approach does not use
         usage.check_trajectory_fields(study, {ds.name: ds for ds in study.design.stages})
@@ -49,7 +48,6 @@ def check_study(study) -> None:
             raise StudyError("doe", "missing section for a doe study", "[doe] table")
         usage.check_doe_fields(study.doe)
     if study.sensitivity is not None and kind != "design":  # lvmdo sens: the names against phases/stages
-
         check_sensitivity(study)
 
 

@@ -150,7 +150,6 @@ def designed_stages(study) -> list[DesignedStage]:
             eps = st.structural_mass / (st.structural_mass + st.propellant_mass)
         isp = ds.isp if ds.isp is not None else st.isp
         if isp is None:  # thrust and burn time given: Isp = T / (g0 m_p / t_b) (Eqs 4.42–4.43)
-
             thrust, mdot = unit_thrust_and_mdot(st)
             isp = thrust / (G0 * mdot)
         shaped = ds.thrust_model == "shaped"
@@ -159,7 +158,6 @@ def designed_stages(study) -> list[DesignedStage]:
         if ds.thrust_bounds is not None:
             tb = tuple(ds.thrust_bounds)
         elif shaped:  # [T_max/(2 TR), T_max], TR default 2: the rule and its reasons in lvmdo.vehicle.limits
-
             tb = default_thrust_bounds(ds.thrust_max, ds.thrust_ratio_max)
         elif spec.approach == "decoupled":  # the staging sizes the stage, the burn time sets T
             tb = (0.0, math.inf)
