@@ -17,7 +17,8 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+#: the repository (found by its pyproject.toml, so the test may move into a subfolder of tests/)
+ROOT = next(p for p in Path(__file__).resolve().parents if (p / "pyproject.toml").is_file())
 PACKAGE = ROOT / "lvmdo"
 
 #: (layer, name, module prefixes), lowest first. A module belongs to the layer of its longest
