@@ -6,7 +6,7 @@ reachable here (``lvmdo.load_study``, ``lvmdo.solve``, ...). They are imported o
 """
 import importlib
 
-__version__ = "0.1.0"
+from lvmdo._version import __version__
 
 #: names of lvmdo.api re-exported here, imported on first access
 _API_NAMES = ("load_study", "solve", "run", "build_model", "make_driver", "Model", "Result", "Study", "StudyError")

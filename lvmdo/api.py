@@ -41,6 +41,13 @@ Components
     :class:`DesignedStage`, :class:`StructuralRatio`, :class:`PowerLawMER`),
     :class:`OrbitElementsComp`, :class:`ThrustShapeComp`, :class:`StageSizingComp`,
     :class:`GlomComp`; :func:`make_driver` builds a driver by name.
+
+Speed-ups
+    :func:`speedups` is a context manager that puts lvmdo's version-gated speed-ups of OpenMDAO
+    and Dymos internals in place for the block and restores the originals after it (same
+    iterates, faster colorings and Jacobians; ``docs/upstream.md``). :func:`solve` uses them; a
+    user's own problem opts in with ``with api.speedups(): prob.run_driver()``.
+    ``LVMDO_NO_SPEEDUPS=1`` switches them off.
 """
 from __future__ import annotations
 
@@ -63,32 +70,37 @@ import openmdao.api as om  # noqa: E402
 from lvmdo import pipeline  # noqa: E402
 from lvmdo.design.coupling import DesignCoupling  # noqa: E402
 from lvmdo.design.group import DesignedStage, VehicleDesignGroup  # noqa: E402
-from lvmdo.design.sizing import GlomComp, PowerLawMER, StageMassComp, StructuralRatio  # noqa: E402
-from lvmdo.design.thrust_shape import ThrustShapeComp  # noqa: E402
-from lvmdo.design.vehicle import designed_stages, reference_design, resolve_design_study, trajectory_study  # noqa: E402
+from lvmdo.mass.sizing import PowerLawMER, StructuralRatio  # noqa: E402
+from lvmdo.mass.sizing_comp import GlomComp, StageMassComp  # noqa: E402
+from lvmdo.propulsion.thrust_shape_comp import ThrustShapeComp  # noqa: E402
+from lvmdo.vehicle.design import designed_stages, reference_design, resolve_design_study, trajectory_study  # noqa: E402
 from lvmdo.drivers import coloring_cache  # noqa: E402
 from lvmdo.drivers.factory import make_driver as _make_driver  # noqa: E402
 from lvmdo.errors import StudyError  # noqa: E402
+from lvmdo.kinds import approach_module  # noqa: E402
 from lvmdo.ode.ascent_ode import AscentODE  # noqa: E402
 from lvmdo.orbits.components import OrbitElementsComp  # noqa: E402
 from lvmdo.result import Result  # noqa: E402
 from lvmdo.staging.component import StagingComp  # noqa: E402
-from lvmdo.study.loader import apply_overrides, load_study as _load_study_file, validate_study  # noqa: E402
+from lvmdo.study.load import load_study as _load_study_file  # noqa: E402
+from lvmdo.study.loader import apply_overrides, validate_study  # noqa: E402
 from lvmdo.study.schema import Study  # noqa: E402
 from lvmdo.study.toml_text import toml_value  # noqa: E402
 from lvmdo.trajectory.builder import TrajectoryProblem, build_trajectory_group  # noqa: E402
 from lvmdo.trajectory.guess import apply_guess as _apply_guess  # noqa: E402
 from lvmdo.trajectory.outputs import HeadlineMassesComp  # noqa: E402
+from lvmdo.upstream import speedups  # noqa: E402
 
 __all__ = [
     "load_study", "solve", "run", "build_model", "Model", "make_driver",
     "Study", "Result", "StudyError",
     "AscentODE", "StagingComp", "VehicleDesignGroup", "DesignedStage", "StructuralRatio", "PowerLawMER",
     "OrbitElementsComp", "ThrustShapeComp", "StageSizingComp", "GlomComp",
+    "speedups",
 ]
 
 #: the stage sizing component: m_s and m_stage from m_p (Eq 3.12 or an MER), the agreed API name
-#: of :class:`lvmdo.design.sizing.StageMassComp`
+#: of :class:`lvmdo.mass.sizing.StageMassComp`
 StageSizingComp = StageMassComp
 
 _OVERRIDES_ALLOWED = "a dict {'dotted.key': value} or a list of 'KEY=VALUE' strings"
@@ -159,7 +171,7 @@ def solve(study: Study, run_dir=None, progress=None) -> Result:
     :class:`StudyError`.
     """
     _check_study(study)
-    approach = importlib.import_module(pipeline.APPROACHES[study.study.kind][0])
+    approach = importlib.import_module(approach_module(study.study.kind))
     if run_dir is not None:
         path = Path(run_dir)
         path.mkdir(parents=True, exist_ok=True)

@@ -18,13 +18,17 @@ dropped mass), the GLOM to the first phase's initial mass. The objective is min 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import openmdao.api as om
 
-from lvmdo.design.vehicle import DesignValues, fixed_items, glom
 from lvmdo.mass.separation import SeparationMassComp
+from lvmdo.mass.sizing_comp import GlomComp, StageMassComp
+from lvmdo.propulsion.thrust_shape import PiecewiseLinearThrust
+from lvmdo.propulsion.thrust_shape_comp import EqualBurnTimeComp, ThrustShapeComp
 from lvmdo.trajectory.builder import mass_ref
+from lvmdo.vehicle.design import DesignValues, fixed_items, glom
 
 
 class DesignCoupling:
@@ -65,9 +69,6 @@ class DesignCoupling:
                                    duration_ref=None)
 
     def add_pre(self, model) -> None:
-        from lvmdo.design.sizing import GlomComp, StageMassComp
-        from lvmdo.design.thrust_shape import ThrustShapeComp
-
         design = model.add_subsystem("design", om.Group())
         for d in self.stages:
             g = design.add_subsystem(d.name, om.Group())
@@ -128,8 +129,6 @@ class DesignCoupling:
             if d.free_burn_time:
                 model.add_design_var(f"{src}.dv.burn_time", lower=d.t_b_bounds[0], upper=d.t_b_bounds[1], ref=100.0)
         for g, group in enumerate(self.study.design.equal_burn_times):  # Sec 5.2.3 item 5
-            from lvmdo.design.thrust_shape import EqualBurnTimeComp
-
             name = f"equal_burn_times_{g}"
             model.add_subsystem(name, EqualBurnTimeComp(stages=list(group)))
             for st in group:
@@ -154,10 +153,6 @@ class DesignCoupling:
 
 def design_plan(plan, stages, values: DesignValues):
     """The flight plan with each designed phase's thrust replaced by the design's knots."""
-    from dataclasses import replace
-
-    from lvmdo.propulsion.thrust_shape import PiecewiseLinearThrust
-
     phases = list(plan.phases)
     for d in stages:
         k = np.asarray(values.knots[d.name], dtype=float)

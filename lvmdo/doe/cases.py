@@ -17,11 +17,13 @@ import time
 import traceback
 from pathlib import Path
 
-from lvmdo.reports.writers import _jsonable
+from lvmdo.writers import _jsonable
+from lvmdo.kinds import KINDS
 from lvmdo.result import STATUSES
+from lvmdo.study.doe_design import NUMERIC
+from lvmdo.trajectory.warm import initializer
 
 #: numeric outputs recorded for every case (NaN where a kind does not have them)
-NUMERIC = ("objective", "glom", "payload_mass", "final_mass", "iterations")
 STATUS_CODE = {s: float(k) for k, s in enumerate(STATUSES)}
 
 
@@ -59,7 +61,7 @@ def release_caches() -> int:
     case (199.5 -> 250.2 MB from case 2 to case 20, 1.25x; benchmarks/doe_memory.py). The caches
     only spare recomputing three flags during a run, so they are emptied after each case."""
     try:
-        from dymos.transcriptions.common.control_comp import ControlInterpComp
+        from dymos.transcriptions.common.control_comp import ControlInterpComp  # deferred: a Dymos internal, guarded
     except ImportError:  # another Dymos layout: nothing of ours to clear
         return 0
     n = 0
@@ -71,12 +73,10 @@ def release_caches() -> int:
 
 
 def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None) -> dict:
-    """Run ``case`` (a :class:`lvmdo.doe.design.Case`); returns its record (JSON-able dict).
+    """Run ``case`` (a :class:`lvmdo.study.doe_design.Case`); returns its record (JSON-able dict).
 
     ``solve_hook(case, study, run_dir)`` replaces the approach's solve (tests inject failures);
-    ``warm`` (:class:`lvmdo.doe.warm.WarmStarts`) starts trajectory cases from a solved neighbour."""
-    from lvmdo.pipeline import APPROACHES
-
+    ``warm`` (:class:`lvmdo.trajectory.warm.WarmStarts`) starts trajectory cases from a solved neighbour."""
     study = case.study
     kind = study.study.kind
     t0 = time.perf_counter()
@@ -85,7 +85,7 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
     final = cases_root / case_dir_name(case.index)
     work = None
     try:
-        approach_name, report_name = APPROACHES[kind]
+        approach_name, report_name = KINDS[kind]
         lean = {"lean": True} if kind == "trajectory" and not case_reports else {}
         solve = solve_hook or (lambda c, s, d: importlib.import_module(approach_name).solve(s, d, progress=None, **lean))
         if kind == "staging" and not case_reports:
@@ -97,8 +97,6 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
             result = None
             source = warm.neighbour(case) if warm is not None and solve_hook is None else None
             if source is not None:
-                from lvmdo.doe.warm import initializer
-
                 result = importlib.import_module(approach_name).solve(study, work, progress=None, guess=False,
                                                                       initial=initializer(source[1]), **lean)
                 warm_info = {"from_case": source[0].index, "iterations": _numbers(kind, result.summary)["iterations"],

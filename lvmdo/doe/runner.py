@@ -22,7 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
-from lvmdo.doe.cases import NUMERIC, STATUS_CODE, run_case
+from lvmdo.doe.cases import STATUS_CODE, run_case
+from lvmdo.study.doe_design import NUMERIC
+from lvmdo.approaches.trajectory_study import openmdao_workdir
 
 
 def mpi_comm():
@@ -42,13 +44,13 @@ def _case_runner_class():
         """Runs one DOE case (a complete base-study run) per evaluation; no derivatives."""
 
         def initialize(self):
-            self.options.declare("cases", types=dict, recordable=False, desc="case index -> lvmdo.doe.design.Case")
+            self.options.declare("cases", types=dict, recordable=False, desc="case index -> lvmdo.study.doe_design.Case")
             self.options.declare("doe_dir", desc="the DOE run directory")
             self.options.declare("case_reports", types=bool)
             self.options.declare("on_case", default=None, allow_none=True, recordable=False, desc="callback(record)")
             self.options.declare("solve_hook", default=None, allow_none=True, recordable=False)
             self.options.declare("warm", default=None, allow_none=True, recordable=False,
-                                 desc="lvmdo.doe.warm.WarmStarts, or None for the guess alone")
+                                 desc="lvmdo.trajectory.warm.WarmStarts, or None for the guess alone")
 
         def setup(self):
             self.add_input("case_index", 0.0)
@@ -96,8 +98,6 @@ def run_cases(cases: list, doe_dir: Path, db_path: Path, case_reports: bool, on_
     if not cases:
         return 0
     import openmdao.api as om
-
-    from lvmdo.approaches.trajectory_study import openmdao_workdir
 
     with openmdao_workdir(doe_dir), warnings.catch_warnings():
         # the case index is not differentiated: no partials is intended, not a modelling slip

@@ -1,6 +1,6 @@
 """The case table, rebuilt from the recorded cases (OpenMDAO CaseReader over ``records/*.db``).
 
-``cases.csv`` and ``cases.xlsx`` (one ``cases`` sheet, :mod:`lvmdo.reports.xlsx`): one row per recorded case in case order, the
+``cases.csv`` and ``cases.xlsx`` (one ``cases`` sheet, :mod:`lvmdo.writers`): one row per recorded case in case order, the
 factor columns as written in the DOE file (a ``[value, "unit"]`` factor's column carries the
 unit), status, the numbers of the case and the ``--set`` arguments that reproduce it. Both are
 written to a temporary name and renamed, so a reader never sees half a table.
@@ -11,8 +11,8 @@ import json
 import os
 from pathlib import Path
 
-from lvmdo.doe.cases import NUMERIC
-from lvmdo.reports.xlsx import write_xlsx
+from lvmdo.study.doe_design import NUMERIC
+from lvmdo.writers import write_csv, write_xlsx
 
 RECORDS = "records"
 #: columns whose values depend on the machine, not on the design (left out of comparisons)
@@ -25,7 +25,7 @@ def record_files(doe_dir: Path) -> list[Path]:
 
 def read_records(doe_dir: Path) -> dict[int, dict]:
     """case index -> record, from every database of every attempt and rank (later ones win)."""
-    import openmdao.api as om
+    import openmdao.api as om  # deferred: openmdao.api (0.5 s) only to read the case databases
 
     out: dict[int, dict] = {}
     for path in record_files(doe_dir):
@@ -79,8 +79,6 @@ def _replace_atomically(path: Path, write) -> Path:
 
 
 def write_table(design, records: dict[int, dict], doe_dir: Path) -> list[Path]:
-    from lvmdo.reports.writers import write_csv
-
     columns, rows = table_rows(design, records)
     doe_dir = Path(doe_dir)
     files = [_replace_atomically(doe_dir / "cases.csv", lambda p: write_csv(p, columns, rows))]

@@ -19,7 +19,9 @@ import shutil
 from functools import lru_cache
 from pathlib import Path
 
+import dymos
 import numpy as np
+import openmdao
 from openmdao.core.component import Component
 
 from lvmdo import upstream
@@ -39,10 +41,8 @@ def enabled() -> bool:
 
 @lru_cache(maxsize=1)
 def _source_hash() -> str:
-    import lvmdo
-
     h = hashlib.sha256()
-    base = Path(lvmdo.__file__).parent
+    base = Path(__file__).resolve().parent.parent  # the lvmdo package
     for path in sorted(base.rglob("*.py")):
         h.update(str(path.relative_to(base)).encode())
         h.update(path.read_bytes())
@@ -51,9 +51,6 @@ def _source_hash() -> str:
 
 def structure_key(prob) -> str:
     """Hash of the model structure; call after ``prob.final_setup()``."""
-    import dymos
-    import openmdao
-
     h = hashlib.sha256()
     h.update(_source_hash().encode())
     h.update(f"openmdao {openmdao.__version__} dymos {dymos.__version__}".encode())

@@ -9,7 +9,7 @@ way. What differs is where a named quantity enters the model:
   ``design.<stage>.shape.isp`` (m_p = ∫T dt / (Isp g0), Eq 5.4) and the phase's ``isp`` parameter
   (ṁ = T / (Isp g0)); an undesigned stage's (AVUM) is the phase parameter alone, as for a trajectory;
 * ``structural_ratio:<designed stage>`` — ε of Eq 3.12 (m_s = ε/(1 − ε) m_p) is an option of
-  :class:`lvmdo.design.sizing.StageMassComp`, not an input: ε moves its outputs ``structural_mass``
+  :class:`lvmdo.mass.sizing_comp.StageMassComp`, not an input: ε moves its outputs ``structural_mass``
   (to the separations) and ``stage_mass`` (to the GLOM) by ∂m_s/∂ε = m_p/(1 − ε)² at fixed m_p,
   and the totals are taken with respect to those outputs (OpenMDAO seeds an explicit output's
   residual: the derivative with respect to an additive change of the output);
@@ -32,36 +32,14 @@ are set on the built problem: the constants are held, in both.
 """
 from __future__ import annotations
 
-from lvmdo.errors import StudyError
-from lvmdo.post.sensitivity import (VOCABULARY, KKT, ParamRef, Sensitivity, apply_model_perturbation, named_sensitivity,
+from lvmdo.post.sensitivity import (KKT, Sensitivity, apply_model_perturbation, named_sensitivity,
                                     parameter_sensitivities, perturbed_study, structural_mass_inputs)
-
-#: quantities of design studies only (name -> (argument, unit, description)), merged into VOCABULARY
-DESIGN_VOCABULARY = {
-    "structural_ratio": ("designed stage", "1", "structural ratio eps = m_s/(m_s + m_p) of a designed stage (Eq 3.12)"),
-    "payload_mass": (None, "kg", "desired payload of the design"),
-}
-#: kinds not available in a design study (a designed stage's structural mass is its ε)
-DESIGN_ONLY = tuple(DESIGN_VOCABULARY)
-
-
-def check_design_parameter(ref: ParamRef, study, field_name: str) -> None:
-    """Design-specific checks of a parsed name (after the common ones of ``parse_parameter``)."""
-    designed = {d.name: d for d in study.design.stages}
-    if ref.kind == "structural_ratio":
-        if ref.arg not in designed:
-            raise StudyError(field_name, f"'{ref.name}': no such designed stage",
-                             ", ".join(f"structural_ratio:{n}" for n in designed))
-        if designed[ref.arg].structural_mer is not None:
-            raise StudyError(field_name, f"'{ref.name}': stage {ref.arg} is sized by a structural MER, not eps",
-                             "designed stages sized by a structural ratio")
-    if ref.kind == "structural_mass" and ref.arg in designed:
-        raise StudyError(field_name, f"'{ref.name}': the structural mass of a designed stage follows from its "
-                         "propellant", f"structural_ratio:{ref.arg}")
-    if ref.kind == "structural_mass" and any(ph.jettison.get(ref.arg) for ph in study.phases[:-1]):
-        raise StudyError(field_name, f"'{ref.name}': undesigned stage {ref.arg} drops before the end",
-                         "an undesigned stage attached to the end (e.g. the upper stage)")
-
+from lvmdo.study.sensitivity_spec import DESIGN_VOCABULARY, VOCABULARY, ParamRef
+from lvmdo.design.coupling import design_plan
+from lvmdo.post.sensitivity import _has_var, default_step
+from lvmdo.trajectory.builder import circularisation_fraction, transfer_reserve
+from lvmdo.vehicle.design import designed_stages, trajectory_study
+from lvmdo.vehicle.sequence import flight_plan
 
 def _designed(stages, name):
     return next((i, d) for i, d in enumerate(stages) if d.name == name)
@@ -72,11 +50,6 @@ def held_constants(study, values) -> dict[str, float] | None:
     study field moves: ``remaining.m_dry``'s transfer reserve (kg) and ``remaining.k``, the
     circularisation fraction (Eqs A.14-A.15), from the design study and the build values; None
     when the problem has none (:func:`lvmdo.trajectory.builder.transfer_reserve`)."""
-    from lvmdo.design.coupling import design_plan
-    from lvmdo.design.vehicle import designed_stages, trajectory_study
-    from lvmdo.trajectory.builder import circularisation_fraction, transfer_reserve
-    from lvmdo.vehicle.sequence import flight_plan
-
     if study.phases[-1].orbit is None or study.vehicle.budget is None:
         return None
     stages = designed_stages(study)
@@ -93,8 +66,6 @@ def perturbed_design_study(study, ref: ParamRef, delta: float):
         return study.model_copy(update={"design": study.design.model_copy(
             update={"payload_mass": study.design.payload_mass + delta})})
     if ref.kind == "structural_ratio":
-        from lvmdo.design.vehicle import designed_stages
-
         eps = _designed(designed_stages(study), ref.arg)[1].eps
         stages = [s.model_copy(update={"structural_ratio": eps + delta}) if s.name == ref.arg else s
                   for s in study.design.stages]
@@ -111,15 +82,11 @@ def apply_design_perturbation(study, stages, tp, ref: ParamRef, delta: float) ->
 
 
 def _has(prob, name):
-    from lvmdo.post.sensitivity import _has_var
-
     return _has_var(prob, name)
 
 
 def held_terms(study, values, tp, kkt: KKT, ref: ParamRef, value: float) -> list[dict]:
     """``Σ ∂c/∂θ · dGLOM*/dc`` over the held constants c (:func:`held_constants`) for a study field θ."""
-    from lvmdo.post.sensitivity import default_step
-
     if ref.kind in ("isp", "cd_scale") or not _has(tp.prob, "remaining.m_dry"):
         return []
     if held_constants(study, values) is None:

@@ -1,6 +1,6 @@
 """Sections of the design report read from ``summary.json``'s ``design`` table: the limits of each
 designed stage with their sources and the ones active at the optimum (thesis Sec 5.2.1,
-Eqs 5.3–5.10; :mod:`lvmdo.design.limits`), and the propellant / thrust / burn-time split beside
+Eqs 5.3–5.10; :mod:`lvmdo.vehicle.limits`), and the propellant / thrust / burn-time split beside
 the published one (``[reference]`` entries ``design.stages.<k>.m_p``, ``.T_avg``, ``.t_b``:
 Tables 5.2, 5.3, 5.5–5.7, 5.13).
 
@@ -9,6 +9,8 @@ section, a study without such references no split table."""
 from __future__ import annotations
 
 import math
+
+from lvmdo.vehicle.limits import describe_active
 
 #: (summary key of a designed stage, column label, scale to the label's unit)
 SPLIT_QUANTITIES = (("m_p", "m_p (kg)", 1.0), ("T_avg", "T_avg (kN)", 1e-3), ("t_b", "t_b (s)", 1.0))
@@ -51,8 +53,6 @@ def _burn_text(lim: dict) -> str:
 
 def active_text(stage: dict) -> str:
     """The active bounds of one designed stage as one phrase ('none' if none, '' if not recorded)."""
-    from lvmdo.design.limits import describe_active
-
     if "active_bounds" not in stage:
         return ""
     return "; ".join(describe_active(a) for a in stage["active_bounds"]) or "none"

@@ -12,7 +12,7 @@ GLOM for staging) per value of an optional panel factor — the trade-study view
 3.6-3.8 over two technology parameters; with one numeric factor, z against it, one curve per
 value of the other factors. ``[doe.plot]`` names x, y, z and panels (factor keys or case-table
 numbers) and optionally ``x_axis``, a derived x axis (the target orbit's altitude, perigee or
-apogee altitude in km: :mod:`lvmdo.reports.doe_labels`); only converged cases are plotted.
+apogee altitude in km: :mod:`lvmdo.study.doe_labels`); only converged cases are plotted.
 Axes, curves and panels are labelled in words with units ("target inclination 5.4°").
 """
 from __future__ import annotations
@@ -21,8 +21,14 @@ import json
 import math
 from pathlib import Path
 
-from lvmdo.reports.doe_labels import DERIVED_AXES, axis_label, derived_x, value_label
-from lvmdo.reports.writers import md_table, write_json
+from lvmdo.study.doe_labels import DERIVED_AXES, axis_label, derived_x, value_label
+from lvmdo.study.doe_design import design_of, plot_spec
+from lvmdo.writers import md_table, write_json
+from lvmdo.doe.table import read_records, table_rows
+from lvmdo.errors import StudyError
+from lvmdo.reports.html import Section, write_html_report
+from lvmdo.reports.study_file import write_study_file
+from lvmdo.result import Result
 
 OK = ("optimal", "acceptable")
 
@@ -37,7 +43,7 @@ def _numeric(value):
 
 def _axis_label(design, key: str) -> str:
     """``key``'s name with its unit: the factor's unit as written (one unit in every case), else
-    the case-table number's (:mod:`lvmdo.reports.doe_labels`)."""
+    the case-table number's (:mod:`lvmdo.study.doe_labels`)."""
     units = [u for k, u in design.columns() if k == key]
     return axis_label(key, units[0] if len(units) == 1 and units[0] else None)
 
@@ -60,26 +66,6 @@ def _value(rec: dict, key: str):
     if key in rec["factors"]:
         return _numeric(rec["factors"][key])
     return _numeric(rec.get(key))
-
-
-def plot_spec(design, spec: dict, base_kind: str) -> dict | None:
-    """x, y (or None), z, panels (or None) of the trade plot, from ``[doe.plot]`` or the factors."""
-    records = list(design.cases)
-    keys = list(dict.fromkeys(k for k, _ in design.columns()))
-    numeric = [k for k in keys
-               if all(_numeric(c.factors.get(k)) is not None for c in records)
-               and len({_numeric(c.factors.get(k)) for c in records}) > 1]
-    others = [k for k in keys if k not in numeric]
-    z = spec.get("z") or ("glom" if base_kind == "staging" else "objective")
-    axis = {"x_axis": spec.get("x_axis") or "value"}
-    if spec.get("x"):
-        return {"x": spec["x"], "y": spec.get("y"), "z": z, "panels": spec.get("panels"), **axis}
-    if not numeric:
-        return None
-    if len(numeric) >= 2:
-        rest = numeric[2:] + others
-        return {"x": numeric[0], "y": numeric[1], "z": z, "panels": rest[0] if rest else None, **axis}
-    return {"x": numeric[0], "y": None, "z": z, "panels": others[0] if others else None, **axis}
 
 
 def write_plots(design, records: dict, plot: dict, out_dir: Path) -> list[Path]:
@@ -208,8 +194,6 @@ def write_report(result, study, run_dir) -> list[Path]:
 def _write_study(study, design, run_dir: Path) -> Path:
     """``study.toml``: the DOE study with its base as an absolute path, so that ``lvmdo report``
     expands the same design from the run directory (the manifest's fingerprint checks that)."""
-    from lvmdo.reports.study_file import write_study_file
-
     doe = study.doe.model_copy(update={"base": str(design.base_path)})
     return write_study_file(study.model_copy(update={"doe": doe}), run_dir)
 
@@ -218,11 +202,6 @@ def load_result(run_dir, summary: dict, study=None):
     """The DOE result from its run directory (``lvmdo report``): the design expanded again from
     ``study.toml`` and the case records read from ``records/*.db``; a base study edited since the
     run (another design fingerprint than ``doe.json``'s) is refused."""
-    from lvmdo.doe.design import design_of
-    from lvmdo.doe.table import read_records
-    from lvmdo.errors import StudyError
-    from lvmdo.result import Result
-
     run_dir = Path(run_dir)
     if study is None:
         raise StudyError("study.toml", "missing; a DOE report needs its study", file=str(run_dir))
@@ -253,8 +232,6 @@ def factors_section(result, study):
     """The design's inputs: base study, method, each factor's levels, the common overrides."""
     import html
 
-    from lvmdo.reports.html import Section
-
     design, s = result.data["design"], result.summary
     rows = "".join(f"<tr><th>{html.escape(k)}</th><td>{len(_levels_of(design, k))}</td>"
                    f"<td>{html.escape(', '.join(_levels_of(design, k)))}</td></tr>" for k in design.factor_keys)
@@ -271,9 +248,6 @@ def cases_section(result, run_dir: Path):
     """Every recorded case: factors, status (failed / not converged rows highlighted), numbers, the
     solver message and a link to the case's own report.html when the case wrote one."""
     import html
-
-    from lvmdo.doe.table import table_rows
-    from lvmdo.reports.html import Section
 
     design, records = result.data["design"], result.data["records"]
     columns, rows = table_rows(design, records)
@@ -302,8 +276,6 @@ def cases_section(result, run_dir: Path):
 def write_doe_html(result, study, run_dir) -> Path:
     """``report.html`` of the DOE: report.md's sections (design, statuses, plots embedded), the
     factors, the case table and the recorded inputs, one self-contained file."""
-    from lvmdo.reports.html import write_html_report
-
     run_dir = Path(run_dir)
     return write_html_report(run_dir, result.summary, [factors_section(result, study), cases_section(result, run_dir)],
                              title=f"lvmdo DOE {result.data['design'].name}")

@@ -33,7 +33,9 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from lvmdo.reports.writers import finite_number as _num
+from markdown_it import MarkdownIt
+
+from lvmdo.writers import finite_number as _num
 
 __all__ = ["Section", "markdown_sections", "status_section", "inputs_section", "files_section",
            "table_section", "render_page", "write_html_report"]
@@ -53,8 +55,6 @@ class Section:
 
 
 def _markdown(base_dir: Path):
-    from markdown_it import MarkdownIt
-
     md = MarkdownIt("commonmark").enable("table")
 
     def image(renderer, tokens, idx, options, env):

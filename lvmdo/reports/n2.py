@@ -1,18 +1,24 @@
 """``lvmdo n2``: the N2 diagram of a study's OpenMDAO model, written into a run directory."""
 from __future__ import annotations
 
+import tempfile
 from pathlib import Path
 
+import openmdao.api as om
+
+from lvmdo.approaches.decoupled_design import build_outer_problem
+from lvmdo.approaches.staging_study import mission_delta_v
+from lvmdo.approaches.trajectory_study import openmdao_workdir
+from lvmdo.design.coupling import DesignCoupling
 from lvmdo.pipeline import RUN_LOG, run_log
 from lvmdo.reports.rundir import run_directory
+from lvmdo.staging.component import StagingComp
+from lvmdo.trajectory.builder import build_trajectory_problem
+from lvmdo.trajectory.guess import apply_guess
+from lvmdo.vehicle.design import designed_stages, reference_design, resolve_design_study, trajectory_study
 
 
 def _staging_problem(study):
-    import openmdao.api as om
-
-    from lvmdo.approaches.staging_study import mission_delta_v
-    from lvmdo.staging.component import StagingComp
-
     spec = study.staging
     prob = om.Problem(name=study.study.name, reports=None)
     prob.model.add_subsystem("staging", StagingComp(num_stages=len(spec.isp)), promotes=["*"])
@@ -27,19 +33,10 @@ def _staging_problem(study):
 def _design_problem(study):
     """The coupled design problem (design group, trajectory phases, separations, GLOM) at the
     reference vehicle, or the decoupled loop's outer model."""
-    from lvmdo.design.vehicle import designed_stages, reference_design, resolve_design_study, trajectory_study
-
     study, _ = resolve_design_study(study)
     stages = designed_stages(study)
     if study.design.approach == "decoupled":
-        import tempfile
-
-        from lvmdo.design.decoupled import build_outer_problem
-
         return build_outer_problem(study, stages, tempfile.mkdtemp(prefix="lvmdo_n2_"))
-    from lvmdo.design.coupling import DesignCoupling
-    from lvmdo.trajectory.builder import build_trajectory_problem
-    from lvmdo.trajectory.guess import apply_guess
 
     values = reference_design(study, stages)
     tstudy = trajectory_study(study, stages, values)
@@ -54,8 +51,6 @@ def build_model(study):
         return _staging_problem(study)
     if study.study.kind == "design":
         return _design_problem(study)
-    from lvmdo.trajectory.builder import build_trajectory_problem
-    from lvmdo.trajectory.guess import apply_guess
 
     tp = build_trajectory_problem(study)
     apply_guess(study, tp)
@@ -63,10 +58,6 @@ def build_model(study):
 
 
 def write_n2(study, reports_root) -> Path:
-    import openmdao.api as om
-
-    from lvmdo.approaches.trajectory_study import openmdao_workdir
-
     with run_directory(reports_root, study.study.name) as rd:
         # what OpenMDAO / Dymos print while the model is set up, and the warnings: run.log
         with openmdao_workdir(rd.path), run_log(rd.path / RUN_LOG):

@@ -5,7 +5,7 @@ r, dlong, delta, vrel, chi, gamma, alt, v_i, long, range, rho, q, Q, thrust angl
 acceleration, orbit elements), plus geodetic quantities.  Units are in the headers
 (``time [s]``); angles are written in degrees, everything else in SI.
 
-``trajectory.xlsx`` (written by :mod:`lvmdo.reports.xlsx` with XlsxWriter) has one sheet
+``trajectory.xlsx`` (written by :mod:`lvmdo.writers` with XlsxWriter) has one sheet
 per phase and a ``summary`` sheet (key/value rows).
 """
 from __future__ import annotations
@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from lvmdo.reports.writers import write_csv
+from lvmdo.writers import write_csv
+from lvmdo.writers import write_xlsx
 
 __all__ = ["COLUMNS", "history_table", "write_trajectory_csv", "write_trajectory_xlsx",
            "summary_rows"]
@@ -137,9 +138,7 @@ def _sheet_name(name: str, used: set) -> str:
 
 
 def write_trajectory_xlsx(derived, path: Path, summary: dict | None = None) -> Path:
-    """Workbook with a ``summary`` sheet and one sheet per phase (:mod:`lvmdo.reports.xlsx`)."""
-    from lvmdo.reports.xlsx import write_xlsx
-
+    """Workbook with a ``summary`` sheet and one sheet per phase (:mod:`lvmdo.writers`)."""
     used = {"summary"}
     sheets = [("summary", [["key", "value"], *([k, _cell(v)] for k, v in summary_rows(summary or {}))])]
     for name in derived.phase_names:

@@ -19,6 +19,7 @@ import numpy as np  # noqa: E402
 
 from lvmdo.constants import G0  # noqa: E402
 from lvmdo.reports.trajectory_figures import PLOT_NAMES  # noqa: E402
+from lvmdo.earth.geodesy import ground_distance
 
 __all__ = ["write_plots", "orbit_phases", "PLOT_NAMES"]
 
@@ -157,7 +158,7 @@ def write_plots(solution, derived, out_dir, *, target: dict | None = None,
     ``derived`` is :func:`lvmdo.post.derived.derive` of ``solution``; ``target`` optionally
     gives target orbit elements drawn as dashed lines on the orbit-elements plot, in the
     units of the summary (``a`` m, ``e``, ``i``/``raan``/``argp`` degrees).
-    ``impact_points`` is ``summary["impact_points"]`` (:mod:`lvmdo.trajectory.impacts`): the
+    ``impact_points`` is ``summary["impact_points"]`` (:mod:`lvmdo.post.stage_impacts`): the
     separated stages' impact points and descent tracks on the ground-track and the
     altitude-downrange plots (thesis Figs 4.40, 4.58, 4.59).
     ``only`` (stems of :data:`PLOT_NAMES`) draws a subset, e.g. one plot worker's share
@@ -307,8 +308,6 @@ def _ground_track(p, impact_points=None):
 def _descent_downrange(p, track) -> np.ndarray:
     """Downrange (km) of a descent track from the derived history's reference point (the
     ascent's), so each arc starts on the ascent curve at its separation."""
-    from lvmdo.earth.geodesy import ground_distance
-
     lat0, lon0 = p.d.launch["latitude"], p.d.launch["longitude"]
     lat, lon = np.radians(track["lat"]), np.radians(track["lon"])
     return np.asarray(ground_distance(lat0, lon0, lat, lon)[0], dtype=float) * 1e-3

@@ -1,5 +1,24 @@
-"""Study files: schema, loading with overrides, cross-field checks."""
-from lvmdo.study.loader import load_study, validate_study, default_study_path, apply_overrides
-from lvmdo.study.schema import Study
+"""Study files: schema (:mod:`~lvmdo.study.schema`), reading and validation (:mod:`~lvmdo.study.loader`,
+:mod:`~lvmdo.study.checks`), and :func:`~lvmdo.study.load.load_study`: read, override, validate, expand a DOE.
 
-__all__ = ["Study", "load_study", "validate_study", "default_study_path", "apply_overrides"]
+Names are resolved lazily (PEP 562), like :mod:`lvmdo.ode`: the schema modules sit below the vehicle
+description that the checks read, so importing ``lvmdo.study.schema`` must not run the loader.
+Inside lvmdo, modules import from the defining module.
+"""
+import importlib
+
+_EXPORTS = {
+    'Study': 'lvmdo.study.schema',
+    'load_study': 'lvmdo.study.load',
+    'validate_study': 'lvmdo.study.loader',
+    'default_study_path': 'lvmdo.study.loader',
+    'apply_overrides': 'lvmdo.study.loader',
+}
+
+__all__ = list(_EXPORTS)
+
+
+def __getattr__(name):
+    if name in _EXPORTS:
+        return getattr(importlib.import_module(_EXPORTS[name]), name)
+    raise AttributeError(f"module 'lvmdo.study' has no attribute {name!r}")

@@ -17,19 +17,23 @@ import sys
 import tempfile
 from functools import lru_cache
 
+import numpy as np
+
+from lvmdo.drivers.names import DriverError, ipopt_value, pyoptsparse_available, validate_driver_name
 from lvmdo.errors import StudyError
 
 
 def check_driver(spec) -> None:
     """Raise StudyError for a driver that is not installed or a setting it rejects."""
-    from lvmdo.drivers.factory import DriverError, make_driver, pyoptsparse_available, validate_driver_name
-
     canon = validate_driver_name(spec.name)  # the schema has checked the name already
     if canon.startswith("pyoptsparse:") and not pyoptsparse_available():
         raise StudyError("driver.name", f"'{spec.name}' needs pyOptSparse, which is not installed "
                          "(conda install -c conda-forge pyoptsparse)", "ipopt, slsqp")
     if not spec.settings:
         return
+    # deferred: make_driver imports openmdao.api (0.5 s); `lvmdo check` pays it only for driver.settings
+    from lvmdo.drivers.factory import make_driver
+
     try:
         driver = make_driver(spec.name, coloring=False)
     except DriverError as exc:
@@ -59,7 +63,7 @@ def _one_line(text: str) -> str:
 @lru_cache(maxsize=1)
 def slsqp_option_names() -> tuple[str, ...]:
     """The options scipy's SLSQP documents, plus OpenMDAO's keep_feasible_bounds."""
-    from scipy.optimize import show_options
+    from scipy.optimize import show_options  # deferred: only for SLSQP settings
 
     doc = show_options("minimize", "SLSQP", disp=False).split("Returns\n-------")[0]
     return tuple(re.findall(r"^(\w+) : ", doc, flags=re.M)) + ("keep_feasible_bounds",)
@@ -72,8 +76,7 @@ def _probe():
 
 def _probe_problem():
     """A one-variable cyipopt problem on which options are tried (never solved, but for the docs)."""
-    import cyipopt
-    import numpy as np
+    import cyipopt  # deferred: loads the IPOPT library, only when IPOPT settings are checked
 
     class _Zero:
         def objective(self, x):
@@ -88,8 +91,6 @@ def _probe_problem():
 @lru_cache(maxsize=1)
 def ipopt_option_names() -> tuple[str, ...]:
     """The option names IPOPT documents (``print_options_documentation``, advanced ones too)."""
-    import numpy as np
-
     nlp = _probe_problem()
     for key, value in (("print_options_documentation", "yes"), ("print_advanced_options", "yes"),
                        ("max_iter", 0), ("sb", "yes")):
@@ -118,11 +119,9 @@ def _captured_c_stdout(fn) -> tuple[object, str]:
 
 def ipopt_option_problem(key: str, value) -> tuple[str, str | None] | None:
     """None if IPOPT accepts ``key = value``, else (problem, allowed) from IPOPT's message."""
-    import cyipopt
+    import cyipopt  # deferred: loads the IPOPT library, only when IPOPT settings are checked
 
-    from lvmdo.drivers.ipopt_driver import _ipopt_value  # the conversion the driver applies
-
-    out, text = _captured_c_stdout(lambda: _probe().add_option(key, _ipopt_value(value)))
+    out, text = _captured_c_stdout(lambda: _probe().add_option(key, ipopt_value(value)))
     if not isinstance(out, Exception):
         return None
     version = ".".join(map(str, cyipopt.IPOPT_VERSION))

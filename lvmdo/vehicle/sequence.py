@@ -22,9 +22,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.optimize import brentq
 
 from lvmdo.constants import G0, P0_SEA_LEVEL
-
+from lvmdo.propulsion.motor_catalog import stage_table
 
 #: relative disagreement allowed between a given Isp and the one implied by thrust and burn time
 ISP_CONSISTENCY = 1e-3
@@ -113,8 +114,6 @@ def liftoff_delay(table, units: int, exit_area: float, mass: float) -> float:
     grid = np.linspace(0.0, float(table.t[-1]), 2001)
     for a, b in zip(grid[:-1], grid[1:]):
         if excess(b) >= 0:
-            from scipy.optimize import brentq
-
             return float(brentq(excess, a, b, xtol=1e-9))
     raise ValueError("the first-phase thrust never exceeds the lift-off weight")
 
@@ -122,10 +121,8 @@ def liftoff_delay(table, units: int, exit_area: float, mass: float) -> float:
 def flight_plan(vehicle, phases) -> FlightPlan:
     """Combine vehicle stages and phase list into per-phase propulsion and mass drops.
 
-    Assumes the inputs passed :func:`lvmdo.study.checks.check_trajectory` (names exist, counts fit).
+    Assumes the inputs passed :func:`lvmdo.study.trajectory_checks.check_trajectory` (names exist, counts fit).
     """
-    from lvmdo.vehicle.motors import stage_table
-
     stages = {s.name: s for s in vehicle.stages}
     # propellant burnt per attached unit (burning and jettisoning take the first attached units)
     units_burned = {s.name: [0.0] * s.count for s in vehicle.stages}

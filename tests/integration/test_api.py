@@ -16,7 +16,7 @@ from partials_check import assert_partials
 
 from lvmdo import api
 from lvmdo.errors import StudyError
-from lvmdo.study.loader import read_study_dict
+from lvmdo.catalog import read_study_dict
 from lvmdo.trajectory.outputs import HeadlineMassesComp
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -38,7 +38,7 @@ def _python(args, cwd, env_extra=None, timeout=900):
 
 
 def test_every_public_name_is_documented():
-    from lvmdo.design.sizing import StageMassComp
+    from lvmdo.mass.sizing_comp import StageMassComp
 
     assert set(api.__all__) >= {"load_study", "solve", "run", "build_model", "make_driver", "AscentODE",
                                 "StagingComp", "VehicleDesignGroup", "OrbitElementsComp", "ThrustShapeComp",

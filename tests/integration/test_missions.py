@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from lvmdo.constants import R_EQUATOR
-from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import apply_overrides, validate_study
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -68,7 +69,7 @@ LETO_COARSE = tuple(f"phases.{k}.segments={n}" for k, n in enumerate((6, 4, 2, 3
 
 
 def _leto_path_values(study, solution):
-    """α, w sin α (w = V²/(V² + 10²), lvmdo.trajectory.path_terms.AlphaPolygonComp), qα, q sin α and
+    """α, w sin α (w = V²/(V² + 10²), lvmdo.ode.path_terms.AlphaPolygonComp), qα, q sin α and
     the heat flux
     ½ρV³ recomputed at every node from the timeseries r, v, u with the numpy models of
     lvmdo.trajectory.dynamics (not the OpenMDAO components the NLP used)."""

@@ -293,7 +293,7 @@ def test_study_coloring_sparsity_is_the_full_sparsity(study_name):
     extension = None
     if study.study.kind == "design":
         from lvmdo.design.coupling import DesignCoupling
-        from lvmdo.design.vehicle import designed_stages, reference_design, trajectory_study
+        from lvmdo.vehicle.design import designed_stages, reference_design, trajectory_study
 
         stages = designed_stages(study)
         values = reference_design(study, stages)
@@ -394,8 +394,9 @@ def _solve_delta3(tmp):
 
 def _solve_coupled(tmp):
     from lvmdo.approaches.design_study import solve_design_nlp
-    from lvmdo.design.vehicle import designed_stages, reference_design
-    from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
+    from lvmdo.vehicle.design import designed_stages, reference_design
+    from lvmdo.catalog import read_study_dict
+    from lvmdo.study.loader import apply_overrides, validate_study
 
     overrides = [f"phases.{k}.segments={n}" for k, n in COARSE.items()]
     study = validate_study(apply_overrides(read_study_dict(STUDIES / "design_vega_peo_coupled_const.toml"),

@@ -23,7 +23,8 @@ from lvmdo.atmosphere.nrlmsis_table import NRLMSISTable
 from lvmdo.constants import R_EQUATOR
 from lvmdo.ode.earth_relative import rotation_matrix
 from lvmdo.ode.fused import STATIC_INPUTS, AscentModel, AscentODEComp, evaluate
-from lvmdo.study.loader import read_study_dict, validate_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import validate_study
 from lvmdo.trajectory.builder import build_trajectory_problem
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -53,7 +54,7 @@ def _design_problem(study):
     """The coupled design problem at the reference design, built as lvmdo.approaches.design_study
     builds it (the phases' ODEs read the stages' thrust knots)."""
     from lvmdo.design.coupling import DesignCoupling
-    from lvmdo.design.vehicle import designed_stages, reference_design, trajectory_study
+    from lvmdo.vehicle.design import designed_stages, reference_design, trajectory_study
 
     stages = designed_stages(study)
     values = reference_design(study, stages)

@@ -1,5 +1,5 @@
 """DOE plot labels in words with units, and the derived x axes of ``[doe.plot] x_axis``
-(lvmdo.reports.doe_labels): the altitude of the Vega performance map, the apogee and perigee of
+(lvmdo.study.doe_labels): the altitude of the Vega performance map, the apogee and perigee of
 the Delta III GTO, checked by hand against the numbers written in the study files."""
 from pathlib import Path
 
@@ -7,7 +7,7 @@ import matplotlib
 import pytest
 
 from lvmdo.errors import StudyError
-from lvmdo.reports.doe_labels import axis_label, value_label
+from lvmdo.study.doe_labels import axis_label, value_label
 from lvmdo.reports.doe_report import _x_of, plot_spec, write_plots
 from lvmdo.study import load_study
 

@@ -11,7 +11,8 @@ import pytest
 from lvmdo.constants import G0, MU_EARTH, R_EQUATOR
 from lvmdo.errors import StudyError
 from lvmdo.study.checks import check_study
-from lvmdo.study.loader import apply_overrides, read_study_dict, validate_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import apply_overrides, validate_study
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -147,7 +148,7 @@ def test_stage_impacts_reports_a_separation_below_the_surface():
     (impact False, the reason) instead of the run crashing after the solve."""
     from types import SimpleNamespace
 
-    from lvmdo.trajectory.impacts import stage_impacts
+    from lvmdo.post.stage_impacts import stage_impacts
     from lvmdo.vehicle.sequence import flight_plan
 
     st = _study("vega_leto")

@@ -1,4 +1,4 @@
-"""lvmdo.reports.xlsx: the XlsxWriter tables, read back by an independent reader (openpyxl, when
+"""lvmdo.writers: the XlsxWriter tables, read back by an independent reader (openpyxl, when
 installed) and by parsing the package's XML directly (ECMA-376 Part 1, SpreadsheetML)."""
 import math
 import zipfile
@@ -6,7 +6,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from lvmdo.reports.xlsx import column_letter, write_xlsx
+from lvmdo.writers import column_letter, write_xlsx
 
 NS = {"m": "http://schemas.openxmlformats.org/spreadsheetml/2006/main"}
 ROWS = [["key", "value", "flag"],

@@ -2,7 +2,8 @@
 4.3.4; ``pytest -m validation``): without and with the path constraints."""
 import pytest
 
-from lvmdo.study.loader import read_study_dict, validate_study
+from lvmdo.catalog import read_study_dict
+from lvmdo.study.loader import validate_study
 from test_missions import ROOT, _study
 
 
@@ -30,7 +31,7 @@ def test_vega_leto_unconstrained_optimal(tmp_path):
 def test_vega_leto_payload(tmp_path):
     """Thesis Sec 4.3.4: 2086 kg with path constraints, AVUM 624.6 s, coast 39.6 s (±3 % goal).
 
-    Measured (2 shared cores, Dec 2026; α / qα limits as octagons, lvmdo.trajectory.path_terms;
+    Measured (2 shared cores, Dec 2026; α / qα limits as octagons, lvmdo.ode.path_terms;
     motor tail-offs ending at the thesis phase ends, lvmdo.propulsion.motors): optimal in 89
     iterations, NLP ~21 s; 2112.3 kg (+1.3 %), AVUM 615.5 s (−1.5 %), coast 46.7 s (+18 %: it ends
     where the heat flux reaches 1135 W/m², which depends on the generic C_D tables and the

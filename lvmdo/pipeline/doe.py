@@ -13,14 +13,22 @@ import json
 import os
 import shutil
 import time
+import traceback
 from dataclasses import dataclass
 from pathlib import Path
 
-from lvmdo.doe.design import design_of
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+from lvmdo.doe.runner import mpi_comm, run_cases
 from lvmdo.doe.table import RECORDS, read_records, record_files, write_table
 from lvmdo.errors import StudyError
 from lvmdo.pipeline import RUN_LOG, run_log
+from lvmdo.reports.doe_report import write_report
+from lvmdo.reports.rundir import _timestamp
 from lvmdo.result import Result
+from lvmdo.study.doe_design import design_of, usable
+from lvmdo.trajectory.warm import WarmStarts
 
 MANIFEST = "doe.json"
 _RUNS = iter(range(1, 1 << 30))  # OpenMDAO problem names must be unique within a process
@@ -65,8 +73,6 @@ def find_resumable(reports_root: Path, name: str) -> Path:
 
 
 def _fresh_dir(reports_root: Path, name: str) -> Path:
-    from lvmdo.reports.rundir import _timestamp
-
     base = Path(reports_root) / name
     base.mkdir(parents=True, exist_ok=True)
     path = base / f".{_timestamp()}.{os.getpid()}.partial"
@@ -87,8 +93,6 @@ def _finish_dir(path: Path) -> Path:
 
 
 def _warm_starts(study, design):
-    from lvmdo.doe.warm import WarmStarts, usable
-
     if study.doe.warm_start and design.cases and usable(design.cases[0].study):
         return WarmStarts(design)
     return None
@@ -120,8 +124,6 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
     ``resume``: False (fresh directory), True (the newest run of this study under
     ``reports_root``) or a directory. Under ``mpirun`` every rank calls this; rank 0 owns the
     directory, the table and the report."""
-    from lvmdo.doe.runner import mpi_comm
-
     design = design_of(study)
     comm = mpi_comm()
     rank, size = (comm.rank, comm.size) if comm is not None else (0, 1)
@@ -155,8 +157,6 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
                           t0, run_dir is None, on_case)
     except BaseException:
         if comm is not None:  # one rank failing must not leave the others waiting at a barrier
-            import traceback
-
             traceback.print_exc()
             comm.Abort(1)
         raise
@@ -164,8 +164,6 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
 
 def _run_share(study, design, path, done, attempt, comm, rank, size, progress, solve_hook, t0, owns_dir,
                on_case=None):
-    from lvmdo.doe.runner import run_cases
-
     todo = [c for c in design.cases if c.index not in done]
     mine = todo[rank::size]
     db = path / RECORDS / (f"attempt{attempt:03d}_r{rank}.db" if size > 1 else f"attempt{attempt:03d}.db")
@@ -219,7 +217,6 @@ def _write_outcome(study, design, records: dict, complete: bool, path: Path, wal
                "statuses": {s: sum(1 for r in records.values() if r["status"] == s)
                             for s in sorted({r["status"] for r in records.values()})}}
     result = Result("doe", status, summary, {"design": design, "records": records})
-    from lvmdo.reports.doe_report import write_report
 
     write_report(result, study, path)
     return DoeOutcome(result, path)
@@ -239,9 +236,6 @@ class _progress_bar:
     """cases done / failed / ETA on stderr (rich); under MPI each rank shows its own share."""
 
     def __init__(self, total: int, already: int, n_cases: int, rank: int, size: int):
-        from rich.console import Console
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
-
         self.failed = 0
         label = f"rank {rank}/{size}" if size > 1 else "cases"
         self.progress = Progress(TextColumn(f"[bold]{label}[/bold]"), BarColumn(), MofNCompleteColumn(),

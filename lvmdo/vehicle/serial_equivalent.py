@@ -37,7 +37,7 @@ proportion to their original structure. Two variants, total mass conserved exact
   (thrust, ṁ, durations, drops per phase) is the serial vehicle's, so it flies the loop's optimum.
 
 :func:`parallel_study_tables` / :func:`parallel_trajectory_study` write a converted vehicle as a
-trajectory study, so the decoupled design flies its 2SLV (:func:`lvmdo.design.decoupled.fly_parallel`).
+trajectory study, so the decoupled design flies its 2SLV (:func:`lvmdo.approaches.decoupled_design.fly_parallel`).
 
 :func:`lvmdo.staging.parallel.convert_serial_to_parallel` (one booster group, upper stages
 re-sized) does not apply here: Delta III's boosters burn in two groups in two phases.
@@ -55,6 +55,7 @@ import numpy as np
 from lvmdo.constants import G0
 from lvmdo.staging.parallel import evaluate_serial
 from lvmdo.vehicle.sequence import flight_plan, unit_thrust_and_mdot
+from lvmdo.study.schema import StageSpec
 
 __all__ = ["SerialStage", "SerialEquivalent", "ConvertedStage", "ParallelDesign", "VARIANTS", "serial_equivalent",
            "parallel_from_serial", "serial_study_tables", "parallel_study_tables", "parallel_trajectory_study"]
@@ -432,12 +433,10 @@ def parallel_study_tables(equivalent: SerialEquivalent, design: ParallelDesign, 
 def parallel_trajectory_study(study, equivalent: SerialEquivalent, design: ParallelDesign, name_suffix: str = "_2slv"):
     """The maximum-payload trajectory study of a converted vehicle (thesis Sec 5.1.2: the 2SLV flown).
 
-    ``study`` is the design study on the serial equivalent (:func:`lvmdo.design.vehicle.resolve_design_study`):
+    ``study`` is the design study on the serial equivalent (:func:`lvmdo.vehicle.design.resolve_design_study`):
     its phases keep their other settings (mesh, aero, constraints) and take the converted burn,
     jettison and durations of :func:`parallel_study_tables`; the payload starts at the desired one
     and is maximised (objective ``max_payload``, Eq 4.89), as the decoupled loop's inner problems."""
-    from lvmdo.study.schema import StageSpec
-
     tables = parallel_study_tables(equivalent, design, payload_mass=study.design.payload_mass)
     stages = [StageSpec(**st) for st in tables["vehicle"]["stages"]]
     phases = [old.model_copy(update={"burn": new["burn"], "jettison": new["jettison"], "duration": new.get("duration"),
