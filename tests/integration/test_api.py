@@ -260,7 +260,7 @@ def test_headline_masses_partials():
 def test_make_driver_by_name():
     drv = api.make_driver("slsqp", tol=1e-9, coloring=False)
     assert isinstance(drv, om.ScipyOptimizeDriver) and drv.options["tol"] == 1e-9
-    from lvmdo.drivers.factory import UnknownDriver
+    from lvmdo.drivers.names import UnknownDriver
 
     with pytest.raises(UnknownDriver):
         api.make_driver("no-such-driver")
