@@ -16,8 +16,8 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _common import load_average, write_results  # noqa: E402
 import doe as doe_bench  # noqa: E402  (the DOE study file of benchmarks/doe.py)
+from _common import load_average, write_results  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

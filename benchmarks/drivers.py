@@ -17,8 +17,11 @@ os.environ.setdefault('OPENMDAO_REPORTS', '0')
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from _common import peak_rss_mb, repeat, write_results  # noqa: E402
+
 from lvmdo.drivers import make_driver  # noqa: E402
-from lvmdo.drivers.examples import BRACHISTOCHRONE_TF as TF_KNOWN, brachistochrone  # noqa: E402
+from lvmdo.drivers.examples import BRACHISTOCHRONE_TF as TF_KNOWN  # noqa: E402
+from lvmdo.drivers.examples import brachistochrone
+
 
 def _driver(name, coloring):
     if name == 'ipopt':

@@ -44,9 +44,7 @@ def run_one(name, max_iter, cache=None):
     coloring cache directory (None: a fresh, cold one)."""
     from lvmdo.approaches.trajectory_study import solve
     from lvmdo.catalog import read_study_dict
-    from lvmdo.study.loader import apply_overrides, validate_study
-
-    from lvmdo.study.loader import default_study_path
+    from lvmdo.study.loader import apply_overrides, default_study_path, validate_study
 
     path = default_study_path() if name == BASELINE else ROOT / 'studies' / f'{name}.toml'
     data = read_study_dict(path)

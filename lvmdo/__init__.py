@@ -11,6 +11,8 @@ from lvmdo._version import __version__
 #: names of lvmdo.api re-exported here, imported on first access
 _API_NAMES = ("load_study", "solve", "run", "build_model", "make_driver", "Model", "Result", "Study", "StudyError")
 
+__all__ = ["__version__", "api", *_API_NAMES]
+
 
 def __getattr__(name):
     if name == "api":

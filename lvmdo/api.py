@@ -70,16 +70,15 @@ import openmdao.api as om  # noqa: E402
 from lvmdo import pipeline  # noqa: E402
 from lvmdo.design.coupling import DesignCoupling  # noqa: E402
 from lvmdo.design.group import DesignedStage, VehicleDesignGroup  # noqa: E402
-from lvmdo.mass.sizing import PowerLawMER, StructuralRatio  # noqa: E402
-from lvmdo.mass.sizing_comp import GlomComp, StageMassComp  # noqa: E402
-from lvmdo.propulsion.thrust_shape_comp import ThrustShapeComp  # noqa: E402
-from lvmdo.vehicle.design import designed_stages, reference_design, resolve_design_study, trajectory_study  # noqa: E402
 from lvmdo.drivers import coloring_cache  # noqa: E402
 from lvmdo.drivers.factory import make_driver as _make_driver  # noqa: E402
 from lvmdo.errors import StudyError  # noqa: E402
 from lvmdo.kinds import approach_module  # noqa: E402
+from lvmdo.mass.sizing import PowerLawMER, StructuralRatio  # noqa: E402
+from lvmdo.mass.sizing_comp import GlomComp, StageMassComp  # noqa: E402
 from lvmdo.ode.ascent_ode import AscentODE  # noqa: E402
 from lvmdo.orbits.components import OrbitElementsComp  # noqa: E402
+from lvmdo.propulsion.thrust_shape_comp import ThrustShapeComp  # noqa: E402
 from lvmdo.result import Result  # noqa: E402
 from lvmdo.staging.component import StagingComp  # noqa: E402
 from lvmdo.study.load import load_study as _load_study_file  # noqa: E402
@@ -90,6 +89,7 @@ from lvmdo.trajectory.builder import TrajectoryProblem, build_trajectory_group  
 from lvmdo.trajectory.guess import apply_guess as _apply_guess  # noqa: E402
 from lvmdo.trajectory.outputs import HeadlineMassesComp  # noqa: E402
 from lvmdo.upstream import speedups  # noqa: E402
+from lvmdo.vehicle.design import designed_stages, reference_design, resolve_design_study, trajectory_study  # noqa: E402
 
 __all__ = [
     "load_study", "solve", "run", "build_model", "Model", "make_driver",

@@ -24,8 +24,7 @@ import openmdao.utils.om_warnings  # noqa: E402,F401  (light: no numpy / model c
 os.environ.setdefault("MPLBACKEND", "Agg")
 warnings.filterwarnings("ignore", message="The INF_BOUND sentinel")
 
-from lvmdo import __version__  # noqa: E402
-from lvmdo import catalog  # noqa: E402
+from lvmdo import __version__, catalog  # noqa: E402
 from lvmdo.errors import LvmdoError, StudyError  # noqa: E402
 from lvmdo.reports.rundir import default_reports_root, run_directory  # noqa: E402
 
@@ -84,7 +83,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _load(args):
-    from lvmdo.study.load import load_study  # deferred: pydantic + scipy (0.3 s); `lvmdo --version` / `list` do not need it
+    from lvmdo.study.load import (
+        load_study,  # deferred: pydantic + scipy (0.3 s); `lvmdo --version` / `list` do not need it
+    )
 
     return load_study(args.study, args.overrides)
 

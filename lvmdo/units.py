@@ -9,7 +9,7 @@ import math
 import re
 from collections.abc import Sequence
 
-from openmdao.utils.units import convert_units, valid_units, is_compatible
+from openmdao.utils.units import convert_units, is_compatible, valid_units
 
 
 def _is_number(x) -> bool:

@@ -9,9 +9,8 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent / "unit"))  # tests/unit/test_post_derived.py (also for subprocesses)
-from test_post_derived import GTO, keplerian_solution  # noqa: E402
-
 import pytest  # noqa: E402
+from test_post_derived import GTO, keplerian_solution  # noqa: E402
 
 from lvmdo.result import Result  # noqa: E402
 

@@ -7,7 +7,6 @@ the thesis phase end).
 """
 from pathlib import Path
 
-
 from lvmdo.constants import G0
 from lvmdo.propulsion.motors import T_MAX_FRAC, T_RISE, T_TAIL_FRAC, TAIL_RESIDUAL, construct_solid_curve
 from lvmdo.propulsion.thrust_table import ThrustTable

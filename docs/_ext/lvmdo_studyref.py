@@ -5,10 +5,9 @@ from __future__ import annotations
 
 import re
 
+import schema_rows
 from docutils import nodes
 from sphinx.util.docutils import SphinxDirective
-
-import schema_rows
 
 COLUMNS = (("field", 14), ("type", 14), ("unit", 7), ("allowed", 16), ("default", 10), ("description", 39))
 _ROLE = re.compile(r":[a-z]+:(?=`)")

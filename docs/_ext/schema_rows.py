@@ -77,7 +77,7 @@ def _constraint(meta, info: _Info, each: bool) -> None:
             return
     if isinstance(meta, at.MinLen):
         info.allowed.append(f"at least {meta.min_length} item{'s' if meta.min_length != 1 else ''}"
-                            if not each else f"each item non-empty")
+                            if not each else "each item non-empty")
     elif isinstance(meta, at.MaxLen):
         info.allowed.append(f"at most {meta.max_length} items")
     elif hasattr(meta, "pattern") and isinstance(getattr(meta, "pattern"), str):

@@ -14,12 +14,12 @@ partials; feeds ``DragComp.cd``.  The reference area of a configuration is
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
+import tomllib
 
 from lvmdo.catalog import AERO_DIR  # components/aero (installed as package data)
 from lvmdo.numerics import PiecewiseCubic

@@ -20,7 +20,6 @@ the loop with its status (an :class:`InnerSolveFailed`), never silently used.
 """
 from __future__ import annotations
 
-import math
 import time
 from pathlib import Path
 
@@ -28,9 +27,9 @@ import numpy as np
 import openmdao.api as om
 from openmdao.solvers.solver import NonlinearSolver
 
-from lvmdo.errors import StudyError
 from lvmdo.approaches.design_result import design_result
 from lvmdo.approaches.trajectory_study import openmdao_workdir, solve_nlp_warm
+from lvmdo.errors import StudyError
 from lvmdo.staging import max_delta_v
 from lvmdo.staging.component import StagingComp
 from lvmdo.study.trajectory_checks import check_trajectory

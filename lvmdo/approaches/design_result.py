@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from lvmdo.result import Result
 from lvmdo.approaches.trajectory_study import reference_summary, summarize
+from lvmdo.result import Result
 from lvmdo.trajectory.targets import transfer_radii
 from lvmdo.vehicle.design import DesignValues, fixed_items, staging_stack
 from lvmdo.vehicle.limits import annotate_design

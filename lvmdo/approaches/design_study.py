@@ -16,17 +16,22 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-
-from lvmdo.approaches.design_result import design_result, design_values
-from lvmdo.result import Result
 from lvmdo.approaches.decoupled_design import solve_decoupled
+from lvmdo.approaches.design_result import design_result, design_values
 from lvmdo.approaches.trajectory_study import solve_nlp_warm
 from lvmdo.design.coupling import DesignCoupling, design_plan
+from lvmdo.result import Result
 from lvmdo.trajectory.builder import build_trajectory_problem
 from lvmdo.trajectory.strategy import relaxed_study
 from lvmdo.trajectory.warm import snapshot
-from lvmdo.vehicle.design import (DEFAULT_BURN_TIME, achieved_delta_v, designed_stages, reference_design,
-                                  resolve_design_study, trajectory_study)
+from lvmdo.vehicle.design import (
+    DEFAULT_BURN_TIME,
+    achieved_delta_v,
+    designed_stages,
+    reference_design,
+    resolve_design_study,
+    trajectory_study,
+)
 from lvmdo.vehicle.limits import default_thrust_bounds
 from lvmdo.vehicle.sequence import flight_plan
 

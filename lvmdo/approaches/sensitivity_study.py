@@ -8,16 +8,21 @@ import time
 
 import numpy as np
 
-from lvmdo.result import Result
 from lvmdo.approaches.design_study import solve_coupled
 from lvmdo.approaches.trajectory_study import _status, openmdao_workdir, solve_nlp, summarize
 from lvmdo.design.coupling import DesignCoupling
 from lvmdo.drivers import coloring_cache
 from lvmdo.drivers.study_driver import make_study_driver
-from lvmdo.post.design_sensitivity import (apply_design_perturbation, design_named_sensitivity,
-                                           perturbed_design_study)
-from lvmdo.post.sensitivity import (apply_model_perturbation, default_step, driver_multipliers,
-                                    kkt_multipliers, named_sensitivity, perturbed_study)
+from lvmdo.post.design_sensitivity import apply_design_perturbation, design_named_sensitivity, perturbed_design_study
+from lvmdo.post.sensitivity import (
+    apply_model_perturbation,
+    default_step,
+    driver_multipliers,
+    kkt_multipliers,
+    named_sensitivity,
+    perturbed_study,
+)
+from lvmdo.result import Result
 from lvmdo.study.sensitivity_spec import parse_parameter
 from lvmdo.trajectory.builder import build_trajectory_problem
 from lvmdo.trajectory.guess import apply_guess

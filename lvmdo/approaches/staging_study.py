@@ -5,8 +5,15 @@ import numpy as np
 
 from lvmdo.errors import StudyError
 from lvmdo.result import Result
-from lvmdo.staging import (StagingInputError, convert_serial_to_parallel, delta_v_budget, glom_vs_delta_v,
-                           glom_vs_payload, glom_vs_stages, optimal_staging)
+from lvmdo.staging import (
+    StagingInputError,
+    convert_serial_to_parallel,
+    delta_v_budget,
+    glom_vs_delta_v,
+    glom_vs_payload,
+    glom_vs_stages,
+    optimal_staging,
+)
 
 
 def _as_study_error(exc: StagingInputError, prefix: str) -> StudyError:

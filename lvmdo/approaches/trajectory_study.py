@@ -8,7 +8,6 @@ from pathlib import Path
 
 import numpy as np
 
-from lvmdo.result import Result
 from lvmdo.drivers import coloring_cache
 from lvmdo.drivers.recorder import history_recorder
 from lvmdo.drivers.study_driver import make_study_driver
@@ -16,6 +15,7 @@ from lvmdo.orbits.elements import rv_to_elements
 from lvmdo.post.resimulate import resimulate
 from lvmdo.post.solution import extract_solution
 from lvmdo.post.stage_impacts import budget_summary, stage_impacts
+from lvmdo.result import Result
 from lvmdo.trajectory.builder import build_trajectory_problem
 from lvmdo.trajectory.guess import apply_guess
 from lvmdo.trajectory.heat_load import heat_load_summary

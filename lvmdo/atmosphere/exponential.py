@@ -9,8 +9,7 @@ import math
 import numpy as np
 import openmdao.api as om
 
-from lvmdo.constants import (EXP_SCALE_HEIGHT, GAMMA_AIR, P0_SEA_LEVEL, R_AIR,
-                             RHO0_SEA_LEVEL, T0_SEA_LEVEL)
+from lvmdo.constants import EXP_SCALE_HEIGHT, GAMMA_AIR, P0_SEA_LEVEL, R_AIR, RHO0_SEA_LEVEL, T0_SEA_LEVEL
 
 
 def exponential_atmosphere(h, rho0=RHO0_SEA_LEVEL, scale_height=EXP_SCALE_HEIGHT, p0=P0_SEA_LEVEL,

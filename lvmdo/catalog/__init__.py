@@ -15,9 +15,10 @@ from __future__ import annotations
 
 import copy
 import difflib
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
+
+import tomllib
 
 from lvmdo.errors import StudyError
 

@@ -17,11 +17,11 @@ import time
 import traceback
 from pathlib import Path
 
-from lvmdo.writers import _jsonable
 from lvmdo.kinds import KINDS
 from lvmdo.result import STATUSES
 from lvmdo.study.doe_design import NUMERIC
 from lvmdo.trajectory.warm import initializer
+from lvmdo.writers import _jsonable
 
 #: numeric outputs recorded for every case (NaN where a kind does not have them)
 STATUS_CODE = {s: float(k) for k, s in enumerate(STATUSES)}

@@ -22,9 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
+from lvmdo.approaches.trajectory_study import openmdao_workdir
 from lvmdo.doe.cases import STATUS_CODE, run_case
 from lvmdo.study.doe_design import NUMERIC
-from lvmdo.approaches.trajectory_study import openmdao_workdir
 
 
 def mpi_comm():

@@ -7,16 +7,16 @@ pattern (``declare_coloring`` / ``use_fixed_coloring``); linear constraints
 """
 import time
 
-import numpy as np
 import cyipopt
+import numpy as np
 from openmdao.core.analysis_error import AnalysisError
 from openmdao.core.driver import Driver, RecordingDebugging
-from openmdao.utils.om_warnings import issue_warning, DriverWarning
+from openmdao.utils.om_warnings import DriverWarning, issue_warning
 from openmdao.vectors.optimizer_vector import OptimizerVector
 
-from lvmdo.drivers.names import ipopt_value as _ipopt_value
 from lvmdo.drivers._layout import IPOPT_INF, LinearBlock, SparseTotals, ipopt_bounds, voi_size
-from lvmdo.drivers.result import (INTERRUPTED, NOT_CONVERGED, IpoptResult, classify_status, ipopt_code_name)
+from lvmdo.drivers.names import ipopt_value as _ipopt_value
+from lvmdo.drivers.result import INTERRUPTED, NOT_CONVERGED, IpoptResult, classify_status, ipopt_code_name
 
 #: What ``om.pyOptSparseDriver(optimizer='IPOPT')`` gives IPOPT on top of IPOPT's own defaults,
 #: and so what this driver starts from (``opt_settings`` and the options below override it):

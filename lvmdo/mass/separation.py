@@ -37,7 +37,7 @@ class SeparationMassComp(om.ExplicitComponent):
             self.add_input(f"m_s:{st}", val=1.0e3, units="kg", desc=f"structural mass of designed stage {st}")
         for name, _, dropped in self.options["separations"]:
             self.add_input(f"m_final:{name}", val=1.0, units="kg", desc=f"mass at the end of phase {name}")
-            self.add_input(f"m_initial:{name}", val=1.0, units="kg", desc=f"mass at the start of the next phase")
+            self.add_input(f"m_initial:{name}", val=1.0, units="kg", desc="mass at the start of the next phase")
             self.add_output(f"c:{name}", val=0.0, units="kg", desc="m_f - m_0,next - dropped mass (= 0)")
             self.declare_partials(f"c:{name}", f"m_final:{name}", val=1.0)
             self.declare_partials(f"c:{name}", f"m_initial:{name}", val=-1.0)

@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import numpy as np
 
-
 #: ``jac`` of :func:`independent` and :func:`static` (and the physics functions, for which it is a
 #: true ``jac``): the Jets carry the structural block patterns of their Jacobians
 PATTERN = "pattern"

@@ -13,23 +13,23 @@ with ``atmosphere_table`` (a precomputed NRLMSISE-00 corridor table).
 import numpy as np
 import openmdao.api as om
 
+from lvmdo.aero.cd_table import CdMachComp
 from lvmdo.aero.drag import DragComp
 from lvmdo.aero.dynamic_pressure import DynamicPressureComp
 from lvmdo.aero.flight_conditions import FlightConditionsComp
 from lvmdo.atmosphere.exponential import ExponentialAtmosphereComp
+from lvmdo.atmosphere.nrlmsis_table import NRLMSISTableAtmosphereComp
+from lvmdo.atmosphere.us76 import US76AtmosphereComp
 from lvmdo.constants import EXP_SCALE_HEIGHT, OMEGA_EARTH, R_EQUATOR, RHO0_SEA_LEVEL
 from lvmdo.ode.angle_of_attack import AngleOfAttackComp
 from lvmdo.ode.axial_accel import AxialAccelComp
 from lvmdo.ode.control_norm import ControlNormComp
 from lvmdo.ode.earth_relative import EarthRelativeComp
 from lvmdo.ode.eom import EOMComp
-from lvmdo.ode.gravity import GravityComp
-from lvmdo.propulsion.thrust import PropulsionComp
-from lvmdo.aero.cd_table import CdMachComp
-from lvmdo.atmosphere.nrlmsis_table import NRLMSISTableAtmosphereComp
-from lvmdo.atmosphere.us76 import US76AtmosphereComp
 from lvmdo.ode.fused import AscentModel, AscentODEComp
+from lvmdo.ode.gravity import GravityComp
 from lvmdo.ode.path_terms import AlphaPolygonComp
+from lvmdo.propulsion.thrust import PropulsionComp
 from lvmdo.propulsion.thrust_shape import PiecewiseLinearThrustComp
 from lvmdo.propulsion.thrust_table_comp import ThrustTableComp
 

@@ -7,8 +7,8 @@ import numpy as np
 import openmdao.api as om
 
 from lvmdo.constants import OMEGA_EARTH, R_EQUATOR
-from lvmdo.numerics import vec_diag, vec_to_scalar
 from lvmdo.earth.geodesy import geodetic_height
+from lvmdo.numerics import vec_diag, vec_to_scalar
 
 
 def spherical_altitude(r, earth_radius=R_EQUATOR, jac=True):

@@ -24,21 +24,21 @@ from dataclasses import dataclass, field
 import numpy as np
 import openmdao.api as om
 
+from lvmdo.aero.cd_table import CdTable
 from lvmdo.aero.drag import drag_force
 from lvmdo.aero.dynamic_pressure import dynamic_pressure
 from lvmdo.aero.flight_conditions import heat_flux, mach_number
 from lvmdo.atmosphere import atmosphere_function, pressure_function
 from lvmdo.constants import ALPHA_EPS_VREL, EXP_SCALE_HEIGHT, OMEGA_EARTH, R_EQUATOR, RHO0_SEA_LEVEL
 from lvmdo.numerics import POLYGON_SIDES, polygon_directions
-from lvmdo.ode._chain import PATTERN, Constant, Jet, block_pattern, independent, lin, static
+from lvmdo.ode._chain import PATTERN, Constant, Jet, independent, lin, static
 from lvmdo.ode.angle_of_attack import angle_of_attack
 from lvmdo.ode.axial_accel import axial_acceleration
 from lvmdo.ode.earth_relative import altitude, relative_velocity, rotation_matrix, vector_norm
 from lvmdo.ode.eom import acceleration
 from lvmdo.ode.gravity import gravity_acceleration
-from lvmdo.propulsion.thrust import thrust_and_mass_flow
-from lvmdo.aero.cd_table import CdTable
 from lvmdo.ode.path_terms import alpha_polygon
+from lvmdo.propulsion.thrust import thrust_and_mass_flow
 from lvmdo.propulsion.thrust_shape import piecewise_linear_thrust
 from lvmdo.propulsion.thrust_table import ThrustTable
 

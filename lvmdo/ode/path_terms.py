@@ -16,8 +16,7 @@ from __future__ import annotations
 import numpy as np
 import openmdao.api as om
 
-from lvmdo.numerics import (POLYGON_SIDES, blocks_of_3, declare_sides, inscribed_factor,
-                                  polygon_directions, skew)
+from lvmdo.numerics import POLYGON_SIDES, blocks_of_3, declare_sides, inscribed_factor, polygon_directions, skew
 
 #: regularisation of |v_rel| (m/s) at v_rel = 0
 _EPS_V = 1.0e-3

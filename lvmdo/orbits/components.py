@@ -39,8 +39,7 @@ import openmdao.api as om
 from openmdao.utils import cs_safe
 
 from lvmdo.constants import MU_EARTH
-from lvmdo.numerics import (POLYGON_SIDES, blocks_of_3, declare_sides, inscribed_factor,
-                                  polygon_directions, skew)
+from lvmdo.numerics import POLYGON_SIDES, blocks_of_3, declare_sides, inscribed_factor, polygon_directions, skew
 
 __all__ = ["ApsisPolygonComp", "EccentricityPolygonComp", "FlightPathSineComp", "OrbitElementsComp"]
 

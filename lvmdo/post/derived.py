@@ -33,7 +33,11 @@ import numpy as np
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.earth.frames import (
-    cart_to_spherical, eci_to_ecef, eci_to_ecef_spherical, local_horizon_basis, relative_velocity,
+    cart_to_spherical,
+    eci_to_ecef,
+    eci_to_ecef_spherical,
+    local_horizon_basis,
+    relative_velocity,
 )
 from lvmdo.earth.geodesy import ecef_to_geodetic, ground_distance
 from lvmdo.orbits.elements import apsis_altitudes, rv_to_elements

@@ -32,14 +32,23 @@ are set on the built problem: the constants are held, in both.
 """
 from __future__ import annotations
 
-from lvmdo.post.sensitivity import (KKT, Sensitivity, apply_model_perturbation, named_sensitivity,
-                                    parameter_sensitivities, perturbed_study, structural_mass_inputs)
-from lvmdo.study.sensitivity_spec import DESIGN_VOCABULARY, VOCABULARY, ParamRef
 from lvmdo.design.coupling import design_plan
-from lvmdo.post.sensitivity import _has_var, default_step
+from lvmdo.post.sensitivity import (
+    KKT,
+    Sensitivity,
+    _has_var,
+    apply_model_perturbation,
+    default_step,
+    named_sensitivity,
+    parameter_sensitivities,
+    perturbed_study,
+    structural_mass_inputs,
+)
+from lvmdo.study.sensitivity_spec import DESIGN_VOCABULARY, VOCABULARY, ParamRef
 from lvmdo.trajectory.builder import circularisation_fraction, transfer_reserve
 from lvmdo.vehicle.design import designed_stages, trajectory_study
 from lvmdo.vehicle.sequence import flight_plan
+
 
 def _designed(stages, name):
     return next((i, d) for i, d in enumerate(stages) if d.name == name)

@@ -34,10 +34,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from lvmdo.aero.drag import drag_force
 from lvmdo.constants import MU_EARTH, OMEGA_EARTH, R_EQUATOR
 from lvmdo.earth.frames import eci_to_ecef, launch_theta_g0
 from lvmdo.earth.geodesy import ecef_to_geodetic, geodetic_altitude, ground_distance
-from lvmdo.aero.drag import drag_force
 from lvmdo.ode.earth_relative import relative_velocity
 from lvmdo.ode.gravity import gravity_acceleration
 

@@ -35,11 +35,11 @@ cut (it is jettisoned with the stage, since the mass follows Eq. 4.9 from the th
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import tomllib
 from scipy.optimize import brentq
 
 from lvmdo.catalog import MOTOR_DIR  # components/motors (installed as package data)

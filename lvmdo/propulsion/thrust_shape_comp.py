@@ -240,7 +240,7 @@ class ThrustShapeComp(om.ExplicitComponent):
                 outputs["tr_margin"] = knots[self._pj] - tr * knots[self._pk]
 
     def compute_partials(self, inputs, partials):
-        n, nk = self._n, self._nk
+        n = self._n
         ti = inputs["thrust_initial"][0]
         tb = inputs["burn_time"][0]
         isp = inputs["isp"][0]
@@ -251,7 +251,6 @@ class ThrustShapeComp(om.ExplicitComponent):
             knots = self._knots(inputs)
             impulse = tb * ti
             d_i_ti, d_i_tb = tb, ti
-            dk_ti = np.ones(nk)
         else:
             knots, cums = self._knots(inputs)
             s = inputs["slopes"]

@@ -8,10 +8,10 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
-from lvmdo.reports.trajectory_report import PLOT_MODULES  # noqa: F401  (the plot workers' imports)
 from lvmdo.reports import trajectory_report
 from lvmdo.reports.design_plots import plot_thrust_profiles
 from lvmdo.reports.design_sections import active_text, limits_section, split_section
+from lvmdo.reports.trajectory_report import PLOT_MODULES  # noqa: F401  (the plot workers' imports)
 from lvmdo.reports.trajectory_report import load_result as trajectory_result
 from lvmdo.result import Result
 

@@ -21,14 +21,14 @@ import json
 import math
 from pathlib import Path
 
-from lvmdo.study.doe_labels import DERIVED_AXES, axis_label, derived_x, value_label
-from lvmdo.study.doe_design import design_of, plot_spec
-from lvmdo.writers import md_table, write_json
 from lvmdo.doe.table import read_records, table_rows
 from lvmdo.errors import StudyError
 from lvmdo.reports.html import Section, write_html_report
 from lvmdo.reports.study_file import write_study_file
 from lvmdo.result import Result
+from lvmdo.study.doe_design import design_of, plot_spec
+from lvmdo.study.doe_labels import DERIVED_AXES, axis_label, derived_x, value_label
+from lvmdo.writers import md_table, write_json
 
 OK = ("optimal", "acceptable")
 
@@ -172,7 +172,7 @@ def write_report(result, study, run_dir) -> list[Path]:
               + ", ".join(f"`{k}`" for k in design.factor_keys),
               f"- common overrides: {', '.join(f'`{k}`' for k in study.doe.set) or 'none'}",
               f"- wall time of this run: {s['wall_time']:.3g} s on {s['ranks']} rank(s), {s['n_run_now']} cases run",
-              f"- case table: `cases.csv`" + (", `cases.xlsx`" if s.get("case_table_xlsx") else ""), "",
+              "- case table: `cases.csv`" + (", `cases.xlsx`" if s.get("case_table_xlsx") else ""), "",
               "## Status", "", md_table(["status", "cases"], [[k, v] for k, v in s["statuses"].items()]), ""]
     failed = [r for r in records.values() if r["status"] not in OK]
     if failed:

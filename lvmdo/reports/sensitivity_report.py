@@ -3,11 +3,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lvmdo.reports.trajectory_report import PLOT_MODULES  # noqa: F401  (the pipeline's plot workers)
-from lvmdo.writers import md_table, write_csv, write_json
 from lvmdo.reports import design_report, trajectory_report
 from lvmdo.reports.html import write_html_report
 from lvmdo.reports.sensitivity_plots import plot_tornado
+from lvmdo.reports.trajectory_report import PLOT_MODULES  # noqa: F401  (the pipeline's plot workers)
+from lvmdo.writers import md_table, write_csv, write_json
 
 
 def rows(sens: dict) -> list[list]:

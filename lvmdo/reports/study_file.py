@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from lvmdo.study.toml_text import toml_document
 from lvmdo.study.load import load_study
+from lvmdo.study.toml_text import toml_document
 
 __all__ = ["STUDY_FILE", "dumps_toml", "write_study_file", "read_study_file"]
 

@@ -15,8 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lvmdo.writers import write_csv
-from lvmdo.writers import write_xlsx
+from lvmdo.writers import write_csv, write_xlsx
 
 __all__ = ["COLUMNS", "history_table", "write_trajectory_csv", "write_trajectory_xlsx",
            "summary_rows"]

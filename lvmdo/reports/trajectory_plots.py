@@ -18,8 +18,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from lvmdo.constants import G0  # noqa: E402
-from lvmdo.reports.trajectory_figures import PLOT_NAMES  # noqa: E402
 from lvmdo.earth.geodesy import ground_distance
+from lvmdo.reports.trajectory_figures import PLOT_NAMES  # noqa: E402
 
 __all__ = ["write_plots", "orbit_phases", "PLOT_NAMES"]
 

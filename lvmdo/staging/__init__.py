@@ -8,8 +8,13 @@ openmdao.api does).
 from lvmdo.staging.budget import DeltaVBudget, delta_v_budget, launch_azimuth
 from lvmdo.staging.errors import InfeasibleDeltaV, StagingInputError
 from lvmdo.staging.lagrange import StagingResult, max_delta_v, optimal_staging
-from lvmdo.staging.parallel import (ParallelResult, SerialEvaluation, convert_serial_to_parallel, evaluate_parallel,
-                                    evaluate_serial)
+from lvmdo.staging.parallel import (
+                                    ParallelResult,
+                                    SerialEvaluation,
+                                    convert_serial_to_parallel,
+                                    evaluate_parallel,
+                                    evaluate_serial,
+)
 from lvmdo.staging.sweeps import Sweep, glom_vs_delta_v, glom_vs_payload, glom_vs_stages
 
 __all__ = [

@@ -20,9 +20,9 @@ import numpy as np
 import openmdao.api as om
 
 from lvmdo.constants import G0
+from lvmdo.staging.drops import backward_pass, columns
 from lvmdo.staging.errors import StagingInputError
 from lvmdo.staging.lagrange import optimal_staging
-from lvmdo.staging.drops import backward_pass, columns
 
 __all__ = ["StagingComp", "staging_sensitivities"]
 

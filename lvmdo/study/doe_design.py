@@ -14,10 +14,10 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from lvmdo.errors import StudyError
 from lvmdo.catalog import read_study_dict, resolve_study
-from lvmdo.study.loader import apply_overrides, parse_override, validate_study
+from lvmdo.errors import StudyError
 from lvmdo.study.doe_labels import DERIVED_AXES, NEEDS
+from lvmdo.study.loader import apply_overrides, parse_override, validate_study
 from lvmdo.study.toml_text import toml_value
 
 #: the numeric outputs of a case (columns of the case table, z of the trade plot)
@@ -205,7 +205,7 @@ def _unset(data: dict, key: str) -> None:
     for part in parts[:-1]:
         node = node.get(part) if isinstance(node, dict) else None
     if not isinstance(node, dict) or parts[-1] not in node:
-        raise StudyError(f"doe.unset", f"'{key}' is not in the base study", "dotted keys of tables in the base")
+        raise StudyError("doe.unset", f"'{key}' is not in the base study", "dotted keys of tables in the base")
     del node[parts[-1]]
 
 

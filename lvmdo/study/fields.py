@@ -26,9 +26,9 @@ from typing import Annotated, Any
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field
 from pydantic_core import PydanticCustomError
 
-from lvmdo.units import to_si
 from lvmdo.catalog import UnknownComponent, resolve_component
 from lvmdo.drivers.names import DRIVER_NAMES, UnknownDriver, validate_driver_name
+from lvmdo.units import to_si
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,7 @@ from lvmdo.study.doe_design import attach_design
 from lvmdo.study.loader import apply_overrides, study_dirs, study_path, validate_study
 from lvmdo.study.schema import Study
 
+
 def load_study(path: str | Path | None = None, overrides: list[str] | None = None) -> Study:
     """Read, override and validate a study file; every error is a one-line StudyError."""
     path = study_path(path)

@@ -6,16 +6,16 @@ A study is a file path or the name of a shipped example (``lvmdo run taurus_sso`
 from __future__ import annotations
 
 import copy
-import tomllib
 from pathlib import Path
 
+import tomllib
 from pydantic import ValidationError
 
 from lvmdo.catalog import STUDIES_DIR, read_toml, resolve_study
 from lvmdo.errors import StudyError
+from lvmdo.study.checks import check_study
 from lvmdo.study.errors import study_error_from_validation
 from lvmdo.study.schema import Study
-from lvmdo.study.checks import check_study
 
 #: The example study that ``lvmdo run`` solves when no file is given (studies/, shipped).
 DEFAULT_STUDY = "delta3_gto.toml"

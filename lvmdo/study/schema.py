@@ -10,10 +10,10 @@ from typing import Literal
 
 from pydantic import Field, PrivateAttr, model_validator
 
+from lvmdo.propulsion.motor_catalog import fill_stage_from_motor
 from lvmdo.study.design_spec import DesignSpec
 from lvmdo.study.fields import ComponentRef, DriverName, OrderedPair, Quantity, QuantityList, StrictModel
 from lvmdo.study.sensitivity_spec import SensitivitySpec
-from lvmdo.propulsion.motor_catalog import fill_stage_from_motor
 
 StudyKind = Literal["staging", "trajectory", "design", "doe"]
 

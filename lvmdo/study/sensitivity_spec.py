@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from pydantic import Field
 
 from lvmdo.errors import StudyError
-
 from lvmdo.study.fields import Quantity, StrictModel
 
 

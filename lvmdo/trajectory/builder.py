@@ -20,21 +20,25 @@ import dymos as dm
 import numpy as np
 import openmdao.api as om
 
+from lvmdo.aero.cd_table import AERO_DIR, load_cd_table
 from lvmdo.constants import G0, MU_EARTH, R_EQUATOR
 from lvmdo.earth.frames import launch_state
-from lvmdo.orbits.components import (ApsisPolygonComp, EccentricityPolygonComp, FlightPathSineComp,
-                                     OrbitElementsComp)
+from lvmdo.mass.budget import UpperStageBudgetComp, lower_stage_dv, upper_stage_budget
+from lvmdo.mass.phase_terms import PhaseMassTermsComp
+from lvmdo.orbits.components import ApsisPolygonComp, EccentricityPolygonComp, FlightPathSineComp, OrbitElementsComp
+from lvmdo.propulsion.motor_catalog import resolve_component
 from lvmdo.trajectory.dynamics import altitude_model, nrlmsis_table
 from lvmdo.trajectory.heat_load import add_heat_load
 from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, make_phase
-from lvmdo.mass.phase_terms import PhaseMassTermsComp
-from lvmdo.trajectory.targets import (phase_orbit_constraints, plane_constraints, target_elements,
-                                      terminal_constraints, transfer_radii)
+from lvmdo.trajectory.targets import (
+    phase_orbit_constraints,
+    plane_constraints,
+    target_elements,
+    terminal_constraints,
+    transfer_radii,
+)
 from lvmdo.upstream import SpeedupsProblem
 from lvmdo.vehicle.sequence import FlightPlan, flight_plan
-from lvmdo.aero.cd_table import AERO_DIR, load_cd_table
-from lvmdo.mass.budget import UpperStageBudgetComp, lower_stage_dv, upper_stage_budget
-from lvmdo.propulsion.motor_catalog import resolve_component
 
 # the problems are set up in forward mode (colored: 17-18 solves, against ~210 in reverse); before
 # the coloring exists OpenMDAO counts the design variables and warns whenever they outnumber the

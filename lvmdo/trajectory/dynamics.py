@@ -15,13 +15,15 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 
-from lvmdo.constants import G0
-from lvmdo.ode.earth_relative import relative_velocity  # noqa: F401  (v − ω×r of one state or many)
 from lvmdo.atmosphere import atmosphere_function
 from lvmdo.atmosphere.exponential import exponential_atmosphere
 from lvmdo.atmosphere.nrlmsis_table import build_nrlmsis_table
-from lvmdo.ode.earth_relative import altitude
-from lvmdo.ode.fused import AscentModel, STATIC_INPUTS, rates, rates_nodes
+from lvmdo.constants import G0
+from lvmdo.ode.earth_relative import (
+    altitude,
+    relative_velocity,  # noqa: F401  (v − ω×r of one state or many)
+)
+from lvmdo.ode.fused import STATIC_INPUTS, AscentModel, rates, rates_nodes
 from lvmdo.propulsion.thrust_shape import piecewise_linear_thrust
 
 

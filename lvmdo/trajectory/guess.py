@@ -18,10 +18,24 @@ import numpy as np
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
 from lvmdo.orbits.elements import rv_to_elements
-from lvmdo.trajectory.dynamics import (altitude_function, density_function, phase_forces, state_derivatives,
-                                      vacuum_thrust)
-from lvmdo.trajectory.guidance import (TargetOrbit, dot, heat_flux, limit_alpha, lower_stage_steering, norm,
-                                       phase_targets, radial_guidance, unit)
+from lvmdo.trajectory.dynamics import (
+    altitude_function,
+    density_function,
+    phase_forces,
+    state_derivatives,
+    vacuum_thrust,
+)
+from lvmdo.trajectory.guidance import (
+    TargetOrbit,
+    dot,
+    heat_flux,
+    limit_alpha,
+    lower_stage_steering,
+    norm,
+    phase_targets,
+    radial_guidance,
+    unit,
+)
 
 DT = 2.0  # s, RK4 step of the guess simulation in the atmosphere
 DT_VACUUM = 8.0  # s, RK4 step outside it (no aero; steering held over the step)

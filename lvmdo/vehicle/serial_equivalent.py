@@ -54,8 +54,8 @@ import numpy as np
 
 from lvmdo.constants import G0
 from lvmdo.staging.parallel import evaluate_serial
-from lvmdo.vehicle.sequence import flight_plan, unit_thrust_and_mdot
 from lvmdo.study.schema import StageSpec
+from lvmdo.vehicle.sequence import flight_plan, unit_thrust_and_mdot
 
 __all__ = ["SerialStage", "SerialEquivalent", "ConvertedStage", "ParallelDesign", "VARIANTS", "serial_equivalent",
            "parallel_from_serial", "serial_study_tables", "parallel_study_tables", "parallel_trajectory_study"]

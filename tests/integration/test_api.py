@@ -15,8 +15,8 @@ import pytest
 from partials_check import assert_partials
 
 from lvmdo import api
-from lvmdo.errors import StudyError
 from lvmdo.catalog import read_study_dict
+from lvmdo.errors import StudyError
 from lvmdo.trajectory.outputs import HeadlineMassesComp
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -17,8 +17,8 @@ from pathlib import Path
 
 import pytest
 
-from lvmdo.constants import G0
 from lvmdo.catalog import read_study_dict
+from lvmdo.constants import G0
 from lvmdo.study.loader import apply_overrides, validate_study
 
 STUDIES = Path(__file__).resolve().parents[2] / "studies"

@@ -1,6 +1,5 @@
 """Delta III GTO (thesis Sec 4.2) end to end through the CLI, against the published optima."""
 import json
-import math
 import os
 import subprocess
 import sys

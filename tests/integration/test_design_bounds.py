@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from lvmdo.errors import StudyError
 from lvmdo.catalog import read_study_dict
+from lvmdo.errors import StudyError
 from lvmdo.study.loader import apply_overrides, validate_study
 
 STUDIES = Path(__file__).resolve().parents[2] / "studies"

@@ -4,14 +4,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from lvmdo.catalog import read_study_dict
 from lvmdo.constants import G0
-from lvmdo.vehicle.serial_equivalent import parallel_from_serial, serial_equivalent, serial_study_tables
 from lvmdo.staging import evaluate_serial, optimal_staging
 from lvmdo.staging.parallel import average_isp
 from lvmdo.study import load_study
-from lvmdo.catalog import read_study_dict
 from lvmdo.study.loader import validate_study
 from lvmdo.vehicle.sequence import flight_plan
+from lvmdo.vehicle.serial_equivalent import parallel_from_serial, serial_equivalent, serial_study_tables
 
 ROOT = Path(__file__).resolve().parents[2]
 PAYLOAD = 4164.0
@@ -136,8 +136,8 @@ def test_table_5_2_per_group_is_the_serial_flight_plan(eq):
     12578.6 kg burning t2 = 55.61 s; its trajectory study has the serial optimum's flight plan phase
     by phase (thrust, ṁ, durations, drops, lift-off mass), so it flies the 4SLV's trajectory (Figs
     5.2–5.3). The 2SLV's tables validate too, and burn all their propellant (check_trajectory)."""
-    from lvmdo.vehicle.serial_equivalent import parallel_study_tables
     from lvmdo.study.trajectory_checks import check_trajectory
+    from lvmdo.vehicle.serial_equivalent import parallel_study_tables
 
     p = parallel_from_serial(eq, T52_MP, T52_MS, variant="per_group")
     g, a = p.stage("booster_boost6"), p.stage("booster_boost3")
@@ -177,9 +177,9 @@ def test_parallel_trajectory_study(eq):
     """The 2SLV's maximum-payload study from the design study on the 4SLV: the original stages with the
     converted unit masses / thrust / burn time, the phases' own settings (mesh) kept, payload = the
     desired one, objective max_payload (Eq 4.89)."""
-    from lvmdo.vehicle.serial_equivalent import parallel_trajectory_study
-    from lvmdo.vehicle.design import resolve_design_study
     from lvmdo.study.loader import apply_overrides
+    from lvmdo.vehicle.design import resolve_design_study
+    from lvmdo.vehicle.serial_equivalent import parallel_trajectory_study
 
     data = read_study_dict(ROOT / "studies" / "design_delta3_2slv_decoupled.toml")
     study, equivalent = resolve_design_study(validate_study(apply_overrides(data, ["phases.1.segments=7"])))
@@ -262,9 +262,9 @@ def test_parallel_summary_and_report():
     exact variant's are 0; the report states the flight, and a flight that did not converge or was
     not flown says so (report.md section and the terminal table's title)."""
     from lvmdo.approaches.decoupled_design import constant_thrust_values, parallel_summary
-    from lvmdo.vehicle.design import designed_stages, resolve_design_study
     from lvmdo.reports.design_report import parallel_section, parallel_table
     from lvmdo.study.loader import apply_overrides
+    from lvmdo.vehicle.design import designed_stages, resolve_design_study
 
     data = read_study_dict(ROOT / "studies" / "design_delta3_2slv_decoupled.toml")
     study, equivalent = resolve_design_study(validate_study(apply_overrides(data, ["design.payload_mass=3000"])))

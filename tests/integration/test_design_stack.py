@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from lvmdo.catalog import read_study_dict
 from lvmdo.constants import G0
 from lvmdo.errors import StudyError
-from lvmdo.catalog import read_study_dict
 from lvmdo.study.loader import apply_overrides, validate_study
 
 STUDIES = Path(__file__).resolve().parents[2] / "studies"
@@ -77,8 +77,8 @@ def test_reference_design_drops_the_fairing_in_the_staging():
     """The reference vehicle is the staging with the fairing as stage 2's drop (Eq 3.37 with C_k/a_k):
     its propellant masses are lvmdo.staging.optimal_staging's with drop_mass = (0, 540, 0), and its
     GLOM is that staging's GLOM (which holds the fairing once)."""
-    from lvmdo.vehicle.design import base_delta_v, glom, reference_design
     from lvmdo.staging import optimal_staging
+    from lvmdo.vehicle.design import base_delta_v, glom, reference_design
 
     study = _study()
     stages = _stages(study)
@@ -104,8 +104,7 @@ def test_in_stage_is_the_thesis_bookkeeping():
     item, no drop on the stack, and the trajectory study flies the vehicle of the three --set lines
     (stage-2 ratio 0.115057, fairing_mass 0, no jettison): for the same design values the same
     flight-plan masses and drops to 1e-9 kg."""
-    from lvmdo.vehicle.design import (base_delta_v, fixed_items, reference_design, staging_stack,
-                                      trajectory_study)
+    from lvmdo.vehicle.design import base_delta_v, fixed_items, reference_design, staging_stack, trajectory_study
     from lvmdo.vehicle.sequence import flight_plan
 
     study = _study('design.fairing="in_stage"')
@@ -158,10 +157,10 @@ def test_summary_and_ideal_check_carry_the_stack():
     """design_summary records the bookkeeping and the stack; compare.ideal_check's ideal vehicle drops
     the fairing with stage 2 as the actual one does: its stage masses are optimal_staging with the same
     drop, and the actual ΔV split is the hand-written rocket equation of the design."""
-    from lvmdo.pipeline.compare import RunRecord, ideal_check
     from lvmdo.approaches.design_result import design_summary
-    from lvmdo.vehicle.design import reference_design
+    from lvmdo.pipeline.compare import RunRecord, ideal_check
     from lvmdo.staging import optimal_staging
+    from lvmdo.vehicle.design import reference_design
 
     for bookkeeping in ("separate", "in_stage"):
         study = _study(f'design.fairing="{bookkeeping}"')
@@ -209,8 +208,8 @@ def test_in_stage_keeps_the_fairing_heat_flux_limit():
                                                ("in_stage", "structure of the stage it leaves with")])
 def test_report_states_the_bookkeeping(bookkeeping, text):
     from lvmdo.approaches.design_result import design_summary
-    from lvmdo.vehicle.design import reference_design
     from lvmdo.reports.design_report import design_section
+    from lvmdo.vehicle.design import reference_design
 
     study = _study(f'design.fairing="{bookkeeping}"')
     stages = _stages(study)

@@ -11,10 +11,10 @@ import openmdao.api as om
 import pytest
 from partials_check import assert_partials
 
+from lvmdo.catalog import read_study_dict
 from lvmdo.constants import G0
 from lvmdo.errors import StudyError
 from lvmdo.mass.separation import SeparationMassComp
-from lvmdo.catalog import read_study_dict
 from lvmdo.study.loader import validate_study
 
 STUDIES = Path(__file__).resolve().parents[2] / "studies"

@@ -232,7 +232,7 @@ BASE = f'base = "{STUDIES / "table3_2_2stage_150kg.toml"}"'
     (f'[doe]\n{BASE}\nmethod = "lhs"\n', "empty design"),
     (f'[doe]\n{BASE}\nmethod = "list"\n', "empty design"),
     (f'[doe]\n{BASE}\n[doe.factors]\n"staging.payload_mass" = []\n', "no levels"),
-    (f'[doe]\nbase = "nowhere.toml"\n[doe.factors]\n"staging.payload_mass" = [1, 2]\n', "doe.base"),
+    ('[doe]\nbase = "nowhere.toml"\n[doe.factors]\n"staging.payload_mass" = [1, 2]\n', "doe.base"),
     (f'[doe]\n{BASE}\nmethod = "sobol"\n', "doe.method"),
     (f'[doe]\n{BASE}\n[doe.factors]\n"staging.payload_mass" = [1, 2]\n[doe.plot]\nx = "payload"\n', "doe.plot.x"),
 ])

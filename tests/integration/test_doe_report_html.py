@@ -112,7 +112,7 @@ def test_failed_case_highlighted_and_case_reports_linked(tmp_path):
     assert all((run / link).is_file() for link in links)
 
 
-def test_chromium_renders_the_doe_report(trade_run, tmp_path, have_chromium):
+def test_chromium_renders_the_doe_report(trade_run, tmp_path, have_chromium):  # noqa: F811 (have_chromium: a pytest fixture)
     page = trade_run / "report.html"
     probe = trade_run / "probe.html"
     probe.write_text(page.read_text().replace("</body>", PROBE + "</body>"))

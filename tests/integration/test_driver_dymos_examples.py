@@ -73,8 +73,7 @@ def test_brachistochrone_radau(drivers):
     decimals); the problem of ex_brachistochrone.brachistochrone_min_time with optimizer IPOPT
     (print_level 0, otherwise pyOptSparse's defaults), Radau, 8 segments, order 3."""
     from dymos.examples.brachistochrone.test import ex_brachistochrone
-    from dymos.examples.brachistochrone.test.test_ex_brachistochrone import (
-        TestBrachistochroneExample)
+    from dymos.examples.brachistochrone.test.test_ex_brachistochrone import TestBrachistochroneExample
 
     p = _unwrapped(ex_brachistochrone.brachistochrone_min_time)(transcription='radau-ps',
                                                                  optimizer='IPOPT', compressed=True)
@@ -88,8 +87,7 @@ def test_min_time_climb(drivers):
     within 1 % (_test_results; 12 Gauss-Lobatto segments, order 3; the example's IPOPT settings
     tol 1e-5, mu_strategy monotone, bound_mult_init_method mu-based, mu_init 0.01). Without the
     explicit simulation, which does not enter those asserts."""
-    from dymos.examples.min_time_climb.test.test_ex_min_time_climb import (TestMinTimeClimb,
-                                                                           min_time_climb)
+    from dymos.examples.min_time_climb.test.test_ex_min_time_climb import TestMinTimeClimb, min_time_climb
 
     p = min_time_climb(optimizer='IPOPT', num_seg=12, transcription_order=3,
                        transcription='gauss-lobatto', simulate=False)
@@ -102,8 +100,7 @@ def test_cannonball_implicit_duration(drivers):
     cannonball (radius a design variable, duration from a boundary balance, Picard shooting),
     final range 3183.25 m within 1 %; the example sets only tol 1e-4 and declares no coloring,
     so IPOPT runs on its defaults plus pyOptSparse's, on a dense Jacobian."""
-    from dymos.examples.cannonball.doc.test_doc_cannonball_implicit_duration import (
-        TestCannonballImplicitDuration)
+    from dymos.examples.cannonball.doc.test_doc_cannonball_implicit_duration import TestCannonballImplicitDuration
 
     case = TestCannonballImplicitDuration('test_cannonball_implicit_duration')
     _unwrapped(TestCannonballImplicitDuration.test_cannonball_implicit_duration)(case)
@@ -120,7 +117,9 @@ def test_goddard_rocket(drivers):
     (``-m validation``)."""
     import dymos as dm
     from dymos.examples.goddard_rocket_problem.test.test_goddard_rocket_problem import (
-        TestGoddardRocketProblem, goddard_rocket_direct_collocation)
+        TestGoddardRocketProblem,
+        goddard_rocket_direct_collocation,
+    )
 
     p = _unwrapped(goddard_rocket_direct_collocation)(grid_type='lgl')
     dm.run_problem(p)

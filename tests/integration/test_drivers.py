@@ -8,8 +8,15 @@ import openmdao.api as om  # noqa: E402
 import pytest  # noqa: E402
 from openmdao.test_suite.components.sellar import SellarDerivatives  # noqa: E402
 
-from lvmdo.drivers import (STUDY_IPOPT_SETTINGS, DriverNotAvailable, IpoptDriver,  # noqa: E402
-                           UnknownDriver, make_driver, make_study_driver, pyoptsparse_available)
+from lvmdo.drivers import (  # noqa: E402
+    STUDY_IPOPT_SETTINGS,
+    DriverNotAvailable,
+    IpoptDriver,
+    UnknownDriver,
+    make_driver,
+    make_study_driver,
+    pyoptsparse_available,
+)
 from lvmdo.drivers.examples import brachistochrone as _brachistochrone  # noqa: E402
 from lvmdo.errors import LvmdoError  # noqa: E402
 

@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lvmdo.constants import R_EQUATOR
 from lvmdo.catalog import read_study_dict
+from lvmdo.constants import R_EQUATOR
 from lvmdo.study.loader import apply_overrides, validate_study
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -61,6 +61,7 @@ def test_radau_phase_run_model_and_simulate():
 
     # independent integration of Eqs. 4.1, 4.2, 4.9 with scipy, hand-written right-hand side
     from scipy.integrate import solve_ivp
+
     from lvmdo.constants import MU_EARTH
 
     def rhs(_t, y):

@@ -33,8 +33,7 @@ TOL = 1.0e-7
 @pytest.fixture(scope="module")
 def refined(tmp_path_factory):
     from lvmdo.approaches.trajectory_study import openmdao_workdir
-    from lvmdo.drivers import make_study_driver
-    from lvmdo.drivers import coloring_cache
+    from lvmdo.drivers import coloring_cache, make_study_driver
     from lvmdo.post.resimulate import resimulate
     from lvmdo.post.solution import extract_solution
     from lvmdo.trajectory.builder import build_trajectory_problem

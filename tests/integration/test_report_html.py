@@ -15,8 +15,7 @@ from lvmdo.reports.trajectory_report import write_report
 from lvmdo.study import load_study
 
 sys.path.insert(0, str(Path(__file__).parent))
-from report_fixtures import (PROBE, ROOT, STUDY, have_chromium, page_errors, run_chromium,  # noqa: E402,F401
-                             synthetic_result)
+from report_fixtures import PROBE, ROOT, STUDY, have_chromium, page_errors, run_chromium, synthetic_result  # noqa: E402,F401
 
 
 @pytest.mark.parametrize("path", sorted((ROOT / "studies").glob("*.toml")), ids=lambda p: p.stem)
@@ -89,7 +88,7 @@ def test_extra_sections_for_other_kinds(tmp_path):
     assert status_section({"status": "failed"}).html.count("FAILED") == 1
 
 
-def test_chromium_renders_report_with_figures(tmp_path, have_chromium):
+def test_chromium_renders_report_with_figures(tmp_path, have_chromium):  # noqa: F811 (have_chromium: a pytest fixture)
     page = _converged_report(tmp_path)
     # the page as written, with a probe script that records what the browser loaded
     probe = tmp_path / "probe.html"

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from lvmdo.reports import render
-from lvmdo.reports.trajectory_figures import PLOT_NAMES, _COST, plot_groups
+from lvmdo.reports.trajectory_figures import _COST, PLOT_NAMES, plot_groups
 
 sys.path.insert(0, str(Path(__file__).parent))
 from report_fixtures import ROOT, STUDY, synthetic_result  # noqa: E402

@@ -6,7 +6,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from cli_helpers import run_lvmdo, sens_parameter, sens_summary, set_args
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -7,7 +7,6 @@ import math
 from pathlib import Path
 
 import pytest
-
 from cli_helpers import run_lvmdo, sens_parameter, sens_summary, set_args
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -394,9 +394,9 @@ def _solve_delta3(tmp):
 
 def _solve_coupled(tmp):
     from lvmdo.approaches.design_study import solve_design_nlp
-    from lvmdo.vehicle.design import designed_stages, reference_design
     from lvmdo.catalog import read_study_dict
     from lvmdo.study.loader import apply_overrides, validate_study
+    from lvmdo.vehicle.design import designed_stages, reference_design
 
     overrides = [f"phases.{k}.segments={n}" for k, n in COARSE.items()]
     study = validate_study(apply_overrides(read_study_dict(STUDIES / "design_vega_peo_coupled_const.toml"),

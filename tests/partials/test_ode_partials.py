@@ -6,8 +6,15 @@ from partials_check import assert_partials
 
 from lvmdo.aero import DragComp, DynamicPressureComp, FlightConditionsComp
 from lvmdo.atmosphere.exponential import ExponentialAtmosphereComp
-from lvmdo.ode import (AngleOfAttackComp, AscentODE, AxialAccelComp, ControlNormComp,
-                       EarthRelativeComp, EOMComp, GravityComp)
+from lvmdo.ode import (
+    AngleOfAttackComp,
+    AscentODE,
+    AxialAccelComp,
+    ControlNormComp,
+    EarthRelativeComp,
+    EOMComp,
+    GravityComp,
+)
 from lvmdo.propulsion.thrust import PropulsionComp
 
 NN = 5

@@ -20,10 +20,10 @@ import openmdao.api as om
 import pytest
 
 from lvmdo.atmosphere.nrlmsis_table import NRLMSISTable
+from lvmdo.catalog import read_study_dict
 from lvmdo.constants import R_EQUATOR
 from lvmdo.ode.earth_relative import rotation_matrix
 from lvmdo.ode.fused import STATIC_INPUTS, AscentModel, AscentODEComp, evaluate
-from lvmdo.catalog import read_study_dict
 from lvmdo.study.loader import validate_study
 from lvmdo.trajectory.builder import build_trajectory_problem
 

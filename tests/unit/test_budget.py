@@ -5,9 +5,15 @@ import pytest
 from partials_check import assert_partials
 
 from lvmdo.constants import G0, R_EQUATOR
-from lvmdo.mass.budget import (UpperStageBudgetComp, corrections_propellant, deorbit_dv_circular,
-                               deorbit_dv_elliptical, deorbit_propellant, lower_stage_dv,
-                               upper_stage_budget)
+from lvmdo.mass.budget import (
+    UpperStageBudgetComp,
+    corrections_propellant,
+    deorbit_dv_circular,
+    deorbit_dv_elliptical,
+    deorbit_propellant,
+    lower_stage_dv,
+    upper_stage_budget,
+)
 
 # AVUM, thesis Table 4.5: 577 kg loaded, 688 kg structure, Isp 314.6 s
 M_LOAD, M_DRY, ISP = 577.0, 688.0, 314.6

@@ -7,13 +7,13 @@ import openmdao.api as om
 import pytest
 from partials_check import assert_partials
 
+from lvmdo.catalog import read_study_dict
 from lvmdo.constants import G0, P0_SEA_LEVEL
 from lvmdo.errors import StudyError
-from lvmdo.propulsion.motors import load_motor
-from lvmdo.catalog import read_study_dict
-from lvmdo.study.loader import apply_overrides, validate_study
-from lvmdo.ode.path_terms import AlphaPolygonComp
 from lvmdo.mass.phase_terms import PhaseMassTermsComp
+from lvmdo.ode.path_terms import AlphaPolygonComp
+from lvmdo.propulsion.motors import load_motor
+from lvmdo.study.loader import apply_overrides, validate_study
 from lvmdo.trajectory.phases import segment_ends
 from lvmdo.vehicle.sequence import flight_plan
 

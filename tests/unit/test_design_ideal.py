@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 from lvmdo.constants import G0
-from lvmdo.vehicle.ideal import ideal_cross_check, stage_delta_v
 from lvmdo.mass.sizing import VEGA_STRUCTURAL_RATIOS
+from lvmdo.vehicle.ideal import ideal_cross_check, stage_delta_v
 
 ISP = [280.0, 287.5, 295.9]  # P80, Z23, Z9 (Table 4.5)
 FAIRING = [0.0, 540.0, 0.0]  # jettisoned with stage 2 (Table 5.9 carries it through stages 1-2)

@@ -10,10 +10,10 @@ from pathlib import Path
 
 import pytest
 
-from lvmdo.vehicle.limits import RELATIVE_TOL, active_bounds, default_thrust_bounds, describe_active, stage_limits
-from lvmdo.vehicle.design import designed_stages, resolve_design_study
 from lvmdo.catalog import read_study_dict
 from lvmdo.study.loader import validate_study
+from lvmdo.vehicle.design import designed_stages, resolve_design_study
+from lvmdo.vehicle.limits import RELATIVE_TOL, active_bounds, default_thrust_bounds, describe_active, stage_limits
 
 STUDIES = Path(__file__).resolve().parents[2] / "studies"
 

@@ -5,8 +5,8 @@ from scipy.integrate import quad
 
 from lvmdo.constants import G0
 from lvmdo.design.profile_compare import compare_thrust_profile
-from lvmdo.propulsion.thrust_shape_comp import thrust_at
 from lvmdo.propulsion.motors import load_motor
+from lvmdo.propulsion.thrust_shape_comp import thrust_at
 from lvmdo.propulsion.thrust_table import ThrustTable
 
 LINEAR = ThrustTable([0.0, 50.0, 100.0], [1.0e6, 1.5e6, 2.0e6])  # PCHIP reproduces a straight line exactly

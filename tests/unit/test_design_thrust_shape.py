@@ -6,8 +6,14 @@ from partials_check import assert_partials
 from scipy.integrate import quad
 
 from lvmdo.constants import G0
-from lvmdo.propulsion.thrust_shape_comp import (ConstantThrustComp, EqualBurnTimeComp, ThrustShapeComp, knot_fractions,
-                                       slope_bounds, thrust_at)
+from lvmdo.propulsion.thrust_shape_comp import (
+    ConstantThrustComp,
+    EqualBurnTimeComp,
+    ThrustShapeComp,
+    knot_fractions,
+    slope_bounds,
+    thrust_at,
+)
 
 
 def _run(n, ti, slopes, tb, isp, tr=None, tmax=None, **opts):

@@ -7,9 +7,9 @@ import matplotlib
 import pytest
 
 from lvmdo.errors import StudyError
-from lvmdo.study.doe_labels import axis_label, value_label
 from lvmdo.reports.doe_report import _x_of, plot_spec, write_plots
 from lvmdo.study import load_study
+from lvmdo.study.doe_labels import axis_label, value_label
 
 ROOT = Path(__file__).resolve().parents[2]
 PERFMAP = ROOT / "studies" / "doe_vega_perfmap.toml"

@@ -4,8 +4,8 @@ import openmdao.api as om
 import pytest
 
 from lvmdo.constants import G0, MU_EARTH, OMEGA_EARTH, R_EQUATOR
-from lvmdo.ode.fused import AscentModel
 from lvmdo.ode.ascent_ode import AscentODE
+from lvmdo.ode.fused import AscentModel
 from lvmdo.study.schema import EnvironmentSpec
 from lvmdo.trajectory.dynamics import PhaseForces, density_function, pressure_function, state_derivative
 

@@ -5,16 +5,17 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from lvmdo.constants import DEG, ECC_EARTH, OMEGA_EARTH, R_EQUATOR, R_POLAR
-from lvmdo.earth import frames, geodesy
 from lvmdo.earth import (
     cart_to_spherical,
     ecef_spherical_to_eci,
+    ecef_to_eci,
     ecef_to_geodetic,
     eci_to_ecef,
     eci_to_ecef_spherical,
-    ecef_to_eci,
     ellipsoid_radius,
+    frames,
     geocentric_to_geodetic_lat,
+    geodesy,
     geodetic_to_ecef,
     geodetic_to_geocentric_lat,
     ground_distance,

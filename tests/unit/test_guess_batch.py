@@ -55,7 +55,8 @@ def test_golden_points_cover_the_search():
     """Every kick the sequential golden-section loop of guided_ascent asks for is among the kicks
     flown in advance (_golden_points), bit for bit, whatever the comparisons: the loop replayed on
     random scores, 200 times, and the tree has 2 + 4 + ... + 32 = 62 kicks after x1, x2."""
-    from lvmdo.trajectory.guess import GOLDEN as g, GOLDEN_ITERATIONS, _golden_points
+    from lvmdo.trajectory.guess import GOLDEN as g
+    from lvmdo.trajectory.guess import GOLDEN_ITERATIONS, _golden_points
 
     rng = np.random.default_rng(11)
     lo0, hi0 = math.radians(0.5), math.radians(45.0)

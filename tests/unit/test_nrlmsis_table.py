@@ -6,8 +6,7 @@ from partials_check import assert_partials
 
 pytest.importorskip("pymsis")
 
-from lvmdo.atmosphere.nrlmsis_table import (NRLMSISTable, NRLMSISTableAtmosphereComp, build_nrlmsis_table,
-                                            msis00_direct)
+from lvmdo.atmosphere.nrlmsis_table import NRLMSISTable, NRLMSISTableAtmosphereComp, build_nrlmsis_table, msis00_direct
 from lvmdo.atmosphere.us76 import us76
 from lvmdo.constants import GAMMA_AIR, R_AIR
 

@@ -1,7 +1,8 @@
 """Cross-check of the Lagrange solution (Eqs 3.37-3.39) against a general NLP: SLSQP minimising
 ln(m_0/m_pl) (Eq 3.30) over the ΔV split subject to Σ ΔV_k = ΔV (Eq 3.31)."""
 import numpy as np
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.optimize import minimize
 
 from lvmdo.constants import G0

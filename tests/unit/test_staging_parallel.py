@@ -15,6 +15,7 @@ import pytest
 
 from lvmdo.staging import optimal_staging
 from lvmdo.staging.parallel import convert_serial_to_parallel, evaluate_parallel, evaluate_serial
+
 try:  # printed-digit helpers shared with tests/unit/test_staging.py (rootdir on sys.path, or tests as a package)
     from test_staging import printed, truncated
 except ImportError:  # pragma: no cover

@@ -31,19 +31,21 @@ import copy
 import functools
 import hashlib
 import json
-from dataclasses import fields as dc_fields, is_dataclass
+from dataclasses import fields as dc_fields
+from dataclasses import is_dataclass
 from pathlib import Path
 
 import numpy as np
 import openmdao.api as om
 import pytest
 from pydantic import BaseModel
+from study_field_rows import BASES, ROWS, I, R, _tiny
+from study_field_rows import DEFAULT_KINDS as KINDS
 
 from lvmdo.errors import StudyError
 from lvmdo.study.errors import _unwrap_model
 from lvmdo.study.loader import apply_overrides, validate_study
 from lvmdo.study.schema import Study
-from study_field_rows import BASES, DEFAULT_KINDS as KINDS, ROWS, I, R, _tiny
 
 ROOT = Path(__file__).resolve().parents[2]
 STUDIES = ROOT / "studies"
@@ -380,8 +382,7 @@ def probe_report(study, tmp):
 
 def probe_doe(study, tmp):
     from lvmdo.pipeline.doe import _default_case_reports, _warm_starts
-    from lvmdo.study.doe_design import design_of
-    from lvmdo.study.doe_design import plot_spec
+    from lvmdo.study.doe_design import design_of, plot_spec
 
     design = design_of(study)
     return {"name": design.name, "base": str(design.base_path), "kind": design.base_kind,
@@ -393,9 +394,9 @@ def probe_doe(study, tmp):
 
 def probe_doe_report(study, tmp):
     """report.md and the trade plot of the DOE with a made-up result per case (glom = 1e5 + case)."""
-    from lvmdo.study.doe_design import design_of
     from lvmdo.reports.doe_report import write_report
     from lvmdo.result import Result
+    from lvmdo.study.doe_design import design_of
 
     design = design_of(study)
     records = {c.index: {"case": c.index, "status": "optimal", "message": "", "factors": c.factors,
@@ -411,13 +412,11 @@ def probe_sens(study, tmp):
     """What lvmdo sens computes from the table before and after the solve: the parsed parameters,
     the --check plan (lvmdo.approaches.sensitivity_study.checked_parameters) and the summary's
     settings."""
-    from lvmdo.approaches.sensitivity_study import checked_parameters
-    from lvmdo.study.sensitivity_spec import parse_parameter
-
     from types import SimpleNamespace
 
-    from lvmdo.approaches.sensitivity_study import _sensitivity_summary
+    from lvmdo.approaches.sensitivity_study import _sensitivity_summary, checked_parameters
     from lvmdo.reports.sensitivity_plots import tornado_bars
+    from lvmdo.study.sensitivity_spec import parse_parameter
 
     spec = study.sensitivity
     refs = [parse_parameter(n, study) for n in spec.parameters]

@@ -1,7 +1,7 @@
 """Fuzz the study loader: random documents end in a Study or a one-line StudyError, never a traceback."""
 import tomllib
-
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from lvmdo.errors import StudyError
 from lvmdo.study import validate_study

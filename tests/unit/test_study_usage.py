@@ -6,12 +6,12 @@ from __future__ import annotations
 import copy
 
 import pytest
+from study_field_rows import STUDIES, _design, _tiny
 
+from lvmdo.catalog import read_study_dict
 from lvmdo.errors import StudyError
 from lvmdo.study import load_study
-from lvmdo.catalog import read_study_dict
 from lvmdo.study.loader import apply_overrides, validate_study
-from study_field_rows import STUDIES, _design, _tiny
 
 LETO = STUDIES / "vega_leto.toml"  # NRLMSISE-00, C_D tables, solid motors, fairing, budget
 DELTA3 = STUDIES / "delta3_gto.toml"  # exponential atmosphere, [aero], a-e-i-raan-argp target

@@ -7,8 +7,7 @@ from partials_check import assert_partials
 
 from lvmdo.constants import G0, R_EQUATOR
 from lvmdo.ode import AscentODE
-from lvmdo.propulsion.thrust_shape import (PiecewiseLinearThrust, PiecewiseLinearThrustComp,
-                                           piecewise_linear_thrust)
+from lvmdo.propulsion.thrust_shape import PiecewiseLinearThrust, PiecewiseLinearThrustComp, piecewise_linear_thrust
 from lvmdo.trajectory.dynamics import PhaseForces, vacuum_thrust
 
 KNOTS = np.array([1.8e6, 2.6e6, 2.2e6, 1.5e6, 0.4e6])  # N, a Fig 5.13-like regressive profile
@@ -178,6 +177,7 @@ def test_numpy_right_hand_side_reads_the_shape():
     forces = PhaseForces(AscentModel(thrust_knots=4, aero=False), isp=280.0, knots=KNOTS, burn_time=T_B)
     thrust, mdot = vacuum_thrust(forces, 36.0)
     assert thrust == pytest.approx(0.5 * (KNOTS[1] + KNOTS[2]), rel=1e-14)
+    assert thrust == pytest.approx(float(shape(36.0)), rel=1e-14)  # the same shape as PiecewiseLinearThrust
     assert mdot == pytest.approx(thrust / (280.0 * G0), rel=1e-14)
     r, v, u = np.array([R_EQUATOR, 0.0, 0.0]), np.zeros(3), np.array([1.0, 0.0, 0.0])
     _, v_dot, m_dot = state_derivative(r, v, 1e5, u, forces, t_phase=36.0)

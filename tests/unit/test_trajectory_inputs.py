@@ -1,9 +1,9 @@
 """Bad trajectory inputs are rejected before any model is built (issue 4)."""
 import copy
-import tomllib
 from pathlib import Path
 
 import pytest
+import tomllib
 
 from lvmdo.errors import StudyError
 from lvmdo.study import validate_study

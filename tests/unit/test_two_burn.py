@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from lvmdo.catalog import read_study_dict
 from lvmdo.constants import G0, MU_EARTH, R_EQUATOR
 from lvmdo.errors import StudyError
 from lvmdo.study.checks import check_study
-from lvmdo.catalog import read_study_dict
 from lvmdo.study.loader import apply_overrides, validate_study
 
 ROOT = Path(__file__).resolve().parents[2]

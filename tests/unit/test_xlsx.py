@@ -1,8 +1,8 @@
 """lvmdo.writers: the XlsxWriter tables, read back by an independent reader (openpyxl, when
 installed) and by parsing the package's XML directly (ECMA-376 Part 1, SpreadsheetML)."""
 import math
-import zipfile
 import xml.etree.ElementTree as ET
+import zipfile
 
 import pytest
 

@@ -123,9 +123,9 @@ def test_delta3_2slv_decoupled(tmp_path):
     optimum's booster phases: 59.60 / 55.64 s), core 49,461 kg; the 2SLV's maximum payload 4142.17 kg,
     21.83 kg (0.52 %) under the desired 4164 kg that the serial optimum carries (4164.04 kg)."""
     from lvmdo.approaches.decoupled_design import fly_parallel
-    from lvmdo.vehicle.serial_equivalent import parallel_from_serial
-    from lvmdo.vehicle.design import resolve_design_study
     from lvmdo.study import load_study
+    from lvmdo.vehicle.design import resolve_design_study
+    from lvmdo.vehicle.serial_equivalent import parallel_from_serial
 
     res = _run("design_delta3_2slv_decoupled", tmp_path)
     assert res.status == "optimal"

@@ -1,10 +1,10 @@
 """The full Vega LETO solves of tests/integration/test_missions.py on the study's mesh (thesis Sec
 4.3.4; ``pytest -m validation``): without and with the path constraints."""
 import pytest
+from test_missions import ROOT, _study
 
 from lvmdo.catalog import read_study_dict
 from lvmdo.study.loader import validate_study
-from test_missions import ROOT, _study
 
 
 @pytest.mark.validation

@@ -4,9 +4,9 @@ transfer injection by perigee."""
 import math
 
 import pytest
+from test_two_burn import _study
 
 from lvmdo.constants import MU_EARTH, R_EQUATOR
-from test_two_burn import _study
 
 
 @pytest.mark.validation
