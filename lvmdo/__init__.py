@@ -4,8 +4,7 @@ The Python API is :mod:`lvmdo.api` (``from lvmdo import api``); its main names a
 reachable here (``lvmdo.load_study``, ``lvmdo.solve``, ...). They are imported on first use
 (PEP 562), so that ``import lvmdo`` (and ``lvmdo staging``) does not import OpenMDAO.
 """
-import importlib
-
+from lvmdo._lazy import lazy_exports
 from lvmdo._version import __version__
 
 #: names of lvmdo.api re-exported here, imported on first access
@@ -13,14 +12,4 @@ _API_NAMES = ("load_study", "solve", "run", "build_model", "make_driver", "Model
 
 __all__ = ["__version__", "api", *_API_NAMES]
 
-
-def __getattr__(name):
-    if name == "api":
-        return importlib.import_module("lvmdo.api")
-    if name in _API_NAMES:
-        return getattr(importlib.import_module("lvmdo.api"), name)
-    raise AttributeError(f"module 'lvmdo' has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | {"api", *_API_NAMES})
+__getattr__, __dir__ = lazy_exports(__name__, {"api": "lvmdo.api", **dict.fromkeys(_API_NAMES, "lvmdo.api")})

@@ -4,7 +4,7 @@ Names are resolved lazily (PEP 562), like :mod:`lvmdo.ode`: the study schema rea
 (:mod:`lvmdo.drivers.names`) without importing OpenMDAO. Inside lvmdo, modules import from the
 defining module.
 """
-import importlib
+from lvmdo._lazy import lazy_exports
 
 _EXPORTS = {
     'IpoptDriver': 'lvmdo.drivers.ipopt_driver', 'PYOPTSPARSE_DEFAULTS': 'lvmdo.drivers.ipopt_driver',
@@ -19,7 +19,4 @@ _EXPORTS = {
 __all__ = list(_EXPORTS)
 
 
-def __getattr__(name):
-    if name in _EXPORTS:
-        return getattr(importlib.import_module(_EXPORTS[name]), name)
-    raise AttributeError(f"module 'lvmdo.drivers' has no attribute {name!r}")
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -3,7 +3,7 @@
 Names are resolved lazily (PEP 562): importing one component module (``lvmdo.ode.gravity``)
 does not import the whole ODE. Inside lvmdo, modules import from the defining module.
 """
-import importlib
+from lvmdo._lazy import lazy_exports
 
 _EXPORTS = {
     'AscentODE': 'lvmdo.ode.ascent_ode',
@@ -18,7 +18,4 @@ _EXPORTS = {
 __all__ = list(_EXPORTS)
 
 
-def __getattr__(name):
-    if name in _EXPORTS:
-        return getattr(importlib.import_module(_EXPORTS[name]), name)
-    raise AttributeError(f"module 'lvmdo.ode' has no attribute {name!r}")
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -26,19 +26,11 @@ from lvmdo.errors import StudyError
 from lvmdo.reports.html import Section, write_html_report
 from lvmdo.reports.study_file import write_study_file
 from lvmdo.result import Result
-from lvmdo.study.doe_design import design_of, plot_spec
+from lvmdo.study.doe_design import design_of, numeric_value, plot_spec
 from lvmdo.study.doe_labels import DERIVED_AXES, axis_label, derived_x, value_label
 from lvmdo.writers import md_table, write_json
 
 OK = ("optimal", "acceptable")
-
-
-def _numeric(value):
-    if isinstance(value, list) and len(value) == 2 and isinstance(value[1], str):
-        value = value[0]
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        return None
-    return float(value) if math.isfinite(value) else None
 
 
 def _axis_label(design, key: str) -> str:
@@ -64,8 +56,8 @@ def _panel_label(pkey, pv: str) -> str:
 
 def _value(rec: dict, key: str):
     if key in rec["factors"]:
-        return _numeric(rec["factors"][key])
-    return _numeric(rec.get(key))
+        return numeric_value(rec["factors"][key])
+    return numeric_value(rec.get(key))
 
 
 def write_plots(design, records: dict, plot: dict, out_dir: Path) -> list[Path]:

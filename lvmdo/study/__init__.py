@@ -5,7 +5,7 @@ Names are resolved lazily (PEP 562), like :mod:`lvmdo.ode`: the schema modules s
 description that the checks read, so importing ``lvmdo.study.schema`` must not run the loader.
 Inside lvmdo, modules import from the defining module.
 """
-import importlib
+from lvmdo._lazy import lazy_exports
 
 _EXPORTS = {
     'Study': 'lvmdo.study.schema',
@@ -18,7 +18,4 @@ _EXPORTS = {
 __all__ = list(_EXPORTS)
 
 
-def __getattr__(name):
-    if name in _EXPORTS:
-        return getattr(importlib.import_module(_EXPORTS[name]), name)
-    raise AttributeError(f"module 'lvmdo.study' has no attribute {name!r}")
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

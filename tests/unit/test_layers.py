@@ -25,7 +25,7 @@ PACKAGE = ROOT / "lvmdo"
 #: matching prefix (``lvmdo.study.schema`` is in "study schema", ``lvmdo.study.loader`` in "study").
 #: An import may go to the same layer or a lower one; docs/architecture.md gives the reasons.
 LAYERS = (
-    (0, "base", ("lvmdo", "lvmdo._version", "lvmdo.constants", "lvmdo.units", "lvmdo.errors", "lvmdo.numerics",
+    (0, "base", ("lvmdo", "lvmdo._lazy", "lvmdo._version", "lvmdo.constants", "lvmdo.units", "lvmdo.errors", "lvmdo.numerics",
                  "lvmdo.kinds", "lvmdo.catalog", "lvmdo.result", "lvmdo.writers")),
     (1, "physics", ("lvmdo.earth", "lvmdo.atmosphere", "lvmdo.aero", "lvmdo.propulsion", "lvmdo.mass",
                     "lvmdo.orbits", "lvmdo.staging")),
@@ -102,10 +102,10 @@ def parse_imports(module: str, source: str, is_package: bool, modules) -> list[d
 
 
 def add_package_imports(graph: dict[str, list[dict]]) -> dict[str, list[dict]]:
-    """Importing ``a.b.c`` first runs the ``__init__`` of ``a`` and ``a.b``: when such a package
-    itself imports lvmdo modules at its top, the importer depends on it too (an implicit edge,
-    ``"via"`` the module named). A module's own packages are running already, not an edge."""
-    eager = {m for m, imps in graph.items() if any(not i["local"] for i in imps)}
+    """Importing ``a.b.c`` first runs the ``__init__`` of ``a`` and ``a.b``: what such a package
+    imports at its top, the importer depends on too (implicit edges to those modules, ``"via"``
+    the package). A module's own packages are running already, not an edge."""
+    eager = {m: [i["target"] for i in imps if not i["local"]] for m, imps in graph.items()}
     for module, imports in graph.items():
         own = {module.rsplit(".", k)[0] for k in range(1, module.count(".") + 1)}
         seen = {i["target"] for i in imports}
@@ -113,9 +113,16 @@ def add_package_imports(graph: dict[str, list[dict]]) -> dict[str, list[dict]]:
             parts = imp["target"].split(".")
             for k in range(1, len(parts)):
                 package = ".".join(parts[:k])
-                if package in eager and package not in own and package != module and package not in seen:
-                    seen.add(package)
-                    imports.append(dict(imp, target=package, via=imp["target"]))
+                if package in own or package == module or not eager.get(package) or package in seen:
+                    continue
+                # the package's __init__ runs first: an edge to it (a loop through it is a cycle,
+                # even back to this module) that the layer check reads through to what it imports
+                seen.add(package)
+                imports.append(dict(imp, target=package, via=imp["target"], implicit=True))
+                for target in eager[package]:
+                    if target not in seen and target != module and target not in own:
+                        seen.add(target)
+                        imports.append(dict(imp, target=target, via=package))
     return graph
 
 
@@ -143,9 +150,11 @@ def layer_violations(graph, layers=LAYERS) -> list[str]:
             out.append(f"{module}: in no layer of LAYERS")
             continue
         for imp in imports:
+            if imp.get("implicit"):
+                continue
             theirs = layer_of(imp["target"], layers)
             if theirs is not None and theirs[0] > mine[0]:
-                via = f" (its package, via {imp['via']})" if "via" in imp else ""
+                via = f" (run by its package {imp['via']})" if "via" in imp else ""
                 out.append(f"{module}:{imp['line']} imports {imp['target']}{via} (layer {theirs[0]} {theirs[1]}) "
                            f"from layer {mine[0]} {mine[1]}")
     return out
