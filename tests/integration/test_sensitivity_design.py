@@ -185,7 +185,11 @@ def test_vega_design_sensitivities_vs_finite_differences(tmp_path):
     -647.59086 kg/s (1.4e-6), structural_ratio:Z23 296238.70 vs 296238.45 kg (8.4e-7),
     payload_mass 50.963321 vs 50.963375 (1.1e-6), q_max:p80 -0.06058176 vs -0.06058157 kg/Pa
     (3.1e-6), axial_accel_max:p80 -58.2416 vs -58.2132 kg/(m/s^2) (4.9e-4). The ideal-rocket
-    growth factor: 53.39 vs the NLP's 50.96 (-4.5 %, a model difference, 8 % allowed)."""
+    growth factor (ideal_payload_growth, the fairing dropped with stage 2 as the trajectory drops
+    it): 58.48 vs the NLP's 50.96 (-12.9 %, measured on this tree 2026-12-18): the model difference
+    test_payload_sensitivity_matches_reoptimizations_and_the_ideal_rocket explains (fixed ΔV against
+    losses that fall as the vehicle grows), 15 % allowed as there. (53.39 and 8 % were this test's
+    numbers with the fairing carried as payload through stage 3, the wrong bookkeeping.)"""
     p = lvmdo("sens", STUDY, "--check", "--json", "--quiet", "--out", str(tmp_path), timeout=5400)
     assert p.returncode == 0, p.stderr[-3000:]
     s = json.loads(p.stdout)
@@ -197,4 +201,4 @@ def test_vega_design_sensitivities_vs_finite_differences(tmp_path):
     for q in checked:
         assert q["fd"]["converged"], q["name"]
         assert q["derivative"] == pytest.approx(q["fd"]["derivative"], rel=rel[q["name"]]), q["name"]
-    assert _param(s, "payload_mass")["derivative"] == pytest.approx(ideal_payload_growth(s), rel=0.08)
+    assert _param(s, "payload_mass")["derivative"] == pytest.approx(ideal_payload_growth(s), rel=0.15)
