@@ -250,7 +250,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv: list[str] | None) -> int:
     args = build_parser().parse_args(argv)
-    if args.command not in ("list", "check"):
+    if args.command not in ("list", "check", "staging"):  # these build no OpenMDAO Problem
         _without_openmdao_report_plugins()
     try:
         return COMMANDS[args.command](args)
