@@ -10,17 +10,38 @@ from __future__ import annotations
 from pathlib import Path
 
 from lvmdo.study.load import load_study
-from lvmdo.study.toml_text import toml_document
+from lvmdo.study.toml_text import toml_key, toml_value
 
 __all__ = ["STUDY_FILE", "dumps_toml", "write_study_file", "read_study_file"]
 
 STUDY_FILE = "study.toml"
 
 
+def _is_table_array(v) -> bool:
+    return isinstance(v, (list, tuple)) and len(v) > 0 and all(isinstance(x, dict) for x in v)
+
+
+def _emit(table: dict, path: list[str], out: list[str]) -> None:
+    scalars = {k: v for k, v in table.items() if v is not None and not isinstance(v, dict) and not _is_table_array(v)}
+    for k, v in scalars.items():
+        out.append(f"{toml_key(k)} = {toml_value(v, bare_keys=True)}")
+    for k, v in table.items():
+        if isinstance(v, dict):
+            sub = path + [toml_key(k)]
+            out += ["", f"[{'.'.join(sub)}]"]
+            _emit(v, sub, out)
+        elif _is_table_array(v):
+            sub = path + [toml_key(k)]
+            for item in v:
+                out += ["", f"[[{'.'.join(sub)}]]"]
+                _emit(item, sub, out)
+
+
 def dumps_toml(data: dict, header: str = "") -> str:
-    """A TOML document of ``data`` (None values left out: TOML has no null), ``header`` as
-    comments (:func:`lvmdo.study.toml_text.toml_document`)."""
-    return toml_document(data, header)
+    """A TOML document of ``data`` (None values left out: TOML has no null)."""
+    out = [f"# {line}" if line else "#" for line in header.splitlines()]
+    _emit(data, [], out)
+    return "\n".join(out).lstrip("\n") + "\n"
 
 
 def write_study_file(study, run_dir) -> Path:
@@ -43,5 +64,6 @@ def read_study_file(run_dir):
     path = Path(run_dir) / STUDY_FILE
     if not path.is_file():
         return None
+
 
     return load_study(path)
