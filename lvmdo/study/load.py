@@ -6,7 +6,6 @@ from pathlib import Path
 
 from lvmdo.catalog import read_study_dict
 from lvmdo.errors import StudyError
-from lvmdo.study.doe_design import attach_design
 from lvmdo.study.loader import apply_overrides, study_dirs, study_path, validate_study
 from lvmdo.study.schema import Study
 
@@ -18,6 +17,9 @@ def load_study(path: str | Path | None = None, overrides: list[str] | None = Non
     try:
         study = validate_study(apply_overrides(data, overrides or []), study_dirs(path))
         if study.study.kind == "doe":  # expand and validate every case before anything runs
+            # deferred: DOE studies only (the DOE expansion and its plot vocabulary; a staging run skips them)
+            from lvmdo.study.doe_design import attach_design
+
             attach_design(study, path)
         return study
     except StudyError as exc:
