@@ -32,3 +32,13 @@ def sens_summary(study, out, overrides, timeout=1800):
 def sens_parameter(summary, name):
     """The entry of sensitivity parameter ``name`` in a sens run's summary."""
     return next(p for p in summary["sensitivity"]["parameters"] if p["name"] == name)
+
+
+def coarse_delta3_doe(name: str, payloads) -> str:
+    """A DOE study file's text: the Delta III GTO mission (studies/delta3_gto.toml) at 2 segments a
+    phase, one case per payload mass [kg], no warm starts and no per-case reports (the quiet-output
+    tests of the serial and the MPI DOE)."""
+    return (f'[study]\nname = "{name}"\nkind = "doe"\n[doe]\nbase = "delta3_gto.toml"\nmethod = "list"\n'
+            'warm_start = false\ncase_reports = false\n[doe.set]\n'
+            + "".join(f'"phases.{k}.segments" = 2\n' for k in range(4))
+            + "".join(f'[[doe.cases]]\n"vehicle.payload_mass" = [{m}, "kg"]\n' for m in payloads))

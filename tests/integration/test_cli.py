@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from cli_helpers import coarse_delta3_doe
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -180,21 +181,7 @@ def test_quiet_trajectory_prints_nothing_and_default_shows_no_openmdao_internals
     assert "Coloring created on" in (Path(s["run_dir"]) / "run.log").read_text()
 
 
-QUIET_DOE = """[study]
-name = "doe_quiet"
-kind = "doe"
-[doe]
-base = "delta3_gto.toml"
-method = "list"
-warm_start = false
-case_reports = false
-[doe.set]
-""" + "".join(f'"phases.{k}.segments" = 2\n' for k in range(4)) + """
-[[doe.cases]]
-"vehicle.payload_mass" = [4164, "kg"]
-[[doe.cases]]
-"vehicle.payload_mass" = [4300, "kg"]
-"""
+QUIET_DOE = coarse_delta3_doe("doe_quiet", (4164, 4300))
 
 
 @pytest.mark.slow

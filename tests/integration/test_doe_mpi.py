@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from cli_helpers import coarse_delta3_doe
 
 ROOT = Path(__file__).resolve().parents[2]
 STUDIES = ROOT / "studies"
@@ -73,17 +74,7 @@ def test_two_ranks_give_the_serial_table(tmp_path):
     assert float(rows[2]["glom"]) == pytest.approx(11508.4, abs=0.1)
 
 
-QUIET_DOE = """[study]
-name = "doe_mpi_quiet"
-kind = "doe"
-[doe]
-base = "delta3_gto.toml"
-method = "list"
-warm_start = false
-case_reports = false
-[doe.set]
-""" + "".join(f'"phases.{k}.segments" = 2\n' for k in range(4)) + "".join(
-    f'[[doe.cases]]\n"vehicle.payload_mass" = [{m}, "kg"]\n' for m in (4164, 4300, 4000, 4100))
+QUIET_DOE = coarse_delta3_doe("doe_mpi_quiet", (4164, 4300, 4000, 4100))
 
 
 @pytest.mark.slow
