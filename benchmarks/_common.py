@@ -70,6 +70,20 @@ def repeat(fn, n):
     return statistics.median(times), times, out
 
 
+def child_result(script, name, repeats, cwd):
+    """Run ``script --child name --repeats N`` in a fresh process and return the JSON row it
+    prints on its ``RESULT `` line, with the 1-minute load average at its start."""
+    load = load_average()
+    proc = subprocess.run([sys.executable, str(script), '--child', name, '--repeats', str(repeats)],
+                          capture_output=True, text=True, cwd=cwd, check=False)
+    line = next((ln for ln in proc.stdout.splitlines() if ln.startswith('RESULT ')), None)
+    if line is None:
+        raise SystemExit(f'{name}: failed\n{proc.stderr[-3000:]}')
+    row = json.loads(line[7:])
+    row['load_average_1min'] = load[0] if load else None
+    return row
+
+
 def write_results(name, payload):
     """Write payload (plus machine info and a timestamp) to benchmarks/results/<name>.json."""
     RESULTS_DIR.mkdir(parents=True, exist_ok=True)

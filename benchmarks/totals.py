@@ -23,7 +23,6 @@ import argparse
 import json
 import os
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -33,7 +32,7 @@ os.environ.setdefault('OPENMDAO_USE_MPI', '0')
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
-from _common import load_average, write_results  # noqa: E402
+from _common import child_result, write_results  # noqa: E402
 
 MISSIONS = ['delta3_gto', 'vega_leto', 'vega_peo', 'vega_sso', 'taurus_sso']
 
@@ -149,14 +148,7 @@ def main(argv=None):
         return
     rows = []
     for name in args.missions:
-        load = load_average()
-        proc = subprocess.run([sys.executable, __file__, '--child', name, '--repeats', str(args.repeats)],
-                              capture_output=True, text=True, cwd=ROOT)
-        line = next((ln for ln in proc.stdout.splitlines() if ln.startswith('RESULT ')), None)
-        if line is None:
-            raise SystemExit(f'{name}: failed\n{proc.stderr[-3000:]}')
-        row = json.loads(line[7:])
-        row['load_average_1min'] = load[0] if load else None
+        row = child_result(__file__, name, args.repeats, ROOT)
         rows.append(row)
         print(json.dumps(row))
     path = write_results('totals', {'repeats': args.repeats, 'missions': rows})
