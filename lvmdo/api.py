@@ -214,7 +214,7 @@ def make_driver(name: str = "ipopt", **options):
     ``mu_strategy="adaptive"`` for IPOPT; a study's own solves add
     :data:`lvmdo.drivers.study_driver.STUDY_IPOPT_SETTINGS`, pass them to get its iterations).
     An unknown name raises
-    :class:`lvmdo.drivers.factory.UnknownDriver`, a missing package ``DriverNotAvailable``
+    :class:`lvmdo.drivers.names.UnknownDriver`, a missing package ``DriverNotAvailable``
     (both ``ValueError``).
     """
     return _make_driver(name, **options)
