@@ -106,14 +106,3 @@ def lin(val, *terms) -> Jet:
                 c = np.broadcast_to(c, (c.shape[0], v.shape[1], c.shape[2]))
             d[name] = d[name] + c if name in d else c
     return Jet(v, d)
-
-
-def block_pattern(n: int, k: int, m: int, static_input: bool = False):
-    """rows, cols of an (n, k) output's Jacobian w.r.t. an (n, m) input (a dense k×m block per
-    node), or w.r.t. a static (m,) input (every node's row reads all m columns); the values are
-    ``d[name].ravel()``."""
-    rows = np.repeat(np.arange(n * k), m)
-    cols = np.tile(np.arange(m), n * k)
-    if not static_input:
-        cols = cols + m * np.repeat(np.arange(n), k * m)
-    return rows, cols
