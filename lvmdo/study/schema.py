@@ -221,6 +221,11 @@ class DriverSpec(StrictModel):
 
 class GuessSpec(StrictModel):
     kind: Literal["guided_ascent", "linear", "thesis_constant"] = Field("guided_ascent", description="initial guess: a guided-ascent simulation, a straight line to the target state, or the thesis's constant guess (Sec 4.2.4)")
+    perturbation: Quantity(None, ge=0, le=1, description="relative noise on the guess written into the problem "
+                           "(a robustness test): every guessed state, control and time value times "
+                           "(1 + perturbation N(0, 1)), u re-normalised; the fixed launch state stays "
+                           "(lvmdo.trajectory.guess.apply_guess). 0: the guess as computed") = 0.0
+    seed: int = Field(0, ge=0, description="seed of numpy's default_rng that draws the perturbation")
 
 
 class SolveSpec(StrictModel):

@@ -351,27 +351,69 @@ def _straight(tp, r0, v0, r_f, v_f, u):
 GUESSES = {"guided_ascent": guided_ascent, "linear": linear_guess, "thesis_constant": thesis_constant_guess}
 
 
+class GuessPerturbation:
+    """Relative noise on the guess written into the problem (``[guess] perturbation``, ``seed``):
+    :meth:`scale` multiplies values by ``1 + amplitude N(0, 1)``, drawn from one
+    ``numpy.random.default_rng(seed)`` in the order the values are written (phase by phase:
+    initial time, duration, r, v, m, u at the phase's input nodes), so a seed gives the same
+    start every time."""
+
+    def __init__(self, amplitude: float, seed: int):
+        self.amplitude = float(amplitude)
+        self.rng = np.random.default_rng(seed)
+
+    @classmethod
+    def of(cls, spec) -> GuessPerturbation | None:
+        """The perturbation of a study's ``[guess]`` table; None when its amplitude is 0."""
+        return cls(spec.perturbation, spec.seed) if spec.perturbation > 0.0 else None
+
+    def scale(self, x):
+        x = np.asarray(x, float)
+        return x * (1.0 + self.amplitude * self.rng.standard_normal(x.shape))
+
+
 def apply_guess(study, tp, kind: str | None = None) -> list[PhaseHistory]:
-    """Compute the guess of ``kind`` and write it into the problem's inputs."""
+    """Compute the guess of ``kind`` and write it into the problem's inputs (with the study's
+    ``[guess] perturbation``, if any: :class:`GuessPerturbation`). Returns the histories as
+    computed (unperturbed)."""
     kind = kind or study.guess.kind
     histories = GUESSES[kind](study, tp)
+    perturb = GuessPerturbation.of(study.guess)
     for k, hist in enumerate(histories):
-        set_phase_guess(tp, k, hist)
+        set_phase_guess(tp, k, hist, perturb)
     # every guess history starts at the launch state, so the first phase's fixed initial
     # state is r0, v0 (Eqs 4.27–4.28)
     return histories
 
 
-def set_phase_guess(tp, k: int, hist: PhaseHistory) -> None:
-    """Write one phase's history (time, r, v, m, u) into phase ``k`` of the problem."""
+def set_phase_guess(tp, k: int, hist: PhaseHistory, perturb: GuessPerturbation | None = None) -> None:
+    """Write one phase's history (time, r, v, m, u) into phase ``k`` of the problem; with
+    ``perturb``, the values at the phase's input nodes times its noise (a fixed initial value,
+    the launch state and lift-off time, is kept; a fixed duration too)."""
     plan, phase = tp.plan.phases[k], tp.phase(tp.phase_names[k])
     t0, t1 = float(hist.t[0]), float(hist.t[-1])
     duration = plan.duration if plan.duration is not None else float(np.clip(t1 - t0, *plan.duration_bounds))
+    if perturb is not None:
+        if not phase.time_options["fix_initial"]:
+            t0 = float(perturb.scale(t0))
+        if plan.duration is None:
+            duration = float(np.clip(perturb.scale(duration), *plan.duration_bounds))
     phase.set_time_val(initial=t0, duration=duration, units="s")
     tt = hist.t
-    phase.set_state_val("r", hist.r, time_vals=tt, units="m")
-    phase.set_state_val("v", hist.v, time_vals=tt, units="m/s")
-    phase.set_state_val("m", hist.m, time_vals=tt, units="kg")
+    for name, vals, units in (("r", hist.r, "m"), ("v", hist.v, "m/s"), ("m", hist.m, "kg")):
+        if perturb is None:
+            phase.set_state_val(name, vals, time_vals=tt, units=units)
+            continue
+        shape = phase.state_options[name]["shape"]
+        nodes = np.reshape(phase.interp(name, vals, tt, nodes="state_input"), (-1, *shape))
+        noisy = perturb.scale(nodes)
+        if phase.state_options[name]["fix_initial"]:
+            noisy[0] = nodes[0]
+        phase.set_state_val(name, noisy, units=units)
     if not plan.is_coast:
         u = hist.u / np.linalg.norm(hist.u, axis=1, keepdims=True)
-        phase.set_control_val("u", u, time_vals=tt)
+        if perturb is None:
+            phase.set_control_val("u", u, time_vals=tt)
+        else:
+            nodes = perturb.scale(phase.interp("u", u, tt, nodes="control_input"))
+            phase.set_control_val("u", nodes / np.linalg.norm(nodes, axis=1, keepdims=True))
