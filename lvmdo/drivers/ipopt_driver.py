@@ -76,6 +76,11 @@ class IpoptDriver(Driver):
         #: after a run: n, m, nnz, jac_rows, jac_cols (the structure given to IPOPT), g_names
         self.nlp_info = {}
         self._nlp = None
+        #: an IPOPT warm start from an earlier solve of a problem sharing variables and
+        #: constraints (a strategy's previous step): None, or a :func:`warm_start_from` dict
+        #: ('constraints' {name: multipliers}, 'bounds' {design var: (z_L, z_U)}, 'mu': the
+        #: barrier parameter to start from, optional 'push'); the start x is the model's as always
+        self.warm_start = None
 
     def _declare_options(self):
         o = self.options
@@ -173,16 +178,55 @@ class IpoptDriver(Driver):
                                  f'{key}={val!r} (see the message IPOPT printed).') from exc
 
         x0 = self._x0.copy()
+        warm = {}
+        if self.warm_start is not None:
+            warm = self._warm_start_vectors(self.warm_start)
+            for key, val in self._warm_start_options(self.warm_start).items():
+                if key not in self.opt_settings:
+                    nlp.add_option(key, _ipopt_value(val))
         t0 = time.perf_counter()
         info = None
         try:
-            _, info = nlp.solve(x0)
+            _, info = nlp.solve(x0, **warm)
         except KeyboardInterrupt:
             self._interrupted = True
         finally:
             self._wall = time.perf_counter() - t0
             self._nlp = None
         return self._finish(info)
+
+    def _warm_start_vectors(self, ws):
+        """lagrange, zl, zu in this NLP's order from the multipliers of an earlier solve, matched
+        by name and size; a constraint or bound without one starts as IPOPT's mu-based
+        initialisation would (0 for a constraint, mu / slack for a finite bound)."""
+        mu = float(ws['mu'])
+        lam = np.zeros(self._m)
+        for name, sl in self._g_slices.items():
+            val = ws['constraints'].get(name)
+            if val is not None and np.size(val) == sl.stop - sl.start:
+                lam[sl] = val
+        finite_l, finite_u = self._xl > -IPOPT_INF, self._xu < IPOPT_INF
+        zl = np.where(finite_l, mu / np.maximum(self._x0 - self._xl, 1e-8), 0.0)
+        zu = np.where(finite_u, mu / np.maximum(self._xu - self._x0, 1e-8), 0.0)
+        start = 0
+        for name, meta in self._designvars.items():
+            size = voi_size(meta)
+            val = ws['bounds'].get(name)
+            if val is not None and np.size(val[0]) == size:
+                zl[start:start + size] = np.where(finite_l[start:start + size], val[0], 0.0)
+                zu[start:start + size] = np.where(finite_u[start:start + size], val[1], 0.0)
+            start += size
+        return dict(lagrange=lam, zl=zl, zu=zu)
+
+    @staticmethod
+    def _warm_start_options(ws):
+        """IPOPT's warm-start options: the given point and multipliers are moved off their
+        bounds by at most ``push`` (IPOPT's defaults, 1e-3, would undo most of the start)."""
+        push = float(ws.get('push', 1e-6))
+        return {'warm_start_init_point': 'yes', 'mu_init': float(ws['mu']),
+                'warm_start_bound_push': push, 'warm_start_bound_frac': push,
+                'warm_start_slack_bound_push': push, 'warm_start_slack_bound_frac': push,
+                'warm_start_mult_bound_push': push}
 
     def _drop_constraints_without_dvs(self):
         """Remove constraints no design variable influences (as pyOptSparseDriver does)."""
@@ -388,6 +432,13 @@ class IpoptDriver(Driver):
         res.ipopt_message = message
         res.wall_time = self._wall
         res.multipliers = {n: mult_g[s].copy() for n, s in self._g_slices.items()}
+        if info is not None:
+            zl, zu = np.asarray(info['mult_x_L'], dtype=float), np.asarray(info['mult_x_U'], dtype=float)
+            start = 0
+            for name, meta in self._designvars.items():
+                size = voi_size(meta)
+                res.bound_multipliers[name] = (zl[start:start + size].copy(), zu[start:start + size].copy())
+                start += size
         if self._eval_ok:
             res.objective_scaled = self._f
             res.objective = float(self.get_objective_values(driver_scaling=False)
@@ -414,6 +465,17 @@ class IpoptDriver(Driver):
         """'SUCCESS' or 'FAIL' plus the IPOPT status."""
         base = 'SUCCESS' if self.result.success else 'FAIL'
         return f'{base} ({self.result.status})'
+
+
+def warm_start_from(driver, mu: float, push: float = 1e-6):
+    """The ``warm_start`` dict for a new :class:`IpoptDriver` from one that has solved (its
+    result's constraint and bound multipliers, matched by name in the new problem), or None
+    when ``driver`` is not lvmdo's IPOPT driver or has no multipliers."""
+    res = getattr(driver, 'result', None)
+    if not isinstance(driver, IpoptDriver) or res is None or not res.bound_multipliers:
+        return None
+    return {'constraints': dict(res.multipliers), 'bounds': dict(res.bound_multipliers),
+            'mu': float(mu), 'push': float(push)}
 
 
 class _Callbacks:

@@ -59,6 +59,10 @@ class IpoptResult(DriverResult):
     multipliers : dict
         Constraint name -> IPOPT multipliers (driver-scaled; IPOPT convention
         L = f + lambda^T g, so lambda > 0 at an active upper bound, < 0 at an active lower one).
+    bound_multipliers : dict
+        Design variable name -> (z_L, z_U), IPOPT's multipliers of its lower and upper bounds
+        (driver-scaled, >= 0; 0 where the bound is infinite). With ``multipliers``, what a
+        later solve needs for an IPOPT warm start (``IpoptDriver.warm_start``).
     wall_time : float
         Seconds spent inside IPOPT's solve (callbacks included).
     timing : dict
@@ -80,6 +84,7 @@ class IpoptResult(DriverResult):
         self.objective_scaled = float('nan')
         self.max_constraint_violation = float('nan')
         self.multipliers = {}
+        self.bound_multipliers = {}
         self.wall_time = 0.0
         self.best_feasible_iteration = None
         self.timing = {}

@@ -38,6 +38,7 @@ from scipy.integrate import solve_ivp
 
 from lvmdo.constants import MU_EARTH
 from lvmdo.drivers import coloring_cache
+from lvmdo.drivers.ipopt_driver import IpoptDriver, warm_start_from
 from lvmdo.drivers.study_driver import make_study_driver
 from lvmdo.errors import StudyError
 from lvmdo.ode.gravity import gravity_acceleration
@@ -52,6 +53,17 @@ STRATEGIES = ("direct", "relax_then_constrain", "transfer_first")
 #: on the weakly active qα limit like Vega LETO
 STEP1_TOL = 1.0e-4
 STEP1_MAX_ITER = 150
+#: barrier parameter step 2 of transfer_first starts from, warm (IPOPT ``warm_start_init_point``
+#: with step 1's constraint and bound multipliers for the variables and constraints the two
+#: problems share, :func:`lvmdo.drivers.ipopt_driver.warm_start_from`): the shared phases are
+#: already at step 1's optimum, and a cold start's mu = 0.1 with bound multipliers mu / slack
+#: (dual infeasibility 2.5e4 at the first iterate of Vega PEO, 15 warm) walks them back to the
+#: central path and down again. Measured (AMD EPYC, 2 cores; IPOPT iterations of step 2, the
+#: study as shipped / with ``guess.perturbation = 1e-6``): PEO cold 302 / 193, warm 182 / 181;
+#: SSO cold 158, warm 120 / 145. mu 1e-6 did no better (with limited_memory_max_history 20:
+#: PEO 119 / 127, SSO 115 / 284), and the longer L-BFGS memory made SSO's path wilder (docs of
+#: issue 20 in benchmarks/README.md).
+STEP2_WARM_MU = 1.0e-4
 
 
 def relaxed_study(study):
@@ -124,6 +136,8 @@ def _transfer_first(study, tp):
     first, info = _solve_step(first_study, "transfer_orbit")
     info["payload_mass"] = first.payload_mass()
     copy_design_values(first.prob, tp.prob)
+    if isinstance(tp.prob.driver, IpoptDriver):
+        tp.prob.driver.warm_start = warm_start_from(first.prob.driver, mu=STEP2_WARM_MU)
     name = first.phase_names[-1]
     get = first.prob.get_val
     y = np.concatenate([get(f"traj.{name}.timeseries.r", units="m")[-1],

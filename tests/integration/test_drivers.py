@@ -403,3 +403,37 @@ def test_study_driver_lives_with_the_drivers():
         above = {m for m in _lvmdo_imports(path)
                  if (m.split('.') + [''])[1] in ('approaches', 'trajectory', 'study', 'pipeline', 'cli')}
         assert not above, (path.name, above)
+
+
+def test_warm_start_from_a_solved_problem_converges_at_once():
+    """IpoptDriver.warm_start: the brachistochrone solved cold, then a second problem started at
+    that optimum with its constraint and bound multipliers (warm_start_from) converges in a few
+    iterations to the same t_f (Dymos documentation: 1.8016 s), where a cold start from the same
+    point takes about as many iterations as from the guess (the barrier starts again at mu = 0.1).
+    A driver that has not solved, or has no bound multipliers, gives no warm start.
+    Measured (Dec 2026): 13 iterations from the guess; from the optimum 2 warm, 20 cold."""
+    from lvmdo.drivers.ipopt_driver import warm_start_from
+    from lvmdo.trajectory.strategy import copy_design_values
+
+    first = brachistochrone(10, quiet(tol=1e-8))
+    assert warm_start_from(first.driver, mu=1e-9) is None  # not solved yet
+    assert first.run_driver().success
+    cold_iters = first.driver.result.iter_count
+    ws = warm_start_from(first.driver, mu=1e-9)
+    assert set(ws['bounds']) == set(first.driver._designvars)
+    assert all(np.all(zl >= 0) and np.all(zu >= 0) for zl, zu in ws['bounds'].values())
+
+    def restart(warm):
+        p = brachistochrone(10, quiet(tol=1e-8))
+        copy_design_values(first, p)
+        p.driver.warm_start = warm
+        assert p.run_driver().success
+        return p
+
+    warm, cold = restart(ws), restart(None)
+    tf = warm.get_val('traj.phase0.timeseries.time')[-1, 0]
+    assert tf == pytest.approx(1.8016, abs=1e-3)
+    assert tf == pytest.approx(first.get_val('traj.phase0.timeseries.time')[-1, 0], rel=1e-7)
+    assert warm.driver.result.iter_count <= 3 < cold.driver.result.iter_count
+    assert cold.driver.result.iter_count >= cold_iters // 3
+    assert warm_start_from(om.ScipyOptimizeDriver(), mu=1e-9) is None
