@@ -5,8 +5,12 @@ Interface (used by the pipeline, ``lvmdo report`` and every ``*_report`` module)
 
 * :func:`plot_pool` ``(modules)`` — context manager around a whole run.  On entry it starts a
   ``forkserver`` whose server process imports ``modules`` (matplotlib and the plot modules of
-  the study kind, about 0.5 s) *while the solve runs*; workers are then forked from it on demand,
-  already warm.  On exit the pool is shut down (jobs still running are waited for).
+  the study kind, about 0.5 s) *while the solve runs*; workers are forked from it, already warm,
+  by a starter thread, so that the caller does not wait for those imports (a worker's start
+  returns only once the server has forked it, i.e. after its imports: 0.6-0.8 s of Delta III's
+  critical path before).  On exit the pool is shut down (jobs still running are waited for)
+  and the forkserver and multiprocessing's resource tracker, when this pool started them, are
+  stopped and reaped: nothing of the pool outlives the block (nor the command).
 * :func:`submit` ``(fn, *args, **kwargs) -> Job`` — run ``fn`` (a module-level function, so that
   it pickles by name, or ``"module:function"`` so that the module is imported only where the
   job runs) in the active pool; with no active pool (library use, tests) or with
@@ -27,6 +31,8 @@ import importlib
 import io
 import multiprocessing
 import os
+import signal
+import threading
 from concurrent.futures import Future, ProcessPoolExecutor
 from contextlib import contextmanager
 from pathlib import Path
@@ -35,6 +41,8 @@ __all__ = ["PlotError", "plot_pool", "submit", "gather", "workers", "active", "J
 
 _active: ProcessPoolExecutor | None = None
 _active_n = 0
+#: the thread starting the active pool's workers (joined before the first job is submitted)
+_starting: threading.Thread | None = None
 
 
 class PlotError(RuntimeError):
@@ -93,30 +101,77 @@ def plot_pool(modules=()):
     the outer pool.  With no ``modules`` (a kind that draws in process, see
     ``staging_report.PLOT_MODULES``) or :func:`workers` ``== 0`` no process is started.
     """
-    global _active, _active_n
+    global _active, _active_n, _starting
     n = workers()
     if _active is not None or n == 0 or not modules:
         yield _active
         return
     ctx = _context()
-    if ctx.get_start_method() == "forkserver":
-        ctx.set_forkserver_preload(list(modules))
-        from multiprocessing import forkserver  # deferred: only when plot workers start (0 when busy)
-
-        forkserver.ensure_running()  # starts the server (and its imports) now, returns at once
+    helpers = _helpers_running()
     pool = ProcessPoolExecutor(max_workers=n, mp_context=ctx)
-    # fork every worker now (not at the first real job) and let each draw one tiny figure, so
-    # that process start-up, font loading and the first-figure set-up all overlap the solve
-    warm = [pool.submit(_warm_up, modules) for _ in range(n)]
-    _active, _active_n = pool, n
+    warm: list[Future] = []
+    failed: list[BaseException] = []
+
+    def start():
+        # fork every worker now (not at the first real job) and let each draw one tiny figure,
+        # so that process start-up, font loading and the first-figure set-up all overlap the
+        # solve; in this thread, because each worker's start waits for the server's imports
+        try:
+            if ctx.get_start_method() == "forkserver":
+                ctx.set_forkserver_preload(list(modules))
+                from multiprocessing import forkserver  # deferred: only when plot workers start (0 when busy)
+
+                forkserver.ensure_running()
+            warm.extend(pool.submit(_warm_up, modules) for _ in range(n))
+        except BaseException as exc:  # noqa: BLE001 - re-raised where the pool is used
+            failed.append(exc)
+
+    starter = threading.Thread(target=start, name="lvmdo-plot-pool-start", daemon=True)
+    starter.start()
+    _active, _active_n, _starting = pool, n, starter
     try:
         yield pool
     finally:
-        _active = None
+        _active, _starting = None, None
+        starter.join()
         pool.shutdown(wait=True, cancel_futures=True)
+        _stop_helpers(helpers)
+        if failed:
+            raise PlotError([("plot worker start-up", failed[0])])
         for f in warm:  # a worker that could not even start: say so (the jobs failed already)
             if not f.cancelled() and f.exception() is not None:
                 raise PlotError([("plot worker start-up", f.exception())])
+
+
+def _helpers_running() -> tuple[bool, bool]:
+    """Whether multiprocessing's forkserver and resource tracker already run (then another
+    user of multiprocessing in this process owns them and :func:`_stop_helpers` leaves them)."""
+    from multiprocessing import forkserver, resource_tracker  # deferred: with the pool only
+
+    return (getattr(forkserver._forkserver, "_forkserver_pid", None) is not None,
+            getattr(resource_tracker._resource_tracker, "_pid", None) is not None)
+
+
+def _stop_helpers(before: tuple[bool, bool]) -> None:
+    """Stop and reap the forkserver and the resource tracker that the pool started: both
+    otherwise outlive the command (they exit only on the end of file of their pipe, after the
+    main process is gone).  ``_stop`` is the standard library's own way (3.8-3.13; without it
+    they exit with the process, as before).  The forkserver, whose workers have all been
+    joined, is sent SIGTERM first: it holds nothing to clean up, and the interpreter shutdown
+    of a process with matplotlib imported would otherwise cost the command about 0.1 s."""
+    from multiprocessing import forkserver, resource_tracker  # deferred: with the pool only
+
+    for was_running, server in zip(before, (forkserver._forkserver, resource_tracker._resource_tracker)):
+        stop = getattr(server, "_stop", None)
+        if was_running or stop is None:
+            continue
+        pid = getattr(server, "_forkserver_pid", None)
+        try:
+            if pid is not None:
+                os.kill(pid, signal.SIGTERM)
+            stop()
+        except (OSError, ChildProcessError):  # already gone
+            pass
 
 
 def _warm_up(modules) -> None:
@@ -172,6 +227,8 @@ def submit(fn, *args, label: str | None = None, **kwargs) -> Job:
         fn, args = _call, (fn, *args)
     label = label or getattr(fn, "__name__", "plot")
     if _active is not None:
+        if _starting is not None:  # the workers are up (or failed) before a job is queued
+            _starting.join()
         try:
             return Job(label, future=_active.submit(fn, *args, **kwargs))
         except Exception as exc:  # pool already broken: report it like a failed job
