@@ -187,6 +187,8 @@ def cmd_doe(args) -> int:
         if not args.quiet:
             print(f"doe: {s['n_recorded']}/{s['n_cases']} cases recorded, {s['n_failed']} failed, "
                   f"{s['wall_time']:.3g} s; table: {s['case_table']}", file=sys.stderr)
+        for err in outcome.report_errors:  # even with --quiet, as lvmdo run
+            print(f"error: report incomplete: {err}", file=sys.stderr)
     return outcome.exit_code
 
 

@@ -6,6 +6,13 @@ in-process without a report (microseconds each); other kinds write the base stud
 into ``cases/case_NNNN/`` unless ``[doe] case_reports`` says otherwise. A trajectory case without
 a report is *lean* (:func:`lvmdo.approaches.trajectory_study.solve`): no per-iteration recorder,
 no re-simulation or impact points; its row of the case table is the same.
+
+With ``pending`` (a list; the DOE passes one when plot workers run) a case whose report module
+has ``start_report`` leaves its report *pending*: everything but the plots and the two reports
+is written, the plots are drawing in the workers, and :func:`finish_report` completes it later
+(after the next case's solve), then gives the case directory its final name. The case's record
+already names that directory; a run killed in between leaves a ``.partial`` directory, which
+``--resume`` removes and whose case it runs again (:func:`lvmdo.pipeline.doe.run_doe`).
 """
 from __future__ import annotations
 
@@ -15,6 +22,7 @@ import os
 import shutil
 import time
 import traceback
+from dataclasses import dataclass
 from pathlib import Path
 
 from lvmdo.kinds import KINDS
@@ -72,11 +80,13 @@ def release_caches() -> int:
     return n
 
 
-def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None) -> dict:
+def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None, pending: list | None = None) -> dict:
     """Run ``case`` (a :class:`lvmdo.study.doe_design.Case`); returns its record (JSON-able dict).
 
     ``solve_hook(case, study, run_dir)`` replaces the approach's solve (tests inject failures);
-    ``warm`` (:class:`lvmdo.trajectory.warm.WarmStarts`) starts trajectory cases from a solved neighbour."""
+    ``warm`` (:class:`lvmdo.trajectory.warm.WarmStarts`) starts trajectory cases from a solved neighbour;
+    ``pending``: a list that receives the case's :class:`PendingCase` when its report is left
+    pending (see the module docstring), for :func:`finish_report`."""
     study = case.study
     kind = study.study.kind
     t0 = time.perf_counter()
@@ -112,9 +122,12 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
             if warm is not None and result.converged:
                 warm.remember(case, result)
             if case_reports:
-                importlib.import_module(report_name).write_report(result, study, work)
-                shutil.rmtree(final, ignore_errors=True)  # left by an attempt killed before its record
-                os.replace(work, final)
+                report = importlib.import_module(report_name)
+                if pending is not None and hasattr(report, "start_report"):
+                    pending.append(PendingCase(case.index, report.start_report(result, study, work), work, final))
+                else:
+                    report.write_report(result, study, work)
+                    _move(work, final)
                 rel_dir = str(final.relative_to(doe_dir))
                 work = None
         status, summary = result.status, result.summary
@@ -136,3 +149,31 @@ def run_case(case, doe_dir: Path, case_reports: bool, solve_hook=None, warm=None
     record["warm_start"] = summary.get("warm_start")
     record["summary"] = summary
     return _jsonable(record)
+
+
+def _move(work: Path, final: Path) -> None:
+    shutil.rmtree(final, ignore_errors=True)  # left by an attempt killed before its record
+    os.replace(work, final)
+
+
+@dataclass
+class PendingCase:
+    """A case whose report is still pending: ``report.finish()`` writes it into ``work``, which
+    then becomes ``final``."""
+
+    index: int
+    report: object
+    work: Path
+    final: Path
+
+
+def finish_report(item: PendingCase) -> str | None:
+    """Complete a pending case report and move its directory to its final name; None, or what
+    is missing from the report (a failed plot: the report says so, the directory is kept)."""
+    errors = []
+    for step in (item.report.finish, lambda: _move(item.work, item.final)):
+        try:
+            step()
+        except Exception as exc:  # noqa: BLE001 - one case's report must not stop the sweep
+            errors.append(f"{type(exc).__name__}: {exc}".splitlines()[0][:500])
+    return f"case {item.index}: {'; '.join(errors)}" if errors else None

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from lvmdo.approaches.trajectory_study import openmdao_workdir
-from lvmdo.doe.cases import STATUS_CODE, run_case
+from lvmdo.doe.cases import STATUS_CODE, finish_report, run_case
 from lvmdo.study.doe_design import NUMERIC
 
 
@@ -51,6 +51,10 @@ def _case_runner_class():
             self.options.declare("solve_hook", default=None, allow_none=True, recordable=False)
             self.options.declare("warm", default=None, allow_none=True, recordable=False,
                                  desc="lvmdo.trajectory.warm.WarmStarts, or None for the guess alone")
+            self.options.declare("pending", default=None, allow_none=True, recordable=False,
+                                 desc="list of the case reports left pending (lvmdo.doe.cases), or None")
+            self.options.declare("report_errors", default=None, allow_none=True, recordable=False,
+                                 desc="list receiving what is missing from the pending case reports")
 
         def setup(self):
             self.add_input("case_index", 0.0)
@@ -62,8 +66,12 @@ def _case_runner_class():
 
         def compute(self, inputs, outputs, discrete_inputs, discrete_outputs):
             case = self.options["cases"][int(round(float(inputs["case_index"][0])))]
+            pending = self.options["pending"]
+            before = len(pending) if pending is not None else 0
             rec = run_case(case, Path(self.options["doe_dir"]), self.options["case_reports"],
-                           self.options["solve_hook"], self.options["warm"])
+                           self.options["solve_hook"], self.options["warm"], pending=pending)
+            if pending is not None:  # the earlier cases' plots were drawn during this solve
+                finish_pending(pending, self.options["report_errors"], keep=len(pending) - before)
             outputs["status_code"] = STATUS_CODE[rec["status"]]
             outputs["wall_time"] = rec["wall_time"]
             for name in NUMERIC:
@@ -74,6 +82,15 @@ def _case_runner_class():
                 self.options["on_case"](rec)
 
     return CaseRunnerComp
+
+
+def finish_pending(pending: list, errors: list | None, keep: int = 0) -> None:
+    """Finish the pending case reports (oldest first) until ``keep`` remain; what is missing
+    from each report goes to ``errors``."""
+    while len(pending) > keep:
+        error = finish_report(pending.pop(0))
+        if error is not None and errors is not None:
+            errors.append(error)
 
 
 def _recorder(path: Path):
@@ -93,8 +110,13 @@ def _recorder(path: Path):
 
 
 def run_cases(cases: list, doe_dir: Path, db_path: Path, case_reports: bool, on_case=None,
-              solve_hook=None, problem_name: str = "doe", warm=None) -> int:
-    """Run ``cases`` in order through a DOEDriver recording into ``db_path``; returns the count."""
+              solve_hook=None, problem_name: str = "doe", warm=None, pending: list | None = None,
+              report_errors: list | None = None) -> int:
+    """Run ``cases`` in order through a DOEDriver recording into ``db_path``; returns the count.
+
+    ``pending`` (a list, when plot workers run): each case's report is finished after the next
+    case's solve (:mod:`lvmdo.doe.cases`), the last one's here; ``report_errors`` receives what
+    is missing from them."""
     if not cases:
         return 0
     import openmdao.api as om
@@ -106,7 +128,7 @@ def run_cases(cases: list, doe_dir: Path, db_path: Path, case_reports: bool, on_
         prob.model.add_subsystem("ivc", om.IndepVarComp("case_index", 0.0), promotes=["*"])
         runner = _case_runner_class()(cases={c.index: c for c in cases}, doe_dir=str(doe_dir),
                                       case_reports=case_reports, on_case=on_case, solve_hook=solve_hook,
-                                      warm=warm)
+                                      warm=warm, pending=pending, report_errors=report_errors)
         prob.model.add_subsystem("runner", runner, promotes=["*"])
         prob.model.add_design_var("case_index")
         prob.model.add_objective("objective")
@@ -118,4 +140,6 @@ def run_cases(cases: list, doe_dir: Path, db_path: Path, case_reports: bool, on_
         prob.set_val("case_index", np.array([float(cases[0].index)]))
         prob.run_driver()
         prob.cleanup()
+        if pending is not None:
+            finish_pending(pending, report_errors)
     return len(cases)

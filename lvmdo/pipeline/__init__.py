@@ -131,6 +131,8 @@ def run_study(study, reports_root: str | Path, progress=None, modules: tuple[str
                 report.write_report(result, study, rd.path, **({"early": early} if early is not None else {}))
             except render.PlotError as exc:  # every other file is written; say what is missing
                 errors.append(f"plots failed: {exc}")
+            # what a kind's report records as missing without raising (a DOE's case reports)
+            errors += [e for e in result.summary.get("report_errors") or [] if e not in errors]
             # the main process's time on the report, with the plots submitted early (drawn
             # there when there are no plot workers)
             result.summary["report_time"] = time.perf_counter() - t0 + (early.seconds if early is not None else 0.0)

@@ -9,6 +9,7 @@ ranks and the progress display; the cases themselves run through OpenMDAO's DOED
 from __future__ import annotations
 
 import contextlib
+import importlib
 import json
 import os
 import shutil
@@ -23,7 +24,9 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from lvmdo.doe.runner import mpi_comm, run_cases
 from lvmdo.doe.table import RECORDS, read_records, record_files, write_table
 from lvmdo.errors import StudyError
+from lvmdo.kinds import report_module
 from lvmdo.pipeline import RUN_LOG, run_log
+from lvmdo.reports import render
 from lvmdo.reports.doe_report import write_report
 from lvmdo.reports.rundir import _timestamp
 from lvmdo.result import Result
@@ -40,8 +43,13 @@ class DoeOutcome:
     run_dir: Path
 
     @property
+    def report_errors(self) -> list[str]:
+        """What is missing from the case reports (a failed plot), one line a case."""
+        return list(self.result.summary.get("report_errors") or [])
+
+    @property
     def exit_code(self) -> int:
-        return 0 if self.result.converged else 1
+        return 0 if self.result.converged and not self.report_errors else 1
 
 
 def _manifest(design) -> dict:
@@ -144,7 +152,9 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
                 (path / MANIFEST).write_text(json.dumps(_manifest(design), indent=2) + "\n", encoding="utf-8")
             for stale in (path / "cases").glob(".case_*.partial"):  # cases in flight when a run was killed
                 shutil.rmtree(stale, ignore_errors=True)
-            done = set(read_records(path))
+            # a case whose report was still pending when the run was killed: its directory is
+            # gone (a .partial one, removed above), so it runs again
+            done = {i for i, r in read_records(path).items() if not r.get("run_dir") or (path / r["run_dir"]).is_dir()}
             attempt = max([int(p.name[7:10]) for p in record_files(path)] or [0]) + 1
         except StudyError as exc:
             error, path, done, attempt = exc, None, set(), 0
@@ -175,36 +185,52 @@ def _run_share(study, design, path, done, attempt, comm, rank, size, progress, s
         for h in hooks:
             h(record)
 
+    report_errors: list[str] = []
     try:
         # closed before the barrier: rank 0 then renames the directory
-        with _logged(path / log_name(rank, size), owns_dir):
+        with _logged(path / log_name(rank, size), owns_dir), render.plot_pool(_plot_modules(design, case_reports, size)):
             run_cases(mine, path, db, case_reports, on_case=after_case if hooks else None, solve_hook=solve_hook,
                       problem_name=f"doe_{design.name}_{attempt}_{rank}_{next(_RUNS)}",
-                      warm=_warm_starts(study, design))
+                      warm=_warm_starts(study, design), pending=[] if render.active() else None,
+                      report_errors=report_errors)
     finally:
         if bar is not None:
             bar.close()
     if comm is not None:
+        report_errors = [e for errs in comm.allgather(report_errors) for e in errs]
+    if comm is not None:
         comm.Barrier()
     outcome = None
     if rank == 0:
-        outcome = _conclude(study, design, path, time.perf_counter() - t0, len(todo), size, owns_dir)
+        outcome = _conclude(study, design, path, time.perf_counter() - t0, len(todo), size, owns_dir, report_errors)
     if comm is not None:
         outcome = comm.bcast(outcome, root=0)
     return outcome
 
 
-def _conclude(study, design, path: Path, wall: float, n_run: int, ranks: int, owns_dir: bool) -> DoeOutcome:
+def _plot_modules(design, case_reports: bool, ranks: int) -> tuple[str, ...]:
+    """What a DOE-wide plot pool preloads (:func:`lvmdo.reports.render.plot_pool`): the base
+    kind's plot modules when the cases write reports that can be left pending (the plots of
+    one case then draw during the next case's solve); none under MPI, where every rank keeps
+    its core busy with its own cases."""
+    if not case_reports or ranks > 1:
+        return ()
+    report = importlib.import_module(report_module(design.base_kind))
+    return tuple(getattr(report, "PLOT_MODULES", ())) if hasattr(report, "start_report") else ()
+
+
+def _conclude(study, design, path: Path, wall: float, n_run: int, ranks: int, owns_dir: bool,
+              report_errors=()) -> DoeOutcome:
     records = read_records(path)
     complete = len(records) == len(design.cases)
     if complete and owns_dir:  # every case recorded: the directory gets its final name
         path = _finish_dir(path)
     with _logged(path / RUN_LOG, owns_dir):  # what the table and the report print, too
-        return _write_outcome(study, design, records, complete, path, wall, n_run, ranks)
+        return _write_outcome(study, design, records, complete, path, wall, n_run, ranks, report_errors)
 
 
 def _write_outcome(study, design, records: dict, complete: bool, path: Path, wall: float, n_run: int,
-                   ranks: int) -> DoeOutcome:
+                   ranks: int, report_errors=()) -> DoeOutcome:
     files = write_table(design, records, path)
     n_failed = sum(1 for r in records.values() if r["status"] not in ("optimal", "acceptable"))
     status = "optimal" if complete and n_failed == 0 else "not_converged"
@@ -216,6 +242,8 @@ def _write_outcome(study, design, records: dict, complete: bool, path: Path, wal
                "fingerprint": design.fingerprint, "run_dir": str(path),
                "statuses": {s: sum(1 for r in records.values() if r["status"] == s)
                             for s in sorted({r["status"] for r in records.values()})}}
+    if report_errors:  # the cases' numbers are complete, some of their reports are not
+        summary["report_errors"] = list(report_errors)
     result = Result("doe", status, summary, {"design": design, "records": records})
 
     write_report(result, study, path)

@@ -27,7 +27,7 @@ from lvmdo.reports.trajectory_figures import PLOT_NAMES, plot_groups
 from lvmdo.result import Result
 from lvmdo.writers import finite_number, md_table, write_json
 
-__all__ = ["write_report", "EarlyPlots", "summary_tables", "orbit_rows", "ORBIT_ELEMENTS", "PLOT_MODULES", "RESIMULATION_FILE"]
+__all__ = ["write_report", "start_report", "PendingReport", "EarlyPlots", "summary_tables", "orbit_rows", "ORBIT_ELEMENTS", "PLOT_MODULES", "RESIMULATION_FILE"]
 
 #: the re-simulation's result (without its histories), for ``lvmdo report``
 RESIMULATION_FILE = "resimulation.json"
@@ -515,14 +515,61 @@ def write_report(result, study, run_dir, extra=None, early: EarlyPlots | None = 
     A failed plot job is shown in both reports and then raised as
     :class:`lvmdo.reports.render.PlotError` (every other file is written by then).
     ``early``: the plots already submitted for this result's solution (:class:`EarlyPlots`).
+    This is :func:`start_report` followed at once by :meth:`PendingReport.finish`.
     """
+    return start_report(result, study, run_dir, extra, early).finish()
+
+
+class PendingReport:
+    """A trajectory report whose plots may still be drawing: every file but the plots,
+    ``report.md`` and ``report.html`` is written; :meth:`finish` waits for the plots and writes
+    those two (a DOE finishes case k's report after case k+1's solve, so that its plots are
+    drawn on the core the solve leaves idle).  It keeps what the two reports need (the
+    summary, the solution, the derived histories, the re-simulation), not the solved problem."""
+
+    def __init__(self, result, study, run_dir: Path, derived, jobs: list, files: list[Path], extra=None):
+        keep = {k: v for k, v in result.data.items() if k in ("solution", "resimulation", "tables")}
+        self.result = Result(result.kind, result.status, result.summary, keep)
+        self.study, self.run_dir, self.derived, self.jobs, self.files = study, Path(run_dir), derived, jobs, files
+        self.extra = extra
+
+    def finish(self) -> list[Path]:
+        """Wait for the plots, write ``report.md`` and ``report.html``; the files written.  A
+        failed plot is shown in both, recorded in ``summary.json`` and then raised
+        (:class:`lvmdo.reports.render.PlotError`)."""
+        result, run_dir, files = self.result, self.run_dir, list(self.files)
+        plot_error = None
+        try:
+            plot_paths = render.gather(self.jobs)
+        except render.PlotError as exc:
+            plot_paths, plot_error = exc.paths, exc
+        order = list(PLOT_NAMES)
+        plot_paths = sorted(plot_paths, key=lambda p: order.index(p.stem) if p.stem in order else len(order))
+        files += plot_paths
+        if plot_error is not None:
+            result.summary["report_errors"] = [f"plots failed: {plot_error}"]
+            write_json(run_dir / "summary.json", result.summary)
+
+        extra_lines, extra_files = self.extra(run_dir) if self.extra is not None else ([], [])
+        files += extra_files
+        files.append(_write_markdown(result, self.study, run_dir, self.derived, plot_paths, plot_error, extra_lines))
+        files.append(write_html_report(run_dir, result.summary))
+        if plot_error is not None:
+            raise plot_error
+        return files
+
+
+def start_report(result, study, run_dir, extra=None, early: EarlyPlots | None = None) -> PendingReport:
+    """The first part of :func:`write_report`: ``summary.json``, the plots submitted (or taken
+    from ``early``), ``trajectory.csv``/``.xlsx`` and ``resimulation.json`` written; the rest is
+    :meth:`PendingReport.finish`.  Sets ``result.data["tables"]`` (the console summary)."""
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     files = [write_json(run_dir / "summary.json", result.summary)]
     result.data["tables"] = summary_tables(result, study)
 
     solution = result.data.get("solution")
-    derived, jobs, plot_paths, plot_error = None, [], [], None
+    derived, jobs = None, []
     if solution is not None and solution.phases:
         if early is not None and early.solution is solution and Path(early.run_dir) == run_dir:
             derived, jobs = early.derived, early.jobs
@@ -535,24 +582,7 @@ def write_report(result, study, run_dir, extra=None, early: EarlyPlots | None = 
     resim = result.data.get("resimulation")
     if isinstance(resim, dict) and resim:  # what lvmdo report needs to rebuild this report
         files.append(write_json(run_dir / RESIMULATION_FILE, {k: v for k, v in resim.items() if k != "histories"}))
-    try:
-        plot_paths = render.gather(jobs)
-    except render.PlotError as exc:
-        plot_paths, plot_error = exc.paths, exc
-    order = list(PLOT_NAMES)
-    plot_paths = sorted(plot_paths, key=lambda p: order.index(p.stem) if p.stem in order else len(order))
-    files += plot_paths
-    if plot_error is not None:
-        result.summary["report_errors"] = [f"plots failed: {plot_error}"]
-        write_json(run_dir / "summary.json", result.summary)
-
-    extra_lines, extra_files = extra(run_dir) if extra is not None else ([], [])
-    files += extra_files
-    files.append(_write_markdown(result, study, run_dir, derived, plot_paths, plot_error, extra_lines))
-    files.append(write_html_report(run_dir, result.summary))
-    if plot_error is not None:
-        raise plot_error
-    return files
+    return PendingReport(result, study, run_dir, derived, jobs, files, extra)
 
 
 def _write_markdown(result, study, run_dir, derived, plot_paths, plot_error, extra_lines=()) -> Path:
