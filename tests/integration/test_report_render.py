@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from cli_helpers import coarse_delta3_doe
 
 from lvmdo.reports import render
 from lvmdo.reports.trajectory_figures import _COST, PLOT_NAMES, plot_groups
@@ -185,3 +186,60 @@ def test_cli_plot_failure_is_an_error_with_exit_1(tmp_path, monkeypatch, capsys)
     run_dirs = list((tmp_path / "table3_2_2stage_150kg").iterdir())
     assert len(run_dirs) == 1 and not run_dirs[0].name.endswith("crashed")
     assert "**Plots failed**" in (run_dirs[0] / "report.md").read_text()
+
+
+def _session_processes(sid: int) -> list[str]:
+    """The live processes of session ``sid`` (Linux /proc): pid and command line of each."""
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+            cmd = (stat.parent / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:  # exited meanwhile
+            continue
+        if int(fields[3]) == sid and fields[0] != "Z":  # fields after the name: state, ppid, pgrp, session
+            out.append(f"{stat.parent.name}: {cmd[:200]}")
+    return out
+
+
+def _run_leaves_nothing(args, tmp_path):
+    """Run ``python -m lvmdo ARGS`` with two plot workers in a session of its own; the processes
+    of that session still alive when it has exited (the plot workers, the forkserver, the
+    resource tracker of multiprocessing all stay in the session)."""
+    env = dict(os.environ, LVMDO_PLOT_WORKERS="2", OPENMDAO_USE_MPI="0", OMP_NUM_THREADS="1")
+    log = tmp_path / "stderr.txt"
+    with open(log, "w") as err:  # a file, not a pipe: reading a pipe to its end would wait for them
+        p = subprocess.Popen([sys.executable, "-m", "lvmdo", *args, "--quiet", "--out", str(tmp_path / "out")],
+                             cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=err, start_new_session=True)
+        p.wait(timeout=900)
+    left = _session_processes(p.pid)
+    assert p.returncode == 0, log.read_text()[-3000:]
+    return left
+
+
+COARSE = [a for k in range(4) for a in ("--set", f"phases.{k}.segments=2")]
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").is_file(), reason="needs Linux /proc")
+def test_run_leaves_no_process_behind(tmp_path):
+    """Issue 20: the plot pool's forkserver (and the resource tracker) outlived `lvmdo run`;
+    nothing of the command may run once it has exited (coarse Delta III, 2 segments a phase)."""
+    assert _run_leaves_nothing(["run", "delta3_gto", *COARSE], tmp_path) == []
+    run = next((tmp_path / "out" / "delta3_gto").iterdir())
+    assert len(list((run / "plots").glob("*.png"))) == len(PLOT_NAMES)  # the plots were drawn by the pool
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").is_file(), reason="needs Linux /proc")
+def test_doe_with_case_reports_leaves_no_process_behind(tmp_path):
+    """The same for a DOE whose case reports are finished after the next case's solve (one plot
+    pool for the sweep): every case directory complete, nothing left running."""
+    text = coarse_delta3_doe("doe_no_survivors", [4100, 4200]).replace("case_reports = false", "case_reports = true")
+    study = tmp_path / "doe.toml"
+    study.write_text(text.replace('base = "delta3_gto.toml"', f'base = "{(ROOT / "studies" / "delta3_gto.toml").as_posix()}"'))
+    assert _run_leaves_nothing(["doe", str(study)], tmp_path) == []
+    run = next((tmp_path / "out" / "doe_no_survivors").iterdir())
+    cases = sorted((run / "cases").iterdir())
+    assert [c.name for c in cases] == ["case_0000", "case_0001"]
+    for case in cases:
+        assert len(list((case / "plots").glob("*.png"))) == len(PLOT_NAMES)
+        assert (case / "report.md").read_text().count("](plots/") == len(PLOT_NAMES)
