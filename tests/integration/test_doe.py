@@ -4,6 +4,7 @@ import csv
 import json
 import math
 import os
+import shutil
 import signal
 import sqlite3
 import subprocess
@@ -173,6 +174,24 @@ def test_resume_after_interrupt_runs_only_the_missing_cases(tmp_path):
     assert not outcome.run_dir.name.startswith(".")  # complete: renamed to its final name
     fresh = run_doe(study, tmp_path / "fresh")
     assert design_columns(table(s["case_table"])) == design_columns(table(fresh.result.summary["case_table"]))
+
+
+def test_resume_runs_again_a_recorded_case_without_its_report_directory(tmp_path):
+    """A case recorded while its report was still pending (a DOE with plot workers finishes case
+    k's report during case k+1's solve) has no case directory when the run is killed in between:
+    --resume runs that case again, and only that one."""
+    from lvmdo.pipeline.doe import run_doe
+
+    study = load_study(write_doe(tmp_path, TABLE_3_2_CASES.replace('method = "list"', 'method = "list"\ncase_reports = true')))
+    first = run_doe(study, tmp_path / "r")
+    rows = table(first.result.summary["case_table"])
+    assert [r["run_dir"] for r in rows] == [f"cases/case_000{k}" for k in range(4)]
+    shutil.rmtree(first.run_dir / "cases" / "case_0001")  # as if killed before the rename
+    hook, calls = _failing_hook(-1, None)
+    again = run_doe(study, tmp_path / "r", resume=first.run_dir, solve_hook=hook)
+    assert calls == [1]
+    assert (first.run_dir / "cases" / "case_0001" / "summary.json").is_file()
+    assert design_columns(table(again.result.summary["case_table"])) == design_columns(rows)
 
 
 def test_resume_after_sigkill(tmp_path):
