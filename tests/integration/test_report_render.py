@@ -243,3 +243,24 @@ def test_doe_with_case_reports_leaves_no_process_behind(tmp_path):
     for case in cases:
         assert len(list((case / "plots").glob("*.png"))) == len(PLOT_NAMES)
         assert (case / "report.md").read_text().count("](plots/") == len(PLOT_NAMES)
+
+
+def test_pending_report_is_the_same_report_finished_later(tmp_path, monkeypatch):
+    """start_report + finish (a DOE case's report, finished after the next case's solve) writes
+    the files of write_report, with the same report.md; before finish() neither report.md nor
+    report.html is there (two plot workers), and the pending report does not keep the solved problem."""
+    from lvmdo.reports import trajectory_report
+    from lvmdo.study import load_study
+
+    monkeypatch.setenv("LVMDO_PLOT_WORKERS", "2")
+    study = load_study(STUDY)
+    whole = trajectory_report.write_report(synthetic_result(), study, tmp_path / "whole")
+    with render.plot_pool(trajectory_report.PLOT_MODULES):
+        result = synthetic_result()
+        result.data["problem"] = object()  # stands for the solved problem a DOE case drops
+        pending = trajectory_report.start_report(result, study, tmp_path / "later")
+        assert not (tmp_path / "later" / "report.md").exists() and not (tmp_path / "later" / "report.html").exists()
+        assert "problem" not in pending.result.data
+        later = pending.finish()
+    assert [p.relative_to(tmp_path / "later") for p in later] == [p.relative_to(tmp_path / "whole") for p in whole]
+    assert (tmp_path / "later" / "report.md").read_text() == (tmp_path / "whole" / "report.md").read_text()
