@@ -188,7 +188,7 @@ def _run_share(study, design, path, done, attempt, comm, rank, size, progress, s
     report_errors: list[str] = []
     try:
         # closed before the barrier: rank 0 then renames the directory
-        with _logged(path / log_name(rank, size), owns_dir), render.plot_pool(_plot_modules(design, case_reports, size)):
+        with _logged(path / log_name(rank, size), owns_dir), render.plot_pool(*_plot_pool_args(design, case_reports, size)):
             run_cases(mine, path, db, case_reports, on_case=after_case if hooks else None, solve_hook=solve_hook,
                       problem_name=f"doe_{design.name}_{attempt}_{rank}_{next(_RUNS)}",
                       warm=_warm_starts(study, design), pending=[] if render.active() else None,
@@ -208,15 +208,17 @@ def _run_share(study, design, path, done, attempt, comm, rank, size, progress, s
     return outcome
 
 
-def _plot_modules(design, case_reports: bool, ranks: int) -> tuple[str, ...]:
-    """What a DOE-wide plot pool preloads (:func:`lvmdo.reports.render.plot_pool`): the base
-    kind's plot modules when the cases write reports that can be left pending (the plots of
-    one case then draw during the next case's solve); none under MPI, where every rank keeps
-    its core busy with its own cases."""
+def _plot_pool_args(design, case_reports: bool, ranks: int) -> tuple[tuple[str, ...], int]:
+    """``(modules, max_workers)`` of a DOE-wide plot pool (:func:`lvmdo.reports.render.plot_pool`):
+    the base kind's plot modules when the cases write reports that can be left pending (the
+    plots of one case then draw during the next case's solve), on the cores the solve leaves
+    (one fewer than the machine's, at least one); no pool under MPI, where every rank keeps its
+    core busy with its own cases."""
+    max_workers = max(1, (os.cpu_count() or 1) - 1)
     if not case_reports or ranks > 1:
-        return ()
+        return (), max_workers
     report = importlib.import_module(report_module(design.base_kind))
-    return tuple(getattr(report, "PLOT_MODULES", ())) if hasattr(report, "start_report") else ()
+    return (tuple(getattr(report, "PLOT_MODULES", ())) if hasattr(report, "start_report") else ()), max_workers
 
 
 def _conclude(study, design, path: Path, wall: float, n_run: int, ranks: int, owns_dir: bool,

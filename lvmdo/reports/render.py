@@ -94,15 +94,17 @@ def _context():
 
 
 @contextmanager
-def plot_pool(modules=()):
+def plot_pool(modules=(), max_workers: int | None = None):
     """Make a warm process pool the target of :func:`submit` for the duration of the block.
 
     ``modules`` are imported by the forkserver before it forks the workers.  Nested use keeps
     the outer pool.  With no ``modules`` (a kind that draws in process, see
     ``staging_report.PLOT_MODULES``) or :func:`workers` ``== 0`` no process is started.
+    ``max_workers`` caps :func:`workers` (a DOE: the main process keeps a core busy solving
+    the next case while the workers draw).
     """
     global _active, _active_n, _starting
-    n = workers()
+    n = workers() if max_workers is None else min(workers(), max(0, max_workers))
     if _active is not None or n == 0 or not modules:
         yield _active
         return

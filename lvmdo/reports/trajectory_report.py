@@ -468,7 +468,7 @@ def submit_plots(derived, run_dir: Path, target=None, impact_points=None) -> lis
     """Submit the trajectory figure set to the plot workers, one job per worker's share."""
     return [render.submit("lvmdo.reports.trajectory_plots:write_plots", None, derived, run_dir / "plots", target=target,
                           impact_points=impact_points, only=group, label=f"trajectory plots ({', '.join(group)})")
-            for group in plot_groups(render.workers() if render.active() else 1)]
+            for group in plot_groups(render.active_workers() or 1)]
 
 
 def _launch_longitude(study, solution) -> float:
