@@ -372,3 +372,31 @@ def test_lvmdo_run_dispatches_a_doe_study(tmp_path, capsys):
     assert not run_dir.name.startswith(".")
     rows = table(run_dir / s["case_table"])
     assert float(rows[1]["glom"]) == pytest.approx(5356.81, abs=0.01)  # thesis Table 3.2, 3 stages, 150 kg
+
+
+def test_a_failed_pending_case_report_is_a_report_error_and_its_directory_is_kept(tmp_path):
+    """finish_pending (lvmdo.doe.runner): the oldest pending reports first, until `keep` remain;
+    a report whose finish() raises still gets its final directory, and one line in the errors."""
+    from lvmdo.doe.cases import PendingCase
+    from lvmdo.doe.runner import finish_pending
+
+    class Report:
+        def __init__(self, error=None):
+            self.error, self.done = error, False
+
+        def finish(self):
+            self.done = True
+            if self.error is not None:
+                raise self.error
+
+    pending, reports = [], [Report(), Report(RuntimeError("plots failed: injected")), Report()]
+    for k, rep in enumerate(reports):
+        (tmp_path / f".case_{k}.partial").mkdir()
+        pending.append(PendingCase(k, rep, tmp_path / f".case_{k}.partial", tmp_path / f"case_{k}"))
+    errors = []
+    finish_pending(pending, errors, keep=1)
+    assert [r.done for r in reports] == [True, True, False] and [p.index for p in pending] == [2]
+    assert errors == ["case 1: RuntimeError: plots failed: injected"]
+    assert (tmp_path / "case_1").is_dir() and not (tmp_path / ".case_1.partial").exists()
+    finish_pending(pending, errors)
+    assert pending == [] and (tmp_path / "case_2").is_dir()
