@@ -4,6 +4,7 @@ import csv
 import json
 import math
 import os
+import shutil
 import signal
 import sqlite3
 import subprocess
@@ -173,6 +174,24 @@ def test_resume_after_interrupt_runs_only_the_missing_cases(tmp_path):
     assert not outcome.run_dir.name.startswith(".")  # complete: renamed to its final name
     fresh = run_doe(study, tmp_path / "fresh")
     assert design_columns(table(s["case_table"])) == design_columns(table(fresh.result.summary["case_table"]))
+
+
+def test_resume_runs_again_a_recorded_case_without_its_report_directory(tmp_path):
+    """A case recorded while its report was still pending (a DOE with plot workers finishes case
+    k's report during case k+1's solve) has no case directory when the run is killed in between:
+    --resume runs that case again, and only that one."""
+    from lvmdo.pipeline.doe import run_doe
+
+    study = load_study(write_doe(tmp_path, TABLE_3_2_CASES.replace('method = "list"', 'method = "list"\ncase_reports = true')))
+    first = run_doe(study, tmp_path / "r")
+    rows = table(first.result.summary["case_table"])
+    assert [r["run_dir"] for r in rows] == [f"cases/case_000{k}" for k in range(4)]
+    shutil.rmtree(first.run_dir / "cases" / "case_0001")  # as if killed before the rename
+    hook, calls = _failing_hook(-1, None)
+    again = run_doe(study, tmp_path / "r", resume=first.run_dir, solve_hook=hook)
+    assert calls == [1]
+    assert (first.run_dir / "cases" / "case_0001" / "summary.json").is_file()
+    assert design_columns(table(again.result.summary["case_table"])) == design_columns(rows)
 
 
 def test_resume_after_sigkill(tmp_path):
@@ -353,3 +372,31 @@ def test_lvmdo_run_dispatches_a_doe_study(tmp_path, capsys):
     assert not run_dir.name.startswith(".")
     rows = table(run_dir / s["case_table"])
     assert float(rows[1]["glom"]) == pytest.approx(5356.81, abs=0.01)  # thesis Table 3.2, 3 stages, 150 kg
+
+
+def test_a_failed_pending_case_report_is_a_report_error_and_its_directory_is_kept(tmp_path):
+    """finish_pending (lvmdo.doe.runner): the oldest pending reports first, until `keep` remain;
+    a report whose finish() raises still gets its final directory, and one line in the errors."""
+    from lvmdo.doe.cases import PendingCase
+    from lvmdo.doe.runner import finish_pending
+
+    class Report:
+        def __init__(self, error=None):
+            self.error, self.done = error, False
+
+        def finish(self):
+            self.done = True
+            if self.error is not None:
+                raise self.error
+
+    pending, reports = [], [Report(), Report(RuntimeError("plots failed: injected")), Report()]
+    for k, rep in enumerate(reports):
+        (tmp_path / f".case_{k}.partial").mkdir()
+        pending.append(PendingCase(k, rep, tmp_path / f".case_{k}.partial", tmp_path / f"case_{k}"))
+    errors = []
+    finish_pending(pending, errors, keep=1)
+    assert [r.done for r in reports] == [True, True, False] and [p.index for p in pending] == [2]
+    assert errors == ["case 1: RuntimeError: plots failed: injected"]
+    assert (tmp_path / "case_1").is_dir() and not (tmp_path / ".case_1.partial").exists()
+    finish_pending(pending, errors)
+    assert pending == [] and (tmp_path / "case_2").is_dir()
