@@ -4,6 +4,7 @@ the Delta III GTO, checked by hand against the numbers written in the study file
 from pathlib import Path
 
 import matplotlib
+import matplotlib.figure
 import pytest
 
 from lvmdo.errors import StudyError
