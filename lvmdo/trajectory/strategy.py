@@ -13,7 +13,8 @@
   ``builder.transfer_reserve``) must be left at its end. Step 2 is the whole mission:
   step 1's solution for those phases (same names and grids), and the rest (the coast along the
   transfer orbit to its apogee, the circularisation burn) flown by the guess's guidance from
-  step 1's final state. ``[solve] transfer_injection = "by_perigee"`` makes step 1's burn end at
+  step 1's final state; with lvmdo's IPOPT driver, step 2 starts warm (IPOPT's
+  ``warm_start_init_point`` at :data:`STEP2_WARM_MU` with step 1's multipliers). ``[solve] transfer_injection = "by_perigee"`` makes step 1's burn end at
   or before the transfer orbit's perigee (:func:`lvmdo.trajectory.builder._add_by_perigee`; step 1
   only, the whole mission stays free) and its coast guess starts with the arc to that perigee
   (:func:`_fly_after_transfer`). For a low target this picks the right basin: Vega to 300 km,
