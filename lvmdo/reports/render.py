@@ -57,7 +57,7 @@ class PlotError(RuntimeError):
 
 def workers() -> int:
     """Worker processes for plots: ``$LVMDO_PLOT_WORKERS`` (0 = draw in this process); by
-    default ``min(2, cpu count)`` when at least one core is idle, else 0.
+    default ``min(2, cpu count)`` when at least one core is idle (:func:`busy_elsewhere`), else 0.
 
     Workers only pay with an idle core: on a saturated machine (and with Linux's autogroup
     scheduling, which gives a session one share however many processes it runs) they add
@@ -71,11 +71,32 @@ def workers() -> int:
         except ValueError:
             raise ValueError(f"LVMDO_PLOT_WORKERS={raw!r} is not an integer (allowed: 0, 1, 2, ...)") from None
     cores = os.cpu_count() or 1
+    return min(2, cores) if cores - busy_elsewhere() >= 1.0 else 0
+
+
+def busy_elsewhere() -> float:
+    """How many cores other processes keep busy: the 1-minute load average, or fewer if fewer
+    tasks are runnable now (Linux ``/proc/loadavg``: runnable tasks, this one included).
+
+    The average alone lags by a minute: a run started right after another (a script of runs,
+    a DOE after its warm-up) saw a load of ~1 from the run that had just ended and drew its
+    plots in process with a core idle (measured: an 8-case Delta III DOE with reports, 0.77x of
+    8 single runs, its CPU equal to its wall)."""
     try:
-        idle = cores - os.getloadavg()[0]
+        load = os.getloadavg()[0]
     except (OSError, AttributeError):  # no load average on this platform: assume idle cores
-        idle = cores
-    return min(2, cores) if idle >= 1.0 else 0
+        return 0.0
+    runnable = _runnable_now()
+    return load if runnable is None else min(load, max(runnable - 1, 0))
+
+
+def _runnable_now() -> int | None:
+    """Runnable tasks now (the 4th field of Linux's ``/proc/loadavg``), or None elsewhere."""
+    try:
+        with open("/proc/loadavg", encoding="ascii") as fh:
+            return int(fh.read().split()[3].split("/")[0])
+    except (OSError, ValueError, IndexError):
+        return None
 
 
 def active_workers() -> int:

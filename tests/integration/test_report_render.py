@@ -162,7 +162,11 @@ def test_default_workers_only_with_an_idle_core(monkeypatch):
     monkeypatch.setattr(os, "getloadavg", lambda: (0.9, 0.9, 0.9))
     assert render.workers() == 2
     monkeypatch.setattr(os, "getloadavg", lambda: (1.2, 1.0, 1.0))
+    monkeypatch.setattr(render, "_runnable_now", lambda: 3)  # two other tasks running now
     assert render.workers() == 0
+    # the average still counts a run that has just ended; nothing else runs now: workers
+    monkeypatch.setattr(render, "_runnable_now", lambda: 1)
+    assert render.workers() == 2
     monkeypatch.setenv("LVMDO_PLOT_WORKERS", "2")
     assert render.workers() == 2
 
