@@ -373,7 +373,7 @@ def probe_report(study, tmp):
 
         res = solve(study, tmp)
         return {"report": _write_markdown(res, study, Path(tmp), res.data.get("sweeps") or []).read_text()}
-    from lvmdo.reports.trajectory_report import _write_markdown
+    from lvmdo.reports.trajectory_sections import write_markdown as _write_markdown
 
     if kind == "design":
         study = _design_parts(study)[3]
