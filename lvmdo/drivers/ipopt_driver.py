@@ -208,14 +208,11 @@ class IpoptDriver(Driver):
         finite_l, finite_u = self._xl > -IPOPT_INF, self._xu < IPOPT_INF
         zl = np.where(finite_l, mu / np.maximum(self._x0 - self._xl, 1e-8), 0.0)
         zu = np.where(finite_u, mu / np.maximum(self._xu - self._x0, 1e-8), 0.0)
-        start = 0
-        for name, meta in self._designvars.items():
-            size = voi_size(meta)
+        for name, sl in self._x_slices.items():
             val = ws['bounds'].get(name)
-            if val is not None and np.size(val[0]) == size:
-                zl[start:start + size] = np.where(finite_l[start:start + size], val[0], 0.0)
-                zu[start:start + size] = np.where(finite_u[start:start + size], val[1], 0.0)
-            start += size
+            if val is not None and np.size(val[0]) == sl.stop - sl.start:
+                zl[sl] = np.where(finite_l[sl], val[0], 0.0)
+                zu[sl] = np.where(finite_u[sl], val[1], 0.0)
         return dict(lagrange=lam, zl=zl, zu=zu)
 
     @staticmethod
@@ -256,6 +253,8 @@ class IpoptDriver(Driver):
         lo, hi = zip(*(ipopt_bounds(dv_bounds[n].lower, dv_bounds[n].upper, voi_size(m))
                        for n, m in dvs.items()))
         self._xl, self._xu = np.concatenate(lo), np.concatenate(hi)
+        sizes = np.cumsum([0] + [voi_size(m) for m in dvs.values()])
+        self._x_slices = {n: slice(a, b) for n, a, b in zip(dvs, sizes[:-1], sizes[1:])}
 
         self._obj_name = next(iter(self._objs))
         self._nl_names = [n for n in self._get_ordered_nl_responses() if n in self._cons]
@@ -434,11 +433,7 @@ class IpoptDriver(Driver):
         res.multipliers = {n: mult_g[s].copy() for n, s in self._g_slices.items()}
         if info is not None:
             zl, zu = np.asarray(info['mult_x_L'], dtype=float), np.asarray(info['mult_x_U'], dtype=float)
-            start = 0
-            for name, meta in self._designvars.items():
-                size = voi_size(meta)
-                res.bound_multipliers[name] = (zl[start:start + size].copy(), zu[start:start + size].copy())
-                start += size
+            res.bound_multipliers = {n: (zl[sl].copy(), zu[sl].copy()) for n, sl in self._x_slices.items()}
         if self._eval_ok:
             res.objective_scaled = self._f
             res.objective = float(self.get_objective_values(driver_scaling=False)
