@@ -127,10 +127,11 @@ def motor_point(k_n, a_t, eps, prop, p_a=0.0, eta_f=1.0):
     p_c, _ = chamber_pressure(k_n, prop["a"], prop["n"], prop["rho_p"], prop["c_star"])
     r, _ = burn_rate(p_c, prop["a"], prop["n"])
     c_f, _ = thrust_coefficient(eps, prop["gamma"], p_c, p_a)
-    c_fv, _ = thrust_coefficient(eps, prop["gamma"], p_c, 0.0)
     m_dot = p_c * a_t / prop["c_star"]
     thrust = eta_f * c_f * a_t * p_c
-    return {"p_c": p_c, "r": r, "m_dot": m_dot, "thrust": thrust, "thrust_vac": eta_f * c_fv * a_t * p_c,
+    # vacuum: the same C_F without its ambient term -ε p_a / p_c
+    thrust_vac = thrust + eta_f * p_a * eps * a_t
+    return {"p_c": p_c, "r": r, "m_dot": m_dot, "thrust": thrust, "thrust_vac": thrust_vac,
             "c_f": c_f, "isp": thrust / (m_dot * G0)}
 
 
@@ -147,8 +148,7 @@ def tube_grain(w, r_port, r_case, length, ends_inhibited=True):
     ln = length - 2.0 * w
     a_b = 2.0 * np.pi * r * ln + 2.0 * np.pi * (r_case ** 2 - r ** 2)
     vol = np.pi * (r_case ** 2 - r ** 2) * ln
-    da = 2.0 * np.pi * ln - 4.0 * np.pi * r - 4.0 * np.pi * r
-    return a_b, vol, da
+    return a_b, vol, 2.0 * np.pi * ln - 8.0 * np.pi * r
 
 
 def bates_grain(w, r_port, r_case, length, segments):
