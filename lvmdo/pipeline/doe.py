@@ -198,7 +198,6 @@ def _run_share(study, design, path, done, attempt, comm, rank, size, progress, s
             bar.close()
     if comm is not None:
         report_errors = [e for errs in comm.allgather(report_errors) for e in errs]
-    if comm is not None:
         comm.Barrier()
     outcome = None
     if rank == 0:
