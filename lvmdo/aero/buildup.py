@@ -138,9 +138,9 @@ class BodyGeometry:
         return tuple((s.name, s.kind, s.shape) for s in self.sections)
 
 
-def check_values(geom, values):
-    """ValueError unless lengths and diameters are > 0, transitions change the diameter and the
-    nozzle exit area is within the base."""
+def check_values(geom, values, exit_area=True):
+    """ValueError unless lengths and diameters are > 0, transitions change the diameter and (if
+    ``exit_area``) the nozzle exit area is within the base."""
     vals = dict(zip(geom.parameter_names(), values))
     for name, v in vals.items():
         if name != "nozzle_exit_area" and not v > 0.0:
@@ -152,7 +152,7 @@ def check_values(geom, values):
         if s.kind != "cylinder":
             d = vals[f"{s.name}_diameter"]
     a_base = math.pi * d * d / 4.0
-    if not 0.0 <= vals["nozzle_exit_area"] <= a_base:
+    if exit_area and not 0.0 <= vals["nozzle_exit_area"] <= a_base:
         raise ValueError(f"body geometry: nozzle_exit_area must be within [0, {a_base:.4g}] m^2 (the base), "
                          f"got {vals['nozzle_exit_area']}")
 
@@ -268,8 +268,9 @@ def _model(layout, par, flight, jet_on, roughness):
 
     # base drag (Sec. 3.4.5), jet on: base area less the nozzle exit area
     a_base = (math.pi / 4.0) * diams[-1] * diams[-1]
-    if jet_on:
+    if jet_on:  # less the nozzle exit, not below zero (a nozzle wider than the base: no base drag)
         a_base = a_base - par["nozzle_exit_area"]
+        a_base = fw.where(a_base.v > 0.0, a_base, a_base * 0.0)
     cd_base = c_base * a_base / a_ref
     cd = cd_friction + cd_pressure + cd_base
     return {"cd": cd, "cd_friction": cd_friction, "cd_pressure": cd_pressure, "cd_base": cd_base,
@@ -279,21 +280,27 @@ def _model(layout, par, flight, jet_on, roughness):
 def zero_lift_drag(geom, mach, rho, v_rel_mag, T, *, jet_on=False, values=None, jac=False):
     """C_A0 of ``geom`` (:class:`BodyGeometry`) at the flight conditions (arrays broadcast to
     (n,): Mach, density kg/m^3, air-relative speed m/s, temperature K), coast (``jet_on`` False)
-    or burning. ``values`` overrides the geometry's parameter values (same order).
+    or burning. ``values`` overrides the geometry's parameter values (same order; each a scalar or
+    an (n,) array, per node; the checks read the first node's).
 
     Returns ``(cd, parts, partials)``: ``parts`` has cd_friction, cd_pressure, cd_base, s_ref
     (m^2), reynolds, length (m), wetted_area (m^2), all (n,); ``partials`` (None unless ``jac``)
     maps each output of ``parts`` and "cd" to {input name: (n,) derivative} over NODE_INPUTS and
     the geometry's parameter names.
     """
-    vals = geom.values() if values is None else [float(v) for v in values]
-    check_values(geom, vals)
+    if values is not None and any(np.iscomplexobj(v) for v in values) or \
+            any(np.iscomplexobj(v) for v in (mach, rho, v_rel_mag, T)):
+        return _complex_step(geom, mach, rho, v_rel_mag, T, jet_on, values, jac)
+    vals = geom.values() if values is None else [np.asarray(v, float) for v in values]
+    # the exit area is checked by BodyGeometry; here (an optimizer's iterate) a nozzle wider than
+    # the base leaves no base area (below)
+    check_values(geom, [float(np.ravel(v)[0]) for v in vals], exit_area=False)
     names = geom.parameter_names()
     flight = np.broadcast_arrays(*[np.atleast_1d(np.asarray(x, float)) for x in (mach, rho, v_rel_mag, T)])
     n = flight[0].shape[0]
     if np.any(flight[0] < 0.0) or np.any(flight[1] < 0.0) or np.any(flight[3] <= 0.0):
         raise ValueError("zero_lift_drag: Mach and density must be >= 0 and the temperature > 0")
-    xs = fw.variables(list(flight) + [np.full(n, v) for v in vals])
+    xs = fw.variables(list(flight) + [np.broadcast_to(v, (n,)) for v in vals])
     flight_vars = dict(zip(NODE_INPUTS, xs[:4]))
     out = _model(geom.layout(), dict(zip(names, xs[4:])), flight_vars, jet_on, geom.roughness)
     parts = {k: out[k].v for k in out if k != "cd"}
@@ -302,3 +309,20 @@ def zero_lift_drag(geom, mach, rho, v_rel_mag, T, *, jet_on=False, values=None, 
     keys = list(NODE_INPUTS) + names
     partials = {k: {w: out[k].d[:, i] for i, w in enumerate(keys)} for k in out}
     return out["cd"].v, parts, partials
+
+
+def _complex_step(geom, mach, rho, v_rel_mag, T, jet_on, values, jac):
+    """Complex inputs (an OpenMDAO complex-step check through the ascent ODE): the forward-mode
+    derivatives at the real parts give f(x + i h) = f(x) + i h f'(x) to round-off, which is
+    what the complex step evaluates (the build-up's branches and clips are not complex-safe)."""
+    flight = (mach, rho, v_rel_mag, T)
+    vals = geom.values() if values is None else list(values)
+    real = [np.real(v) for v in vals]
+    cd, parts, pd = zero_lift_drag(geom, *(np.real(x) for x in flight), jet_on=jet_on, values=real, jac=True)
+    imag = dict(zip(NODE_INPUTS, (np.imag(x) for x in flight)))
+    imag.update(zip(geom.parameter_names(), (np.imag(v) for v in vals)))
+
+    def step(key, val):
+        return val + 1j * sum(pd[key][w] * imag[w] for w in imag)
+
+    return step("cd", cd), {k: step(k, v) for k, v in parts.items()}, (pd if jac else None)

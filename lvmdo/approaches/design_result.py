@@ -7,12 +7,14 @@ import numpy as np
 from lvmdo.approaches.trajectory_study import reference_summary, summarize
 from lvmdo.result import Result
 from lvmdo.trajectory.targets import transfer_radii
-from lvmdo.vehicle.design import DesignValues, fixed_items, motor_values, staging_stack
+from lvmdo.vehicle.design import DesignValues, apply_geometry, fixed_items, motor_values, staging_stack
 from lvmdo.vehicle.limits import annotate_design
 from lvmdo.vehicle.motor_design import VARIABLES
 
 
-def design_values(prob, stages):
+def design_values(prob, stages, study):
+    """The design values of a solved problem: the shaped stages' outputs, each motor's geometry (all
+    the rest follows from it, as in the NLP: motor_values, apply_geometry)."""
     get = prob.get_val
     shaped = [d for d in stages if d.motor is None]
     values = DesignValues(
@@ -24,6 +26,7 @@ def design_values(prob, stages):
             geom = {var: float(get(f"design.{d.name}.dv.{var}", units=units)[0])
                     for var, (units, _) in VARIABLES.items()}
             motor_values(d, geom, values)
+    apply_geometry(study, stages, values)
     return values
 
 
@@ -62,6 +65,30 @@ def motor_active(ms, geom: dict, bb, rtol: float = 1e-6) -> list[str]:
     return out
 
 
+def stage_geometry(sv: dict, j: int) -> dict:
+    """Stage ``j``'s shape and its structure beyond the motor (m, kg) from the stack's values."""
+    keys = ("diameter", "case_length", "protrusion", "exit_diameter", "interstage_length", "stage_length",
+            "interstage_mass", "aft_skirt_mass", "tvc_mass", "wiring_mass", "nonmotor_mass", "inert_mass", "dry_mass")
+    return {k: float(sv[k][j]) for k in keys}
+
+
+def vehicle_geometry(study, values) -> dict:
+    """The vehicle's length, fineness, fairing and, with drag from geometry, each phase's body
+    (sections: name, kind, length, diameter; reference area)."""
+    sv = values.geometry
+    out = {"total_length": sv["total_length"], "fineness": sv["fineness"],
+           "fairing": {k: sv[k] for k in ("fairing_diameter", "fairing_cylinder_length", "fairing_nose_length")},
+           "aero": study.design.aero, "mass": study.design.mass, "bodies": {}}
+    for k, (bottom, body) in values.bodies.items():
+        d_max = max(s.diameter for s in body.sections if s.diameter is not None)
+        out["bodies"][study.phases[k].name] = {
+            "lowest_stage": bottom, "reference_area": float(np.pi * d_max ** 2 / 4.0),
+            "length": float(sum(s.length for s in body.sections)),
+            "sections": [{"name": s.name, "kind": s.kind, "length": s.length, "diameter": s.diameter}
+                         for s in body.sections]}
+    return out
+
+
 def design_summary(study, stages, values) -> dict:
     """Per designed stage m_p, m_s, stage mass, T_avg, t_b, knots; GLOM and its split (Table 5.12);
     the fairing bookkeeping (``[design] fairing``) and the staging stack of the fixed items
@@ -93,6 +120,10 @@ def design_summary(study, stages, values) -> dict:
                               "T_min": float(np.min(values.knots[d.name]))})
         if d.motor is not None:
             out["stages"][-1]["motor"] = motor_summary(d, values)
+        if values.geometry:
+            out["stages"][-1]["geometry"] = stage_geometry(values.geometry, len(out["stages"]) - 1)
+    if values.geometry:
+        out["vehicle_geometry"] = vehicle_geometry(study, values)
     items = fixed_items(study, stages)
     out["fixed_items"] = items
     out["staging_stack"] = stack.as_dict()

@@ -57,7 +57,9 @@ def constant_step_study(study):
         if ds.thrust_bounds is None:
             upd["thrust_bounds"] = list(default_thrust_bounds(ds.thrust_max, ds.thrust_ratio_max))
         stages.append(ds.model_copy(update=upd))
-    design = study.design.model_copy(update={"stages": stages, "equal_burn_times": []})
+    # no motors: the tables' drag and the ratios' structure (the step only initializes the design)
+    design = study.design.model_copy(update={"stages": stages, "equal_burn_times": [], "aero": "table",
+                                             "mass": "ratio", "geometry": None})
     relaxed = relaxed_study(study)
     return relaxed.model_copy(update={"design": design, "study": study.study.model_copy(
         update={"name": study.study.name + "_constant"})})
@@ -111,7 +113,7 @@ def solve_design_nlp(study, stages, values, run_dir, progress=None, strategy=Non
         return tp.prob.run_driver() if strategy is None else strategy(s, tp, values)
 
     run = solve_nlp_warm(tstudy, run_dir, build, solve, progress, warm=warm, warm_label="step 1")
-    final = design_values(run["tp"].prob, stages)
+    final = design_values(run["tp"].prob, stages, study)
     fstudy = trajectory_study(study, stages, final)
     run["tp"].plan = design_plan(flight_plan(fstudy.vehicle, fstudy.phases), stages, final)
     run["study"] = fstudy

@@ -12,6 +12,7 @@ from lvmdo.drivers import coloring_cache
 from lvmdo.drivers.recorder import history_recorder
 from lvmdo.drivers.study_driver import make_study_driver
 from lvmdo.orbits.elements import rv_to_elements
+from lvmdo.post.losses import phase_losses
 from lvmdo.post.resimulate import resimulate
 from lvmdo.post.solution import extract_solution
 from lvmdo.post.stage_impacts import budget_summary, stage_impacts
@@ -180,6 +181,7 @@ def summarize(study, run: dict, on_solution=None, lean: bool = False) -> Result:
     if impacts is not None:
         summary["impact_points"] = impacts
     summary["path_extremes"] = _path_extremes(solution)
+    summary["losses"] = phase_losses(study, tp, solution)  # drag and gravity losses per phase (m/s)
     summary["heat_load"] = heat_load_summary(study, tp, solution)  # Eq 4.40, J/m^2
     if study.reference:
         summary["reference"] = reference_summary(study)

@@ -23,6 +23,7 @@ from dataclasses import replace
 import numpy as np
 import openmdao.api as om
 
+from lvmdo.design.physical import add_geometry, geometry_post, structural_sources
 from lvmdo.mass.separation import SeparationMassComp
 from lvmdo.mass.sizing import FixedStructure
 from lvmdo.mass.sizing_comp import GlomComp, StageMassComp
@@ -33,6 +34,7 @@ from lvmdo.propulsion.thrust_shape_comp import EqualBurnTimeComp, ThrustShapeCom
 from lvmdo.trajectory.builder import mass_ref
 from lvmdo.vehicle.design import DesignValues, fixed_items, glom
 from lvmdo.vehicle.motor_design import VARIABLES
+from lvmdo.vehicle.physical import geometry_active
 
 
 class DesignCoupling:
@@ -101,11 +103,15 @@ class DesignCoupling:
         for i, d in enumerate(self.stages):
             src = "motor" if d.motor is not None else "shape"
             design.connect(f"{d.name}.{src}.propellant_mass", f"propellant.m_p_{i}")
-        added = [i for i, d in enumerate(self.stages) if d.motor is not None]
-        models = [FixedStructure(d.motor.other_mass) if d.motor is not None else d.model for d in self.stages]
-        design.add_subsystem("mass", StageMassComp(models=models, added=added))
-        for i in added:
-            design.connect(f"{self.stages[i].name}.motor_mass.inert_mass", f"mass.added_structural_mass_{i}")
+        if geometry_active(self.study):  # motors -> geometry -> (drag bodies, structure)
+            add_geometry(design, self.study, self.stages, self.values)
+        sources = structural_sources(self.study, self.stages)
+        by_geometry = self.study.design.mass == "geometry"
+        models = [FixedStructure(0.0 if by_geometry else d.motor.other_mass) if d.motor is not None else d.model
+                  for d in self.stages]
+        design.add_subsystem("mass", StageMassComp(models=models, added=sorted(sources)))
+        for i, (src, idx) in sources.items():
+            design.connect(src, f"mass.added_structural_mass_{i}", src_indices=idx)
         design.connect("propellant.m_p", "mass.propellant_mass")
         items = fixed_items(self.study, self.stages)
         design.add_subsystem("glom", GlomComp(num_stages=n, items=list(items)))
@@ -184,6 +190,8 @@ class DesignCoupling:
             model.connect(f"{src}.dv.burn_time", f"traj.{phase}.t_duration")
             if d.free_burn_time:
                 model.add_design_var(f"{src}.dv.burn_time", lower=d.t_b_bounds[0], upper=d.t_b_bounds[1], ref=100.0)
+        if geometry_active(self.study):
+            geometry_post(model, self.study, self.values)
         for g, group in enumerate(self.study.design.equal_burn_times):  # Sec 5.2.3 item 5
             name = f"equal_burn_times_{g}"
             model.add_subsystem(name, EqualBurnTimeComp(stages=list(group)))
@@ -208,7 +216,8 @@ class DesignCoupling:
 
 
 def design_plan(plan, stages, values: DesignValues):
-    """The flight plan with each designed phase's thrust replaced by the design's knots."""
+    """The flight plan with each designed phase's thrust replaced by the design's knots, and each
+    phase with drag from geometry given its body."""
     phases = list(plan.phases)
     for d in stages:
         k = np.asarray(values.knots[d.name], dtype=float)
@@ -216,4 +225,6 @@ def design_plan(plan, stages, values: DesignValues):
         phases[d.phase] = replace(ph, thrust_shape=PiecewiseLinearThrust(k, values.t_b[d.name]),
                                   isp=values.isp.get(d.name, d.isp), duration=values.t_b[d.name],
                                   exit_area=values.exit_area.get(d.name, ph.exit_area))
+    for k, (_, body) in values.bodies.items():  # drag from the designed vehicle's geometry
+        phases[k] = replace(phases[k], body=body)
     return replace(plan, phases=phases)

@@ -66,6 +66,11 @@ class AscentODE(om.Group):
         self.options.declare('exp_scale_height', default=EXP_SCALE_HEIGHT, types=float, desc='m')
         self.options.declare('alpha_limits', default=True, types=bool,
                              desc='compute the α / qα polygon terms (only phases that constrain them)')
+        self.options.declare('body', default=None, allow_none=True,
+                             desc='drag from geometry: the lvmdo.aero.buildup.BodyGeometry (its values are the '
+                                  'default of the static input body_geometry); fused only')
+        self.options.declare('jet_on', default=False, types=bool,
+                             desc='body: the motor burns (base drag on the base less the nozzle exit area)')
         self.options.declare('fused', default=True, types=bool,
                              desc='one component (lvmdo.ode.fused.AscentODEComp) instead of one per discipline')
         self.options.declare('extra_outputs', default=True, types=bool,
@@ -80,7 +85,8 @@ class AscentODE(om.Group):
                            aero=o['aero'], thrust_model=o['thrust_model'], earth_radius=o['earth_radius'],
                            altitude=o['altitude'],
                            omega_earth=o['omega_earth'], exp_rho0=o['exp_rho0'],
-                           exp_scale_height=o['exp_scale_height'], alpha_limits=o['alpha_limits'])
+                           exp_scale_height=o['exp_scale_height'], alpha_limits=o['alpha_limits'],
+                           body=o['body'], jet_on=o['jet_on'])
 
     def setup(self):
         nn = self.options['num_nodes']
@@ -90,6 +96,8 @@ class AscentODE(om.Group):
                                                     extra_outputs=self.options['extra_outputs']),
                                promotes=['*'])
             return
+        if self.options['body'] is not None:
+            raise ValueError('AscentODE: drag from geometry (body) needs the fused ODE')
 
         self.add_subsystem('earth_relative',
                            EarthRelativeComp(num_nodes=nn,

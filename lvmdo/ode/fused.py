@@ -6,7 +6,9 @@ the physics functions of each discipline, with their per-node Jacobians w.r.t. t
 
     r, v ─► h (earth_relative.altitude)          ─► ρ, p, T, a (atmosphere_function(model))
          ─► v_rel = v − ω×r, |v_rel| (Eq 4.16)    ─► q (Eq 4.37), M (Eq 4.17), q̇ = q|v_rel| (Eq 4.39)
-    r    ─► g (gravity_acceleration, Eq 4.21 / J2)   C_D = C_D(M) (table) or the input cd
+    r    ─► g (gravity_acceleration, Eq 4.21 / J2)   C_D = C_D(M) (table), the input cd, or the
+         zero-lift build-up C_A0(M, ρ, |v_rel|, T; body geometry) with S_ref = π d_max²/4 of the body
+         (lvmdo.aero.buildup; the geometry a static input, designed)
     T_vac (input | thrust table at t_phase − t_ign | piecewise-linear knots at t_phase/t_duration)
          ─► T = T_vac (− p A_e, Eq 4.7), ṁ = −T_vac/(Isp g0) (Eq 4.9)
     D = −½ρ C_D S |v_rel| v_rel (Eq 4.15) ─► v̇ = g + (T u + D)/m (Eq 4.2), (T − |D|)/m (Eq 4.38)
@@ -24,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import openmdao.api as om
 
+from lvmdo.aero.buildup import BodyGeometry, zero_lift_drag
 from lvmdo.aero.cd_table import CdTable
 from lvmdo.aero.drag import drag_force
 from lvmdo.aero.dynamic_pressure import dynamic_pressure
@@ -84,6 +87,8 @@ STATIC_INPUTS = {
     "ignition_time": ("s", "mission time of the motor's ignition"),
     "t_duration": ("s", "phase duration = burn time"),
     "thrust_knots": ("N", "vacuum thrust at tau_k = k/n"),
+    "body_geometry": ("m", "body section lengths and diameters (BodyGeometry.parameter_names() without "
+                      "the nozzle exit area)"),
 }
 
 
@@ -110,12 +115,18 @@ class AscentModel:
     alpha_eps: float = ALPHA_EPS_VREL
     polygon_sides: int = POLYGON_SIDES
     blend_speed: float = 10.0
+    #: drag from geometry: the body's layout (lvmdo.aero.buildup.BodyGeometry; its values are only the
+    #: default of the static input ``body_geometry``) and whether the motor burns (jet-on base drag)
+    body: BodyGeometry | None = None
+    jet_on: bool = False
     _atm: object = field(init=False, repr=False, compare=False)
     _pressure: object = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         if self.thrust_table is not None and self.thrust_knots is not None:
             raise ValueError("AscentODE: thrust_table and thrust_knots are exclusive")
+        if self.body is not None and self.cd_table is not None:
+            raise ValueError("AscentODE: body (drag from geometry) and cd_table are exclusive")
         tab = self.thrust_table
         if tab is not None and not hasattr(tab, "evaluate"):
             object.__setattr__(self, "thrust_table", ThrustTable(*tab))
@@ -131,6 +142,16 @@ class AscentModel:
     def pressure_corrected(self) -> bool:
         return self.thrust_model == "pressure_corrected"
 
+    @property
+    def needs_exit_area(self) -> bool:
+        """The nozzle exit area is an input: the pressure-corrected thrust, or the jet-on base drag."""
+        return self.pressure_corrected or (self.aero and self.body is not None and self.jet_on)
+
+    @property
+    def body_defaults(self) -> np.ndarray:
+        """The default ``body_geometry`` (the body's values without the nozzle exit area)."""
+        return np.asarray(self.body.values()[:-1], float)
+
     def height(self, r):
         """Altitude (m) of positions r (n, 3) or (3,) over the model's Earth (the atmosphere's h)."""
         rr = np.reshape(np.asarray(r, float), (-1, 3))
@@ -145,9 +166,11 @@ class AscentModel:
             names += ["t_phase", "t_duration", "thrust_knots"]
         else:
             names.append("thrust_vac")
-        if self.pressure_corrected:
+        if self.needs_exit_area:
             names.append("exit_area")
-        if self.aero:
+        if self.aero and self.body is not None:
+            names.append("body_geometry")
+        elif self.aero:
             names += ([] if self.cd_table is not None else ["cd"]) + ["s_ref"]
         return names
 
@@ -158,7 +181,7 @@ class AscentModel:
             drop |= {"alpha_proj", "q_alpha_proj"}
         if not self.aero:
             drop |= {"cd", "drag", "drag_mag"}
-        elif self.cd_table is None:
+        elif self.cd_table is None and self.body is None:
             drop.add("cd")
         if self.thrust_table is None and self.thrust_knots is None:
             drop.add("thrust_vac")
@@ -204,28 +227,35 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
         rho, p, temp, sos, drho, dp, dtemp, dsos = model._atm(h)
         q_["rho"] = RHO = lin(rho, (drho, H))
         q_["p"] = P = lin(p, (dp, H))
-        if not rates_only:
-            q_["T"] = lin(temp, (dtemp, H))
+        if not rates_only or model.body is not None:
+            q_["T"] = TEMP = lin(temp, (dtemp, H))
         q_["sos"] = SOS = lin(sos, (dsos, H))
         if not rates_only:
             q, dq_drho, dq_dvm = dynamic_pressure(rho, vm)
             q_["q"] = Q = lin(q, (dq_drho, RHO), (dq_dvm, VM))
             qdot, dqd_dq, dqd_dvm = heat_flux(q, vm)
             q_["heat_flux"] = lin(qdot, (dqd_dq, Q), (dqd_dvm, VM))
-        if not rates_only or model.cd_table is not None:  # C_D(M)
+        if not rates_only or model.cd_table is not None or model.body is not None:  # C_D(M)
             mach, dm_dvm, dm_dsos = mach_number(vm, sos)
             q_["mach"] = MACH = lin(mach, (dm_dvm, VM), (dm_dsos, SOS))
 
     drag = DRAG = DMAG = drag_mag = None
     if model.aero:
-        if model.cd_table is not None:
+        if model.body is not None:
+            CD, S = _buildup_drag(model, x, mach, rho, vm, temp, MACH, RHO, VM, TEMP, n, jac)
+            q_["cd"] = CD
+            s_ref = S.val[:, 0]
+            cd = CD.val[:, 0]
+        elif model.cd_table is not None:
             cd, dcd = model.cd_table.evaluate(mach)
             q_["cd"] = CD = lin(cd, (dcd, MACH))
         else:
             cd = x["cd"]
             CD = independent("cd", cd, jac)
-        S = independent("s_ref", x["s_ref"], jac)
-        drag, drag_mag, dd = drag_force(rho, cd, x["s_ref"], vm, v_rel, jac)
+        if model.body is None:
+            s_ref = x["s_ref"]
+            S = independent("s_ref", s_ref, jac)
+        drag, drag_mag, dd = drag_force(rho, cd, s_ref, vm, v_rel, jac)
         if jac:
             q_["drag"] = DRAG = lin(drag, (dd["rho"][0], RHO), (dd["cd"][0], CD), (dd["s_ref"][0], S),
                                     (dd["v_rel_mag"][0], VM), (dd["v_rel"][0], VREL))
@@ -282,6 +312,31 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
         q_["alpha_proj"] = lin(w[:, None] * pp, (w, PP), (pp, W))
         q_["q_alpha_proj"] = lin(q[:, None] * pp, (q, PP), (pp, Q))
     return q_
+
+
+def _buildup_drag(model, x, mach, rho, vm, temp, MACH, RHO, VM, TEMP, n, jac):
+    """(C_D, S_ref) Jets of the zero-lift build-up (lvmdo.aero.buildup) at the nodes: C_D on the
+    flight conditions, the static body geometry and (jet on) the nozzle exit area; S_ref = π
+    d_max²/4 on the body's diameters."""
+    body = model.body
+    geo = x["body_geometry"]
+    jet_on = model.jet_on
+    # the structural pattern is evaluated at default inputs: no exit area (within any base)
+    area = x["exit_area"] if jet_on and jac is not PATTERN else np.zeros(n)
+    values = list(geo) + [area]
+    cd, parts, pd = zero_lift_drag(body, mach, rho, vm, temp, jet_on=jet_on, values=values, jac=bool(jac))
+    if not jac:
+        return Jet(cd[:, None]), Jet(parts["s_ref"][:, None])
+    names = body.parameter_names()[:-1]
+    G = static("body_geometry", geo, n, jac)
+    dcd = pd["cd"]
+    terms = [(dcd["mach"], MACH), (dcd["rho"], RHO), (dcd["v_rel_mag"], VM), (dcd["T"], TEMP),
+             (np.stack([dcd[p] for p in names], axis=1)[:, None, :], G)]
+    if jet_on:
+        terms.append((dcd["nozzle_exit_area"], independent("exit_area", area, jac)))
+    ds = pd["s_ref"]
+    S = lin(parts["s_ref"], (np.stack([ds[p] for p in names], axis=1)[:, None, :], G))
+    return lin(cd, *terms), S
 
 
 def _vacuum_thrust(model: AscentModel, x: dict, n: int, jac: bool) -> Jet:
@@ -348,7 +403,7 @@ class AscentODEComp(om.ExplicitComponent):
         for name in self._inputs:
             if name in STATIC_INPUTS:
                 units, desc = STATIC_INPUTS[name]
-                self.add_input(name, val=_default(name, nn, n_knots), units=units, desc=desc)
+                self.add_input(name, val=_default(name, nn, n_knots, model), units=units, desc=desc)
             else:
                 units, k, desc = INPUTS[name]
                 shape = (nn, 3) if k == 3 else (nn,)
@@ -363,7 +418,7 @@ class AscentODEComp(om.ExplicitComponent):
         # the Earth-rotation matrix with their zeros), so an entry that vanishes at some inputs (a
         # thrust table's slope after burnout, dC_D/dM beyond the table, dT/dh above the NRLMSISE-00
         # table) is still declared; the values of the one node evaluated do not matter
-        structure = evaluate(model, {name: _default(name, 1, n_knots) for name in self._inputs}, jac=PATTERN)
+        structure = evaluate(model, {name: _default(name, 1, n_knots, model) for name in self._inputs}, jac=PATTERN)
         self._pattern = {}
         for out in self._outputs:
             for wrt, mask in structure[out].d.items():
@@ -402,9 +457,12 @@ class AscentODEComp(om.ExplicitComponent):
             partials[out, wrt] = q[out].d[wrt][:, a, b].ravel()
 
 
-def _default(name, nn, n_knots=2):
+def _default(name, nn, n_knots=2, model=None):
     """Plausible input values (also those of the structural pattern's evaluation): an ascending
-    vehicle off the pad; the static inputs' (m,) values (``n_knots`` thrust knots)."""
+    vehicle off the pad; the static inputs' (m,) values (``n_knots`` thrust knots, the model's
+    body geometry)."""
+    if name == "body_geometry":
+        return model.body_defaults
     if name == "ignition_time":
         return np.zeros(1)
     if name == "thrust_knots":

@@ -103,6 +103,15 @@ def table_rows(records: list[RunRecord]) -> list[tuple[str, str, list]]:
         for k in range(n_st):  # a designed motor: its case pressure and its operating maximum
             rows.append((f"MEOP,{k + 1}", "MPa", [_motor(r, k, "meop", 1e-6) for r in records]))
             rows.append((f"p_c max,{k + 1}", "MPa", [_motor(r, k, "p_c_max", 1e-6) for r in records]))
+    if any(s.get("geometry") for r in records if r.design for s in r.design["stages"]):
+        for k in range(n_st):  # a vehicle designed from its geometry: the stages' shape and structure
+            rows.append((f"diameter,{k + 1}", "m", [_geometry(r, k, "diameter") for r in records]))
+            rows.append((f"stage length,{k + 1}", "m", [_geometry(r, k, "stage_length") for r in records]))
+            rows.append((f"non-motor structure,{k + 1}", "kg", [_geometry(r, k, "nonmotor_mass") for r in records]))
+        rows.append(("vehicle length", "m", [(r.design or {}).get("vehicle_geometry", {}).get("total_length", float("nan"))
+                                             for r in records]))
+    rows.append(("drag loss", "m/s", [_loss(r, "drag_loss") for r in records]))
+    rows.append(("gravity loss", "m/s", [_loss(r, "gravity_loss") for r in records]))
     rows.append(("m_pl", "kg", [r.summary.get("payload_mass", float("nan")) for r in records]))
     rows.append(("GLOM", "kg", [r.summary.get("glom", float("nan")) for r in records]))
     for k in range(n_st):
@@ -120,6 +129,18 @@ def table_rows(records: list[RunRecord]) -> list[tuple[str, str, list]]:
 def _stage_text(rec, k, key) -> str:
     d = rec.design
     return "" if d is None or k >= len(d["stages"]) else str(d["stages"][k].get(key, ""))
+
+
+def _geometry(rec, k, key) -> float:
+    d = rec.design
+    g = d["stages"][k].get("geometry") if d is not None and k < len(d["stages"]) else None
+    return g[key] if g else float("nan")
+
+
+def _loss(rec, key) -> float:
+    """Σ over the phases of a loss (m/s); NaN for a run recorded before lvmdo wrote losses."""
+    losses = rec.summary.get("losses")
+    return float(sum(p[key] for p in losses)) if losses else float("nan")
 
 
 def _motor(rec, k, key, scale) -> float:

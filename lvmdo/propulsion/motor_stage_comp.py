@@ -59,6 +59,7 @@ class MotorStageComp(om.ExplicitComponent):
                 ("exit_area", 1, "m**2", "nozzle exit area"),
                 ("propellant_mass", 1, "kg", "grain propellant mass"),
                 ("impulse", 1, "N*s", "vacuum total impulse of the knots (trapezoid)"),
+                ("thrust_avg", 1, "N", "average vacuum thrust impulse / burn time"),
                 ("pc_margin", nc, None, "p_c / MEOP - 1 over the burn (<= 0)"),
                 ("mass_flux", nc, "kg/m**2/s", "aft-end port mass flux over the burn"),
                 ("port_to_throat", 1, None, "port-to-throat area ratio at ignition"),
@@ -68,8 +69,8 @@ class MotorStageComp(om.ExplicitComponent):
         for name, size, units, desc in outs:
             self.add_output(name, shape=(size,), units=units, desc=desc)
         geo = list(self._keys) + ["throat_area"]
-        self.declare_partials(["knots", "burn_time", "impulse", "pc_margin", "mass_flux"], geo)
-        self.declare_partials(["knots", "impulse", "isp", "isp_delivered"], "eps")
+        self.declare_partials(["knots", "burn_time", "impulse", "thrust_avg", "pc_margin", "mass_flux"], geo)
+        self.declare_partials(["knots", "impulse", "thrust_avg", "isp", "isp_delivered"], "eps")
         self.declare_partials("isp", geo)
         self.declare_partials("exit_area", ["throat_area", "eps"])
         self.declare_partials("propellant_mass", [k for k in self._keys])
@@ -99,6 +100,7 @@ class MotorStageComp(om.ExplicitComponent):
         outputs["exit_area"] = inputs["eps"] * inputs["throat_area"]
         outputs["propellant_mass"] = b.propellant_mass
         outputs["impulse"] = b.impulse
+        outputs["thrust_avg"] = b.impulse / b.burn_time
         outputs["pc_margin"] = b.p_check / meop - 1.0
         outputs["mass_flux"] = b.mass_flux
         outputs["port_to_throat"] = b.port_to_throat
@@ -119,6 +121,7 @@ class MotorStageComp(om.ExplicitComponent):
             partials["knots", k] = b.d_thrust_vac[:, i]
             partials["burn_time", k] = b.d_burn_time[i]
             partials["impulse", k] = b.d_impulse[i]
+            partials["thrust_avg", k] = (b.d_impulse[i] - b.impulse * b.d_burn_time[i] / b.burn_time) / b.burn_time
             partials["pc_margin", k] = b.d_p_check[:, i] / meop
             partials["mass_flux", k] = b.d_mass_flux[:, i]
             partials["isp", k] = b.d_impulse[i] / g0m - b.isp * b.d_propellant_mass[i] / b.propellant_mass
@@ -126,6 +129,7 @@ class MotorStageComp(om.ExplicitComponent):
             partials["propellant_mass", k] = b.d_propellant_mass[i]
         partials["knots", "eps"] = b.d_thrust_vac_eps
         partials["impulse", "eps"] = b.d_impulse_eps
+        partials["thrust_avg", "eps"] = b.d_impulse_eps / b.burn_time
         partials["isp", "eps"] = b.d_impulse_eps / g0m
         partials["isp_delivered", "eps"] = b.d_isp_delivered_eps
         partials["exit_area", "throat_area"] = inputs["eps"]

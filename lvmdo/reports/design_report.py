@@ -10,7 +10,7 @@ from pathlib import Path
 
 from lvmdo.reports import trajectory_report
 from lvmdo.reports.design_plots import plot_thrust_profiles
-from lvmdo.reports.design_sections import active_text, limits_section, motor_section, split_section
+from lvmdo.reports.design_sections import active_text, geometry_section, limits_section, motor_section, split_section
 from lvmdo.reports.trajectory_report import PLOT_MODULES  # noqa: F401  (the plot workers' imports)
 from lvmdo.reports.trajectory_report import load_result as trajectory_result
 from lvmdo.result import Result
@@ -25,7 +25,7 @@ def write_report(result, study, run_dir) -> list[Path]:
         figs = [f"![{p.stem}](plots/{p.name})" for p in plots] + [""]
 
         text = (design_section(result.summary) + split_section(result.summary) + limits_section(result.summary)
-                + motor_section(result.summary))
+                + motor_section(result.summary) + geometry_section(result.summary))
         return text + figs, [_write_design_csv(design, run_dir / "design.csv"), *plots]
 
     files = trajectory_report.write_report(result, result.data.get("study") or study, Path(run_dir), extra=design_part)

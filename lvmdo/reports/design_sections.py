@@ -115,7 +115,8 @@ def motor_section(summary: dict) -> list[str]:
         lines.append(f"| motor {part} mass (kg) | " + " | ".join(f"{s['motor']['inert_mass'][part]:.1f}"
                                                              for s in stages) + " |")
     lines.append("| stage structure beyond the motor (kg) | " + " | ".join(
-        f"{s['motor']['other_structural_mass']:.1f}" for s in stages) + " |")
+        f"{(s['geometry']['nonmotor_mass'] if s.get('geometry') else s['motor']['other_structural_mass']):.1f}"
+        for s in stages) + " |")
     lines.append("| stage m_s (kg) | " + " | ".join(f"{s['m_s']:.1f}" for s in stages) + " |")
     lines.append("| active limits | " + " | ".join(", ".join(s["motor"].get("active", [])) or "none"
                                                   for s in stages) + " |")
@@ -125,6 +126,45 @@ def motor_section(summary: dict) -> list[str]:
               "summary.json, design.stages[k].motor.limits). The trajectory flies the motor's vacuum thrust "
               "at the knots, linear between them, burning the grain's propellant (the knot-consistent Isp).", ""]
     return lines
+
+
+GEOMETRY_ROWS = (("diameter", "diameter (m)", ".3f"), ("case_length", "case cylinder (m)", ".3f"),
+                 ("protrusion", "nozzle protrusion (m)", ".3f"), ("exit_diameter", "nozzle exit diameter (m)", ".3f"),
+                 ("interstage_length", "interstage above (m)", ".3f"), ("stage_length", "stage length (m)", ".3f"),
+                 ("interstage_mass", "interstage (kg)", ".1f"), ("aft_skirt_mass", "aft skirt (kg)", ".1f"),
+                 ("tvc_mass", "TVC (kg)", ".1f"), ("wiring_mass", "wiring (kg)", ".1f"),
+                 ("nonmotor_mass", "structure beyond the motor (kg)", ".1f"), ("inert_mass", "motor inert (kg)", ".1f"),
+                 ("dry_mass", "stage dry mass (kg)", ".1f"))
+
+
+def geometry_section(summary: dict) -> list[str]:
+    """'Vehicle geometry and structure' (``[design] aero / mass = "geometry"``): each stage's shape
+    and structure, the vehicle's length, each phase's drag body, the velocity losses."""
+    d = summary.get("design") or {}
+    vg = d.get("vehicle_geometry")
+    if not vg:
+        return []
+    stages = d["stages"]
+    lines = ["### Vehicle geometry and structure", "",
+             f"Drag: {vg['aero']} · structure: {vg['mass']} · vehicle length {vg['total_length']:.2f} m, "
+             f"fineness {vg['fineness']:.2f} · fairing {vg['fairing']['fairing_diameter']:.2f} m x "
+             f"({vg['fairing']['fairing_cylinder_length']:.2f} + {vg['fairing']['fairing_nose_length']:.2f}) m", "",
+             "| quantity | " + " | ".join(s["name"] for s in stages) + " |", "|---|" + "---|" * len(stages)]
+    for key, label, fmt in GEOMETRY_ROWS:
+        lines.append(f"| {label} | " + " | ".join(format(s["geometry"][key], fmt) for s in stages) + " |")
+    lines.append("| structural ratio ε | " + " | ".join(f"{s['structural_ratio']:.4f}" for s in stages) + " |")
+    for phase, body in vg["bodies"].items():
+        secs = ", ".join(f"{s['name']} {s['kind']} {s['length']:.2f} m" + (f" to {s['diameter']:.2f} m"
+                                                                           if s["diameter"] else "")
+                         for s in body["sections"])
+        lines += ["", f"Body of phase {phase}: {body['length']:.2f} m, S_ref {body['reference_area']:.3f} m^2 — {secs}."]
+    losses = summary.get("losses")
+    if losses:
+        lines += ["", "| phase | drag loss (m/s) | gravity loss (m/s) | max drag (kN) | C_D there |", "|---|---|---|---|---|"]
+        for p in losses:
+            cd = "–" if p["cd_at_drag_max"] is None else f"{p['cd_at_drag_max']:.3f}"
+            lines.append(f"| {p['name']} | {p['drag_loss']:.1f} | {p['gravity_loss']:.1f} | {p['drag_max'] * 1e-3:.1f} | {cd} |")
+    return lines + [""]
 
 
 def _pct(got, want):

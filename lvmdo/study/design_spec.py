@@ -122,6 +122,37 @@ class DecoupledSpec(StrictModel):
     max_iter: int = Field(12, ge=1, le=50, description="loop evaluations (inner trajectory optimizations) at most")
 
 
+class GeometryDesignSpec(StrictModel):
+    """``[design.geometry]``: the vehicle's shape around the designed motors, for drag from
+    geometry (``[design] aero = "geometry"``) and structure from geometry (``mass = "geometry"``).
+    The designed stages are the bottom of the stack, bottom first in phase order; above the top one
+    sits the upper module (the vehicle's undesigned stages, Vega's AVUM) inside the fairing
+    (lvmdo.geometry.body, docs/geometry.md)."""
+
+    fairing_diameter: Quantity("m", gt=0, description="outer diameter of the fairing (default: sized for the "
+                               "payload envelope)") | None = None
+    fairing_cylinder_length: Quantity("m", gt=0, description="fairing cylinder length (default: sized for the "
+                                      "payload envelope)") | None = None
+    fairing_nose_length: Quantity("m", gt=0, description="fairing cone length (default: sized for the payload "
+                                  "envelope, 20 deg half-angle)") | None = None
+    payload_envelope_diameter: Quantity("m", gt=0, description="usable payload envelope diameter: the fairing "
+                                        "is sized for it, or must hold it") | None = None
+    payload_envelope_height: Quantity("m", gt=0, description="usable payload envelope height (cylinder part)") | None = None
+    boattail_length: Quantity("m", ge=0, description="the fairing's lower cone down to the upper module's "
+                              "diameter (taken from the fairing cylinder)") = 0.8
+    top_diameter: Quantity("m", gt=0, description="diameter of the upper module on the top designed stage (Vega: "
+                           "the AVUM, 1.9 m)")
+    top_protrusion: Quantity("m", ge=0, description="how far the upper module's engine reaches into the top "
+                             "interstage") = 0.0
+    interstage_material: Literal["aluminium", "composite"] = Field(
+        "aluminium", description="interstage and skirt material (areal density, lvmdo.geometry.structure)")
+    stage_length_max: Quantity("m", gt=0, le=40, description="every stage's length (nozzle exit to the top of its "
+                               "interstage) at most this; 40 m bounds any one stage (the segmented Shuttle SRB "
+                               "is ~38 m, lvmdo.geometry.shapes.STAGE_LENGTH_MAX)") = 40.0
+    roughness: Quantity("m", gt=0, le=1e-3, description="surface roughness height for the skin friction "
+                        "(OpenRocket Table 3.2: 20 um, mass-production paint)") = 20e-6
+
+
 class DesignSpec(StrictModel):
     approach: Literal["coupled", "decoupled"] = Field("coupled", description="coupled: one NLP, min GLOM (Sec 5.2); decoupled: the staging-trajectory loop on ΔV (Sec 5.1)")
     payload_mass: Quantity("kg", gt=0, description="desired payload (fixed)")
@@ -140,6 +171,16 @@ class DesignSpec(StrictModel):
         "taken to hold the fairing). 'in_stage' needs the fairing to drop with a designed stage's structure "
         "and that stage sized by a ratio (no structural_mer); the trajectory then flies no separate fairing "
         "mass, and a fairing heat-flux limit still applies at the jettison")
+    aero: Literal["table", "geometry"] = Field(
+        "table", description="drag of the design NLP: the phases' C_D tables (or [aero]), or the zero-lift "
+        "build-up from the designed vehicle's geometry (lvmdo.aero.buildup, [design.geometry]; needs every "
+        "designed stage a motor). The constant_first step always flies the tables")
+    mass: Literal["ratio", "geometry"] = Field(
+        "ratio", description="a designed motor stage's structure beyond its motor: the fixed "
+        "other_structural_mass, or interstage, skirts, TVC and wiring from the geometry and loads "
+        "(lvmdo.geometry.structure, [design.geometry]); ε is then an output of the design")
+    geometry: GeometryDesignSpec | None = Field(None, description="the vehicle's shape for aero / mass = "
+                                                "'geometry'")
     reference_delta_v: Quantity("m/s", gt=0, description="ΔV of the designed stages for the reference "
                                 "staging (default: the ideal ΔV of the base vehicle's stages)") | None = None
     decoupled: DecoupledSpec = Field(default_factory=DecoupledSpec)

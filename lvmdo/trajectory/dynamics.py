@@ -131,13 +131,17 @@ class PhaseForces:
     #: piecewise-linear thrust: knot values (N) and the burn time (s)
     knots: object = None
     burn_time: float = 0.0
+    #: drag from geometry: the body_geometry values (m) of the phase's body
+    body: object = None
 
     @cached_property
     def params(self) -> dict:
         """The model's other inputs at one node, as arrays (built once)."""
         m = self.model
-        out = {"exit_area": self.exit_area} if m.pressure_corrected else {}
-        if m.aero:
+        out = {"exit_area": self.exit_area} if m.needs_exit_area else {}
+        if m.aero and m.body is not None:
+            out["body_geometry"] = self.body
+        elif m.aero:
             out["s_ref"] = self.s_ref
             if m.cd_table is None:
                 out["cd"] = self.cd
@@ -214,5 +218,6 @@ def phase_forces(study, tp) -> list[PhaseForces]:
                                # the plan's knots: a design replaces the plan by the optimal vehicle's
                                # (the parameter option's val is only its initial value)
                                knots=None if shape is None else np.asarray(shape.knots, float),
-                               burn_time=0.0 if shape is None else shape.burn_time))
+                               burn_time=0.0 if shape is None else shape.burn_time,
+                               body=None if plan.body is None else np.asarray(plan.body.values()[:-1], float)))
     return out

@@ -125,7 +125,9 @@ def _ode_kwargs(settings: PhaseSettings, aero: bool, plan=None) -> dict:
         extra.update(thrust_table=plan.table, thrust_units=plan.table_units)
     if plan is not None and getattr(plan, "thrust_shape", None) is not None:
         extra["thrust_knots"] = plan.thrust_shape.segments
-    if settings.cd_table is not None:
+    if plan is not None and getattr(plan, "body", None) is not None and aero:
+        extra.update(body=plan.body, jet_on=not plan.is_coast)
+    elif settings.cd_table is not None:
         extra["cd_table"] = settings.cd_table
     if settings.atmosphere_table is not None:
         extra["atmosphere_table"] = settings.atmosphere_table
@@ -171,6 +173,11 @@ def _add_vehicle_parameters(phase, plan, settings: PhaseSettings, aero: bool):
         phase.add_parameter("thrust_vac", val=plan.thrust_vac, units="N", opt=False, static_target=False)
     phase.add_parameter("isp", val=plan.isp, units="s", opt=False, static_target=False)
     phase.add_parameter("exit_area", val=plan.exit_area, units="m**2", opt=False, static_target=False)
+    body = getattr(plan, "body", None)
+    if aero and body is not None:  # drag from geometry: the designed body (section lengths, diameters)
+        phase.add_parameter("body_geometry", val=np.asarray(body.values()[:-1]), shape=(len(body.values()) - 1,),
+                            units="m", opt=False, static_target=True)
+        return
     if aero and settings.cd_table is None:
         phase.add_parameter("cd", val=settings.cd, units=None, opt=False, static_target=False)
     if aero:

@@ -21,6 +21,7 @@ from lvmdo.study.schema import StageSpec
 from lvmdo.vehicle.ideal import stage_delta_v
 from lvmdo.vehicle.limits import default_thrust_bounds
 from lvmdo.vehicle.motor_design import motor_stage, size_motor
+from lvmdo.vehicle.physical import aero_bodies, check_geometry, geometry_active, stack_values
 from lvmdo.vehicle.sequence import unit_thrust_and_mdot
 from lvmdo.vehicle.serial_equivalent import serial_equivalent, serial_study_tables
 
@@ -72,7 +73,8 @@ class DesignValues:
     ``max(segments, 1) + 1`` knots evenly spaced over t_b, as :class:`ThrustShapeComp` outputs
     them (a constant thrust: two equal knots). A motor stage also has its structural mass ``m_s``
     (kg), Isp (s, knot-consistent), nozzle exit area (m**2) and ``motor`` geometry (the design
-    variables of :mod:`lvmdo.vehicle.motor_design`, SI)."""
+    variables of :mod:`lvmdo.vehicle.motor_design`, SI); with geometry, the stack and the drag
+    bodies (:func:`apply_geometry`)."""
 
     m_p: dict[str, float]
     t_b: dict[str, float]
@@ -81,6 +83,10 @@ class DesignValues:
     isp: dict[str, float] = field(default_factory=dict)
     exit_area: dict[str, float] = field(default_factory=dict)
     motor: dict[str, dict] = field(default_factory=dict)
+    #: ``[design] aero / mass = "geometry"``: the stack (:func:`lvmdo.vehicle.physical.stack_values`)
+    #: and phase index → (lowest attached stage, BodyGeometry) of the phases with drag
+    geometry: dict = field(default_factory=dict)
+    bodies: dict = field(default_factory=dict)
 
     def structural_mass(self, d) -> float:
         """m_s of designed stage ``d``: the design's own (a motor's) or its model's of m_p."""
@@ -210,6 +216,7 @@ def designed_stages(study) -> list[DesignedStage]:
     out.sort(key=lambda d: d.phase)
     out = _fairing_in_stage(study, out)  # [design] fairing = "in_stage": the fairing inside one ε
     _check_equal_groups(spec.equal_burn_times, {d.name: d for d in out})
+    check_geometry(study, out)  # aero / mass = "geometry": a stack of designed motors
     return out
 
 
@@ -411,7 +418,24 @@ def reference_design(study, stages: list[DesignedStage], delta_v: float | None =
     for d in stages:
         if d.motor is not None:  # the motor that holds the staging's m_p and burns it in t_b
             motor_values(d, size_motor(d.motor, m_p[d.name], t_b[d.name], d.segments), values)
+    apply_geometry(study, stages, values)
     return values
+
+
+def apply_geometry(study, stages: list[DesignedStage], values: DesignValues) -> None:
+    """With ``[design] aero / mass = "geometry"`` (every designed stage a motor, their values set):
+    the stack's geometry and structure (:func:`lvmdo.vehicle.physical.stack_values`) into
+    ``values.geometry``, each stage's m_s = motor inert + interstage, skirts, TVC, wiring (mass =
+    "geometry"), the phases' drag bodies (aero = "geometry")."""
+    if not geometry_active(study):
+        return
+    sv = stack_values(study, stages, values)
+    values.geometry = sv
+    if study.design.mass == "geometry":
+        for d, m in zip(stages, sv["dry_mass"]):
+            values.m_s[d.name] = float(m)
+    if study.design.aero == "geometry":
+        values.bodies = aero_bodies(study, stages, sv["x"])
 
 
 def motor_values(d: DesignedStage, geom: dict, values: DesignValues) -> None:
@@ -494,3 +518,4 @@ def check_design(study, stages: list[DesignedStage], ref: DesignValues) -> None:
                          "thrust_bounds whose upper value lifts the vehicle off (T/W > 1)")
     if not math.isfinite(m0):
         raise StudyError("design.reference_delta_v", "the reference staging failed", "a feasible ΔV")
+

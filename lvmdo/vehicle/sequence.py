@@ -68,6 +68,9 @@ class PhasePlan:
     #: a :class:`lvmdo.propulsion.thrust_shape.PiecewiseLinearThrust` over the phase (duration =
     #: its burn time), or None; exclusive with ``table``
     thrust_shape: object = None
+    #: drag from geometry (a designed vehicle, ``[design] aero = "geometry"``): the phase's body, a
+    #: :class:`lvmdo.aero.buildup.BodyGeometry` with its values, or None (C_D table or constant)
+    body: object = None
 
     @property
     def is_coast(self) -> bool:

@@ -5,6 +5,7 @@ import openmdao.api as om
 import pytest
 from partials_check import assert_partials
 
+from lvmdo.aero.buildup import BodyGeometry, Section, zero_lift_drag
 from lvmdo.atmosphere.nrlmsis_table import NRLMSISTable
 from lvmdo.constants import OMEGA_EARTH, R_EQUATOR
 from lvmdo.ode import AscentODE
@@ -126,3 +127,54 @@ def test_rates_only_equal_full_evaluation(name, opts):
     ref, got = atmosphere_function(*args)(h), pressure_function(*args)(h)
     np.testing.assert_array_equal(got[0], ref[1])
     np.testing.assert_array_equal(got[1], ref[5])
+
+
+# drag from geometry (issue 22): Vega-like body, nose first (the layout of tests/unit/test_aero_buildup.py)
+BODY = BodyGeometry((Section("fairing", "nose", 4.0, 2.6, "cone"), Section("fairing_cyl", "cylinder", 3.1),
+                     Section("boattail", "transition", 0.8, 1.9), Section("upper", "cylinder", 9.1),
+                     Section("flare", "transition", 2.0, 3.0), Section("p80", "cylinder", 11.0)))
+BODY_OPTIONS = {
+    "body_jet_on": {"body": BODY, "jet_on": True, "thrust_model": "pressure_corrected", "atmosphere": "us76"},
+    "body_jet_on_vacuum_thrust": {"body": BODY, "jet_on": True},
+    "body_coast": {"body": BODY, "atmosphere": "nrlmsis", "atmosphere_table": NRL},
+}
+
+
+def _body_problem(opts):
+    p = om.Problem(reports=None)
+    p.model.add_subsystem("ode", AscentODE(num_nodes=NN, extra_outputs=True, **opts), promotes=["*"])
+    p.setup(force_alloc_complex=True)
+    x = {k: v for k, v in _inputs(opts).items() if k not in ("cd", "s_ref")}
+    x["body_geometry"] = np.array(BODY.values()[:-1]) * np.linspace(0.9, 1.1, len(BODY.values()) - 1)
+    if opts.get("jet_on", False):
+        x["exit_area"] = np.full(NN, 1.7)
+    for k, v in x.items():
+        p.set_val(k, v)
+    p.run_model()
+    return p, x
+
+
+@pytest.mark.parametrize("name", list(BODY_OPTIONS))
+def test_fused_body_partials_complex_step(name):
+    """The build-up inside the fused ODE: every partial (flight state, body geometry, exit area)
+    against complex step (the build-up answers a complex input with its forward-mode derivatives)."""
+    p, _ = _body_problem(BODY_OPTIONS[name])
+    data = assert_partials(p, method="cs", atol=1e-8, rtol=1e-8)
+    assert ("cd", "body_geometry") in data["ode.ode"] and ("drag", "body_geometry") in data["ode.ode"]
+    assert (("cd", "exit_area") in data["ode.ode"]) == BODY_OPTIONS[name].get("jet_on", False)
+
+
+def test_fused_body_drag_is_the_buildup():
+    """C_D and the drag of the ODE are lvmdo.aero.buildup.zero_lift_drag at the ODE's own flight
+    conditions and D = ½ ρ C_D (π d_max²/4) |v_rel|² (Eq 4.15) with d_max the body's largest
+    diameter, computed here by hand."""
+    opts = BODY_OPTIONS["body_jet_on"]
+    p, x = _body_problem(opts)
+    geo = list(x["body_geometry"]) + [1.7]
+    cd, _, _ = zero_lift_drag(BODY, p.get_val("mach"), p.get_val("rho"), p.get_val("v_rel_mag"), p.get_val("T"),
+                              jet_on=True, values=geo)
+    np.testing.assert_allclose(p.get_val("cd"), cd, rtol=1e-14)
+    names = BODY.parameter_names()
+    d_max = max(v for n, v in zip(names, geo) if n.endswith("_diameter"))
+    drag = 0.5 * p.get_val("rho") * cd * (np.pi * d_max ** 2 / 4) * p.get_val("v_rel_mag") ** 2
+    np.testing.assert_allclose(p.get_val("drag_mag").ravel(), drag, rtol=1e-12)
