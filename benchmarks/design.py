@@ -33,7 +33,8 @@ from _common import peak_rss_mb, write_results  # noqa: E402
 
 STUDIES = ['design_vega_peo_coupled_const', 'design_vega_peo_coupled_shaped',
            'design_vega_peo_coupled_shaped_unconstrained', 'design_taurus_sso_coupled',
-           'design_vega_peo_decoupled', 'design_delta3_2slv_decoupled', 'design_vega_peo_coupled_motors']
+           'design_vega_peo_decoupled', 'design_delta3_2slv_decoupled', 'design_vega_peo_coupled_motors',
+           'design_vega_peo_coupled_physical']
 THESIS_SECONDS = {'design_vega_peo_decoupled': 369.0, 'design_vega_peo_coupled_const': 28.0,
                   'design_vega_peo_coupled_shaped': 530.0, 'design_vega_peo_coupled_shaped_unconstrained': 132.0}
 THESIS_GLOM = {'design_vega_peo_coupled_const': 127245.0, 'design_vega_peo_coupled_shaped': 126285.0,

@@ -42,7 +42,11 @@ Components
     :class:`OrbitElementsComp`, :class:`ThrustShapeComp`, :class:`StageSizingComp`,
     :class:`GlomComp`; solid motors: :class:`MotorStageComp` (a designed motor's burn-back as thrust
     knots, burn time, Isp, p_c and erosive margins), :class:`MotorMassComp` (case, insulation,
-    nozzle), :class:`MotorPerformanceComp` (a motor's integral figures, for fits);
+    nozzle), :class:`MotorPerformanceComp` (a motor's integral figures, for fits); geometry and
+    drag: :class:`BodyGeometry` / :class:`Section` (an axisymmetric body), :class:`DragBuildupComp`
+    (its zero-lift drag build-up over Mach and Reynolds), :class:`StackBodyComp` (each flight
+    phase's body from a stack of stages), :class:`StageStructureComp` (skirts, TVC, wiring, dry mass
+    and ε of a stage);
     :func:`make_driver` builds a driver by name.
 
 Speed-ups
@@ -71,11 +75,14 @@ warnings.filterwarnings("ignore", message="The INF_BOUND sentinel")
 import openmdao.api as om  # noqa: E402
 
 from lvmdo import pipeline  # noqa: E402
+from lvmdo.aero.buildup import BodyGeometry, Section  # noqa: E402
+from lvmdo.aero.buildup_comp import DragBuildupComp  # noqa: E402
 from lvmdo.design.coupling import DesignCoupling  # noqa: E402
 from lvmdo.design.group import DesignedStage, VehicleDesignGroup  # noqa: E402
 from lvmdo.drivers import coloring_cache  # noqa: E402
 from lvmdo.drivers.factory import make_driver as _make_driver  # noqa: E402
 from lvmdo.errors import StudyError  # noqa: E402
+from lvmdo.geometry.body import StackBodyComp, StageStructureComp  # noqa: E402
 from lvmdo.kinds import approach_module  # noqa: E402
 from lvmdo.mass.sizing import PowerLawMER, StructuralRatio  # noqa: E402
 from lvmdo.mass.sizing_comp import GlomComp, StageMassComp  # noqa: E402
@@ -103,6 +110,7 @@ __all__ = [
     "AscentODE", "StagingComp", "VehicleDesignGroup", "DesignedStage", "StructuralRatio", "PowerLawMER",
     "OrbitElementsComp", "ThrustShapeComp", "StageSizingComp", "GlomComp",
     "MotorStageComp", "MotorMassComp", "MotorPerformanceComp",
+    "BodyGeometry", "Section", "DragBuildupComp", "StackBodyComp", "StageStructureComp",
     "speedups",
 ]
 

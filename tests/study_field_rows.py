@@ -146,6 +146,15 @@ MOTOR_TABLE = ('{propellant = "HTPB1912", grain = "bates", grain_segments = 2, r
 #: stage s1 of the tiny coupled design as a designed motor (its burn time follows from the grain)
 MOTOR0 = ('design.stages.0.thrust_model="motor"', "design.stages.0.thrust_max=900000.0", "design.stages.0.segments=2",
           f"design.stages.0.motor={MOTOR_TABLE}")
+#: both stages of the tiny coupled design as motors stacked from geometry (issue 22): s1 1.2-1.8 m, s2
+#: 0.8-1.0 m under a 0.6 m upper module, a 1.2 m fairing (the stack's diameters apart, as check_geometry asks)
+MOTOR1_TABLE = MOTOR_TABLE.replace("r_case_bounds = [0.6, 0.9]", "r_case_bounds = [0.4, 0.5]").replace(
+    "r_port_bounds = [0.1, 0.5]", "r_port_bounds = [0.1, 0.35]")
+GEOMETRY_TABLE = ('{fairing_diameter = 1.2, fairing_cylinder_length = 2.0, fairing_nose_length = 1.5, '
+                  'boattail_length = 0.3, top_diameter = 0.6}')
+MOTORS_GEOMETRY = (*MOTOR0, 'design.stages.1.thrust_model="motor"', "design.stages.1.thrust_max=120000.0",
+                   "design.stages.1.segments=2", f"design.stages.1.motor={MOTOR1_TABLE}",
+                   f"design.geometry={GEOMETRY_TABLE}", "design.payload_mass=300.0")
 FREE_TB = ("design.stages.0.burn_time_bounds=[60.0, 100.0]", "design.stages.1.burn_time_bounds=[150.0, 220.0]")
 FIXED_TB = ("design.stages.0.burn_time", "design.stages.1.burn_time")
 TRANSFER = ('solve.strategy="transfer_first"', "phases.0.orbit.apogee_at_target=true",
@@ -329,6 +338,15 @@ COUPLED = {
     "design.equal_burn_times": a('design.equal_burn_times=[["s1", "s2"]]', context=FREE_TB, context_unset=FIXED_TB),
     "design.serial_equivalent": r("design.serial_equivalent=true", "design.serial_equivalent"),
     "design.decoupled": r("design.decoupled.max_iter=5", "design.decoupled"),
+    "design.aero": [a('design.aero="geometry"', context=(*MOTORS_GEOMETRY, 'design.mass="geometry"'),
+                      context_unset=FIXED_TB), r('design.aero="geometry"', "design.geometry")],
+    "design.mass": [a('design.mass="geometry"', context=(*MOTORS_GEOMETRY, 'design.aero="geometry"'),
+                      context_unset=FIXED_TB), r('design.mass="geometry"', "design.geometry")],
+    "design.geometry": [a("design.geometry.boattail_length=0.5", context=(*MOTORS_GEOMETRY, 'design.aero="geometry"'),
+                          context_unset=FIXED_TB),
+                        a("design.geometry.interstage_material=\"composite\"",
+                          context=(*MOTORS_GEOMETRY, 'design.mass="geometry"'), context_unset=FIXED_TB),
+                        r(f"design.geometry={GEOMETRY_TABLE}", "design.geometry")],
     **{f"design.stages.motor.{k}": [a(f"design.stages.0.motor.{k}={v}", context=MOTOR0,
                                       context_unset=["design.stages.0.burn_time"]),
                                     r(f"design.stages.0.motor={MOTOR_TABLE}", "design.stages[0].motor")]
@@ -366,6 +384,9 @@ DECOUPLED = {
                                   'design.stages.1.name="s2"', unset=["phases.0.duration", "phases.1.duration_bounds"],
                                   base="decoupled_serial"),
     "design.stages.motor": r(f"design.stages.0.motor={MOTOR_TABLE}", "design.stages[0].motor"),
+    "design.aero": r('design.aero="geometry"', "design.aero"),
+    "design.mass": r('design.mass="geometry"', "design.mass"),
+    "design.geometry": r(f"design.geometry={GEOMETRY_TABLE}", "design.geometry"),
     "design.decoupled.delta_v_bracket": a("design.decoupled.delta_v_bracket=[6000.0, 9000.0]"),
     "design.decoupled.payload_tolerance": a("design.decoupled.payload_tolerance=5.0"),
     "design.decoupled.max_iter": a("design.decoupled.max_iter=5"),

@@ -185,6 +185,12 @@ def check_geometry(study, stages) -> None:
                              f"{above} [{lo_up:g}, {hi_up:g}] m: the stack's shape (a cylinder or an interstage "
                              "cone between them) would change during the optimization",
                              "a range apart from the one above by more than 2 %, or the same fixed diameter")
+    if spec.mass == "geometry":  # the structure beyond the motor comes from the geometry
+        for j, ds in enumerate(spec.stages):
+            if ds.motor is not None and "other_structural_mass" in ds.motor.model_fields_set:
+                raise StudyError(f"design.stages[{j}].motor.other_structural_mass", "is the fixed structure beyond "
+                                 "the motor, and mass = 'geometry' computes it (interstage, skirts, TVC, wiring)",
+                                 "leave it out with mass = \"geometry\"")
     for j, d in enumerate(stages):  # the longest case the bounds allow is a stage that can be built
         longest = d.motor.segments * d.motor.bounds["length"][1]
         if longest > gs.STAGE_LENGTH_MAX:

@@ -130,6 +130,7 @@ def test_the_model_wires_geometry_into_drag_and_mass():
     ('design.stages.0.motor.length_bounds=[[0.5, 12.0], "m"]', "design.stages[0].motor.length_bounds"),
     ('design.stages.1.motor.r_case_bounds=[[0.8, 0.95], "m"]', "design.stages[1].motor.r_case_bounds"),
     ('design.geometry.boattail_length=[4.0, "m"]', "design.geometry.boattail_length"),
+    ("design.stages.0.motor.other_structural_mass=100.0", "design.stages[0].motor.other_structural_mass"),
 ])
 def test_bad_geometry_exit_2_one_line_nothing_written(tmp_path, override, field):
     out = tmp_path / "reports"
