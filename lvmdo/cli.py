@@ -71,7 +71,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="rebuild report.md / report.html and the plots of a run directory "
                                       "from its recorded data (no solve)")
     p.add_argument("run_dir", help="a run directory, e.g. reports/delta3_gto/20260101T000000Z")
-    p = sub.add_parser("doe", help="run a DOE / trade study ([study] kind = doe); under mpirun the ranks share the cases")
+    p = sub.add_parser("doe", help="run a DOE / trade study ([study] kind = doe) or an architecture study (kind = "
+                                   "architecture); under mpirun the ranks share the cases")
     _add_common(p)
     _add_run_options(p)
     p.add_argument("--resume", nargs="?", const=True, default=False, metavar="RUN_DIR",
@@ -172,14 +173,20 @@ def cmd_report(args) -> int:
 
 def cmd_doe(args) -> int:
     study = _load(args)
-    if study.study.kind != "doe":
-        raise StudyError("study.kind", f"is '{study.study.kind}', this command runs 'doe' studies",
-                         "doe").with_file(args.study)
-    from lvmdo.pipeline.doe import run_doe  # deferred: per-command module (OpenMDAO's DOEDriver)
+    if study.study.kind not in ("doe", "architecture"):
+        raise StudyError("study.kind", f"is '{study.study.kind}', this command runs 'doe' and 'architecture' studies",
+                         "doe, architecture").with_file(args.study)
+    # deferred: per-command module (OpenMDAO's DOEDriver; the architecture runner over it)
+    from lvmdo.pipeline.architecture import run_architectures, run_doe, write_outcome_report
     from lvmdo.writers import to_json  # deferred: numpy, only for commands that write JSON
 
     with contextlib.redirect_stdout(sys.stderr):
-        outcome = run_doe(study, args.out or default_reports_root(), resume=args.resume, progress=not args.quiet)
+        if study.study.kind == "architecture":  # its designs as the cases, then its own report
+            outcome = run_architectures(study, args.out or default_reports_root(), resume=args.resume,
+                                        progress=not args.quiet)
+            write_outcome_report(outcome, study)
+        else:
+            outcome = run_doe(study, args.out or default_reports_root(), resume=args.resume, progress=not args.quiet)
     if _mpi_rank() == 0:
         s = outcome.result.summary
         if args.json:

@@ -16,6 +16,7 @@ KINDS: dict[str, tuple[str, str]] = {
     "design": ("lvmdo.approaches.design_study", "lvmdo.reports.design_report"),
     "doe": ("lvmdo.pipeline.doe", "lvmdo.reports.doe_report"),
     "motor": ("lvmdo.approaches.motor_study", "lvmdo.reports.motor_report"),
+    "architecture": ("lvmdo.pipeline.architecture", "lvmdo.reports.architecture_report"),
 }
 
 

@@ -100,8 +100,8 @@ def _finish_dir(path: Path) -> Path:
     return final
 
 
-def _warm_starts(study, design):
-    if study.doe.warm_start and design.cases and usable(design.cases[0].study):
+def _warm_starts(options, design):
+    if options.warm_start and design.cases and usable(design.cases[0].study):
         return WarmStarts(design)
     return None
 
@@ -125,14 +125,18 @@ def _default_case_reports(design, spec) -> bool:
 
 
 def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = False, progress: bool = False,
-            solve_hook=None, on_case=None) -> DoeOutcome:
+            solve_hook=None, on_case=None, design=None, options=None, conclude=None) -> DoeOutcome:
     """Run (or resume) the DOE ``study``; ``run_dir`` forces the directory (the pipeline's).
     ``on_case(record)`` is called after each case of this process (benchmarks/doe_memory.py).
+    ``design``, ``options`` (warm_start, case_reports) and ``conclude(study, design, records,
+    complete, path, wall, n_run, ranks, report_errors) -> DoeOutcome`` replace the DOE's own (its
+    [doe] table, its table and report): an architecture study runs its designs through here.
 
     ``resume``: False (fresh directory), True (the newest run of this study under
     ``reports_root``) or a directory. Under ``mpirun`` every rank calls this; rank 0 owns the
     directory, the table and the report."""
-    design = design_of(study)
+    design = design if design is not None else design_of(study)
+    options = options if options is not None else study.doe
     comm = mpi_comm()
     rank, size = (comm.rank, comm.size) if comm is not None else (0, 1)
     t0 = time.perf_counter()
@@ -164,7 +168,7 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
         raise error
     try:
         return _run_share(study, design, path, done, attempt, comm, rank, size, progress, solve_hook,
-                          t0, run_dir is None, on_case)
+                          t0, run_dir is None, on_case, options, conclude)
     except BaseException:
         if comm is not None:  # one rank failing must not leave the others waiting at a barrier
             traceback.print_exc()
@@ -173,11 +177,11 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
 
 
 def _run_share(study, design, path, done, attempt, comm, rank, size, progress, solve_hook, t0, owns_dir,
-               on_case=None):
+               on_case=None, options=None, conclude=None):
     todo = [c for c in design.cases if c.index not in done]
     mine = todo[rank::size]
     db = path / RECORDS / (f"attempt{attempt:03d}_r{rank}.db" if size > 1 else f"attempt{attempt:03d}.db")
-    case_reports = _default_case_reports(design, study.doe)
+    case_reports = _default_case_reports(design, options)
     bar = _progress_bar(len(mine), len(done), len(design.cases), rank, size) if progress else None
     hooks = [h for h in (bar.update if bar else None, on_case) if h is not None]
 
@@ -191,7 +195,7 @@ def _run_share(study, design, path, done, attempt, comm, rank, size, progress, s
         with _logged(path / log_name(rank, size), owns_dir), render.plot_pool(*_plot_pool_args(design, case_reports, size)):
             run_cases(mine, path, db, case_reports, on_case=after_case if hooks else None, solve_hook=solve_hook,
                       problem_name=f"doe_{design.name}_{attempt}_{rank}_{next(_RUNS)}",
-                      warm=_warm_starts(study, design), pending=[] if render.active() else None,
+                      warm=_warm_starts(options, design), pending=[] if render.active() else None,
                       report_errors=report_errors)
     finally:
         if bar is not None:
@@ -201,7 +205,8 @@ def _run_share(study, design, path, done, attempt, comm, rank, size, progress, s
         comm.Barrier()
     outcome = None
     if rank == 0:
-        outcome = _conclude(study, design, path, time.perf_counter() - t0, len(todo), size, owns_dir, report_errors)
+        outcome = _conclude(study, design, path, time.perf_counter() - t0, len(todo), size, owns_dir, report_errors,
+                            conclude)
     if comm is not None:
         outcome = comm.bcast(outcome, root=0)
     return outcome
@@ -221,13 +226,13 @@ def _plot_pool_args(design, case_reports: bool, ranks: int) -> tuple[tuple[str, 
 
 
 def _conclude(study, design, path: Path, wall: float, n_run: int, ranks: int, owns_dir: bool,
-              report_errors=()) -> DoeOutcome:
+              report_errors=(), conclude=None) -> DoeOutcome:
     records = read_records(path)
     complete = len(records) == len(design.cases)
     if complete and owns_dir:  # every case recorded: the directory gets its final name
         path = _finish_dir(path)
     with _logged(path / RUN_LOG, owns_dir):  # what the table and the report print, too
-        return _write_outcome(study, design, records, complete, path, wall, n_run, ranks, report_errors)
+        return (conclude or _write_outcome)(study, design, records, complete, path, wall, n_run, ranks, report_errors)
 
 
 def _write_outcome(study, design, records: dict, complete: bool, path: Path, wall: float, n_run: int,

@@ -46,6 +46,15 @@ def check_study(study) -> None:
         check_driver(study.driver)
     elif kind == "motor":
         check_motor_study(study)
+    elif kind == "architecture":
+        for name in ("requirement", "architecture", "launch", "target"):
+            if getattr(study, name) is None:
+                raise StudyError(name, "missing section for an architecture study", f"[{name}] table")
+        t = study.target
+        if t.inc is None or (t.a is None and t.perigee_altitude is None):
+            raise StudyError("target", "an architecture's ΔV budget needs the orbit's inclination and size",
+                             "inc, and a or perigee_altitude (with apogee_altitude)")
+        check_driver(study.driver)
     elif kind == "doe":
         if study.doe is None:
             raise StudyError("doe", "missing section for a doe study", "[doe] table")

@@ -16,11 +16,11 @@ def load_study(path: str | Path | None = None, overrides: list[str] | None = Non
     data = read_study_dict(path)
     try:
         study = validate_study(apply_overrides(data, overrides or []), study_dirs(path))
-        if study.study.kind == "doe":  # expand and validate every case before anything runs
-            # deferred: DOE studies only (the DOE expansion and its plot vocabulary; a staging run skips them)
-            from lvmdo.study.doe_design import attach_design
+        if study.study.kind in ("doe", "architecture"):  # expand and validate every case before anything runs
+            # deferred: DOE and architecture studies only (their expansions; a staging run skips them)
+            from lvmdo.study.architecture_design import attach_cases
 
-            attach_design(study, path)
+            attach_cases(study, path, apply_overrides(data, overrides or []))
         return study
     except StudyError as exc:
         raise exc.with_file(str(path)) from None

@@ -11,12 +11,13 @@ from typing import Literal
 from pydantic import Field, PrivateAttr, model_validator
 
 from lvmdo.propulsion.motor_catalog import fill_stage_from_motor
+from lvmdo.study.architecture_spec import ArchitectureSpec, RequirementSpec
 from lvmdo.study.design_spec import DesignSpec
 from lvmdo.study.fields import ComponentRef, DriverName, OrderedPair, Quantity, QuantityList, StrictModel
 from lvmdo.study.motor_spec import MotorSpec
 from lvmdo.study.sensitivity_spec import SensitivitySpec
 
-StudyKind = Literal["staging", "trajectory", "design", "doe", "motor"]
+StudyKind = Literal["staging", "trajectory", "design", "doe", "motor", "architecture"]
 
 
 class StudyMeta(StrictModel):
@@ -181,6 +182,9 @@ class PhaseSpec(StrictModel):
     aero: bool = Field(True, description="aerodynamic drag in this phase (false: vacuum)")
     cd_table: ComponentRef("aero") | None = Field(None, description="C_D(Mach) table name (`lvmdo list`) or file "
                                                   "(components/aero/*.toml); its diameter sets S_ref")
+    reference_area: Quantity("m**2", gt=0, description="S_ref of this phase's cd_table when the vehicle is "
+                             "not the table's (a generic C_D curve on this vehicle's cross-section); default "
+                             "the table's") | None = None
     constraints: PathConstraintSpec = Field(default_factory=PathConstraintSpec, description="path constraints of this phase")
     orbit: PhaseOrbitSpec | None = Field(None, description="orbit constraints at the end of this (not last) phase")
     segments: int = Field(10, ge=2, le=200, description="Radau segments of the phase's mesh")
@@ -315,3 +319,5 @@ class Study(StrictModel):
     reference: dict[str, ReferenceSpec] = Field(default_factory=dict, description="summary key -> published value")
     doe: DoeSpec | None = None
     motor: MotorSpec | None = None
+    requirement: RequirementSpec | None = None
+    architecture: ArchitectureSpec | None = None

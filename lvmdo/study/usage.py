@@ -34,6 +34,7 @@ KIND_TABLES = {
                    "driver", "guess", "solve", "reference", "sensitivity"},
     "doe": {"study", "doe"},
     "motor": {"study", "motor", "reference"},
+    "architecture": {"study", "requirement", "architecture", "environment", "launch", "target", "driver", "guess"},
 }
 KIND_TABLES["design"] = KIND_TABLES["trajectory"] | {"design"}
 #: why a kind does not read a table (the 'allowed' part of the error)
@@ -43,6 +44,8 @@ _KIND_READS = {
                   "[driver], [guess], [solve], [reference], [sensitivity]",
     "design": "the tables of a trajectory study and [design]",
     "motor": "[study], [motor] and [reference] (a solid motor: propellant, grain, nozzle, case, fit)",
+    "architecture": "[study], [requirement], [architecture] and [launch], [target], [environment], [driver], "
+                    "[guess] (every architecture is a coupled design built from them)",
     "doe": "[study] and [doe] (every case is a run of the [doe] base study; settings go in [doe] set or "
            "the factors)",
 }
@@ -134,6 +137,10 @@ def _check_phases(study, designed: dict) -> None:
         if ph.cd_table is not None and not ph.aero:
             raise StudyError(f"{where}.cd_table", "the phase has aero = false (no drag, no S_ref)",
                              "aero = true with a cd_table, or leave cd_table out")
+        if ph.reference_area is not None and (ph.cd_table is None or not ph.aero):
+            raise StudyError(f"{where}.reference_area", "is the S_ref of the phase's cd_table, and the phase has "
+                             + ("aero = false" if not ph.aero else "none ([aero] sets S_ref then)"),
+                             "a phase with aero = true and a cd_table, or leave reference_area out")
         if not ph.burn:  # Sec 4.1.4.3: in a coast the thrust direction is not a control
             for name in ("alpha_max", "q_alpha_max"):
                 if getattr(ph.constraints, name) is not None:

@@ -89,7 +89,8 @@ def phase_aero(study, phase_spec):
     """(cd, s_ref, CdTable or None) of a phase: its C_D(Mach) file, else the study's [aero]."""
     if phase_spec.cd_table is not None:
         table = load_cd_table(str(resolve_component(phase_spec.cd_table, AERO_DIR)))
-        return 0.0, table.s_ref, table
+        s_ref = phase_spec.reference_area if phase_spec.reference_area is not None else table.s_ref
+        return 0.0, s_ref, table
     return study.aero.cd, reference_area(study.aero), None
 
 
