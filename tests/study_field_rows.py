@@ -8,7 +8,7 @@ a new field add one row, e.g. ``"vehicle.new_field": a("vehicle.new_field=2")`` 
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from lvmdo.catalog import read_study_dict
@@ -67,6 +67,18 @@ def _serial_decoupled():
     return d
 
 
+def _architecture():
+    """Three solid stages (one architecture) for 300 kg to a 500 km circular orbit at 98 deg from
+    Kourou: the expansion sizes it (staging + template) in about 0.1 s."""
+    return {
+        "study": {"name": "fields_arch", "kind": "architecture"},
+        "requirement": {"payload_mass": [300.0, "kg"], "fairing_mass": [100.0, "kg"]},
+        "architecture": {"stages": [3], "upper": ["solid"], "case_material": ["carbon_epoxy"]},
+        "launch": {"latitude": [5.2, "deg"]},
+        "target": {"a": [6878.137, "km"], "inc": [98, "deg"]},
+    }
+
+
 def _sens():
     d = _tiny()
     d["sensitivity"] = {"parameters": ["isp:s1"]}
@@ -85,9 +97,10 @@ BASES = {
                     "doe": {"base": str(STUDIES / "table3_3_gslv.toml"),
                             "factors": {"staging.payload_mass": [2000, 2500]}}},
     "motor": lambda: read_study_dict(STUDIES / "motor_p80.toml"),
+    "architecture": _architecture,
     "doe_trajectory": None,  # a DOE over the tiny trajectory study: written by the tiny_file fixture
 }
-DEFAULT_KINDS = ("staging", "trajectory", "coupled", "decoupled", "doe", "sens", "motor")
+DEFAULT_KINDS = ("staging", "trajectory", "coupled", "decoupled", "doe", "sens", "motor", "architecture")
 
 
 # =========================================================================== rows
@@ -130,7 +143,8 @@ def a(*set, **kw):
 
 
 def r(set, field, **kw):
-    return R(set=(set,) if isinstance(set, str) else tuple(set), field=field, **kw)
+    return R(set=(set,) if isinstance(set, str) else tuple(set), field=field,
+             **{k: tuple(v) if isinstance(v, list) else v for k, v in kw.items()})
 
 
 NRLMSIS = ('environment.atmosphere="nrlmsis"', 'environment.date="2013-05-07T02:06:31"')
@@ -181,7 +195,8 @@ def _other_tables(kind, keep):
             "phases": 'phases=[{name = "p"}]', "target": "target.a=7.0e6", "objective": 'objective.kind="max_payload"',
             "driver": "driver.tol=1e-5", "guess": 'guess.kind="linear"', "solve": "solve.refine_iterations=1",
             "design": ALL_DESIGN, "doe": 'doe={base = "x.toml"}', "reference": REF[0], "motor": ALL_MOTOR,
-            "sensitivity": 'sensitivity={parameters = ["isp:s1"]}'}
+            "sensitivity": 'sensitivity={parameters = ["isp:s1"]}',
+            "requirement": "requirement.payload_mass=1.0", "architecture": "architecture.stages=[3]"}
     return {(kind, t): r(v, t) for t, v in sets.items() if t not in keep}
 
 
@@ -233,6 +248,9 @@ TRAJECTORY = {
     "phases.jettison_fairing": a("phases.0.jettison_fairing=true", context=["vehicle.fairing_mass=300.0"]),
     "phases.aero": a("phases.1.aero=true"),
     "phases.cd_table": a('phases.0.cd_table="vega_full"'),
+    "phases.reference_area": [a("phases.0.reference_area=2.0", context=['phases.0.cd_table="vega_full"']),
+                              r("phases.0.reference_area=2.0", "phases[0].reference_area"),
+                              r("phases.1.reference_area=2.0", "phases[1].reference_area")],  # aero = false
     "phases.constraints.alpha_max": a("phases.0.constraints.alpha_max=0.1"),
     "phases.constraints.q_alpha_max": a("phases.0.constraints.q_alpha_max=5000.0"),
     "phases.constraints.q_max": a("phases.0.constraints.q_max=50000.0"),
@@ -509,6 +527,77 @@ MOTOR = {
     **{k: v for (_, k), v in _other_tables("motor", {"motor", "reference"}).items()},
 }
 
+#: an explicit architecture beside the enumerated one (three solids)
+CANDIDATE = ('architecture.candidates=[{name = "c3", stages = [{kind = "solid"}, {kind = "solid"}, '
+             '{kind = "solid"}]}]',)
+#: the target by its altitudes instead of a
+ARCH_ALTITUDES = ('target.perigee_altitude=[500, "km"]', 'target.apogee_altitude=[500, "km"]')
+ARCH_READS = {"study", "requirement", "architecture", "environment", "launch", "target", "driver", "guess"}
+#: every field the template copies into the generated designs ([launch], [environment], [target],
+#: [driver], [guess]) acts as the trajectory row's on those designs (the "architectures" probe)
+ARCHITECTURE = {
+    "study.name": a('study.name="fields_other"', probe="arch_report"),
+    "study.kind": TRAJECTORY["study.kind"],
+    "study.description": a('study.description="other words"', probe="arch_report"),
+    "requirement.payload_mass": a('requirement.payload_mass=[350.0, "kg"]'),
+    "requirement.fairing_mass": a('requirement.fairing_mass=[150.0, "kg"]'),
+    "requirement.fairing_diameter": a('requirement.fairing_diameter=[2.0, "m"]'),
+    "requirement.q_max": a('requirement.q_max=[60, "kPa"]'),
+    "requirement.alpha_max": a('requirement.alpha_max=[5, "deg"]'),
+    "requirement.axial_accel_max": a('requirement.axial_accel_max=[60, "m/s**2"]'),
+    "architecture.stages": [a("architecture.stages=[2, 3]"), r("architecture.stages=[7]", "architecture.stages"),
+                            r("architecture.stages=[]", "architecture")],
+    "architecture.upper": [a('architecture.upper=["solid", "AVUM"]'),
+                           r('architecture.upper=["P80FW"]', "architecture.upper")],
+    "architecture.case_material": [a('architecture.case_material=["steel_d6ac"]'),
+                                   r('architecture.case_material=["wood"]', "architecture.case_material")],
+    "architecture.propellant": [a('architecture.propellant="HTPB1814"'),
+                                r('architecture.propellant="nope"', "architecture.propellant")],
+    "architecture.candidates.name": [a('architecture.candidates.0.name="c3b"', context=CANDIDATE),
+                                     a(*CANDIDATE),
+                                     r('architecture.candidates.0.name="3st_solid_carbon_epoxy"',
+                                       "architecture.candidates", context=CANDIDATE)],
+    "architecture.candidates.stages.kind": [
+        a('architecture.candidates.0.stages.2.kind="liquid"', 'architecture.candidates.0.stages.2.motor="AVUM"',
+          context=CANDIDATE),
+        r('architecture.candidates.0.stages.0.kind="liquid"', "architecture.candidates[0].stages[0].kind",
+          context=CANDIDATE)],
+    "architecture.candidates.stages.propellant": [
+        a('architecture.candidates.0.stages.0.propellant="HTPB1814"', context=CANDIDATE),
+        r('architecture.candidates.0.stages.0.propellant="nope"', "architecture.candidates[0].stages[0].propellant",
+          context=CANDIDATE)],
+    "architecture.candidates.stages.case_material": [
+        a('architecture.candidates.0.stages.0.case_material="steel_d6ac"', context=CANDIDATE),
+        r('architecture.candidates.0.stages.0.case_material="wood"',
+          "architecture.candidates[0].stages[0].case_material", context=CANDIDATE)],
+    "architecture.candidates.stages.motor": [
+        a('architecture.candidates.0.stages.0.motor="P80FW"', context=CANDIDATE),
+        r('architecture.candidates.0.stages.2.kind="liquid"', "architecture.candidates[0].stages[2].motor",
+          context=CANDIDATE),
+        r('architecture.candidates.0.stages.0.motor="AVUM"', "architecture.candidates[0].stages[0].motor",
+          context=CANDIDATE)],
+    "architecture.case_reports": a("architecture.case_reports=false", probe="arch_runner"),
+    **{k: replace(v, probe=None) for k, v in TRAJECTORY.items() if k.split(".")[0] in ("environment", "launch", "driver")},
+    "guess.kind": a('guess.kind="linear"'),
+    "guess.perturbation": [a("guess.perturbation=1e-3"), r("guess.perturbation=2.0", "guess.perturbation")],
+    "guess.seed": a("guess.seed=1", context=["guess.perturbation=1e-3"]),
+    "target.a": a('target.a=[6978.137, "km"]'),
+    "target.e": a("target.e=0.001"),
+    "target.inc": a('target.inc=[97, "deg"]'),
+    "target.raan": a("target.raan=1.0"),
+    "target.argp": a("target.argp=1.0"),
+    "target.perigee_altitude": a('target.perigee_altitude=[450, "km"]', context=ARCH_ALTITUDES,
+                                 context_unset=["target.a"]),
+    "target.apogee_altitude": a('target.apogee_altitude=[600, "km"]', context=ARCH_ALTITUDES,
+                                context_unset=["target.a"]),
+    "target.altitude_tolerance": a("target.altitude_tolerance=1000.0", context=ARCH_ALTITUDES,
+                                   context_unset=["target.a"]),
+    "target.a_tolerance": a("target.a_tolerance=1000.0"),
+    "target.e_max": a("target.e_max=0.001"),
+    "target.inc_tolerance": a("target.inc_tolerance=0.01"),
+    **{k: v for (_, k), v in _other_tables("architecture", ARCH_READS).items()},
+}
+
 KIND_READS = {"vehicle", "aero", "environment", "launch", "phases", "target", "objective", "driver", "guess",
               "solve", "reference", "sensitivity"}
 ROWS = {**{("trajectory", k): v for k, v in TRAJECTORY.items()},
@@ -520,4 +609,5 @@ ROWS = {**{("trajectory", k): v for k, v in TRAJECTORY.items()},
         **{("staging", k): v for k, v in STAGING.items()},
         **{("doe", k): v for k, v in DOE.items()},
         **{("motor", k): v for k, v in MOTOR.items()},
-        **{("sens", k): v for k, v in SENS.items()}}
+        **{("sens", k): v for k, v in SENS.items()},
+        **{("architecture", k): v for k, v in ARCHITECTURE.items()}}

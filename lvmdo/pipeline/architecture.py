@@ -121,13 +121,13 @@ def run_architectures(study, reports_root=None, run_dir=None, resume=False, prog
 def write_outcome_report(outcome: DoeOutcome, study) -> None:
     """The architecture report of a run made outside the pipeline (``lvmdo doe ARCH.toml``, rank 0),
     with its study file: the pipeline writes both for ``lvmdo run``."""
-    if _rank() != 0:
+    if _mpi_rank() != 0:
         return
     write_study_file(study, outcome.run_dir)
     write_report(outcome.result, study, outcome.run_dir)
 
 
-def _rank() -> int:
+def _mpi_rank() -> int:
     comm = mpi_comm()
     return comm.rank if comm is not None else 0
 

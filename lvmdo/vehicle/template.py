@@ -284,14 +284,17 @@ def template_study(base: dict, requirement: dict, stages: list[StageChoice], nam
         phases.append({"name": "upper", "burn": {"upper": 1}, "aero": False, "segments": 8,
                        "duration_bounds": [[1.0, float(liquid.burn_time)], "s"],
                        "orbit": {"apogee_at_target": True, "perigee_altitude_min": _pair(TRANSFER_PERIGEE_MIN, "m")}})
-    phases[fairing_at]["jettison_fairing"] = True
+    if requirement["fairing_mass"] > 0.0:  # no fairing mass: none to drop
+        phases[fairing_at]["jettison_fairing"] = True
     vehicle = {"payload_mass": _pair(requirement["payload_mass"], "kg"),
                "fairing_mass": _pair(requirement["fairing_mass"], "kg"), "stages": vstages}
     if liquid is not None:
         vehicle["budget"] = {"stage": "upper"}
     out = {k: v for k, v in base.items() if k in ("launch", "environment", "target", "driver", "guess")}
     if liquid is not None:  # flown to the transfer orbit: the target gives its plane and apoapsis radius only
-        out["target"] = {k: v for k, v in out["target"].items() if k in ("a", "inc", "raan")}
+        # (its tolerances act on the all-solid architectures' direct insertion only: docs/architecture_search.md)
+        out["target"] = {k: v for k, v in out["target"].items()
+                         if k in ("a", "e", "perigee_altitude", "apogee_altitude", "inc", "raan")}
     out.update({"study": {"name": name, "kind": "design",
                           "description": "architecture " + " / ".join(s.label() for s in stages)},
                 "vehicle": vehicle, "phases": phases,

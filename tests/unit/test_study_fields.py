@@ -116,11 +116,16 @@ def study_data(base: str, sets=(), unsets=(), tiny_file=None) -> dict:
 
 
 def load(data: dict):
+    raw = copy.deepcopy(data)
     study = validate_study(data, [STUDIES])
     if study.study.kind == "doe":
         from lvmdo.study.doe_design import attach_design
 
         attach_design(study, ROOT / "fields_doe.toml")
+    elif study.study.kind == "architecture":  # as lvmdo.study.load.load_study: the file's dict with the overrides
+        from lvmdo.study.architecture_design import attach_architectures
+
+        attach_architectures(study, ROOT / "fields_arch.toml", raw)
     return study
 
 
@@ -389,7 +394,7 @@ def probe_doe(study, tmp):
             "cases": [c.overrides for c in design.cases], "factors": stable([c.factors for c in design.cases]),
             "columns": stable(design.columns()), "fingerprint": design.fingerprint,
             "plot": stable(plot_spec(design, dict(study.doe.plot), design.base_kind)),
-            "case_reports": _default_case_reports(design, study.doe), "warm": _warm_starts(study, design) is not None}
+            "case_reports": _default_case_reports(design, study.doe), "warm": _warm_starts(study.doe, design) is not None}
 
 
 def probe_doe_report(study, tmp):
@@ -469,12 +474,70 @@ def probe_motor_report(study, tmp):
     return {"report": _write_markdown(_motor_result(study, tmp), study, Path(tmp)).read_text()}
 
 
+def probe_architectures(study, tmp):
+    """The expanded architectures: every generated (validated) coupled design study, its factors,
+    reference sizing and stage labels, and the infeasible ones with their reason (not the design's
+    fingerprint: a hash of the whole file's dict, which any field changes)."""
+    from lvmdo.study.architecture_design import architectures_of
+
+    design = architectures_of(study)
+    return {"cases": stable([[c.factors, c.study.model_dump()] for c in design.cases]), "infeasible": stable(design.infeasible),
+            "references": stable(design.references), "stages": stable(design.stages),
+            "columns": stable(design.columns())}
+
+
+def probe_arch_runner(study, tmp, monkeypatch):
+    """What lvmdo.pipeline.architecture.run_architectures hands the DOE runner (run_doe replaced):
+    the design and the case-report choice the runner makes from its options."""
+    from lvmdo.pipeline import architecture
+    from lvmdo.pipeline.doe import _default_case_reports
+
+    seen = {}
+
+    class _Stop(Exception):
+        pass
+
+    def fake_run_doe(st, **kw):
+        seen.update(kw)
+        raise _Stop
+
+    monkeypatch.setattr(architecture, "run_doe", fake_run_doe)
+    with pytest.raises(_Stop):
+        architecture.run_architectures(study, run_dir=tmp)
+    design = seen["design"]
+    return {"n_cases": len(design.cases), "case_reports": stable(_default_case_reports(design, seen["options"])),
+            "warm": seen["options"].warm_start}
+
+
+def probe_arch_report(study, tmp):
+    """report.md of the architecture study with a made-up record per architecture (glom = 1e5 + case)."""
+    from lvmdo.pipeline.architecture import architecture_row
+    from lvmdo.reports.architecture_report import _write_markdown
+    from lvmdo.result import Result
+    from lvmdo.study.architecture_design import architectures_of
+
+    design = architectures_of(study)
+    rows = []
+    for c in design.cases:
+        name = c.factors["architecture"]
+        record = {"case": c.index, "status": "optimal", "message": "", "factors": c.factors,
+                  "summary": {"glom": 1.0e5 + c.index}}
+        rows.append(architecture_row(name, record, design.references[name], design.stages[name]))
+    infeasible = [{"architecture": n, "status": "infeasible", "message": why} for n, why in design.infeasible]
+    summary = {"status": "optimal", "n_cases": len(rows), "n_failed": 0, "n_infeasible": len(infeasible),
+               "ranks": 1, "wall_time": 1.0, "architectures": rows, "infeasible": infeasible, "pareto": [],
+               "best": rows[0]["architecture"], "payload_mass": study.requirement.payload_mass}
+    return {"report": _write_markdown(Result("architecture", "optimal", summary, {"design": design}), study,
+                                      Path(tmp)).read_text()}
+
+
 PROBES = {"problem": probe_problem, "tstudy": probe_tstudy, "guess": probe_guess, "impacts": probe_impacts,
           "strategy": probe_strategy, "staging": probe_staging, "report": probe_report, "doe": probe_doe,
           "doe_report": probe_doe_report, "sens": probe_sens, "kkt": probe_kkt, "motor": probe_motor,
-          "motor_fit": probe_motor_fit, "motor_report": probe_motor_report}
+          "motor_fit": probe_motor_fit, "motor_report": probe_motor_report, "architectures": probe_architectures,
+          "arch_runner": probe_arch_runner, "arch_report": probe_arch_report}
 DEFAULT_PROBE = {"staging": "staging", "trajectory": "problem", "coupled": "problem", "decoupled": "problem",
-                 "doe": "doe", "sens": "sens", "motor": "motor"}
+                 "doe": "doe", "sens": "sens", "motor": "motor", "architecture": "architectures"}
 
 
 @pytest.fixture(scope="module")
@@ -514,7 +577,7 @@ def fingerprint(probe, data, tmp, monkeypatch):
         study = load(copy.deepcopy(data))
         fn = PROBES[probe]
         with monkeypatch.context() as mp:
-            _FP_CACHE[key] = fn(study, tmp, mp) if probe == "strategy" else fn(study, tmp)
+            _FP_CACHE[key] = fn(study, tmp, mp) if probe in ("strategy", "arch_runner") else fn(study, tmp)
     return _FP_CACHE[key]
 
 

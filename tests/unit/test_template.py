@@ -90,6 +90,9 @@ def test_generated_study_is_a_valid_design(stages, phases):
     assert [p.name for p in study.phases] == phases
     assert study.design.approach == "coupled" and len(study.design.stages) == sum(s.kind == "solid" for s in stages)
     assert sum(p.jettison_fairing for p in study.phases) == 1
+    # without a fairing there is none to drop
+    bare = template_study(BASE, {**REQ, "fairing_mass": 0.0}, stages, "t")
+    assert not any(p.get("jettison_fairing") for p in bare["phases"])
     if stages[-1].kind == "liquid":  # flown to the transfer orbit with its budget (Sec 5.1.3 item 7)
         assert study.phases[-1].orbit.apogee_at_target and study.vehicle.budget.stage == "upper"
         assert study.target.e_max is None
