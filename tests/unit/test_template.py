@@ -7,8 +7,15 @@ import pytest
 
 from lvmdo.constants import G0, R_EQUATOR
 from lvmdo.study.loader import validate_study
-from lvmdo.vehicle.template import StageChoice, known_ratio, reference_sizing, solid_dry_masses, solid_technology, \
-    structural_mer, template_study
+from lvmdo.vehicle.template import (
+    StageChoice,
+    known_ratio,
+    reference_sizing,
+    solid_dry_masses,
+    solid_technology,
+    structural_mer,
+    template_study,
+)
 
 REQ = {"payload_mass": 500.0, "fairing_mass": 300.0, "perigee_altitude": 700e3, "apogee_altitude": 700e3,
        "inc": math.radians(98.19), "latitude": math.radians(5.201), "q_max": 80e3, "alpha_max": 5.0,
