@@ -25,7 +25,8 @@ ROOT = Path(__file__).resolve().parents[1]
 def run(tmp: Path, study: str, tag: str, ranks: int = 0) -> dict:
     cache = tmp / f"cache_{tag}"
     shutil.rmtree(cache, ignore_errors=True)
-    env = dict(os.environ, OPENMDAO_USE_MPI="1" if ranks else "0", OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
+    # OpenMDAO serial in every rank: the ranks split the architectures with mpi4py (lvmdo.doe.runner), as a DOE
+    env = dict(os.environ, OPENMDAO_USE_MPI="0", OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1",
                LVMDO_CACHE=str(cache), PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
     cmd = [sys.executable, "-m", "lvmdo", "doe", str(ROOT / "studies" / f"{study}.toml"), "--quiet", "--json",
            "--out", str(tmp / tag)]
