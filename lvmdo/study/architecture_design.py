@@ -114,10 +114,14 @@ def build_architectures(study, path: Path, raw: dict) -> ArchitectureDesign:
         reasons = "; ".join(f"{n}: {r}" for n, r in infeasible[:3])
         raise StudyError("requirement.payload_mass", f"no architecture can lift {req['payload_mass']:g} kg to the "
                          f"target ({reasons})", "a payload and orbit the architectures can reach")
-    fingerprint = hashlib.sha256(json.dumps({"raw": raw, "cases": [c.factors for c in cases]}, sort_keys=True,
+    # of the validated designs (SI), so that the study file a run records (lvmdo.reports.study_file) expands to
+    # the same design as the file it was written from
+    fingerprint = hashlib.sha256(json.dumps({"cases": [[c.factors, c.study.model_dump(mode="json")] for c in cases],
+                                             "infeasible": infeasible}, sort_keys=True,
                                             default=str).encode()).hexdigest()[:24]
-    return ArchitectureDesign(study.study.name, Path(path), "design", cases, ["architecture", "stages", "upper",
-                                                                             "case_material"], fingerprint,
+    # base_path: no base study (the designs are generated); the study's name stands for it in the manifest
+    return ArchitectureDesign(study.study.name, Path(study.study.name), "design", cases,
+                              ["architecture", "stages", "upper", "case_material"], fingerprint,
                               infeasible=infeasible, references=refs, stages=labels)
 
 
