@@ -17,17 +17,43 @@ SMALL = "studies/arch_small_launcher.toml"
 SHAPED_GLOM = 126055.3
 
 
-@pytest.fixture(scope="module")
-def vega(tmp_path_factory):
-    out = tmp_path_factory.mktemp("arch")
-    p = run_lvmdo("run", VEGA, "--json", "--quiet", "--out", str(out))
+#: Vega's own stages only: the default suite's run (one design, ~25 s); the validation test runs both candidates
+VEGA_MOTORS_ONLY = ('architecture.candidates=[{name = "vega_motors", stages = [{kind = "solid", motor = "P80FW"}, '
+                    '{kind = "solid", motor = "Zefiro23"}, {kind = "solid", motor = "Zefiro9"}, '
+                    '{kind = "liquid", motor = "AVUM"}]}]')
+
+
+def _run(out, *sets):
+    p = run_lvmdo("run", VEGA, "--json", "--quiet", "--out", str(out), *[a for s in sets for a in ("--set", s)])
     assert p.returncode == 0, p.stderr
     return json.loads(p.stdout)
 
 
+@pytest.fixture(scope="module")
+def vega(tmp_path_factory):
+    return _run(tmp_path_factory.mktemp("arch"), VEGA_MOTORS_ONLY)
+
+
+@pytest.fixture(scope="module")
+def vega_both(tmp_path_factory):
+    return _run(tmp_path_factory.mktemp("arch_both"))
+
+
 def test_vega_architecture_against_the_coupled_designs(vega):
-    s = vega
-    assert s["status"] == "optimal" and s["n_cases"] == 2 and s["n_failed"] == 0
+    _check_vega(vega, 1)
+
+
+@pytest.mark.validation
+def test_vega_architecture_from_models_and_from_vegas_stages(vega_both):
+    _check_vega(vega_both, 2)
+    rows = {r["architecture"]: r for r in vega_both["architectures"]}
+    # the template's models (HTPB 1912 on carbon-epoxy, the structure relations) against Vega's booked
+    # stages: lighter structure (docs/geometry.md: P80 -8.8 %, Zefiro 9 -16 % dry mass), a lighter vehicle
+    assert rows["vega"]["glom"] < rows["vega_motors"]["glom"]
+
+
+def _check_vega(s, n):
+    assert s["status"] == "optimal" and s["n_cases"] == n and s["n_failed"] == 0
     for key in ("status", "n_cases", "n_failed", "wall_time"):  # --json as a DOE's
         assert key in s
     rows = {r["architecture"]: r for r in s["architectures"]}
@@ -51,10 +77,10 @@ def test_vega_architecture_against_the_coupled_designs(vega):
 
 
 def test_resume_runs_nothing_again(vega):
-    p = run_lvmdo("doe", VEGA, "--resume", vega["run_dir"], "--json", "--quiet")
+    p = run_lvmdo("doe", VEGA, "--set", VEGA_MOTORS_ONLY, "--resume", vega["run_dir"], "--json", "--quiet")
     assert p.returncode == 0, p.stderr
     again = json.loads(p.stdout)
-    assert again["n_run_now"] == 0 and again["n_recorded"] == 2
+    assert again["n_run_now"] == 0 and again["n_recorded"] == 1
     assert [r["glom"] for r in again["architectures"]] == [r["glom"] for r in vega["architectures"]]
 
 

@@ -2,7 +2,9 @@
 studies/design_vega_peo_coupled_physical.toml solved from its default guess; the stack's lengths,
 each stage's structure and ε recomputed here by hand from the optimum's geometry (the relations of
 docs/geometry.md written out, not lvmdo.geometry); the drag of each phase is the build-up of its
-own, designed body (its sections and reference area); the model's connections (what the N2 draws); bad geometry is exit 2."""
+own, designed body (its sections and reference area); the model's connections (what the N2 draws); bad geometry is exit 2.
+The solve and what reads it are validation tests (46 s: the default suite keeps its time under 20 min);
+the model's connections and the bad input run by default."""
 from __future__ import annotations
 
 import json
@@ -31,6 +33,7 @@ def _frustum(d1, d2, length):  # lateral area of a conical frustum
     return math.pi * 0.5 * (d1 + d2) * math.hypot(length, 0.5 * (d1 - d2))
 
 
+@pytest.mark.validation
 def test_physical_design_is_optimal_and_its_structure_follows_its_geometry(solved):
     s = solved
     assert s["status"] == "optimal"
@@ -81,6 +84,7 @@ def test_physical_design_is_optimal_and_its_structure_follows_its_geometry(solve
     assert d["glom"] == pytest.approx(sum(x["m_stage"] for x in d["stages"]) + sum(d["fixed_items"].values()), rel=1e-12)
 
 
+@pytest.mark.validation
 def test_each_phase_flies_the_drag_of_its_designed_body(solved):
     """The P80 phase's body is a valid build-up geometry (BodyGeometry checks: positive lengths, the cones
     change the diameter, the nose first) made here from the summary's sections; its reference area is the
@@ -152,6 +156,7 @@ def test_geometry_needs_motors_and_its_table(tmp_path):
     assert not out.exists()
 
 
+@pytest.mark.validation
 def test_compare_shows_geometry_and_losses(solved):
     from pathlib import Path
 
