@@ -30,7 +30,16 @@ import numpy as np
 
 from lvmdo.aero.buildup import DEFAULT_ROUGHNESS, BodyGeometry, Section
 
-__all__ = ["StackLayout", "STAGE_INPUTS", "FAIRING_INPUTS"]
+__all__ = ["StackLayout", "STAGE_INPUTS", "FAIRING_INPUTS", "DIAMETER_TOLERANCE", "diameters_differ"]
+
+#: relative difference above which two stacked diameters are joined by a cone (an interstage, the
+#: fairing's boattail), below which they form one cylinder
+DIAMETER_TOLERANCE = 0.02
+
+
+def diameters_differ(a: float, b: float, tolerance: float = DIAMETER_TOLERANCE) -> bool:
+    """Whether diameters ``a`` and ``b`` are joined by a cone rather than one cylinder."""
+    return abs(a - b) > tolerance * max(a, b)
 
 #: per-stage inputs (n,) of :class:`StackBodyComp`, in the order of the input vector x
 STAGE_INPUTS = ("diameter", "case_length", "protrusion", "interstage_length")
@@ -49,7 +58,7 @@ class StackLayout:
     boattail_length: float = 0.8
     nose_shape: str = "cone"
     roughness: float = DEFAULT_ROUGHNESS
-    tolerance: float = 0.02
+    tolerance: float = DIAMETER_TOLERANCE
 
     @property
     def size(self) -> int:
@@ -62,7 +71,7 @@ class StackLayout:
         return 4 * self.n + FAIRING_INPUTS.index(name)
 
     def _differ(self, a, b):
-        return abs(a - b) > self.tolerance * max(a, b)
+        return diameters_differ(a, b, self.tolerance)
 
     def sections(self, bottom: int, ref: dict):
         """The body of the stack from the fairing down to stage ``bottom`` at the reference values

@@ -23,10 +23,8 @@ from lvmdo.pipeline.compare import ideal_check
 from lvmdo.pipeline.doe import DoeOutcome, run_doe
 from lvmdo.reports.architecture_report import write_report
 from lvmdo.reports.study_file import write_study_file
-from lvmdo.result import Result
+from lvmdo.result import SUCCESS, Result
 from lvmdo.study.architecture_design import architectures_of
-
-CONVERGED = ("optimal", "acceptable")
 
 
 @dataclass(frozen=True)
@@ -77,13 +75,13 @@ def architecture_row(name: str, record: dict | None, reference: dict, labels: li
 
 def _rank(rows: list[dict]) -> list[dict]:
     """Converged designs by GLOM, then the others."""
-    ok = sorted((r for r in rows if r.get("status") in CONVERGED), key=lambda r: r["glom"])
-    return ok + [r for r in rows if r.get("status") not in CONVERGED]
+    ok = sorted((r for r in rows if r.get("status") in SUCCESS), key=lambda r: r["glom"])
+    return ok + [r for r in rows if r.get("status") not in SUCCESS]
 
 
 def pareto(rows: list[dict]) -> list[str]:
     """Names of the converged architectures no other beats in both GLOM and dry mass."""
-    ok = [r for r in rows if r.get("status") in CONVERGED and "dry_mass" in r]
+    ok = [r for r in rows if r.get("status") in SUCCESS and "dry_mass" in r]
     return [r["architecture"] for r in ok
             if not any(o["glom"] <= r["glom"] and o["dry_mass"] <= r["dry_mass"]
                        and (o["glom"] < r["glom"] or o["dry_mass"] < r["dry_mass"]) for o in ok)]
@@ -98,13 +96,13 @@ def _conclude(study, design, records: dict, complete: bool, path: Path, wall: fl
             for c in design.cases]
     rows = _rank(rows)
     infeasible = [{"architecture": n, "status": "infeasible", "message": why} for n, why in design.infeasible]
-    n_failed = sum(1 for r in records.values() if r["status"] not in CONVERGED)
+    n_failed = sum(1 for r in records.values() if r["status"] not in SUCCESS)
     status = "optimal" if complete and n_failed == 0 else "not_converged"
     summary = {"status": status, "study": design.name, "kind": "architecture", "n_cases": len(design.cases),
                "n_recorded": len(records), "n_failed": n_failed, "n_infeasible": len(infeasible), "n_run_now": n_run,
                "ranks": ranks, "wall_time": wall, "case_table": str(files[0]), "run_dir": str(path),
                "architectures": rows, "infeasible": infeasible, "pareto": pareto(rows),
-               "best": rows[0]["architecture"] if rows and rows[0].get("status") in CONVERGED else None,
+               "best": rows[0]["architecture"] if rows and rows[0].get("status") in SUCCESS else None,
                "payload_mass": study.requirement.payload_mass, "fingerprint": design.fingerprint}
     if report_errors:
         summary["report_errors"] = list(report_errors)

@@ -12,14 +12,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from lvmdo.reports.architecture_report import PLOT_NAMES  # noqa: E402
+from lvmdo.result import SUCCESS  # noqa: E402
 
-CONVERGED = ("optimal", "acceptable")
 
-
-def write_architecture_plots(output_dir: str | os.PathLike, rows: list[dict]) -> list[Path]:
+def write_architecture_plots(output_dir: str | os.PathLike, rows: list[dict], pareto: list[str]) -> list[Path]:
+    """``rows``: the summary's ranked architectures; ``pareto``: the names on its Pareto front
+    (lvmdo.pipeline.architecture.pareto)."""
     out = Path(output_dir)
     out.mkdir(parents=True, exist_ok=True)
-    ok = [r for r in rows if r.get("status") in CONVERGED]
+    ok = [r for r in rows if r.get("status") in SUCCESS]
     paths = []
 
     def save(fig, stem):
@@ -48,9 +49,7 @@ def write_architecture_plots(output_dir: str | os.PathLike, rows: list[dict]) ->
         if "dry_mass" in r:
             ax.plot(r["dry_mass"] / 1e3, r["glom"] / 1e3, "o")
             ax.annotate(r["architecture"], (r["dry_mass"] / 1e3, r["glom"] / 1e3), fontsize=6)
-    front = sorted((r for r in ok if "dry_mass" in r and not any(
-        o["glom"] <= r["glom"] and o["dry_mass"] <= r["dry_mass"] and (o["glom"] < r["glom"] or o["dry_mass"] < r["dry_mass"])
-        for o in ok if "dry_mass" in o)), key=lambda r: r["dry_mass"])
+    front = sorted((r for r in ok if r["architecture"] in pareto), key=lambda r: r["dry_mass"])
     if front:
         ax.plot([r["dry_mass"] / 1e3 for r in front], [r["glom"] / 1e3 for r in front], "k-", lw=1, label="Pareto front")
         ax.legend(fontsize=7)

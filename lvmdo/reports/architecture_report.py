@@ -86,7 +86,7 @@ def write_report(result, study, run_dir: Path) -> list[Path]:
     s = result.summary
     files = [write_json(run_dir / "summary.json", s)]
     jobs = [render.submit("lvmdo.reports.architecture_plots:write_architecture_plots", run_dir / "plots",
-                          s["architectures"], label="architecture plots")]
+                          s["architectures"], s["pareto"], label="architecture plots")]
     plots, plot_error = render.gather_recorded(jobs, s, run_dir / "summary.json")
     files += plots
     files.append(_write_markdown(result, study, run_dir, plot_error))

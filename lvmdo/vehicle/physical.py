@@ -22,7 +22,7 @@ import numpy as np
 from lvmdo.errors import StudyError
 from lvmdo.geometry import shapes as gs
 from lvmdo.geometry import structure as st
-from lvmdo.geometry.stack import FAIRING_INPUTS, StackLayout
+from lvmdo.geometry.stack import DIAMETER_TOLERANCE, FAIRING_INPUTS, StackLayout, diameters_differ
 
 __all__ = ["fairing_dimensions", "stack_layout", "aero_bodies", "stack_values", "geometry_active", "check_geometry"]
 
@@ -162,7 +162,7 @@ def check_geometry(study, stages) -> None:
         raise StudyError("design.geometry.payload_envelope_height", f"{g.payload_envelope_height:g} m is longer "
                          f"than the fairing cylinder ({fair['fairing_cylinder_length']:g} m)",
                          f"(0, {fair['fairing_cylinder_length']:g}] m, or a longer fairing_cylinder_length")
-    boattail = abs(g.top_diameter - fair["fairing_diameter"]) > 0.02 * max(g.top_diameter, fair["fairing_diameter"])
+    boattail = diameters_differ(g.top_diameter, fair["fairing_diameter"])  # as the stack's layout decides
     if boattail and g.boattail_length >= fair["fairing_cylinder_length"]:
         raise StudyError("design.geometry.boattail_length", f"{g.boattail_length:g} m does not fit in the fairing "
                          f"cylinder ({fair['fairing_cylinder_length']:g} m)",
@@ -174,7 +174,7 @@ def check_geometry(study, stages) -> None:
     # the stack's shape is fixed in the NLP (a transition cannot become a cylinder): each stage's
     # diameter range and the one above it are the same fixed value or apart
     ranges = [tuple(2.0 * v for v in d.motor.bounds["r_case"]) for d in stages] + [(g.top_diameter,) * 2]
-    tol = 0.02
+    tol = DIAMETER_TOLERANCE
     for j in range(len(stages)):
         (lo, hi), (lo_up, hi_up) = ranges[j], ranges[j + 1]
         same = hi - lo <= tol * hi and hi_up - lo_up <= tol * hi_up and abs(lo - lo_up) <= tol * max(hi, hi_up)
