@@ -100,17 +100,34 @@ def read_only():
         _read_only_depth -= 1
 
 
+def own_coloring(prob, search_root: Path) -> Path | None:
+    """The total coloring ``prob`` computed: the one in its own output directory
+    (``{name}_out/coloring_files``), else one under ``search_root`` in a directory of its name. Never
+    another problem's: a design's constant-thrust first step leaves its coloring beside the design's
+    own in the same run directory, and the first of them by path was once cached under the design's
+    key (the Vega-class architecture cases then failed with OpenMDAO's InvalidColoringError)."""
+    try:
+        own = Path(prob.get_coloring_dir("output")) / "total_coloring.pkl"
+    except (AttributeError, TypeError, ValueError):
+        own = None
+    if own is not None and own.is_file():
+        return own
+    name = f"{prob._name}_out"
+    found = sorted(p for p in Path(search_root).rglob("total_coloring.pkl") if name in p.parts)
+    return found[0] if found else None
+
+
 def store(prob, key: str, search_root: Path) -> Path | None:
     """Copy the coloring the run computed into the cache (atomic rename); nothing inside
     :func:`read_only`."""
     if not enabled() or _read_only_depth > 0:
         return None
-    found = sorted(Path(search_root).rglob("total_coloring.pkl"))
-    if not found:
+    found = own_coloring(prob, search_root)
+    if found is None:
         return None
     target = cache_dir() / f"{key}.pkl"
     target.parent.mkdir(parents=True, exist_ok=True)
     tmp = target.with_suffix(f".{os.getpid()}.tmp")
-    shutil.copyfile(found[0], tmp)
+    shutil.copyfile(found, tmp)
     os.replace(tmp, target)
     return target

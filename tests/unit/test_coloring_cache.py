@@ -38,3 +38,32 @@ def test_key_changes_with_the_declared_pattern_not_with_values():
     # atmosphere) gives another total sparsity: the key must differ, bounds and values must not
     assert _key(False) != _key(True)
     assert _key(False) == _key(False, value=2.0)
+
+
+class _Prob:
+    """What coloring_cache.store reads of a Problem: its name and its own coloring directory."""
+
+    def __init__(self, name: str, out: "Path"):
+        self._name, self._out = name, out
+
+    def get_coloring_dir(self, mode):
+        return self._out / f"{self._name}_out" / "coloring_files"
+
+
+def test_store_caches_the_problems_own_coloring_not_a_neighbours(tmp_path, monkeypatch):
+    """A design solved constant-first leaves two colorings in one run directory: step 1's
+    (step1_constant/<name>_constant_out/...) sorts before the design's own (<name>_out/...). The
+    cache once took the first by path, so the design's key held step 1's coloring and the next
+    architecture of the same structure failed with OpenMDAO's InvalidColoringError."""
+    monkeypatch.setenv("LVMDO_CACHE", str(tmp_path / "cache"))
+    monkeypatch.delenv("LVMDO_NO_COLORING_CACHE", raising=False)
+    run = tmp_path / "case"
+    step1 = run / "step1_constant" / "vega_motors_constant_out" / "coloring_files"
+    own = run / "vega_motors_out" / "coloring_files"
+    for d, text in ((step1, b"step 1"), (own, b"design")):
+        d.mkdir(parents=True)
+        (d / "total_coloring.pkl").write_bytes(text)
+    stored = coloring_cache.store(_Prob("vega_motors", run), "k1", run)
+    assert stored.read_bytes() == b"design"
+    # a problem whose own directory has no coloring caches none of its neighbours'
+    assert coloring_cache.store(_Prob("other", tmp_path / "elsewhere"), "k2", run) is None
