@@ -1,5 +1,7 @@
 """The coloring cache's key (lvmdo.drivers.coloring_cache.structure_key) sees the declared
 sparsity: a cached total coloring is exact only for the partial patterns it was computed from."""
+from pathlib import Path
+
 import numpy as np
 import openmdao.api as om
 
@@ -43,7 +45,7 @@ def test_key_changes_with_the_declared_pattern_not_with_values():
 class _Prob:
     """What coloring_cache.store reads of a Problem: its name and its own coloring directory."""
 
-    def __init__(self, name: str, out: "Path"):
+    def __init__(self, name: str, out: Path):
         self._name, self._out = name, out
 
     def get_coloring_dir(self, mode):
