@@ -22,6 +22,9 @@ architecture into a ``kind = "design"`` study dict:
 * **A liquid stage** is the catalog stage as flown (its propellant, structure, engine), not
   resized: the upper module on the designed solids, flown to the transfer orbit with its budget
   (as the Vega designs, thesis Sec 5.1.3 item 7).
+* **Nozzle exit**: a solid's sea-level thrust is T_vac − p A_e with the exit area of its reference
+  motor (ε × the throat of the 90 s burn at 0.8 MEOP; a catalog motor's own), fixed while the
+  design varies the thrust, as the Vega designs keep the vehicle's.
 * **Reference sizing** (thesis Fig 5.12): minimum-GLOM Lagrange staging (Eq 3.39) of the solid
   stages for the ΔV of the budget (Eq 3.24, App C.2 loss fits at lift-off T/W 1.6) less the liquid
   stage's own ideal ΔV, iterated with the structure until every ε settles (ε depends on m_p).
@@ -32,9 +35,12 @@ architecture into a ``kind = "design"`` study dict:
   Drag: the first burn on the generic full-vehicle C_D curve (components/aero/vega_full.toml, the
   OpenTsiolkovsky sample), the second on the upper-composite curve, each on this vehicle's
   largest cross-section; the rest in vacuum.
-* **Design**: coupled, constant thrust, each solid's burn time within [60, 120] s (the last solid
-  of an all-solid vehicle [40, 120] s) and its thrust within [0.3, 3] × the reference thrust
-  m_p Isp g0 / 90 s (the first stage at least lift-off T/W 1.2 of the reference GLOM).
+* **Design**: coupled, constant or shaped thrust (:data:`SHAPED`: the Vega shaped design's
+  segments and thrust ratios, every knot within the constant design's thrust bounds), solved
+  constant first (Sec 5.2.2.2: fixed 90 s burns without path limits, re-staged); each solid's
+  burn time within [60, 120] s (the last solid of an all-solid vehicle [40, 120] s) and its
+  thrust within [0.3, 3] × the reference thrust m_p Isp g0 / 90 s (the first stage at least
+  lift-off T/W 1.2 of the reference GLOM).
 """
 from __future__ import annotations
 
@@ -68,6 +74,9 @@ THRUST_RANGE = (0.3, 3.0)
 #: the staging <-> structure fixed point: passes at most, and the change of every ε at the end
 FIXED_POINT_ITER = 60
 FIXED_POINT_TOL = 1e-11
+#: shaped thrust (segments, T_max/T_min) of the first solid and of the others: the Vega shaped design's
+#: (studies/design_vega_peo_coupled_shaped.toml, thesis Sec 5.2.1 and Table 5.6)
+SHAPED = ((15, 1.5), (3, 2.2))
 #: perigee floor of the transfer orbit a liquid upper stage flies to (as the Vega designs)
 TRANSFER_PERIGEE_MIN = 150e3
 
@@ -190,7 +199,8 @@ def reference_sizing(requirement: dict, stages: list[StageChoice], delta_v: floa
         m_p = [float(x) for x in res.propellant_mass]
         if not all(math.isfinite(x) and x > 0 for x in m_p):
             raise ValueError(f"the staging of {len(solids)} solid stage(s) cannot give {dv_solid:.0f} m/s")
-        dias = [s.motor["diameter"] for s in _solid_stages(solids, m_p)]
+        sized = _solid_stages(solids, m_p)
+        dias = [s.motor["diameter"] for s in sized]
         fair = _fairing_shape(max(top_d or 0.0, requirement.get("fairing_diameter") or 0.0, dias[-1]))
         dry = solid_dry_masses(solids, m_p, top_d or dias[-1], fair)
         new = [float(d / (d + p)) for d, p in zip(dry, m_p)]
@@ -201,7 +211,10 @@ def reference_sizing(requirement: dict, stages: list[StageChoice], delta_v: floa
     else:
         raise ValueError(f"the sizing of the structure did not settle in {FIXED_POINT_ITER} passes")
     ideal = float(sum(m_p) + sum(dry) + top)
-    return {"solids": solids, "liquid": liquid, "m_p": m_p, "m_s": [float(x) for x in dry], "eps": eps,
+    # the nozzle exit of the reference motor (its thrust at sea level is T_vac - p0 A_e), a catalog motor's own
+    exits = [load_motor(c.motor).exit_area if c.known else math.pi * st.exit_diameter ** 2 / 4.0
+             for (c, _), st in zip(solids, sized)]
+    return {"exit_areas": [float(a) for a in exits], "solids": solids, "liquid": liquid, "m_p": m_p, "m_s": [float(x) for x in dry], "eps": eps,
             "diameters": dias, "top_diameter": top_d or dias[-1], "fairing": fair, "glom_ideal": ideal,
             "delta_v": delta_v, "delta_v_solids": dv_solid}
 
@@ -220,11 +233,13 @@ def _pair(v, unit):
     return [float(v), unit]
 
 
-def template_study(base: dict, requirement: dict, stages: list[StageChoice], name: str) -> dict:
+def template_study(base: dict, requirement: dict, stages: list[StageChoice], name: str,
+                   thrust_model: str = "constant") -> dict:
     """The design study dict of one architecture. ``base``: the architecture study's tables that
     every design keeps (launch, environment, target, driver, guess); ``requirement`` SI:
     payload_mass, fairing_mass, target perigee/apogee altitudes and inclination for the budget,
-    latitude, optional fairing_diameter, path limits (q_max, alpha_max, axial_accel_max)."""
+    latitude, optional fairing_diameter, path limits (q_max, alpha_max, axial_accel_max);
+    ``thrust_model`` of the solids: constant, or shaped (:data:`SHAPED`)."""
     budget = delta_v_budget(requirement["perigee_altitude"], requirement["apogee_altitude"], requirement["inc"],
                             requirement["latitude"], thrust_to_weight=LIFTOFF_TW)
     ref = reference_sizing(requirement, stages, budget.total)
@@ -234,7 +249,7 @@ def template_study(base: dict, requirement: dict, stages: list[StageChoice], nam
     for k, ((choice, tech), mp, ms) in enumerate(zip(solids, ref["m_p"], ref["m_s"])):
         sname = f"s{k + 1}"
         vstages.append({"name": sname, "propellant_mass": _pair(mp, "kg"), "structural_mass": _pair(ms, "kg"),
-                        "isp": _pair(tech.isp, "s")})
+                        "isp": _pair(tech.isp, "s"), "exit_area": _pair(ref["exit_areas"][k], "m**2")})
         t_ref = mp * tech.isp * G0 / BURN_TIME
         lo, hi = THRUST_RANGE[0] * t_ref, THRUST_RANGE[1] * t_ref
         if k == 0:  # at least T/W 1.2 at lift-off with the reference GLOM
@@ -244,6 +259,9 @@ def template_study(base: dict, requirement: dict, stages: list[StageChoice], nam
         last_solid_direct = liquid is None and k == n_s - 1
         ds = {"name": sname, "burn_time_bounds": [[40.0 if last_solid_direct else 60.0, 120.0], "s"],
               "thrust_bounds": [[lo, hi], "N"]}
+        if thrust_model == "shaped":  # every knot within the same bounds, the slopes scaled by their top
+            segments, ratio = SHAPED[min(k, 1)]
+            ds.update(thrust_model="shaped", segments=segments, thrust_max=[hi, "N"], thrust_ratio_max=ratio)
         if choice.known:  # a catalog stage's own ratio (the vehicle stage's, by default)
             ds["structural_ratio"] = known_ratio(choice)
         else:
@@ -291,6 +309,10 @@ def template_study(base: dict, requirement: dict, stages: list[StageChoice], nam
     if liquid is not None:
         vehicle["budget"] = {"stage": "upper"}
     out = {k: v for k, v in base.items() if k in ("launch", "environment", "target", "driver", "guess")}
+    # Fig 5.12 / Sec 5.2.2.2: a constant-thrust NLP of fixed 90 s burns without path limits first, the
+    # staging solved again for the ΔV it achieves, then the design from that vehicle (from the staging guess
+    # alone the Vega-class constant design stopped at a 14 % heavier point)
+    out["solve"] = {"strategy": "constant_first"}
     if liquid is not None:  # flown to the transfer orbit: the target gives its plane and apoapsis radius only
         # (its tolerances act on the all-solid architectures' direct insertion only: docs/architecture_search.md)
         out["target"] = {k: v for k, v in out["target"].items()
@@ -302,6 +324,7 @@ def template_study(base: dict, requirement: dict, stages: list[StageChoice], nam
                            "stages": dstages}})
     out["_reference"] = {"glom_ideal": ref["glom_ideal"], "m_p": ref["m_p"], "m_s": ref["m_s"], "eps": ref["eps"],
                          "isp": [t.isp for _, t in solids], "diameters": ref["diameters"],
+                         "exit_areas": ref["exit_areas"],
                          "delta_v": ref["delta_v"], "delta_v_solids": ref["delta_v_solids"]}
     return out
 

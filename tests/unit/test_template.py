@@ -108,3 +108,36 @@ def test_generated_study_is_a_valid_design(stages, phases):
 def test_no_solution_is_a_value_error():
     with pytest.raises(Exception, match="delta_v"):
         reference_sizing(REQ, [SOLID], 12000.0)
+
+
+def test_solid_stages_fly_their_sea_level_thrust():
+    """Each solid's exit area is its reference motor's: ε × the throat that passes ṁ = m_p / 90 s at
+    0.8 MEOP (p_c A_t = ṁ c*), so its thrust at sea level is T_vac − p0 A_e; a catalog motor's is its
+    own (P80: components/motors/P80FW.toml). The generated stages once carried none (vacuum thrust at
+    lift-off)."""
+    from lvmdo.propulsion.motors import load_motor
+    from lvmdo.propulsion.propellants import propellant
+
+    data = template_study(BASE, REQ, [SOLID, SOLID, AVUM], "t")
+    ref = data.pop("_reference")
+    c_star = propellant("HTPB1912").c_star
+    for k, (eps, meop) in enumerate(((16.0, 9.5e6), (25.0, 9.5e6))):
+        throat = ref["m_p"][k] / 90.0 * c_star / (0.8 * meop)
+        assert ref["exit_areas"][k] == pytest.approx(eps * throat, rel=1e-9)
+        assert data["vehicle"]["stages"][k]["exit_area"] == [pytest.approx(eps * throat, rel=1e-9), "m**2"]
+    study = validate_study(data)
+    assert study.vehicle.stages[0].exit_area > 0.1
+    known = template_study(BASE, REQ, [StageChoice("solid", motor="P80FW"), SOLID, AVUM], "t")
+    assert known["vehicle"]["stages"][0]["exit_area"][0] == pytest.approx(load_motor("P80FW").exit_area, rel=1e-12)
+
+
+def test_shaped_thrust_designs():
+    data = template_study(BASE, REQ, [SOLID, SOLID, AVUM], "t", thrust_model="shaped")
+    data.pop("_reference")
+    study = validate_study(data)
+    first, second = study.design.stages
+    # the Vega shaped design's pieces and ratios (studies/design_vega_peo_coupled_shaped.toml, Table 5.6)
+    assert (first.thrust_model, first.segments, first.thrust_ratio_max) == ("shaped", 15, 1.5)
+    assert (second.thrust_model, second.segments, second.thrust_ratio_max) == ("shaped", 3, 2.2)
+    assert first.thrust_max == pytest.approx(first.thrust_bounds[1], rel=1e-12)
+    assert study.solve.strategy == "constant_first"
