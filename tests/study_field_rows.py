@@ -530,6 +530,12 @@ MOTOR = {
 #: an explicit architecture beside the enumerated one (three solids)
 CANDIDATE = ('architecture.candidates=[{name = "c3", stages = [{kind = "solid"}, {kind = "solid"}, '
              '{kind = "solid"}]}]',)
+#: a space of 18 architectures (2-3 stages, solid or AVUM top, two materials per solid stage) and its
+#: genetic search (generations of 4)
+GA_SPACE = ("architecture.stages=[2, 3]", 'architecture.upper=["solid", "AVUM"]',
+            'architecture.case_material=["carbon_epoxy", "steel_d6ac"]', "architecture.per_stage=true")
+GA = GA_SPACE + ('architecture.search="genetic"', "architecture.genetic.population=4",
+                 "architecture.genetic.generations=3")
 #: the target by its altitudes instead of a
 ARCH_ALTITUDES = ('target.perigee_altitude=[500, "km"]', 'target.apogee_altitude=[500, "km"]')
 ARCH_READS = {"study", "requirement", "architecture", "environment", "launch", "target", "driver", "guess"}
@@ -552,7 +558,38 @@ ARCHITECTURE = {
     "architecture.case_material": [a('architecture.case_material=["steel_d6ac"]'),
                                    r('architecture.case_material=["wood"]', "architecture.case_material")],
     "architecture.propellant": [a('architecture.propellant="HTPB1814"'),
-                                r('architecture.propellant="nope"', "architecture.propellant")],
+                                a('architecture.propellant=["HTPB1912", "HTPB1814"]'),
+                                r('architecture.propellant="nope"', "architecture.propellant"),
+                                r('architecture.propellant=["HTPB1912", "nope"]', "architecture.propellant"),
+                                r("architecture.propellant=[]", "architecture.propellant")],
+    "architecture.thrust_model": [a('architecture.thrust_model=["constant", "shaped"]'),
+                                  a('architecture.thrust_model=["shaped"]'),
+                                  r('architecture.thrust_model=["motor"]', "architecture.thrust_model[0]"),
+                                  r("architecture.thrust_model=[]", "architecture.thrust_model")],
+    "architecture.per_stage": a("architecture.per_stage=true", context=['architecture.case_material=["carbon_epoxy", '
+                                                                         '"steel_d6ac"]']),
+    "architecture.search": [a('architecture.search="genetic"', context=GA_SPACE),
+                            r('architecture.search="enumerate"', "architecture.search",
+                              context=GA_SPACE + ("architecture.stages=[2, 3, 4]", 'architecture.case_material=["carbon_epoxy", '
+                                                  '"steel_d6ac", "maraging_250", "ti6al4v"]')),
+                            r('architecture.search="genetic"', "architecture.stages",
+                              context=("architecture.stages=[]",) + CANDIDATE)],
+    "architecture.genetic.population": [a("architecture.genetic.population=5", context=GA, probe="arch_search"),
+                                        r("architecture.genetic.population=1", "architecture.genetic.population",
+                                          context=GA)],
+    "architecture.genetic.generations": [a("architecture.genetic.generations=2", context=GA, probe="arch_search"),
+                                         r("architecture.genetic.generations=0", "architecture.genetic.generations",
+                                           context=GA)],
+    "architecture.genetic.seed": [a("architecture.genetic.seed=7", context=GA, probe="arch_search"),
+                                  r("architecture.genetic.seed=-1", "architecture.genetic.seed", context=GA)],
+    "architecture.genetic.crossover": [a("architecture.genetic.crossover=0.2", context=GA, probe="arch_search"),
+                                       r("architecture.genetic.crossover=1.5", "architecture.genetic.crossover",
+                                         context=GA)],
+    "architecture.genetic.mutation": [a("architecture.genetic.mutation=0.6", context=GA, probe="arch_search"),
+                                      r("architecture.genetic.mutation=0.0", "architecture.genetic.mutation",
+                                        context=GA)],
+    "architecture.genetic.elite": [a("architecture.genetic.elite=2", context=GA, probe="arch_search"),
+                                   r("architecture.genetic.elite=4", "architecture.genetic.elite", context=GA)],
     "architecture.candidates.name": [a('architecture.candidates.0.name="c3b"', context=CANDIDATE),
                                      a(*CANDIDATE),
                                      r('architecture.candidates.0.name="3st_solid_carbon_epoxy"',

@@ -13,14 +13,30 @@ proxy of its production cost, as in the mass-based cost relations of TRANSCOST).
 """
 from __future__ import annotations
 
+import contextlib
+import json
 import math
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
 from lvmdo.doe.runner import mpi_comm
 from lvmdo.doe.table import write_table
+from lvmdo.drivers.genetic import GeneticSearch
+from lvmdo.errors import StudyError
+from lvmdo.pipeline import run_log
 from lvmdo.pipeline.compare import ideal_check
-from lvmdo.pipeline.doe import DoeOutcome, run_doe
+from lvmdo.pipeline.doe import (
+    MANIFEST,
+    DoeOutcome,
+    _check_manifest,
+    _finish_dir,
+    _fresh_dir,
+    _manifest,
+    find_resumable,
+    log_name,
+    run_doe,
+)
 from lvmdo.reports.architecture_report import write_report
 from lvmdo.reports.study_file import write_study_file
 from lvmdo.result import SUCCESS, Result
@@ -109,11 +125,103 @@ def _conclude(study, design, records: dict, complete: bool, path: Path, wall: fl
     return DoeOutcome(Result("architecture", status, summary, {"design": design, "records": records}), path)
 
 
-def run_architectures(study, reports_root=None, run_dir=None, resume=False, progress: bool = False) -> DoeOutcome:
-    """Run (or resume) every architecture of ``study`` as a DOE case (module docstring)."""
+def run_architectures(study, reports_root=None, run_dir=None, resume=False, progress: bool = False,
+                      solve_hook=None) -> DoeOutcome:
+    """Run (or resume) every architecture of ``study`` as a DOE case, or its genetic search
+    (module docstring). ``solve_hook``: as :func:`lvmdo.pipeline.doe.run_doe`'s (tests)."""
+    if study.architecture.search == "genetic":
+        return run_search(study, reports_root, run_dir, resume, progress, solve_hook)
     return run_doe(study, reports_root=reports_root, run_dir=run_dir, resume=resume, progress=progress,
                    design=architectures_of(study), options=_Options(study.architecture.case_reports),
-                   conclude=_conclude)
+                   conclude=_conclude, solve_hook=solve_hook)
+
+
+def _fitness(design, records: dict) -> dict:
+    """Architecture name -> GLOM (kg) of a converged design, inf otherwise (failed, infeasible)."""
+    out = {name: math.inf for name, _ in design.infeasible}
+    for r in records.values():
+        s = r.get("summary") or {}
+        out[r["factors"]["architecture"]] = s["glom"] if r["status"] in SUCCESS and "glom" in s else math.inf
+    return out
+
+
+def _search_dir(design, reports_root, run_dir, resume) -> Path:
+    """The search's run directory (rank 0): forced, resumed (its manifest checked) or fresh, with
+    the manifest of the search written before its first generation."""
+    if run_dir is not None:
+        path = Path(run_dir)
+    elif resume:
+        path = find_resumable(reports_root, design.name) if resume is True else Path(resume)
+        _check_manifest(path, design)
+    else:
+        path = _fresh_dir(reports_root, design.name)
+    path.mkdir(parents=True, exist_ok=True)
+    if not (path / MANIFEST).is_file():
+        manifest = {**_manifest(design), "search": "genetic", "space_size": design.space.size()}
+        (path / MANIFEST).write_text(json.dumps(manifest, indent=2) + "\n", encoding="utf-8")
+    return path
+
+
+def run_search(study, reports_root=None, run_dir=None, resume=False, progress: bool = False,
+               solve_hook=None) -> DoeOutcome:
+    """The genetic search of ``[architecture] search = "genetic"`` (lvmdo.drivers.genetic): each
+    generation's new architectures are built, validated and designed as one batch of cases of the
+    DOE machinery in the search's run directory. The search is deterministic for its seed and the
+    designs' GLOMs, so ``--resume`` replays it: the recorded architectures are read back, not
+    designed again. Under MPI every rank replays the same search and the ranks share each batch."""
+    spec, design = study.architecture, architectures_of(study)
+    comm = mpi_comm()
+    rank, size = (comm.rank, comm.size) if comm is not None else (0, 1)
+    t0 = time.perf_counter()
+    path, error = None, None
+    if rank == 0:
+        try:
+            path = _search_dir(design, reports_root, run_dir, resume)
+        except StudyError as exc:
+            error = exc
+    if comm is not None:
+        path, error = comm.bcast((path, error), root=0)
+    if error is not None:
+        raise error
+    owns = run_dir is None
+    g = spec.genetic
+    space = design.space
+    ga = GeneticSearch(space.cardinalities, lambda genome: space.decode(genome)[0], g.population, g.seed,
+                       g.crossover, g.mutation, g.elite)
+    history, outcome, n_run = [], None, 0
+    with run_log(path / log_name(rank, size)) if owns else contextlib.nullcontext():
+        population = ga.initial()
+        seen = {c.factors["architecture"] for c in design.cases} | {n for n, _ in design.infeasible}
+        for gen in range(g.generations):
+            names, new = [], 0
+            for genome in population:
+                name, stages, factors = space.decode(genome)
+                new += not design.known(name)
+                design.add(name, stages, factors)
+                names.append(name)
+            outcome = run_doe(study, run_dir=path, progress=progress, design=design,
+                              options=_Options(spec.case_reports), conclude=_conclude, solve_hook=solve_hook)
+            n_run += outcome.result.summary["n_run_now"]
+            fitness = _fitness(design, outcome.result.data["records"])
+            seen.update(names)  # on --resume the records hold later generations' designs too
+            best = min(seen, key=lambda k: (fitness.get(k, math.inf), k))
+            history.append({"generation": gen, "architectures": names, "new": new, "best": best,
+                            "best_glom": fitness.get(best, math.inf)})
+            if len(ga.genome_of) >= space.size() or gen == g.generations - 1:
+                break
+            population = ga.next(population, fitness)
+    summary = outcome.result.summary
+    summary.update(wall_time=time.perf_counter() - t0, n_run_now=n_run,
+                   search={"method": "genetic", "space_size": space.size(), "designed": len(design.cases),
+                           "infeasible": len(design.infeasible), **g.model_dump(), "history": history})
+    if rank == 0 and owns and outcome.result.summary["n_recorded"] == len(design.cases):
+        final = _finish_dir(path)
+        summary["run_dir"] = str(final)
+        summary["case_table"] = str(final / Path(summary["case_table"]).name)
+        outcome = DoeOutcome(outcome.result, final)
+    if comm is not None:
+        outcome = comm.bcast(outcome, root=0)
+    return outcome
 
 
 def write_outcome_report(outcome: DoeOutcome, study) -> None:

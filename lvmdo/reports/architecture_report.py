@@ -38,6 +38,19 @@ def ranked_rows(summary: dict) -> list[list]:
     return rows
 
 
+def _search_lines(search: dict | None) -> list[str]:
+    """The genetic search's generations (lvmdo.pipeline.architecture.run_search)."""
+    if not search:
+        return []
+    rows = [[h["generation"], h["new"], len(set(h["architectures"])), f"`{h['best']}`", _num(h["best_glom"])]
+            for h in search["history"]]
+    return ["## Genetic search", "", f"{search['designed']} architectures designed and {search['infeasible']} found "
+            f"infeasible of the {search['space_size']:,} in the space, in {len(rows)} generation(s) of "
+            f"{search['population']} (seed {search['seed']}, crossover {search['crossover']}, elite "
+            f"{search['elite']}; lvmdo.drivers.genetic). The best so far after each generation:", "",
+            md_table(["generation", "new designs", "distinct", "best so far", "its GLOM [kg]"], rows), ""]
+
+
 def _write_markdown(result, study, run_dir: Path, plot_error=None) -> Path:
     s = result.summary
     lines = []
@@ -51,12 +64,14 @@ def _write_markdown(result, study, run_dir: Path, plot_error=None) -> Path:
     if study is not None and study.study.description:
         lines += [study.study.description, ""]
     lines += [f"Payload {s['payload_mass']:,.0f} kg. Each architecture is a coupled design (min GLOM, constant "
-              "thrust) of a vehicle built from the requirement (lvmdo.vehicle.template); the ideal GLOM is its "
+              "or shaped thrust: the case table's thrust_model) of a vehicle built from the requirement "
+              "(lvmdo.vehicle.template); the ideal GLOM is its "
               "reference sizing, the Lagrange staging of Ch. 3 (Eq 3.39) for the budget's ΔV (Eq 3.24). Best: "
               f"`{s['best']}`.", "", "## Ranked", "",
               md_table(["#", "architecture", "status", "GLOM [kg]", "ideal GLOM [kg]", "payload ratio", "dry mass [kg]",
                         "stage masses [kg]", "thrust [kN]", "burn times [s]", "ΔV split [m/s]", "drag loss [m/s]",
                         "gravity loss [m/s]"], ranked_rows(s)), ""]
+    lines += _search_lines(s.get("search"))
     if s["infeasible"]:
         lines += ["## Infeasible", "", md_table(["architecture", "why"],
                                                 [[r["architecture"], r["message"]] for r in s["infeasible"]]), ""]

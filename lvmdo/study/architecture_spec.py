@@ -43,17 +43,54 @@ class CandidateSpec(StrictModel):
     stages: list[StageChoiceSpec] = Field(min_length=1, max_length=6, description="the stages, bottom first")
 
 
+class GeneticSpec(StrictModel):
+    """``[architecture.genetic]``: the genetic search over the architectures (``search =
+    "genetic"``, lvmdo.doe.genetic): a generation's new architectures are designed as one batch of
+    DOE cases (records, --resume, MPI ranks sharing the batch)."""
+
+    population: int = Field(8, ge=2, le=200, description="architectures per generation")
+    generations: int = Field(6, ge=1, le=200, description="generations at most (the search ends earlier when "
+                             "every architecture of the space has been designed)")
+    seed: int = Field(0, ge=0, description="seed of the search's random choices (the same seed, the same search)")
+    crossover: float = Field(0.9, ge=0, le=1, description="probability that a child mixes its two parents' genes "
+                             "(uniform crossover); else it copies the first")
+    mutation: float | None = Field(None, gt=0, le=1, description="probability that a gene takes another value "
+                                   "(default 1 / number of genes)")
+    elite: int = Field(1, ge=0, le=199, description="best architectures found so far carried into every generation "
+                       "(fewer than population)")
+
+
 class ArchitectureSpec(StrictModel):
     """The architectures: every combination of ``stages`` × ``upper`` × ``case_material`` (the
     top stage ``upper`` is ``"solid"`` or a liquid catalog stage, counted in the stages), and the
-    explicit ``candidates``."""
+    explicit ``candidates``; each of them with every ``thrust_model``. With ``per_stage`` the
+    case material and the propellant are chosen stage by stage. ``search = "genetic"`` designs
+    the generations of a genetic search over that space instead of all of it (the explicit
+    candidates are designed in its first generation)."""
+
+    @property
+    def propellants(self) -> list[str]:
+        return [self.propellant] if isinstance(self.propellant, str) else list(self.propellant)
 
     stages: list[int] = Field(default_factory=list, description="numbers of stages enumerated (1-6)")
     upper: list[str] = Field(default_factory=lambda: ["solid"], description="top stage of each enumerated "
                              "architecture: 'solid', or a liquid stage of the motor catalog (e.g. 'AVUM')")
     case_material: list[str] = Field(default_factory=lambda: ["carbon_epoxy"],
                                      description="case material of the solid stages, enumerated")
-    propellant: str = Field("HTPB1912", min_length=1, description="the solid stages' propellant")
+    propellant: str | list[str] = Field("HTPB1912", description="the solid stages' propellant, or a list "
+                                        "enumerated (per stage with per_stage)")
+    per_stage: bool = Field(False, description="each solid stage takes its own case material and propellant from "
+                            "the lists (a larger space: search it with search = 'genetic'); false: one material and "
+                            "one propellant for all the solids of an architecture")
+    search: Literal["enumerate", "genetic"] = Field(
+        "enumerate", description="design every architecture of the space (at most 200), or search the space "
+        "with a genetic algorithm ([architecture.genetic])")
+    genetic: GeneticSpec = Field(default_factory=GeneticSpec, description="search = 'genetic': its settings")
+    thrust_model: list[Literal["constant", "shaped"]] = Field(
+        default_factory=lambda: ["constant"], min_length=1,
+        description="the solid stages' thrust in the coupled designs, enumerated with the architectures (and "
+        "applied to every candidate; with more than one, a name ends in _constant or _shaped): 'constant', or 'shaped', a piecewise-linear profile (Sec 5.2.1: 15 pieces "
+        "on the first stage, 3 above; T_max/T_min 1.5 / 2.2 as the Vega designs; solved constant first)")
     candidates: list[CandidateSpec] = Field(default_factory=list, description="explicit architectures")
     case_reports: bool = Field(True, description="write each design's full report (cases/case_NNNN/)")
     #: the expanded designs (lvmdo.study.architecture_design.ArchitectureDesign), attached by the loader

@@ -30,6 +30,7 @@ from __future__ import annotations
 import copy
 import functools
 import hashlib
+import itertools
 import json
 from dataclasses import fields as dc_fields
 from dataclasses import is_dataclass
@@ -509,6 +510,25 @@ def probe_arch_runner(study, tmp, monkeypatch):
             "warm": seen["options"].warm_start}
 
 
+def probe_arch_search(study, tmp):
+    """The genetic search's generations, each design replaced by its ideal GLOM (the DOE's solve hook)."""
+    from lvmdo.pipeline.architecture import run_architectures
+    from lvmdo.result import Result
+    from lvmdo.study.architecture_design import architectures_of
+
+    design = architectures_of(study)
+    study.architecture.case_reports = False
+
+    def hook(case, case_study, run_dir):
+        return Result("design", "optimal", {"glom": design.references[case.factors["architecture"]]["glom_ideal"]})
+
+    out = run_architectures(study, run_dir=Path(tmp) / f"search_{next(_SEARCHES)}", solve_hook=hook)
+    return {"history": stable([h["architectures"] for h in out.result.summary["search"]["history"]])}
+
+
+_SEARCHES = itertools.count()
+
+
 def probe_arch_report(study, tmp):
     """report.md of the architecture study with a made-up record per architecture (glom = 1e5 + case)."""
     from lvmdo.pipeline.architecture import architecture_row
@@ -535,7 +555,8 @@ PROBES = {"problem": probe_problem, "tstudy": probe_tstudy, "guess": probe_guess
           "strategy": probe_strategy, "staging": probe_staging, "report": probe_report, "doe": probe_doe,
           "doe_report": probe_doe_report, "sens": probe_sens, "kkt": probe_kkt, "motor": probe_motor,
           "motor_fit": probe_motor_fit, "motor_report": probe_motor_report, "architectures": probe_architectures,
-          "arch_runner": probe_arch_runner, "arch_report": probe_arch_report}
+          "arch_runner": probe_arch_runner, "arch_report": probe_arch_report,
+          "arch_search": probe_arch_search}
 DEFAULT_PROBE = {"staging": "staging", "trajectory": "problem", "coupled": "problem", "decoupled": "problem",
                  "doe": "doe", "sens": "sens", "motor": "motor", "architecture": "architectures"}
 
