@@ -234,6 +234,12 @@ TRAJECTORY = {
     "environment.f107": a("environment.f107=100.0", context=NRLMSIS),
     "environment.f107a": a("environment.f107a=100.0", context=NRLMSIS),
     "environment.ap": a("environment.ap=10.0", context=NRLMSIS),
+    "environment.density_scale": [a("environment.density_scale=1.05"),
+                                  a("environment.density_scale=1.05", probe="impacts"),
+                                  r("environment.density_scale=0.0", "environment.density_scale")],
+    "environment.wind_speed": [a("environment.wind_speed=5.0"), a("environment.wind_speed=5.0", probe="impacts"),
+                               r("environment.wind_speed=-1.0", "environment.wind_speed")],
+    "environment.wind_direction": a('environment.wind_direction=[90, "deg"]', context=["environment.wind_speed=5.0"]),
     "launch.latitude": a('launch.latitude=[20, "deg"]'),
     # the launch meridian is at inertial longitude 0 (Sec 4.2.3): the longitude places the ground
     # track, the impact points and the NRLMSISE-00 corridor
@@ -527,6 +533,11 @@ MOTOR = {
     **{k: v for (_, k), v in _other_tables("motor", {"motor", "reference"}).items()},
 }
 
+def _unprobed(row):
+    """A trajectory row on the architecture kind: its own probe (the expanded designs)."""
+    return replace(row, probe=None) if hasattr(row, "probe") else row
+
+
 #: an explicit architecture beside the enumerated one (three solids)
 CANDIDATE = ('architecture.candidates=[{name = "c3", stages = [{kind = "solid"}, {kind = "solid"}, '
              '{kind = "solid"}]}]',)
@@ -614,7 +625,8 @@ ARCHITECTURE = {
         r('architecture.candidates.0.stages.0.motor="AVUM"', "architecture.candidates[0].stages[0].motor",
           context=CANDIDATE)],
     "architecture.case_reports": a("architecture.case_reports=false", probe="arch_runner"),
-    **{k: replace(v, probe=None) for k, v in TRAJECTORY.items() if k.split(".")[0] in ("environment", "launch", "driver")},
+    **{k: [_unprobed(x) for x in v] if isinstance(v, list) else _unprobed(v)
+       for k, v in TRAJECTORY.items() if k.split(".")[0] in ("environment", "launch", "driver")},
     "guess.kind": a('guess.kind="linear"'),
     "guess.perturbation": [a("guess.perturbation=1e-3"), r("guess.perturbation=2.0", "guess.perturbation")],
     "guess.seed": a("guess.seed=1", context=["guess.perturbation=1e-3"]),

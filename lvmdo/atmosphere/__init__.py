@@ -62,6 +62,20 @@ def atmosphere_function(name, table=None, rho0=None, scale_height=None):
     raise ValueError(f"unknown atmosphere model {name!r}; choose from {sorted(ATMOSPHERE_MODELS)}")
 
 
+def density_scaled(model, scale: float):
+    """``model`` (:func:`atmosphere_function`'s form) with its density and dρ/dh times ``scale`` (a
+    dispersed atmosphere: pressure, temperature and speed of sound stay); ``model`` itself at 1."""
+    if scale == 1.0:
+        return model
+
+    def scaled(h):
+        out = list(model(h))
+        out[0], out[4] = out[0] * scale, out[4] * scale
+        return tuple(out)
+
+    return scaled
+
+
 def pressure_function(name, table=None, rho0=None, scale_height=None):
     """``h -> (p, dp/dh)`` of the model ``name``: the pressure of :func:`atmosphere_function` alone,
     the same values, for the rates of a phase without aerodynamics (the pressure-corrected thrust,

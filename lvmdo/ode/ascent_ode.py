@@ -66,6 +66,11 @@ class AscentODE(om.Group):
         self.options.declare('exp_scale_height', default=EXP_SCALE_HEIGHT, types=float, desc='m')
         self.options.declare('alpha_limits', default=True, types=bool,
                              desc='compute the α / qα polygon terms (only phases that constrain them)')
+        self.options.declare('density_scale', default=1.0, types=float,
+                             desc='air density times this (a dispersed atmosphere); fused only')
+        self.options.declare('wind_speed', default=0.0, types=float,
+                             desc='m/s, a horizontal wind (lvmdo.ode.earth_relative.wind_velocity); fused only')
+        self.options.declare('wind_toward', default=0.0, types=float, desc='rad from north, where the wind blows')
         self.options.declare('body', default=None, allow_none=True,
                              desc='drag from geometry: the lvmdo.aero.buildup.BodyGeometry (its values are the '
                                   'default of the static input body_geometry); fused only')
@@ -86,7 +91,8 @@ class AscentODE(om.Group):
                            altitude=o['altitude'],
                            omega_earth=o['omega_earth'], exp_rho0=o['exp_rho0'],
                            exp_scale_height=o['exp_scale_height'], alpha_limits=o['alpha_limits'],
-                           body=o['body'], jet_on=o['jet_on'])
+                           body=o['body'], jet_on=o['jet_on'], density_scale=o['density_scale'],
+                           wind_speed=o['wind_speed'], wind_toward=o['wind_toward'])
 
     def setup(self):
         nn = self.options['num_nodes']
@@ -98,6 +104,8 @@ class AscentODE(om.Group):
             return
         if self.options['body'] is not None:
             raise ValueError('AscentODE: drag from geometry (body) needs the fused ODE')
+        if self.options['density_scale'] != 1.0 or self.options['wind_speed'] != 0.0:
+            raise ValueError('AscentODE: a density scale or a wind needs the fused ODE')
 
         self.add_subsystem('earth_relative',
                            EarthRelativeComp(num_nodes=nn,

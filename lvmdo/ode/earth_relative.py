@@ -26,6 +26,39 @@ def altitude(r, model="spherical", earth_radius=R_EQUATOR, jac=True):
     return spherical_altitude(r, earth_radius, jac)
 
 
+def _cross_matrix(a):
+    """[a]x of (n, 3) vectors: [a]x b = a x b, shape (n, 3, 3)."""
+    z = np.zeros(a.shape[0])
+    return np.stack([np.stack([z, -a[:, 2], a[:, 1]], -1), np.stack([a[:, 2], z, -a[:, 0]], -1),
+                     np.stack([-a[:, 1], a[:, 0], z], -1)], 1)
+
+
+def wind_velocity(r, speed: float, toward: float, jac=True):
+    """(w, dw/dr): a horizontal wind of ``speed`` (m/s) blowing toward the azimuth ``toward`` (rad,
+    from north, clockwise) at positions r (n, 3) in ECI: w = speed (cos A ê_N + sin A ê_E), with
+    the local east ê_E = ẑ × r / |ẑ × r| and north ê_N = r̂ × ê_E (the Earth-fixed air moves with
+    the Earth, Eq 4.16, and the wind with respect to it). The air-relative velocity is then
+    v − ω × r − w. dw/dr (n, 3, 3) analytic: dê_E = (I − ê_E ê_Eᵀ) P / ρ with P = d(ẑ × r)/dr,
+    ρ = |ẑ × r|; dê_N = [r̂]× dê_E − [ê_E]× (I − r̂ r̂ᵀ)/|r|. Not defined on the polar axis."""
+    r = np.asarray(r)  # complex inputs pass (the complex-step check of dw/dr)
+    p = np.stack([-r[:, 1], r[:, 0], np.zeros(r.shape[0])], -1)
+    rho = np.sqrt((p * p).sum(-1))
+    east = p / rho[:, None]
+    rn = np.sqrt((r * r).sum(-1))
+    rhat = r / rn[:, None]
+    north = np.cross(rhat, east)
+    ca, sa = np.cos(toward), np.sin(toward)
+    w = speed * (ca * north + sa * east)
+    if not jac:
+        return w, None
+    eye = np.eye(3)[None]
+    P = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])[None]
+    d_east = (eye - east[:, :, None] * east[:, None, :]) @ P / rho[:, None, None]
+    d_rhat = (eye - rhat[:, :, None] * rhat[:, None, :]) / rn[:, None, None]
+    d_north = _cross_matrix(rhat) @ d_east - _cross_matrix(east) @ d_rhat
+    return w, speed * (ca * d_north + sa * d_east)
+
+
 def rotation_matrix(omega=OMEGA_EARTH):
     """W with v_rel = v + W r, i.e. W r = -omega k x r = omega (r_y, -r_x, 0) (Eq 4.16)."""
     return np.array([[0.0, omega, 0.0], [-omega, 0.0, 0.0], [0.0, 0.0, 0.0]])

@@ -31,13 +31,13 @@ from lvmdo.aero.cd_table import CdTable
 from lvmdo.aero.drag import drag_force
 from lvmdo.aero.dynamic_pressure import dynamic_pressure
 from lvmdo.aero.flight_conditions import heat_flux, mach_number
-from lvmdo.atmosphere import atmosphere_function, pressure_function
+from lvmdo.atmosphere import atmosphere_function, density_scaled, pressure_function
 from lvmdo.constants import ALPHA_EPS_VREL, EXP_SCALE_HEIGHT, OMEGA_EARTH, R_EQUATOR, RHO0_SEA_LEVEL
 from lvmdo.numerics import POLYGON_SIDES, polygon_directions
 from lvmdo.ode._chain import PATTERN, Constant, Jet, independent, lin, static
 from lvmdo.ode.angle_of_attack import angle_of_attack
 from lvmdo.ode.axial_accel import axial_acceleration
-from lvmdo.ode.earth_relative import altitude, relative_velocity, rotation_matrix, vector_norm
+from lvmdo.ode.earth_relative import altitude, relative_velocity, rotation_matrix, vector_norm, wind_velocity
 from lvmdo.ode.eom import acceleration
 from lvmdo.ode.gravity import gravity_acceleration
 from lvmdo.ode.path_terms import alpha_polygon
@@ -119,6 +119,11 @@ class AscentModel:
     #: default of the static input ``body_geometry``) and whether the motor burns (jet-on base drag)
     body: BodyGeometry | None = None
     jet_on: bool = False
+    #: a dispersed atmosphere: density times this (lvmdo.atmosphere.density_scaled)
+    density_scale: float = 1.0
+    #: a horizontal wind (m/s) blowing toward this azimuth (rad from north; lvmdo.ode.earth_relative.wind_velocity)
+    wind_speed: float = 0.0
+    wind_toward: float = 0.0
     _atm: object = field(init=False, repr=False, compare=False)
     _pressure: object = field(init=False, repr=False, compare=False)
 
@@ -133,8 +138,8 @@ class AscentModel:
         cd = self.cd_table
         if cd is not None and not hasattr(cd, "evaluate"):
             object.__setattr__(self, "cd_table", CdTable(*cd))
-        object.__setattr__(self, "_atm", atmosphere_function(self.atmosphere, self.atmosphere_table,
-                                                             self.exp_rho0, self.exp_scale_height))
+        object.__setattr__(self, "_atm", density_scaled(atmosphere_function(
+            self.atmosphere, self.atmosphere_table, self.exp_rho0, self.exp_scale_height), self.density_scale))
         object.__setattr__(self, "_pressure", pressure_function(self.atmosphere, self.atmosphere_table,
                                                                 self.exp_rho0, self.exp_scale_height))
 
@@ -219,8 +224,12 @@ def evaluate(model: AscentModel, x: dict, jac: bool = True, floor_thrust: bool =
             q_["p"] = P = lin(p, (dp, H))
     else:
         v_rel = relative_velocity(r, v, model.omega_earth)
-        q_["v_rel"] = VREL = lin(v_rel, (one, V), (Constant(rotation_matrix(model.omega_earth)[None]), R)) \
-            if jac else Jet(v_rel)
+        terms = [(one, V), (Constant(rotation_matrix(model.omega_earth)[None]), R)]
+        if model.wind_speed != 0.0:  # the air moves with the wind: v_rel = v − ω × r − w(r)
+            w, dw = wind_velocity(r, model.wind_speed, model.wind_toward, jac is True)
+            v_rel = v_rel - w
+            terms.append((-dw if jac is True else np.ones((1, 3, 3)), R))
+        q_["v_rel"] = VREL = lin(v_rel, *terms) if jac else Jet(v_rel)
         vm, dvm = vector_norm(v_rel, jac)
         q_["v_rel_mag"] = VM = lin(vm, (dvm[:, None, :] if jac else None, VREL))
 

@@ -61,13 +61,16 @@ class ImpactPoint:
 
 
 def descent_derivative(t, y, mass, cd, s_ref, density, speed_of_sound=None,
-                       omega=OMEGA_EARTH, mu=MU_EARTH, r_ref=R_EQUATOR):
-    """d/dt [r, v] of the unpowered stage; ``cd`` a float or a callable of Mach. The physics
-    functions of the ascent ODE: gravity (Eq 4.21), v_rel (Eq 4.16), drag (Eq 4.15)."""
+                       omega=OMEGA_EARTH, mu=MU_EARTH, r_ref=R_EQUATOR, wind=None):
+    """d/dt [r, v] of the unpowered stage; ``cd`` a float or a callable of Mach; ``wind(r)`` the
+    air's velocity over the Earth (m/s, ECI), or None. The physics functions of the ascent ODE:
+    gravity (Eq 4.21), v_rel (Eq 4.16, less the wind), drag (Eq 4.15)."""
     r, v = y[:3], y[3:6]
     acc = gravity_acceleration(r, mu=mu, jac=False)[0]
     if density is not None:
         v_rel = relative_velocity(r, v, omega)
+        if wind is not None:
+            v_rel = v_rel - wind(r)
         vr = np.sqrt(v_rel @ v_rel)
         h = np.sqrt(r @ r) - r_ref
         c = cd(vr / speed_of_sound(h)) if callable(cd) else cd
@@ -78,7 +81,7 @@ def descent_derivative(t, y, mass, cd, s_ref, density, speed_of_sound=None,
 def impact_point(r_sep, v_sep, mass, cd=0.0, s_ref=0.0, density=None, speed_of_sound=None,
                  t_sep=0.0, launch_lat=None, launch_lon=None, surface="ellipsoid",
                  omega=OMEGA_EARTH, mu=MU_EARTH, max_time=20000.0, rtol=1e-11, atol=None,
-                 keep_history=False):
+                 keep_history=False, wind=None):
     """Integrate the descent from the separation state to the ground.
 
     Parameters
@@ -90,6 +93,7 @@ def impact_point(r_sep, v_sep, mass, cd=0.0, s_ref=0.0, density=None, speed_of_s
     t_sep : mission time of separation (s, since lift-off).
     launch_lat, launch_lon : geodetic latitude and geographic longitude of the launch site
         (rad).  ``launch_lon`` makes longitudes geographic; both give the downrange.
+    wind : ``r -> w`` (m/s, ECI) of the air over the Earth in the drag, or None.
     surface : 'ellipsoid' (geodetic altitude 0, default) or 'sphere' (|r| = R_e, thesis).
     """
     if surface not in ("ellipsoid", "sphere"):
@@ -111,7 +115,7 @@ def impact_point(r_sep, v_sep, mass, cd=0.0, s_ref=0.0, density=None, speed_of_s
 
     sol = solve_ivp(descent_derivative, (t_sep, t_sep + max_time), y0, method="DOP853",
                     events=ground, rtol=rtol, atol=atol, dense_output=False,
-                    args=(mass, cd, s_ref, density, speed_of_sound, omega, mu))
+                    args=(mass, cd, s_ref, density, speed_of_sound, omega, mu, R_EQUATOR, wind))
     if sol.status != 1 or len(sol.t_events[0]) == 0:
         raise RuntimeError(f"no ground impact within {max_time} s ({sol.message})")
     t_imp = float(sol.t_events[0][0])

@@ -15,12 +15,13 @@ import numpy as np
 from lvmdo.aero.cd_table import AERO_DIR, load_cd_table
 from lvmdo.post.impact import descent_track, impact_point
 from lvmdo.propulsion.motor_catalog import resolve_component
-from lvmdo.trajectory.dynamics import density_function, sos_function
+from lvmdo.trajectory.dynamics import density_function, sos_function, wind_function
 
 
 def stage_impacts(study, tp, solution) -> list[dict]:
     density = density_function(study.environment, study.launch)
     sos = sos_function(study.environment, study.launch)
+    wind = wind_function(study.environment)
     stages = {s.name: s for s in study.vehicle.stages}
     lat0, lon0 = study.launch.latitude, study.launch.longitude
     out = []
@@ -36,7 +37,7 @@ def stage_impacts(study, tp, solution) -> list[dict]:
                 ip = impact_point(ph["r"][-1], ph["v"][-1], mass / n, cd=cd, s_ref=s_ref,
                                   density=density if s_ref > 0 else None, speed_of_sound=sos,
                                   t_sep=float(ph["time"][-1]), launch_lat=lat0, launch_lon=lon0,
-                                  keep_history=True)
+                                  keep_history=True, wind=wind)
             except (RuntimeError, ValueError) as exc:
                 # reaches orbit, no impact within the time limit, or (an unconverged solution)
                 # a separation state below the surface: reported, not raised

@@ -143,6 +143,13 @@ class EnvironmentSpec(StrictModel):
     f107: Quantity(None, gt=0, description="daily F10.7 solar flux (nrlmsis)") = 150.0
     f107a: Quantity(None, gt=0, description="81-day average F10.7 (nrlmsis)") = 150.0
     ap: Quantity(None, ge=0, description="geomagnetic Ap index (nrlmsis)") = 4.0
+    # dispersions (issue 24): a scaled density and a uniform horizontal wind, in the ascent and the descents
+    density_scale: Quantity(None, gt=0, le=10, description="air density times this (every atmosphere; pressure, "
+                            "temperature and speed of sound stay)") = 1.0
+    wind_speed: Quantity("m/s", ge=0, le=200, description="a horizontal wind of this speed at every altitude, with "
+                         "respect to the rotating Earth (drag, q, α and the stages' descents)") = 0.0
+    wind_direction: Quantity("rad", ge=-6.283185307179586, le=6.283185307179586, description="where the wind blows "
+                             "from, clockwise from north (meteorological: 270 deg is a westerly, blowing east)") = 4.71238898038469
 
 
 class LaunchSpec(StrictModel):

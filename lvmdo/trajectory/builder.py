@@ -27,7 +27,7 @@ from lvmdo.mass.budget import UpperStageBudgetComp, lower_stage_dv, upper_stage_
 from lvmdo.mass.phase_terms import PhaseMassTermsComp
 from lvmdo.orbits.components import ApsisPolygonComp, EccentricityPolygonComp, FlightPathSineComp, OrbitElementsComp
 from lvmdo.propulsion.motor_catalog import resolve_component
-from lvmdo.trajectory.dynamics import altitude_model, nrlmsis_table
+from lvmdo.trajectory.dynamics import altitude_model, nrlmsis_table, wind_toward
 from lvmdo.trajectory.heat_load import add_heat_load
 from lvmdo.trajectory.phases import PhaseSettings, add_unique_path_constraint, make_phase
 from lvmdo.trajectory.targets import (
@@ -137,6 +137,9 @@ def phase_settings(study, phase_spec, plan: FlightPlan) -> PhaseSettings:
         mass_input_initial=payload_is_free(study),
         constraints=phase_spec.constraints,
         altitude=altitude_model(study),
+        density_scale=env.density_scale,
+        wind_speed=env.wind_speed,
+        wind_toward=wind_toward(env),
     )
 
 

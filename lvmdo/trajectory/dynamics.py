@@ -15,13 +15,14 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 
-from lvmdo.atmosphere import atmosphere_function
+from lvmdo.atmosphere import atmosphere_function, density_scaled
 from lvmdo.atmosphere.exponential import exponential_atmosphere
 from lvmdo.atmosphere.nrlmsis_table import build_nrlmsis_table
 from lvmdo.constants import G0
 from lvmdo.ode.earth_relative import (
     altitude,
     relative_velocity,  # noqa: F401  (v − ω×r of one state or many)
+    wind_velocity,
 )
 from lvmdo.ode.fused import STATIC_INPUTS, AscentModel, rates, rates_nodes
 from lvmdo.propulsion.thrust_shape import piecewise_linear_thrust
@@ -36,6 +37,20 @@ def nrlmsis_table(environment, launch):
 @lru_cache(maxsize=8)
 def _nrlmsis_cached(date, lat, lon, f107, f107a, ap):
     return build_nrlmsis_table(date, lat, lon, f107, f107a, ap)
+
+
+def wind_toward(environment) -> float:
+    """The azimuth (rad from north) the study's wind blows toward: its meteorological direction + π."""
+    return float(environment.wind_direction + math.pi)
+
+
+def wind_function(environment):
+    """r (3,) -> the wind velocity (m/s, ECI) of the study (None without wind): the ascent ODE's
+    :func:`lvmdo.ode.earth_relative.wind_velocity`, for the stages' descents."""
+    if environment.wind_speed == 0.0:
+        return None
+    speed, toward = float(environment.wind_speed), wind_toward(environment)
+    return lambda r: wind_velocity(np.reshape(r, (1, 3)), speed, toward, jac=False)[0][0]
 
 
 def altitude_model(study) -> str:
@@ -59,9 +74,11 @@ def altitude_function(study):
 
 
 def atmosphere_model(environment, launch=None):
-    """The study's atmosphere ``h -> (rho, p, T, sos, d/dh …)``, vectorised (the ODE's function)."""
+    """The study's atmosphere ``h -> (rho, p, T, sos, d/dh …)``, vectorised (the ODE's function,
+    its density times ``density_scale``)."""
     table = nrlmsis_table(environment, launch) if environment.atmosphere == "nrlmsis" else None
-    return atmosphere_function(environment.atmosphere, table, environment.rho0, environment.scale_height)
+    return density_scaled(atmosphere_function(environment.atmosphere, table, environment.rho0,
+                                              environment.scale_height), environment.density_scale)
 
 
 def exponential_density(rho0: float, scale_height: float):
@@ -75,7 +92,7 @@ _CACHED = {}
 def _shared_cached(environment, launch):
     """One :func:`_last_scalar_cached` model per atmosphere, shared by ρ(h), p(h), a(h)."""
     table = nrlmsis_table(environment, launch) if environment.atmosphere == "nrlmsis" else None
-    key = (environment.atmosphere, id(table), environment.rho0, environment.scale_height)
+    key = (environment.atmosphere, id(table), environment.rho0, environment.scale_height, environment.density_scale)
     if key not in _CACHED:
         _CACHED[key] = (table, _last_scalar_cached(atmosphere_model(environment, launch)))  # holds table
     return _CACHED[key][1]

@@ -46,6 +46,10 @@ class PhaseSettings:
     constraints: object = None
     #: the altitude the atmosphere sees: 'spherical' (|r| - earth_radius) or 'geodetic' (WGS-84)
     altitude: str = "spherical"
+    #: [environment] density_scale, wind_speed (m/s) and the azimuth it blows toward (rad)
+    density_scale: float = 1.0
+    wind_speed: float = 0.0
+    wind_toward: float = 0.0
 
 
 def segment_ends(plan, segments: int):
@@ -141,6 +145,9 @@ def _ode_kwargs(settings: PhaseSettings, aero: bool, plan=None) -> dict:
         altitude=settings.altitude,
         exp_rho0=settings.rho0,
         exp_scale_height=settings.scale_height,
+        density_scale=settings.density_scale,
+        wind_speed=settings.wind_speed,
+        wind_toward=settings.wind_toward,
         alpha_limits=_has_alpha_limits(settings.constraints, coast=plan is not None and plan.is_coast),
         extra_outputs=False,
     )

@@ -178,3 +178,34 @@ def test_fused_body_drag_is_the_buildup():
     d_max = max(v for n, v in zip(names, geo) if n.endswith("_diameter"))
     drag = 0.5 * p.get_val("rho") * cd * (np.pi * d_max ** 2 / 4) * p.get_val("v_rel_mag") ** 2
     np.testing.assert_allclose(p.get_val("drag_mag").ravel(), drag, rtol=1e-12)
+
+
+#: a dispersed atmosphere (issue 24): density x 1.07 and a 15 m/s wind blowing toward azimuth 1.2 rad
+DISPERSED = {"density_scale": 1.07, "wind_speed": 15.0, "wind_toward": 1.2, "atmosphere": "us76",
+             "cd_table": ([0.0, 0.8, 1.1, 2.0, 5.0], [0.3, 0.35, 0.6, 0.45, 0.3])}
+
+
+def test_fused_wind_and_density_scale_partials_complex_step():
+    p = _problem(DISPERSED, extra=True)
+    assert_partials(p, method="cs", atol=1e-8, rtol=1e-8)
+
+
+def test_fused_wind_and_density_scale_values():
+    """v_rel = v − ω × r − w with w = 15 m/s (cos A ê_N + sin A ê_E), ê_E = (−sin λ, cos λ, 0) and
+    ê_N = (−sin φ cos λ, −sin φ sin λ, cos φ) at the geocentric latitude φ and longitude λ of r
+    (written out here, not lvmdo's cross products); ρ = 1.07 ρ_US76(h); q = ρ |v_rel|² / 2."""
+    from lvmdo.atmosphere.us76 import us76_with_derivatives
+
+    p = _problem(DISPERSED)
+    x = _inputs(DISPERSED)
+    r, v = x["r"], x["v"]
+    lat = np.arcsin(r[:, 2] / np.linalg.norm(r, axis=1))
+    lon = np.arctan2(r[:, 1], r[:, 0])
+    east = np.stack([-np.sin(lon), np.cos(lon), 0 * lon], 1)
+    north = np.stack([-np.sin(lat) * np.cos(lon), -np.sin(lat) * np.sin(lon), np.cos(lat)], 1)
+    w = 15.0 * (np.cos(1.2) * north + np.sin(1.2) * east)
+    v_rel = v - np.cross([0.0, 0.0, OMEGA_EARTH], r) - w
+    np.testing.assert_allclose(p.get_val("v_rel"), v_rel, rtol=1e-12, atol=1e-9)
+    rho = 1.07 * us76_with_derivatives(np.linalg.norm(r, axis=1) - R_EQUATOR)[0]
+    np.testing.assert_allclose(p.get_val("rho"), rho, rtol=1e-12)
+    np.testing.assert_allclose(p.get_val("q"), 0.5 * rho * (v_rel ** 2).sum(1), rtol=1e-12)

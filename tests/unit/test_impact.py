@@ -91,3 +91,19 @@ def test_mach_dependent_cd_and_errors():
     assert imp.speed_rel < 400.0  # decelerated to near terminal speed
     with pytest.raises(ValueError):
         impact_point(np.array([R_EQUATOR - 10.0, 0, 0]), np.zeros(3), 1.0)
+
+
+def test_descent_wind_acts_through_the_air_relative_velocity():
+    """A wind w moves the air: the drag on a stage flying v in a wind w is the drag on one flying
+    v − w in still air (Eq 4.15 reads v_rel = v − ω × r − w only); gravity is the same."""
+    from lvmdo.post.impact import descent_derivative
+    from lvmdo.trajectory.dynamics import exponential_density
+
+    r = np.array([6.40e6, 0.5e6, 0.8e6])
+    v = np.array([-300.0, 900.0, 150.0])
+    w = np.array([3.0, -12.0, 5.0])
+    rho = exponential_density(1.225, 7200.0)
+    windy = descent_derivative(0.0, np.concatenate([r, v]), 2000.0, 0.5, 3.0, rho, wind=lambda rr: w)
+    still = descent_derivative(0.0, np.concatenate([r, v - w]), 2000.0, 0.5, 3.0, rho)
+    np.testing.assert_allclose(windy[3:], still[3:], rtol=1e-13)
+    assert not np.allclose(windy[3:], descent_derivative(0.0, np.concatenate([r, v]), 2000.0, 0.5, 3.0, rho)[3:])
