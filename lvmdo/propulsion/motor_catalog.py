@@ -47,8 +47,15 @@ def fill_stage_from_motor(stage) -> None:
 
 
 def stage_table(stage):
-    """The (tail-off untrimmed) thrust table of a solid-motor stage, or None."""
+    """The (tail-off untrimmed) thrust table of a solid-motor stage, or None; with the stage's
+    ``thrust_scale`` k and ``burn_time_scale`` c it is k T(t / c)."""
     if stage.motor is None:
         return None
     motor = motor_from_path(stage.motor)
-    return motor.table if motor.t is not None else None
+    if motor.t is None:
+        return None
+    k, c = getattr(stage, "thrust_scale", 1.0), getattr(stage, "burn_time_scale", 1.0)
+    if k == 1.0 and c == 1.0:
+        return motor.table
+    tab = motor.table  # k T(t / c)
+    return type(tab)(tab.t * c, tab.thrust_vac * k, t_cut=tab.t_cut * c)

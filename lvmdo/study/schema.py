@@ -13,11 +13,12 @@ from pydantic import Field, PrivateAttr, model_validator
 from lvmdo.propulsion.motor_catalog import fill_stage_from_motor
 from lvmdo.study.architecture_spec import ArchitectureSpec, RequirementSpec
 from lvmdo.study.design_spec import DesignSpec
+from lvmdo.study.dispersion_spec import DispersionSpec
 from lvmdo.study.fields import ComponentRef, DriverName, OrderedPair, Quantity, QuantityList, StrictModel
 from lvmdo.study.motor_spec import MotorSpec
 from lvmdo.study.sensitivity_spec import SensitivitySpec
 
-StudyKind = Literal["staging", "trajectory", "design", "doe", "motor", "architecture"]
+StudyKind = Literal["staging", "trajectory", "design", "doe", "motor", "architecture", "dispersion"]
 
 
 class StudyMeta(StrictModel):
@@ -90,6 +91,10 @@ class StageSpec(StrictModel):
     thrust: Quantity("N", gt=0, description="vacuum thrust of one unit") | None = None
     burn_time: Quantity("s", gt=0, description="burn time at full thrust: mdot = m_p / t_b (Eq 4.42)") | None = None
     exit_area: Quantity("m**2", ge=0, description="nozzle exit area of one unit: thrust T_vac - p A_e (default: the motor's, else 0)") | None = None
+    thrust_scale: Quantity(None, gt=0.5, lt=2, description="thrust times this at the same Isp, so the mass flow "
+                           "too (a thrust table's values; a dispersion's)") = 1.0
+    burn_time_scale: Quantity(None, gt=0.5, lt=2, description="a thrust table's times times this, T(t) becoming "
+                              "T(t / c) (a dispersed burn rate with thrust_scale 1 / c)") = 1.0
     descent_cd_table: ComponentRef("aero") | None = Field(None, description="C_D(Mach) table name or file of the "
                                                           "separated stage for its impact point; none: vacuum descent")
 
@@ -130,6 +135,7 @@ class AeroSpec(StrictModel):
     cd: Quantity(None, ge=0, le=5, description="constant drag coefficient of the phases without a cd_table") = 0.5
     reference_area: Quantity("m**2", gt=0, description="drag reference area S_ref of the phases without a cd_table (neither this nor diameter: 1 m²)") | None = None
     diameter: Quantity("m", gt=0, description="vehicle diameter: S_ref = π d²/4 when reference_area is absent") | None = None
+    cd_scale: Quantity(None, gt=0.2, lt=5, description="every phase's drag C_D S_ref times this (a dispersion's)") = 1.0
 
 
 class EnvironmentSpec(StrictModel):
@@ -328,3 +334,4 @@ class Study(StrictModel):
     motor: MotorSpec | None = None
     requirement: RequirementSpec | None = None
     architecture: ArchitectureSpec | None = None
+    dispersion: DispersionSpec | None = None

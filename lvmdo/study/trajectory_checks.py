@@ -77,7 +77,11 @@ def check_trajectory(study, final_orbit: bool = False) -> None:
             bounded = name in phases[-1].burn or (budget is not None and budget.stage == name)
             duration = (ph.duration if ph.duration is not None
                         else ph.duration_bounds[0] if bounded else ph.duration_bounds[-1])
-            used_prop[name] += n * unit_thrust_and_mdot(stages[name])[1] * duration
+            tab = stage_table(stages[name])
+            if tab is not None:  # a solid on its (scaled) thrust table: the impulse burnt over the phase
+                used_prop[name] += n * (tab.total_impulse(duration) - tab.total_impulse(0.0)) / (stages[name].isp * G0)
+            else:
+                used_prop[name] += n * unit_thrust_and_mdot(stages[name])[1] * duration
         for name, n in ph.jettison.items():
             dropped[name] += n
         for name, n in ph.burn.items():

@@ -35,6 +35,7 @@ KIND_TABLES = {
     "doe": {"study", "doe"},
     "motor": {"study", "motor", "reference"},
     "architecture": {"study", "requirement", "architecture", "environment", "launch", "target", "driver", "guess"},
+    "dispersion": {"study", "dispersion"},
 }
 KIND_TABLES["design"] = KIND_TABLES["trajectory"] | {"design"}
 #: why a kind does not read a table (the 'allowed' part of the error)
@@ -46,6 +47,7 @@ _KIND_READS = {
     "motor": "[study], [motor] and [reference] (a solid motor: propellant, grain, nozzle, case, fit)",
     "architecture": "[study], [requirement], [architecture] and [launch], [target], [environment], [driver], "
                     "[guess] (every architecture is a coupled design built from them)",
+    "dispersion": "[study] and [dispersion] (every sample is a run of the [dispersion] base study)",
     "doe": "[study] and [doe] (every case is a run of the [doe] base study; settings go in [doe] set or "
            "the factors)",
 }
@@ -119,10 +121,14 @@ def _check_environment(study) -> None:
 
 def _check_aero(study) -> None:
     aero = study.aero
-    if not aero.model_fields_set:
+    table_fields = aero.model_fields_set - {"cd_scale"}  # cd_scale scales every phase's drag, tables too
+    if "cd_scale" in aero.model_fields_set and not any(ph.aero for ph in study.phases):
+        raise StudyError("aero.cd_scale", "no phase has drag (every one has aero = false)",
+                         "a phase with aero = true, or leave it out")
+    if not table_fields:
         return
     if not _uses_aero_table(study.phases):
-        name = sorted(aero.model_fields_set)[0]
+        name = sorted(table_fields)[0]
         raise StudyError(f"aero.{name}", "no phase reads [aero]: each has aero = false or its own cd_table",
                          "a phase with aero = true and no cd_table, or leave [aero] out")
     if aero.reference_area is not None and aero.diameter is not None:
@@ -209,6 +215,10 @@ def _check_designed_vehicle_stage(where: str, st, ds, approach: str) -> None:
     """The thrust / burn time of a designed stage's vehicle entry act only where the design reads
     them: the Isp when neither entry gives it (Eqs 4.42-4.43), and the decoupled loop's fixed mass
     flow without a designed burn time or thrust (Sec 5.1.1)."""
+    for name in ("thrust_scale", "burn_time_scale"):
+        if name in st.model_fields_set:
+            raise StudyError(f"{where}.{name}", f"stage '{st.name}' is designed: its thrust and burn time are the "
+                             "design's (design.stages)", "leave it out of a designed stage")
     isp_known = st.isp is not None or ds.isp is not None
     for name in ("thrust", "burn_time"):
         if name not in st.model_fields_set or not isp_known:

@@ -86,12 +86,14 @@ def reference_area(aero) -> float:
 
 
 def phase_aero(study, phase_spec):
-    """(cd, s_ref, CdTable or None) of a phase: its C_D(Mach) file, else the study's [aero]."""
+    """(cd, s_ref, CdTable or None) of a phase: its C_D(Mach) file, else the study's [aero]; S_ref
+    times ``[aero] cd_scale`` (the drag C_D S_ref is what it scales)."""
+    k = study.aero.cd_scale  # drag C_D S_ref times it: on S_ref, as lvmdo sens's cd_scale
     if phase_spec.cd_table is not None:
         table = load_cd_table(str(resolve_component(phase_spec.cd_table, AERO_DIR)))
         s_ref = phase_spec.reference_area if phase_spec.reference_area is not None else table.s_ref
-        return 0.0, s_ref, table
-    return study.aero.cd, reference_area(study.aero), None
+        return 0.0, k * s_ref, table
+    return study.aero.cd, k * reference_area(study.aero), None
 
 
 def atmosphere_table(study):

@@ -35,7 +35,8 @@ def unit_thrust_and_mdot(stage) -> tuple[float, float]:
     """Vacuum thrust and mass flow of one unit from any two of thrust, Isp, burn time.
 
     Burn time sets ṁ = m_p / t_b (Eq 4.42); then T = Isp g0 ṁ (Eq 4.43) or, with T given,
-    the Isp follows. With thrust and Isp only, ṁ = T / (Isp g0) (Eq 4.9).
+    the Isp follows. With thrust and Isp only, ṁ = T / (Isp g0) (Eq 4.9). Both times the stage's
+    ``thrust_scale``.
     """
     if stage.burn_time is not None:
         mdot = stage.propellant_mass / stage.burn_time
@@ -43,7 +44,8 @@ def unit_thrust_and_mdot(stage) -> tuple[float, float]:
     else:
         thrust = stage.thrust
         mdot = thrust / (stage.isp * G0)
-    return thrust, mdot
+    k = getattr(stage, "thrust_scale", 1.0)  # a dispersed thrust level: the same Isp, a shorter burn
+    return thrust * k, mdot * k
 
 
 @dataclass(frozen=True)
