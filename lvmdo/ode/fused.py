@@ -371,11 +371,13 @@ def rates(model: AscentModel, r, v, m, u, isp, thrust_vac=None, t_phase=0.0, **p
     return v_dot[0], float(m_dot[0])
 
 
-def rates_nodes(model: AscentModel, r, v, m, u, isp, thrust_vac=None, t_phase=0.0, **params):
+def rates_nodes(model: AscentModel, r, v, m, u, isp, thrust_vac=None, t_phase=0.0, rates_only=True, **params):
     """(v̇ (n, 3), ṁ (n,)) of n states r, v, u (n, 3) at once (the guess flies its candidate kicks
     together): :func:`evaluate` at n nodes, no derivatives, pressure-corrected thrust floored at 0.
     Scalars and (1,) node inputs (m, isp, thrust_vac, t_phase, exit_area, cd, s_ref) are spread over
-    the n nodes; the static inputs (thrust_knots, t_duration, ignition_time) are passed as they are."""
+    the n nodes; the static inputs (thrust_knots, t_duration, ignition_time) are passed as they are.
+    ``rates_only=False``: every quantity of :func:`evaluate` instead (the Jets of q, axial
+    acceleration, α … along a flown history)."""
     n = r.shape[0]
     x = {"r": r, "v": v, "u": u}
     node = {"m": m, "isp": isp, "t_phase": t_phase, **({} if thrust_vac is None else {"thrust_vac": thrust_vac})}
@@ -387,7 +389,9 @@ def rates_nodes(model: AscentModel, r, v, m, u, isp, thrust_vac=None, t_phase=0.
     for k, val in node.items():
         val = np.asarray(val, float)
         x[k] = val if val.shape == (n,) else np.full(n, val.flat[0])
-    out = evaluate(model, x, jac=False, floor_thrust=True, rates_only=True)
+    out = evaluate(model, x, jac=False, floor_thrust=True, rates_only=rates_only)
+    if not rates_only:
+        return out
     return out["v_dot"].val, out["m_dot"].val[:, 0]
 
 

@@ -49,10 +49,13 @@ class SegmentControls:
         return u / n if n > 0 else u
 
 
-def resimulate(study, tp, solution, rtol=1e-10, atol=1e-8) -> dict:
-    """Chained explicit integration of the solved controls; returns errors and the final state."""
-    # lift-off mass of the solution (the payload may be a design variable)
-    y = np.concatenate([tp.r0, tp.v0, [float(solution.phases[0]["m"][0])]])
+def fly(study, tp, solution, m0: float, rtol=1e-10, atol=1e-8) -> dict:
+    """Integrate ``solution``'s controls (each phase's u on its Radau segments, over its times)
+    explicitly through the model of the built problem ``tp`` from the launch state and lift-off
+    mass ``m0``, with the drops between phases: ``{"success", "histories": [(phase, t, y, u(t),
+    PhaseForces)], "final": y}`` or ``{"success": False, "message"}``. The re-simulation flies a problem's own
+    solution; a dispersion flies the nominal's through a dispersed model (open loop)."""
+    y = np.concatenate([tp.r0, tp.v0, [float(m0)]])
     histories = []
     all_forces = phase_forces(study, tp)
     for name, plan, forces, ph_sol in zip(tp.phase_names, tp.plan.phases, all_forces, solution.phases):
@@ -78,10 +81,21 @@ def resimulate(study, tp, solution, rtol=1e-10, atol=1e-8) -> dict:
             ts.append(sol.t[1:]), ys.append(sol.y.T[1:])
             y = sol.y[:, -1].copy()
             step = sol.t[-1] - sol.t[-2] if len(sol.t) > 2 else None
-        histories.append((name, np.concatenate(ts), np.concatenate(ys)))
+        histories.append((name, np.concatenate(ts), np.concatenate(ys), u_of, forces))
         y = y.copy()
         y[6] -= plan.drop_mass
     y[6] += tp.plan.phases[-1].drop_mass  # no drop after the last phase
+    return {"success": True, "histories": histories, "final": y}
+
+
+def resimulate(study, tp, solution, rtol=1e-10, atol=1e-8) -> dict:
+    """Chained explicit integration of the solved controls; returns errors and the final state."""
+    # lift-off mass of the solution (the payload may be a design variable)
+    flown = fly(study, tp, solution, float(solution.phases[0]["m"][0]), rtol, atol)
+    if not flown["success"]:
+        return flown
+    y = flown["final"]
+    histories = [h[:3] for h in flown["histories"]]
     last = solution.phases[-1]
     r_col, v_col, m_col = last["r"][-1], last["v"][-1], last["m"][-1]
     r_sim, v_sim, m_sim = y[:3], y[3:6], y[6]
