@@ -173,20 +173,15 @@ def cmd_report(args) -> int:
 
 def cmd_doe(args) -> int:
     study = _load(args)
-    if study.study.kind not in ("doe", "architecture"):
-        raise StudyError("study.kind", f"is '{study.study.kind}', this command runs 'doe' and 'architecture' studies",
-                         "doe, architecture").with_file(args.study)
-    # deferred: per-command module (OpenMDAO's DOEDriver; the architecture runner over it)
-    from lvmdo.pipeline.architecture import run_architectures, run_doe, write_outcome_report
+    if study.study.kind not in ("doe", "architecture", "dispersion"):
+        raise StudyError("study.kind", f"is '{study.study.kind}', this command runs 'doe', 'architecture' and "
+                         "'dispersion' studies", "doe, architecture, dispersion").with_file(args.study)
+    # deferred: per-command module (OpenMDAO's DOEDriver; the architecture and dispersion runners over it)
+    from lvmdo.pipeline.sweeps import run_sweep
     from lvmdo.writers import to_json  # deferred: numpy, only for commands that write JSON
 
     with contextlib.redirect_stdout(sys.stderr):
-        if study.study.kind == "architecture":  # its designs as the cases, then its own report
-            outcome = run_architectures(study, args.out or default_reports_root(), resume=args.resume,
-                                        progress=not args.quiet)
-            write_outcome_report(outcome, study)
-        else:
-            outcome = run_doe(study, args.out or default_reports_root(), resume=args.resume, progress=not args.quiet)
+        outcome = run_sweep(study, args.out or default_reports_root(), resume=args.resume, progress=not args.quiet)
     if _mpi_rank() == 0:
         s = outcome.result.summary
         if args.json:

@@ -17,6 +17,7 @@ KINDS: dict[str, tuple[str, str]] = {
     "doe": ("lvmdo.pipeline.doe", "lvmdo.reports.doe_report"),
     "motor": ("lvmdo.approaches.motor_study", "lvmdo.reports.motor_report"),
     "architecture": ("lvmdo.pipeline.architecture", "lvmdo.reports.architecture_report"),
+    "dispersion": ("lvmdo.pipeline.dispersion", "lvmdo.reports.dispersion_report"),
 }
 
 

@@ -98,9 +98,12 @@ BASES = {
                             "factors": {"staging.payload_mass": [2000, 2500]}}},
     "motor": lambda: read_study_dict(STUDIES / "motor_p80.toml"),
     "architecture": _architecture,
+    "dispersion": lambda: {"study": {"name": "fields_mc", "kind": "dispersion"},
+                           "dispersion": {"base": str(STUDIES / "taurus_sso.toml"), "samples": 3, "seed": 1,
+                                          "quantities": [{"name": "cd_scale", "sigma": 0.05}]}},
     "doe_trajectory": None,  # a DOE over the tiny trajectory study: written by the tiny_file fixture
 }
-DEFAULT_KINDS = ("staging", "trajectory", "coupled", "decoupled", "doe", "sens", "motor", "architecture")
+DEFAULT_KINDS = ("staging", "trajectory", "coupled", "decoupled", "doe", "sens", "motor", "architecture", "dispersion")
 
 
 # =========================================================================== rows
@@ -148,6 +151,9 @@ def r(set, field, **kw):
 
 
 NRLMSIS = ('environment.atmosphere="nrlmsis"', 'environment.date="2013-05-07T02:06:31"')
+#: the first stage a solid on the P80's thrust table (its burn 106.7 s, tail-off trimmed)
+P80_STAGE = ('vehicle.stages.0={name = "s1", motor = "P80FW"}', "phases.0.duration=100.0",
+             'vehicle.payload_mass=500.0')
 A_FORM = ("target.a=6.7e6", "target.e=0.01")
 ALTITUDES = ("target.perigee_altitude", "target.apogee_altitude")
 BUDGET = ('vehicle.budget.stage="s2"',)
@@ -196,7 +202,8 @@ def _other_tables(kind, keep):
             "driver": "driver.tol=1e-5", "guess": 'guess.kind="linear"', "solve": "solve.refine_iterations=1",
             "design": ALL_DESIGN, "doe": 'doe={base = "x.toml"}', "reference": REF[0], "motor": ALL_MOTOR,
             "sensitivity": 'sensitivity={parameters = ["isp:s1"]}',
-            "requirement": "requirement.payload_mass=1.0", "architecture": "architecture.stages=[3]"}
+            "requirement": "requirement.payload_mass=1.0", "architecture": "architecture.stages=[3]",
+            "dispersion": 'dispersion={base = "x.toml", samples = 1, quantities = [{name = "cd_scale", sigma = 0.1}]}'}
     return {(kind, t): r(v, t) for t, v in sets.items() if t not in keep}
 
 
@@ -214,6 +221,12 @@ TRAJECTORY = {
     "vehicle.stages.thrust": a("vehicle.stages.1.thrust=90000.0"),
     "vehicle.stages.burn_time": a("vehicle.stages.1.burn_time=200.0", unset=["vehicle.stages.1.thrust"]),
     "vehicle.stages.exit_area": a("vehicle.stages.0.exit_area=0.5"),
+    "vehicle.stages.thrust_scale": [a("vehicle.stages.0.thrust_scale=1.01"),
+                                    r("vehicle.stages.0.thrust_scale=3.0", "vehicle.stages[0].thrust_scale")],
+    "vehicle.stages.burn_time_scale": [
+        a("vehicle.stages.0.burn_time_scale=0.98", context=P80_STAGE),
+        I("a thrust table's times: a constant-thrust stage has none", set=("vehicle.stages.0.burn_time_scale=0.98",)),
+        r("vehicle.stages.0.burn_time_scale=0.1", "vehicle.stages[0].burn_time_scale")],
     "vehicle.stages.descent_cd_table": a('vehicle.stages.0.descent_cd_table="vega_stage1"', probe="impacts"),
     "vehicle.fairing_mass": a("vehicle.fairing_mass=300.0"),
     "vehicle.fairing_heat_flux_max": a("vehicle.fairing_heat_flux_max=1000.0", context=FAIRING),
@@ -226,6 +239,7 @@ TRAJECTORY = {
     "aero.cd": a("aero.cd=0.3"),
     "aero.reference_area": a("aero.reference_area=2.0"),
     "aero.diameter": a("aero.diameter=1.5"),
+    "aero.cd_scale": [a("aero.cd_scale=1.1"), r("aero.cd_scale=0.0", "aero.cd_scale")],
     "environment.atmosphere": a('environment.atmosphere="us76"'),
     "environment.gravity": a('environment.gravity="j2"'),
     "environment.rho0": a("environment.rho0=1.0"),
@@ -337,6 +351,8 @@ DESIGN_COMMON = {
 
 UNDESIGN_S2 = ("phases.2.duration_bounds=[10.0, 220.0]", "vehicle.stages.1.thrust=80000.0")
 COUPLED = {
+    "vehicle.stages.thrust_scale": r("vehicle.stages.0.thrust_scale=1.01", "vehicle.stages[0].thrust_scale"),
+    "vehicle.stages.burn_time_scale": r("vehicle.stages.0.burn_time_scale=0.99", "vehicle.stages[0].burn_time_scale"),
     **DESIGN_COMMON,
     "design.stages.name": a('design.stages=[{name = "s1", burn_time = 90.0, thrust_bounds = [300000.0, 900000.0]}]',
                             *UNDESIGN_S2),
@@ -383,6 +399,8 @@ COUPLED = {
 }
 
 DECOUPLED = {
+    "vehicle.stages.thrust_scale": r("vehicle.stages.0.thrust_scale=1.01", "vehicle.stages[0].thrust_scale"),
+    "vehicle.stages.burn_time_scale": r("vehicle.stages.0.burn_time_scale=0.99", "vehicle.stages[0].burn_time_scale"),
     **DESIGN_COMMON,
     "design.stages.name": a('design.stages=[{name = "s1", burn_time = 90.0}]', *UNDESIGN_S2),
     "objective.plsf_bounds": a("objective.plsf_bounds=[0.5, 2.0]", probe="problem"),
@@ -647,6 +665,50 @@ ARCHITECTURE = {
     **{k: v for (_, k), v in _other_tables("architecture", ARCH_READS).items()},
 }
 
+UNIFORM = ('dispersion.quantities.0.distribution="uniform"', "dispersion.quantities.0.bounds=[-0.05, 0.05]")
+NO_SIGMA = ("dispersion.quantities.0.sigma",)
+DISPERSION = {
+    "study.name": a('study.name="fields_other"'),
+    "study.kind": TRAJECTORY["study.kind"],
+    "study.description": a('study.description="other words"', probe="disp_run"),
+    "dispersion.base": [a(f'dispersion.base="{STUDIES / "vega_peo.toml"}"'),
+                        r('dispersion.base="motor_p80"', "dispersion.base")],
+    "dispersion.quantities.name": [a('dispersion.quantities.0.name="isp:castor120"'),
+                                   a('dispersion.quantities.0.name="thrust:orion38"'),
+                                   a('dispersion.quantities.0.name="propellant_mass:orion38"'),
+                                   a('dispersion.quantities.0.name="structural_mass:orion38"'),
+                                   a('dispersion.quantities.0.name="density_scale"'),
+                                   a('dispersion.quantities.0.name="wind_east"', "dispersion.quantities.0.sigma=2.0"),
+                                   a('dispersion.quantities.0.name="wind_north"', "dispersion.quantities.0.sigma=2.0"),
+                                   r('dispersion.quantities.0.name="wobble"', "dispersion.quantities[0].name"),
+                                   r('dispersion.quantities.0.name="isp:nope"', "dispersion.quantities[0].name"),
+                                   r('dispersion.quantities.0.name="cd_scale:x"', "dispersion.quantities[0].name")],
+    "dispersion.quantities.distribution": [a(*UNIFORM, unset=NO_SIGMA),
+                                           a('dispersion.quantities.0.distribution="truncnormal"',
+                                             "dispersion.quantities.0.bounds=[-0.05, 0.05]"),
+                                           r('dispersion.quantities.0.distribution="uniform"',
+                                             "dispersion.quantities[0].bounds", unset=NO_SIGMA),
+                                           r(UNIFORM, "dispersion.quantities[0].sigma")],
+    "dispersion.quantities.sigma": [a("dispersion.quantities.0.sigma=0.02"),
+                                    r("dispersion.quantities.0.sigma=-0.02", "dispersion.quantities[0].sigma"),
+                                    r("dispersion.quantities.0.sigma=0.5", "dispersion.quantities[0].sigma")],
+    "dispersion.quantities.bounds": [a("dispersion.quantities.0.bounds=[-0.02, 0.03]", context=UNIFORM,
+                                       context_unset=NO_SIGMA),
+                                     r("dispersion.quantities.0.bounds=[0.05, -0.05]", "dispersion.quantities[0].bounds",
+                                       context=UNIFORM, unset=NO_SIGMA),
+                                     r("dispersion.quantities.0.bounds=[-0.1, 0.1]", "dispersion.quantities[0].bounds")],
+    "dispersion.samples": [a("dispersion.samples=4"), r("dispersion.samples=0", "dispersion.samples")],
+    "dispersion.seed": a("dispersion.seed=2"),
+    "dispersion.sampling": [a('dispersion.sampling="lhs"'), a('dispersion.sampling="random"')],
+    "dispersion.probability": a("dispersion.probability=0.99", probe="disp_run"),
+    "dispersion.open_loop": a("dispersion.open_loop=false", probe="disp_run"),
+    "dispersion.linear_check": a("dispersion.linear_check=false", context=['dispersion.quantities.0.name="cd_scale"'],
+                                 probe="disp_run"),
+    "dispersion.case_reports": a("dispersion.case_reports=true", probe="disp_run"),
+    "dispersion.worst": a("dispersion.worst=1", probe="disp_run"),
+    **{k: v for (_, k), v in _other_tables("dispersion", {"study", "dispersion"}).items()},
+}
+
 KIND_READS = {"vehicle", "aero", "environment", "launch", "phases", "target", "objective", "driver", "guess",
               "solve", "reference", "sensitivity"}
 ROWS = {**{("trajectory", k): v for k, v in TRAJECTORY.items()},
@@ -659,4 +721,5 @@ ROWS = {**{("trajectory", k): v for k, v in TRAJECTORY.items()},
         **{("doe", k): v for k, v in DOE.items()},
         **{("motor", k): v for k, v in MOTOR.items()},
         **{("sens", k): v for k, v in SENS.items()},
-        **{("architecture", k): v for k, v in ARCHITECTURE.items()}}
+        **{("architecture", k): v for k, v in ARCHITECTURE.items()},
+        **{("dispersion", k): v for k, v in DISPERSION.items()}}

@@ -17,6 +17,7 @@ from pathlib import Path
 
 from lvmdo.constants import R_EQUATOR
 from lvmdo.errors import StudyError
+from lvmdo.study.dispersion_design import attach_dispersion
 from lvmdo.study.doe_design import Case, Design, attach_design
 from lvmdo.study.loader import validate_study
 from lvmdo.vehicle.template import StageChoice, check_choice, template_study
@@ -279,10 +280,13 @@ def attach_architectures(study, path, raw: dict) -> None:
 
 
 def attach_cases(study, path, raw: dict) -> None:
-    """Expand a DOE's cases (:func:`lvmdo.study.doe_design.attach_design`) or an architecture
-    study's designs, validated before anything runs."""
+    """Expand a DOE's cases (:func:`lvmdo.study.doe_design.attach_design`), an architecture
+    study's designs or a dispersion study's samples (:mod:`lvmdo.study.dispersion_design`),
+    validated before anything runs."""
     if study.study.kind == "doe":
         attach_design(study, path)
+    elif study.study.kind == "dispersion":
+        attach_dispersion(study, path)
     else:
         attach_architectures(study, path, raw)
 

@@ -55,6 +55,9 @@ def check_study(study) -> None:
             raise StudyError("target", "an architecture's ΔV budget needs the orbit's inclination and size",
                              "inc, and a or perigee_altitude (with apogee_altitude)")
         check_driver(study.driver)
+    elif kind == "dispersion":
+        if study.dispersion is None:
+            raise StudyError("dispersion", "missing section for a dispersion study", "[dispersion] table")
     elif kind == "doe":
         if study.doe is None:
             raise StudyError("doe", "missing section for a doe study", "[doe] table")

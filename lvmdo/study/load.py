@@ -16,8 +16,8 @@ def load_study(path: str | Path | None = None, overrides: list[str] | None = Non
     data = read_study_dict(path)
     try:
         study = validate_study(apply_overrides(data, overrides or []), study_dirs(path))
-        if study.study.kind in ("doe", "architecture"):  # expand and validate every case before anything runs
-            # deferred: DOE and architecture studies only (their expansions; a staging run skips them)
+        if study.study.kind in ("doe", "architecture", "dispersion"):  # every case validated before anything runs
+            # deferred: DOE, architecture and dispersion studies only (their expansions; a staging run skips them)
             from lvmdo.study.architecture_design import attach_cases
 
             attach_cases(study, path, apply_overrides(data, overrides or []))

@@ -19,6 +19,7 @@ import pytest
 
 import lvmdo.study.architecture_spec
 import lvmdo.study.design_spec
+import lvmdo.study.dispersion_spec
 import lvmdo.study.motor_spec
 import lvmdo.study.schema
 import lvmdo.study.sensitivity_spec
@@ -28,7 +29,7 @@ from lvmdo.study.schema import Study
 #: the repository root, wherever under tests/ this file sits
 ROOT = next(p for p in Path(__file__).resolve().parents if (p / "pyproject.toml").is_file())
 SCHEMA_MODULES = (lvmdo.study.schema, lvmdo.study.design_spec, lvmdo.study.sensitivity_spec,
-                  lvmdo.study.motor_spec, lvmdo.study.architecture_spec)
+                  lvmdo.study.motor_spec, lvmdo.study.architecture_spec, lvmdo.study.dispersion_spec)
 
 
 def _load_generator():

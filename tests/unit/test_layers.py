@@ -32,6 +32,7 @@ LAYERS = (
     (2, "drivers", ("lvmdo.drivers", "lvmdo.upstream")),
     (3, "study schema", ("lvmdo.study.fields", "lvmdo.study.errors", "lvmdo.study.design_spec",
                          "lvmdo.study.sensitivity_spec", "lvmdo.study.motor_spec", "lvmdo.study.architecture_spec",
+                         "lvmdo.study.dispersion_spec",
                          "lvmdo.study.schema", "lvmdo.study.toml_text")),
     (4, "ode and vehicle", ("lvmdo.ode", "lvmdo.vehicle")),
     (5, "study", ("lvmdo.study",)),

@@ -127,6 +127,10 @@ def load(data: dict):
         from lvmdo.study.architecture_design import attach_architectures
 
         attach_architectures(study, ROOT / "fields_arch.toml", raw)
+    elif study.study.kind == "dispersion":
+        from lvmdo.study.dispersion_design import attach_dispersion
+
+        attach_dispersion(study, ROOT / "fields_mc.toml")
     return study
 
 
@@ -529,6 +533,37 @@ def probe_arch_search(study, tmp):
 _SEARCHES = itertools.count()
 
 
+def probe_dispersion(study, tmp):
+    """The expanded samples: their --set overrides, deviations, σ and the fingerprint."""
+    from lvmdo.study.dispersion_design import dispersion_of
+
+    d = dispersion_of(study)
+    return {"name": d.name, "base": str(d.base_path), "cases": [c.overrides for c in d.cases],
+            "deviations": stable(d.deviations.tolist()), "sigmas": stable(d.sigmas), "fingerprint": d.fingerprint}
+
+
+def probe_disp_run(study, tmp):
+    """What the run makes of the settings: the case-report choice, the nominal's sensitivity names,
+    and the statistics and report of made-up samples (objective 1000 - sample)."""
+    from lvmdo.pipeline import dispersion as mod
+    from lvmdo.pipeline.doe import _default_case_reports
+    from lvmdo.reports.dispersion_report import _lines
+    from lvmdo.study.dispersion_design import dispersion_of
+
+    design = dispersion_of(study)
+    spec = study.dispersion
+    nominal = {"status": "optimal", "objective": 1000.0, "objective_kind": "max_payload", "payload": 1000.0,
+               "orbit": {}, "wall_time": 0.0, "summary": {}, "sensitivity": []}
+    records = {c.index: {"case": c.index, "status": "optimal", "message": "", "factors": c.factors,
+                         "summary": {"objective": 1000.0 - c.index, "open_loop": {"success": False}}}
+               for c in design.cases}
+    out = mod._conclude_with(nominal)(study, design, records, True, Path(tmp), 1.0, len(records), 1)
+    s = out.result.summary
+    return {"summary": stable({k: s.get(k) for k in ("reserve", "worst", "open_loop", "convergence")}),
+            "report": "\n".join(_lines(out.result, study)), "linear": mod.linear_names(design, spec),
+            "case_reports": _default_case_reports(design, mod._Options(spec.case_reports))}
+
+
 def probe_arch_report(study, tmp):
     """report.md of the architecture study with a made-up record per architecture (glom = 1e5 + case)."""
     from lvmdo.pipeline.architecture import architecture_row
@@ -556,9 +591,10 @@ PROBES = {"problem": probe_problem, "tstudy": probe_tstudy, "guess": probe_guess
           "doe_report": probe_doe_report, "sens": probe_sens, "kkt": probe_kkt, "motor": probe_motor,
           "motor_fit": probe_motor_fit, "motor_report": probe_motor_report, "architectures": probe_architectures,
           "arch_runner": probe_arch_runner, "arch_report": probe_arch_report,
-          "arch_search": probe_arch_search}
+          "arch_search": probe_arch_search, "dispersion": probe_dispersion, "disp_run": probe_disp_run}
 DEFAULT_PROBE = {"staging": "staging", "trajectory": "problem", "coupled": "problem", "decoupled": "problem",
-                 "doe": "doe", "sens": "sens", "motor": "motor", "architecture": "architectures"}
+                 "doe": "doe", "sens": "sens", "motor": "motor", "architecture": "architectures",
+                 "dispersion": "dispersion"}
 
 
 @pytest.fixture(scope="module")
