@@ -14,7 +14,6 @@ proxy of its production cost, as in the mass-based cost relations of TRANSCOST).
 from __future__ import annotations
 
 import contextlib
-import json
 import math
 import time
 from dataclasses import dataclass
@@ -26,17 +25,7 @@ from lvmdo.drivers.genetic import GeneticSearch
 from lvmdo.errors import StudyError
 from lvmdo.pipeline import run_log
 from lvmdo.pipeline.compare import ideal_check
-from lvmdo.pipeline.doe import (
-    MANIFEST,
-    DoeOutcome,
-    _check_manifest,
-    _finish_dir,
-    _fresh_dir,
-    _manifest,
-    find_resumable,
-    log_name,
-    run_doe,
-)
+from lvmdo.pipeline.doe import DoeOutcome, _finish_dir, _manifest, log_name, open_run_dir, run_doe
 from lvmdo.reports.architecture_report import write_report
 from lvmdo.reports.study_file import write_study_file
 from lvmdo.result import SUCCESS, Result
@@ -145,23 +134,6 @@ def _fitness(design, records: dict) -> dict:
     return out
 
 
-def _search_dir(design, reports_root, run_dir, resume) -> Path:
-    """The search's run directory (rank 0): forced, resumed (its manifest checked) or fresh, with
-    the manifest of the search written before its first generation."""
-    if run_dir is not None:
-        path = Path(run_dir)
-    elif resume:
-        path = find_resumable(reports_root, design.name) if resume is True else Path(resume)
-        _check_manifest(path, design)
-    else:
-        path = _fresh_dir(reports_root, design.name)
-    path.mkdir(parents=True, exist_ok=True)
-    if not (path / MANIFEST).is_file():
-        manifest = {**_manifest(design), "search": "genetic", "space_size": design.space.size()}
-        (path / MANIFEST).write_text(json.dumps(manifest, indent=2) + "\n", encoding="utf-8")
-    return path
-
-
 def run_search(study, reports_root=None, run_dir=None, resume=False, progress: bool = False,
                solve_hook=None) -> DoeOutcome:
     """The genetic search of ``[architecture] search = "genetic"`` (lvmdo.drivers.genetic): each
@@ -176,7 +148,8 @@ def run_search(study, reports_root=None, run_dir=None, resume=False, progress: b
     path, error = None, None
     if rank == 0:
         try:
-            path = _search_dir(design, reports_root, run_dir, resume)
+            path = open_run_dir(design, reports_root, run_dir, resume,
+                                {**_manifest(design), "search": "genetic", "space_size": design.space.size()})
         except StudyError as exc:
             error = exc
     if comm is not None:

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from lvmdo.approaches import sensitivity_study, trajectory_study
-from lvmdo.approaches.trajectory_study import solve_nlp_warm, summarize
+from lvmdo.approaches.trajectory_study import solve_nlp, summarize
 from lvmdo.doe.runner import mpi_comm
 from lvmdo.doe.table import write_table
 from lvmdo.pipeline.doe import DoeOutcome, run_doe
@@ -46,7 +46,7 @@ from lvmdo.study.doe_design import usable
 from lvmdo.study.sensitivity_spec import SensitivitySpec
 from lvmdo.trajectory.builder import build_trajectory_problem
 from lvmdo.trajectory.strategy import run_strategy
-from lvmdo.trajectory.warm import snapshot
+from lvmdo.trajectory.warm import initializer, snapshot
 
 #: dispersed quantities whose KKT sensitivity lvmdo sens computes (the linear check)
 SENS_KINDS = ("structural_mass", "cd_scale")  # (sens's isp keeps the thrust: not the dispersion's isp)
@@ -92,9 +92,18 @@ def sample_solver(nominal: dict, open_loop_on: bool):
     """The DOE solve hook of a sample (module docstring, item 2)."""
 
     def solve(case, study, run_dir):
-        build = lambda driver: build_trajectory_problem(study, driver=driver)  # noqa: E731
-        run = solve_nlp_warm(study, run_dir, build, run_strategy, warm=nominal["snapshot"] if usable(study) else None,
-                             warm_label="nominal", record=False)
+        # from the nominal optimum the full problem is solved directly: a multi-step strategy
+        # (transfer_first, relax_then_constrain) only builds a start that the nominal already is
+        direct = study if usable(study) else study.model_copy(update={"solve": study.solve.model_copy(
+            update={"strategy": "direct", "refine_iterations": 0})})
+        build = lambda driver: build_trajectory_problem(direct, driver=driver)  # noqa: E731
+        run = solve_nlp(direct, run_dir, build, run_strategy, guess=False, initial=initializer(nominal["snapshot"]),
+                        record=False)
+        run["started_from"] = "nominal"
+        if run["status"] not in SUCCESS:  # the study's own strategy from its own guess
+            build = lambda driver: build_trajectory_problem(study, driver=driver)  # noqa: E731
+            run = solve_nlp(study, run_dir, build, run_strategy, record=False)
+            run["started_from"] = "guess"
         result = summarize(study, run, lean=True)
         result.summary["started_from"] = run.get("started_from")
         if open_loop_on:

@@ -80,6 +80,24 @@ def find_resumable(reports_root: Path, name: str) -> Path:
     return max(found, key=lambda p: (stamp(p), p.stat().st_mtime))
 
 
+def open_run_dir(design, reports_root, run_dir, resume, manifest: dict | None = None) -> Path:
+    """The run directory of ``design`` (rank 0): ``run_dir`` as given, the resumed one (its
+    manifest checked against the design) or a fresh ``.partial`` one; with the manifest
+    (``manifest`` or the design's own) written when it has none yet."""
+    if run_dir is not None:
+        path = Path(run_dir)
+    elif resume:
+        path = find_resumable(reports_root, design.name) if resume is True else Path(resume)
+        _check_manifest(path, design)
+    else:
+        path = _fresh_dir(reports_root, design.name)
+    path.mkdir(parents=True, exist_ok=True)
+    if not (path / MANIFEST).is_file():
+        text = json.dumps(manifest if manifest is not None else _manifest(design), indent=2)
+        (path / MANIFEST).write_text(text + "\n", encoding="utf-8")
+    return path
+
+
 def _fresh_dir(reports_root: Path, name: str) -> Path:
     base = Path(reports_root) / name
     base.mkdir(parents=True, exist_ok=True)
@@ -143,17 +161,8 @@ def run_doe(study, reports_root=None, run_dir=None, resume: bool | str | Path = 
     error, path, done, attempt = None, None, set(), 0
     if rank == 0:
         try:
-            if run_dir is not None:
-                path = Path(run_dir)
-            elif resume:
-                path = find_resumable(reports_root, design.name) if resume is True else Path(resume)
-                _check_manifest(path, design)
-            else:
-                path = _fresh_dir(reports_root, design.name)
-            path.mkdir(parents=True, exist_ok=True)
+            path = open_run_dir(design, reports_root, run_dir, resume)
             (path / RECORDS).mkdir(exist_ok=True)
-            if not (path / MANIFEST).is_file():
-                (path / MANIFEST).write_text(json.dumps(_manifest(design), indent=2) + "\n", encoding="utf-8")
             for stale in (path / "cases").glob(".case_*.partial"):  # cases in flight when a run was killed
                 shutil.rmtree(stale, ignore_errors=True)
             # a case whose report was still pending when the run was killed: its directory is

@@ -12,23 +12,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from lvmdo.reports.architecture_report import PLOT_NAMES  # noqa: E402
+from lvmdo.reports.png import PngWriter  # noqa: E402
 from lvmdo.result import SUCCESS  # noqa: E402
 
 
 def write_architecture_plots(output_dir: str | os.PathLike, rows: list[dict], pareto: list[str]) -> list[Path]:
     """``rows``: the summary's ranked architectures; ``pareto``: the names on its Pareto front
     (lvmdo.pipeline.architecture.pareto)."""
-    out = Path(output_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    png = PngWriter(output_dir)
     ok = [r for r in rows if r.get("status") in SUCCESS]
-    paths = []
-
-    def save(fig, stem):
-        fig.tight_layout()
-        path = out / f"{stem}.png"
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
-        paths.append(path)
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     groups = sorted({(r["stages"][-1], ) for r in rows})
@@ -42,7 +34,7 @@ def write_architecture_plots(output_dir: str | os.PathLike, rows: list[dict], pa
     ax.set(xlabel="number of stages", ylabel="GLOM [t]", title=PLOT_NAMES["glom_vs_stages"])
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    save(fig, "glom_vs_stages")
+    png.save(fig, "glom_vs_stages")
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for r in ok:
@@ -55,5 +47,5 @@ def write_architecture_plots(output_dir: str | os.PathLike, rows: list[dict], pa
         ax.legend(fontsize=7)
     ax.set(xlabel="dry mass [t]", ylabel="GLOM [t]", title=PLOT_NAMES["pareto"])
     ax.grid(alpha=0.3)
-    save(fig, "pareto")
-    return paths
+    png.save(fig, "pareto")
+    return png.paths

@@ -13,20 +13,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from lvmdo.post.dispersion_stats import ellipse_points  # noqa: E402
+from lvmdo.reports.png import PngWriter  # noqa: E402
 
 
 def write_dispersion_plots(output_dir: str | os.PathLike, summary: dict, site=None) -> list[Path]:
     """``summary``: the dispersion result's; ``site``: (lat, lon) of the launch site in degrees."""
-    out = Path(output_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    paths = []
-
-    def save(fig, stem):
-        fig.tight_layout()
-        path = out / f"{stem}.png"
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
-        paths.append(path)
+    png = PngWriter(output_dir)
 
     values = [s["objective"] for s in summary.get("samples", []) if s.get("objective") is not None
               and s["status"] in ("optimal", "acceptable")]
@@ -41,7 +33,7 @@ def write_dispersion_plots(output_dir: str | os.PathLike, summary: dict, site=No
         ax.set_xlabel(f"{summary['nominal']['objective_kind']} [kg]")
         ax.set_ylabel("samples")
         ax.legend()
-        save(fig, "histogram")
+        png.save(fig, "histogram")
 
         conv = summary["convergence"]
         fig, ax = plt.subplots(figsize=(7, 4))
@@ -51,14 +43,14 @@ def write_dispersion_plots(output_dir: str | os.PathLike, summary: dict, site=No
         ax.set_xlabel("samples N")
         ax.set_ylabel("kg")
         ax.legend()
-        save(fig, "convergence")
+        png.save(fig, "convergence")
 
         items = summary["sensitivity"]["items"]
         if items:
             fig, ax = plt.subplots(figsize=(7, 0.5 + 0.4 * len(items)))
             ax.barh([i["name"] for i in items][::-1], [i["share"] for i in items][::-1], color="tab:green")
             ax.set_xlabel(f"SRC² (R² = {summary['sensitivity']['r2']:.3f})")
-            save(fig, "sensitivity")
+            png.save(fig, "sensitivity")
 
     ellipses = (summary.get("open_loop") or {}).get("impact_ellipses") or []
     if ellipses:
@@ -77,5 +69,5 @@ def write_dispersion_plots(output_dir: str | os.PathLike, summary: dict, site=No
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-        save(fig, "impacts")
-    return paths
+        png.save(fig, "impacts")
+    return png.paths

@@ -11,23 +11,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from lvmdo.reports.motor_report import PLOT_NAMES  # noqa: E402
+from lvmdo.reports.png import PngWriter  # noqa: E402
 
 
 def write_motor_plots(output_dir: str | os.PathLike, hist: dict, meop: float | None = None,
                       port_to_throat_min: float | None = None) -> list[Path]:
     """``hist``: arrays ``time`` (s), ``p_c`` (Pa), ``thrust_vac`` (N), ``k_n``, ``mass_flux``
     (kg/(m^2 s)), ``port_to_throat`` and ``thrust_at`` (altitude label -> thrust N)."""
-    out = Path(output_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    png = PngWriter(output_dir)
     t = hist["time"]
-    paths = []
-
-    def save(fig, stem):
-        fig.tight_layout()
-        path = out / f"{stem}.png"
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
-        paths.append(path)
 
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(t, hist["p_c"] / 1e6, label="p_c")
@@ -36,7 +28,7 @@ def write_motor_plots(output_dir: str | os.PathLike, hist: dict, meop: float | N
     ax.set(xlabel="time since ignition [s]", ylabel="chamber pressure [MPa]", title=PLOT_NAMES["pressure"])
     ax.grid(alpha=0.3)
     ax.legend()
-    save(fig, "pressure")
+    png.save(fig, "pressure")
 
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(t, hist["thrust_vac"] / 1e3, label="vacuum", lw=2)
@@ -45,7 +37,7 @@ def write_motor_plots(output_dir: str | os.PathLike, hist: dict, meop: float | N
     ax.set(xlabel="time since ignition [s]", ylabel="thrust [kN]", title=PLOT_NAMES["thrust"])
     ax.grid(alpha=0.3)
     ax.legend()
-    save(fig, "thrust")
+    png.save(fig, "thrust")
 
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(t, hist["k_n"], color="C0")
@@ -55,7 +47,7 @@ def write_motor_plots(output_dir: str | os.PathLike, hist: dict, meop: float | N
     ax2.plot(t, hist["mass_flux"], color="C1")
     ax2.set_ylabel("mass flux mdot / A_port [kg/(m^2 s)]", color="C1")
     ax.grid(alpha=0.3)
-    save(fig, "kn_mass_flux")
+    png.save(fig, "kn_mass_flux")
 
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.plot(t, hist["port_to_throat"])
@@ -64,5 +56,5 @@ def write_motor_plots(output_dir: str | os.PathLike, hist: dict, meop: float | N
         ax.legend()
     ax.set(xlabel="time since ignition [s]", ylabel="A_port / A_t [-]", title=PLOT_NAMES["port_to_throat"])
     ax.grid(alpha=0.3)
-    save(fig, "port_to_throat")
-    return paths
+    png.save(fig, "port_to_throat")
+    return png.paths
