@@ -150,4 +150,4 @@ def design_result(study, stages, run, final, steps, wall) -> Result:
         s["design"]["strategy_steps"] = steps
     if study.reference:
         s["reference"] = reference_summary(study)
-    return Result("design", res.status, s, dict(res.data, study=run["study"]))
+    return Result("design", res.status, s, dict(res.data, study=run["study"], values=final))

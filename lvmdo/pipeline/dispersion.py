@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from lvmdo.approaches import design_study as design_study_approach
 from lvmdo.approaches import sensitivity_study, trajectory_study
 from lvmdo.approaches.trajectory_study import solve_nlp, summarize
 from lvmdo.doe.runner import mpi_comm
@@ -41,7 +42,7 @@ from lvmdo.post.open_loop import open_loop
 from lvmdo.reports.dispersion_report import write_report
 from lvmdo.reports.study_file import write_study_file
 from lvmdo.result import SUCCESS, Result
-from lvmdo.study.dispersion_design import dispersion_of
+from lvmdo.study.dispersion_design import dispersion_of, rebuild_cases
 from lvmdo.study.doe_design import usable
 from lvmdo.study.sensitivity_spec import SensitivitySpec
 from lvmdo.trajectory.builder import build_trajectory_problem
@@ -220,22 +221,59 @@ def run_dispersion(study, reports_root=None, run_dir=None, resume=False, progres
     spec = study.dispersion
     comm = mpi_comm()
     rank = comm.rank if comm is not None else 0
-    nominal, error = None, None
+    nominal, vehicle, error = None, None, None
     if rank == 0:
         tmp = Path(tempfile.mkdtemp(prefix="lvmdo_nominal_"))
         try:
-            nominal = solve_nominal(design, spec, tmp)
+            if design.design_base is not None:  # the design first: its optimal vehicle is the one dispersed
+                vehicle = solve_design(design.design_base, tmp / "design")
+                rebuild_cases(design, vehicle["values"])
+            nominal = solve_nominal(design, spec, tmp / "nominal")
         except Exception as exc:  # noqa: BLE001 - every rank must hear of it before anything waits
             error = exc
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
     if comm is not None:
-        nominal, error = comm.bcast((nominal, error), root=0)
+        nominal, vehicle, error = comm.bcast((nominal, vehicle, error), root=0)
+        if rank != 0 and vehicle is not None:
+            rebuild_cases(design, vehicle["values"])
     if error is not None:
         raise error
-    return run_doe(study, reports_root=reports_root, run_dir=run_dir, resume=resume, progress=progress,
-                   design=design, options=_Options(spec.case_reports), conclude=_conclude_with(nominal),
-                   solve_hook=sample_solver(nominal, spec.open_loop), on_case=on_case)
+    outcome = run_doe(study, reports_root=reports_root, run_dir=run_dir, resume=resume, progress=progress,
+                      design=design, options=_Options(spec.case_reports), conclude=_conclude_with(nominal),
+                      solve_hook=sample_solver(nominal, spec.open_loop), on_case=on_case)
+    if vehicle is not None and rank == 0:
+        outcome.result.summary["design"] = _design_margin(design, vehicle, outcome.result.summary)
+    return outcome
+
+
+def solve_design(design_study, work: Path) -> dict:
+    """A design base solved (its GLOM, status, the optimal vehicle's values)."""
+    work.mkdir(parents=True, exist_ok=True)
+    result = design_study_approach.solve(design_study, work)
+    return {"status": result.status, "glom": float(result.summary["glom"]), "values": result.data["values"],
+            "payload": float(design_study.design.payload_mass)}
+
+
+def _design_margin(design, vehicle: dict, summary: dict) -> dict:
+    """What the reserve costs a design base: the design solved again for its payload plus the
+    reserve (the vehicle that keeps the reserve for the dispersions), its GLOM against the nominal."""
+    out = {"status": vehicle["status"], "glom": vehicle["glom"], "payload": vehicle["payload"],
+           "vehicle_payload": summary["nominal"]["objective"]}
+    r = (summary.get("reserve") or {}).get("value")
+    if r is None or not math.isfinite(r):
+        return out
+    base = design.design_base
+    with_reserve = base.model_copy(update={"design": base.design.model_copy(
+        update={"payload_mass": base.design.payload_mass + max(r, 0.0)})})
+    tmp = Path(tempfile.mkdtemp(prefix="lvmdo_margin_"))
+    try:
+        margin = solve_design(with_reserve, tmp)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    out.update(reserve=r, glom_with_reserve=margin["glom"], status_with_reserve=margin["status"],
+               glom_added=margin["glom"] - vehicle["glom"])
+    return out
 
 
 def write_outcome_report(outcome: DoeOutcome, study) -> None:

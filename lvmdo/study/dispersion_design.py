@@ -30,6 +30,7 @@ from lvmdo.propulsion.motor_catalog import stage_table
 from lvmdo.study.dispersion_spec import VOCABULARY
 from lvmdo.study.doe_design import Case, Design, case_overrides, resolve_base
 from lvmdo.study.loader import validate_study
+from lvmdo.vehicle.design import designed_stages, reference_design, trajectory_study
 
 
 @dataclass
@@ -44,6 +45,9 @@ class DispersionDesign(Design):
     nominal_values: dict = field(default_factory=dict)
     #: name -> 1 σ of its deviation (the linear check's σ_i; a uniform's (high - low) / √12)
     sigmas: dict = field(default_factory=dict)
+    #: a design base: the validated design study (the samples disperse its optimal vehicle, flown
+    #: with maximum payload; built at run time, :func:`rebuild_cases`), else None
+    design_base: object = None
 
 
 def unit_samples(n: int, d: int, method: str, seed: int) -> np.ndarray:
@@ -192,13 +196,30 @@ def build_dispersion(study, path: Path) -> DispersionDesign:
     base_path = resolve_base(spec.base, Path(path))
     base_dict = read_study_dict(base_path)
     kind = (base_dict.get("study") or {}).get("kind")
-    if kind != "trajectory":
-        raise StudyError("dispersion.base", f"is a '{kind}' study", "a trajectory study")
+    design_base = None
+    if kind == "design":  # its reference vehicle stands for the optimum until the design is solved
+        design_base = validate_study(base_dict)
+        stages = designed_stages(design_base)
+        base_dict = study_dict(max_payload_study(design_base, stages, reference_design(design_base, stages)))
+    elif kind != "trajectory":
+        raise StudyError("dispersion.base", f"is a '{kind}' study", "a trajectory or design study")
     nominal = validate_study(base_dict)
     check_quantities(spec, nominal)
     names = [q.name for q in spec.quantities]
     u = unit_samples(spec.samples, len(names), spec.sampling, spec.seed)
     dev = np.column_stack([deviation(q, u[:, j]) for j, q in enumerate(spec.quantities)])
+    cases = _cases(nominal, base_dict, names, dev, base_path.name)
+    fingerprint = hashlib.sha256(json.dumps({"base": base_dict, "cases": [c.overrides for c in cases],
+                                             "spec": spec.model_dump(mode="json")},
+                                            sort_keys=True, default=str).encode()).hexdigest()[:24]
+    nominal_values = {n: 0.0 if VOCABULARY[n.partition(":")[0]][1] == "m/s" else 1.0 for n in names}
+    return DispersionDesign(study.study.name, base_path, "trajectory", cases, ["sample", *names], fingerprint,
+                            deviations=dev, names=names, nominal=nominal, nominal_values=nominal_values,
+                            sigmas={q.name: sigma_of(q) for q in spec.quantities}, design_base=design_base)
+
+
+def _cases(nominal, base_dict: dict, names: list[str], dev: np.ndarray, base_name: str) -> list[Case]:
+    """One validated case per row of ``dev``: the overrides of its deviations on ``base_dict``."""
     cases, failures = [], []
     for i, row in enumerate(dev):
         settings = sample_settings(nominal, names, row)
@@ -212,14 +233,42 @@ def build_dispersion(study, path: Path) -> DispersionDesign:
         cases.append(case)
     if failures:
         case, exc = failures[0]
-        raise StudyError(f"dispersion sample {case.index} -> {base_path.name}:{exc.field}", exc.problem, exc.allowed)
-    fingerprint = hashlib.sha256(json.dumps({"base": base_dict, "cases": [c.overrides for c in cases],
-                                             "spec": spec.model_dump(mode="json")},
-                                            sort_keys=True, default=str).encode()).hexdigest()[:24]
-    nominal_values = {n: 0.0 if VOCABULARY[n.partition(":")[0]][1] == "m/s" else 1.0 for n in names}
-    return DispersionDesign(study.study.name, base_path, "trajectory", cases, ["sample", *names], fingerprint,
-                            deviations=dev, names=names, nominal=nominal, nominal_values=nominal_values,
-                            sigmas={q.name: sigma_of(q) for q in spec.quantities})
+        raise StudyError(f"dispersion sample {case.index} -> {base_name}:{exc.field}", exc.problem, exc.allowed)
+    return cases
+
+
+def study_dict(study) -> dict:
+    """A validated study as the dict it reads back from (the fields it sets, SI, no None):
+    what :func:`lvmdo.reports.study_file.write_study_file` writes."""
+    def clean(x):
+        if isinstance(x, dict):
+            return {k: clean(v) for k, v in x.items() if v is not None}
+        if isinstance(x, (list, tuple)):
+            return [clean(v) for v in x]
+        return x
+
+    return clean(study.model_dump(mode="python", exclude_unset=True))
+
+
+def max_payload_study(design_study, stages, values):
+    """The trajectory study of a design's vehicle ``values`` (lvmdo.vehicle.design.trajectory_study:
+    its stages at their designed propellant, thrust and burn time) flown for maximum payload, the
+    design's payload its estimate: the vehicle as built, whose payload the dispersions move."""
+    t = trajectory_study(design_study, stages, values, name_suffix="_vehicle")
+    objective = t.objective.model_copy(update={"kind": "max_payload"})
+    upd = {"objective": objective, "design": None, "sensitivity": None, "reference": {}}
+    if t.solve.strategy == "constant_first":  # the design's initialization: the vehicle's trajectory is solved directly
+        upd["solve"] = t.solve.model_copy(update={"strategy": "direct"})
+    return t.model_copy(update=upd)
+
+
+def rebuild_cases(design: DispersionDesign, values) -> None:
+    """A design base's samples on its solved vehicle ``values`` (replacing the reference vehicle's)."""
+    stages = designed_stages(design.design_base)
+    nominal = max_payload_study(design.design_base, stages, values)
+    base_dict = study_dict(nominal)
+    design.nominal = validate_study(base_dict)
+    design.cases = _cases(design.nominal, base_dict, design.names, design.deviations, design.base_path.name)
 
 
 def attach_dispersion(study, path) -> None:

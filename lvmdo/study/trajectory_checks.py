@@ -117,9 +117,13 @@ def _check_mission_structure(study, stages, final_orbit: bool = False) -> None:
                 raise StudyError(f"phases[{k}].burn.{n}", f"stage '{n}' (thrust table) already burns in phase "
                                  f"'{phases[table_phases[n]].name}'", "one phase per table stage")
             table_phases[n] = k
-        if ph.orbit is not None and k == len(phases) - 1 and not final_orbit:
+        # a vehicle whose budgeted upper stage ends the flight on the transfer orbit to the target
+        # (thesis Sec 5.1.3 item 7: a design's vehicle flown as it was designed) may end there
+        to_transfer = ph.orbit is not None and ph.orbit.apogee_at_target and study.vehicle.budget is not None
+        if ph.orbit is not None and k == len(phases) - 1 and not (final_orbit or to_transfer):
             raise StudyError(f"phases[{k}].orbit", "the last phase's orbit is the [target]",
-                             "orbit constraints on an intermediate phase")
+                             "orbit constraints on an intermediate phase, or apogee_at_target = true on the last "
+                             "phase of a vehicle with a [vehicle.budget] (flown to its transfer orbit)")
         if ph.orbit is not None and ph.orbit.apogee_at_target and ph.orbit.apogee_altitude is not None:
             raise StudyError(f"phases[{k}].orbit.apogee_at_target", "excludes apogee_altitude",
                              "either apogee_altitude or apogee_at_target = true")

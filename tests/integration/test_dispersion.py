@@ -163,3 +163,16 @@ def test_same_table_on_two_ranks(struct, tmp_path):
     assert mpi["ranks"] == 2
     for a, b in zip(mpi["samples"], struct["samples"]):
         assert a["objective"] == pytest.approx(b["objective"], rel=1e-9)
+
+
+@pytest.mark.validation
+def test_design_base_reserve_costs_glom(tmp_path):
+    """studies/mc_design_vega_const.toml with 4 samples: the design's vehicle flown for maximum
+    payload carries the design's payload (the design is optimal: its vehicle lifts 1488 kg and no
+    more, 0.5 %), and the design solved again with the reserve weighs more."""
+    s = _run(ROOT / "studies" / "mc_design_vega_const.toml", tmp_path / "r", "--set", "dispersion.samples=4")
+    d = s["design"]
+    assert d["status"] in ("optimal", "acceptable") and d["status_with_reserve"] in ("optimal", "acceptable")
+    assert d["vehicle_payload"] == pytest.approx(1488.0, rel=0.005)
+    assert d["reserve"] > 0 and d["glom_with_reserve"] > d["glom"]
+    assert d["glom_added"] == pytest.approx(d["glom_with_reserve"] - d["glom"], rel=1e-12)

@@ -138,3 +138,41 @@ def test_a_faster_burn_keeps_the_impulse():
     assert fast.total_impulse(fast.t_end) == pytest.approx(nominal.total_impulse(nominal.t_end), rel=1e-9)
     assert fast.t_end == pytest.approx(nominal.t_end / 1.02, rel=1e-12)
     assert fast(10.0) == pytest.approx(1.02 * nominal(10.0 * 1.02), rel=1e-12)
+
+
+def test_a_design_base_disperses_its_vehicle():
+    """A design base (mc_design_vega_const.toml): the samples disperse the design's vehicle as a
+    trajectory study flown for maximum payload: each designed stage at its propellant, Isp and
+    average thrust T = Isp g0 m_p / t_b, each burn t_b long, to the transfer orbit with the AVUM's
+    budget (Sec 5.1.3 item 7). At load the reference vehicle (the staging of Ch. 3) stands for the
+    optimum, which the run replaces (lvmdo.study.dispersion_design.rebuild_cases)."""
+    from lvmdo.constants import G0
+    from lvmdo.study import load_study
+    from lvmdo.study.dispersion_design import dispersion_of, rebuild_cases
+    from lvmdo.vehicle.design import designed_stages, reference_design
+
+    study = load_study("mc_design_vega_const")
+    d = dispersion_of(study)
+    base = d.design_base
+    assert base is not None and base.study.kind == "design"
+    nominal = d.nominal
+    assert nominal.study.kind == "trajectory" and nominal.objective.kind == "max_payload"
+    assert nominal.vehicle.payload_mass == base.design.payload_mass == 1488.0
+    stages = designed_stages(base)
+    ref = reference_design(base, stages)
+    for ds in stages:
+        st = next(s for s in nominal.vehicle.stages if s.name == ds.name)
+        t_b = ref.t_b[ds.name]
+        assert st.propellant_mass == pytest.approx(ref.m_p[ds.name], rel=1e-12)
+        assert st.thrust == pytest.approx(st.isp * G0 * st.propellant_mass / t_b, rel=1e-9)
+        assert nominal.phases[ds.phase].duration == pytest.approx(t_b, rel=1e-12)
+    assert nominal.phases[-1].orbit.apogee_at_target and nominal.vehicle.budget.stage == "AVUM"
+    # another vehicle (the propellant of the first stage 1 % more): the samples follow it
+    values = reference_design(base, stages)
+    values.m_p["P80"] *= 1.01
+    rebuild_cases(d, values)
+    assert d.nominal.vehicle.stages[0].propellant_mass == pytest.approx(1.01 * ref.m_p["P80"], rel=1e-12)
+    k = d.names.index("structural_mass:P80")
+    m_s = d.nominal.vehicle.stages[0].structural_mass
+    for case in d.cases[:3]:
+        assert case.study.vehicle.stages[0].structural_mass == pytest.approx(m_s * (1 + d.deviations[case.index, k]))
