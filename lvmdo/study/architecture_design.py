@@ -96,7 +96,7 @@ class SearchSpace:
         return total * len(self.thrust_models)
 
 
-@dataclass
+@dataclass(eq=False)
 class ArchitectureDesign(Design):
     #: (name, reason) of the architectures that could not be sized
     infeasible: list = field(default_factory=list)
@@ -108,6 +108,10 @@ class ArchitectureDesign(Design):
     space: SearchSpace | None = None
     #: what add() builds a design from: (the study file's dict, the requirement SI, the limits as written)
     build: tuple = ()
+
+    def __eq__(self, other) -> bool:  # the same expansion: a study read back from its study.toml
+        return (isinstance(other, ArchitectureDesign) and self.fingerprint == other.fingerprint
+                and [c.factors for c in self.cases] == [c.factors for c in other.cases])
 
     def known(self, name: str) -> bool:
         return name in self.stages or any(n == name for n, _ in self.infeasible)
@@ -228,8 +232,9 @@ def build_architectures(study, path: Path, raw: dict) -> ArchitectureDesign:
     if genetic:
         ident.update(space=[list(space.stages), list(space.upper), list(space.thrust_models), list(space.materials),
                             list(space.propellants), space.per_stage], genetic=spec.genetic.model_dump(),
-                     requirement=study.requirement.model_dump(), tables={k: raw.get(k) for k in
-                                                                         ("launch", "environment", "target", "driver", "guess")})
+                     requirement=study.requirement.model_dump(),
+                     tables={k: getattr(study, k).model_dump(mode="json") if getattr(study, k) is not None else None
+                             for k in ("launch", "environment", "target", "driver", "guess")})
     design.fingerprint = hashlib.sha256(json.dumps(ident, sort_keys=True, default=str).encode()).hexdigest()[:24]
     return design
 

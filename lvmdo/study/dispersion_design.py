@@ -33,7 +33,7 @@ from lvmdo.study.loader import validate_study
 from lvmdo.vehicle.design import designed_stages, reference_design, trajectory_study
 
 
-@dataclass
+@dataclass(eq=False)
 class DispersionDesign(Design):
     #: (samples, quantities) deviations: δ of a relative quantity, m/s of a wind component
     deviations: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
@@ -48,6 +48,10 @@ class DispersionDesign(Design):
     #: a design base: the validated design study (the samples disperse its optimal vehicle, flown
     #: with maximum payload; built at run time, :func:`rebuild_cases`), else None
     design_base: object = None
+
+    def __eq__(self, other) -> bool:  # the same samples: a study read back from its study.toml
+        return (isinstance(other, DispersionDesign) and self.fingerprint == other.fingerprint
+                and [c.overrides for c in self.cases] == [c.overrides for c in other.cases])
 
 
 def unit_samples(n: int, d: int, method: str, seed: int) -> np.ndarray:
