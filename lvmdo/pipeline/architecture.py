@@ -25,9 +25,16 @@ from lvmdo.drivers.genetic import GeneticSearch
 from lvmdo.errors import StudyError
 from lvmdo.pipeline import run_log
 from lvmdo.pipeline.compare import ideal_check
-from lvmdo.pipeline.doe import DoeOutcome, _finish_dir, _manifest, log_name, open_run_dir, run_doe
-from lvmdo.reports.architecture_report import write_report
-from lvmdo.reports.study_file import write_study_file
+from lvmdo.pipeline.doe import (
+    DoeOutcome,
+    SweepOptions,
+    _finish_dir,
+    _manifest,
+    log_name,
+    open_run_dir,
+    run_doe,
+    tables_relative,
+)
 from lvmdo.result import SUCCESS, Result
 from lvmdo.study.architecture_design import architectures_of
 
@@ -37,14 +44,6 @@ class _Run:
     """The part of a compare RunRecord that :func:`lvmdo.pipeline.compare.ideal_check` reads."""
 
     design: dict
-
-
-@dataclass(frozen=True)
-class _Options:
-    """What the DOE machinery reads of a sweep's settings."""
-
-    case_reports: bool
-    warm_start: bool = False
 
 
 def architecture_row(name: str, record: dict | None, reference: dict, labels: list[str]) -> dict:
@@ -121,7 +120,7 @@ def run_architectures(study, reports_root=None, run_dir=None, resume=False, prog
     if study.architecture.search == "genetic":
         return run_search(study, reports_root, run_dir, resume, progress, solve_hook)
     return run_doe(study, reports_root=reports_root, run_dir=run_dir, resume=resume, progress=progress,
-                   design=architectures_of(study), options=_Options(study.architecture.case_reports),
+                   design=architectures_of(study), options=SweepOptions(study.architecture.case_reports),
                    conclude=_conclude, solve_hook=solve_hook)
 
 
@@ -173,7 +172,7 @@ def run_search(study, reports_root=None, run_dir=None, resume=False, progress: b
                 design.add(name, stages, factors)
                 names.append(name)
             outcome = run_doe(study, run_dir=path, progress=progress, design=design,
-                              options=_Options(spec.case_reports), conclude=_conclude, solve_hook=solve_hook)
+                              options=SweepOptions(spec.case_reports), conclude=_conclude, solve_hook=solve_hook)
             n_run += outcome.result.summary["n_run_now"]
             fitness = _fitness(design, outcome.result.data["records"])
             seen.update(names)  # on --resume the records hold later generations' designs too
@@ -197,23 +196,6 @@ def run_search(study, reports_root=None, run_dir=None, resume=False, progress: b
     return outcome
 
 
-def write_outcome_report(outcome: DoeOutcome, study) -> None:
-    """The architecture report of a run made outside the pipeline (``lvmdo doe ARCH.toml``, rank 0),
-    with its study file: the pipeline writes both for ``lvmdo run``."""
-    if _mpi_rank() != 0:
-        return
-    write_study_file(study, outcome.run_dir)
-    write_report(outcome.result, study, outcome.run_dir)
-
-
-def _mpi_rank() -> int:
-    comm = mpi_comm()
-    return comm.rank if comm is not None else 0
-
-
 def solve(study, run_dir, progress=None) -> Result:
     """Pipeline entry (``lvmdo run ARCH.toml``): the architectures inside the pipeline's directory."""
-    result = run_architectures(study, run_dir=run_dir).result
-    if result.summary.get("case_table"):
-        result.summary["case_table"] = Path(result.summary["case_table"]).name
-    return result
+    return tables_relative(run_architectures(study, run_dir=run_dir).result)

@@ -5,7 +5,7 @@ study's optimum.
    the KKT sensitivities of the dispersed quantities lvmdo sens knows (``linear_check``).
 2. **Every sample** (:mod:`lvmdo.study.dispersion_design`) is a case of the DOE machinery
    (:func:`lvmdo.pipeline.doe.run_doe`: records, ``--resume``, failures as data, MPI ranks sharing
-   the samples), solved by :func:`solve_sample`: (a) the re-optimization of the dispersed study
+   the samples), solved by :func:`sample_solver`: (a) the re-optimization of the dispersed study
    started from the nominal optimum (the same start for every sample, so that a sample's result
    does not depend on which samples a rank solved before it: the same table serially and on any
    number of ranks); (b) the nominal open-loop controls flown through the dispersed model
@@ -30,7 +30,7 @@ from lvmdo.approaches import sensitivity_study, trajectory_study
 from lvmdo.approaches.trajectory_study import solve_nlp, summarize
 from lvmdo.doe.runner import mpi_comm
 from lvmdo.doe.table import write_table
-from lvmdo.pipeline.doe import DoeOutcome, run_doe
+from lvmdo.pipeline.doe import DoeOutcome, SweepOptions, run_doe, tables_relative
 from lvmdo.post.dispersion_stats import (
     convergence,
     impact_ellipse,
@@ -39,8 +39,6 @@ from lvmdo.post.dispersion_stats import (
     reserve,
 )
 from lvmdo.post.open_loop import open_loop
-from lvmdo.reports.dispersion_report import write_report
-from lvmdo.reports.study_file import write_study_file
 from lvmdo.result import SUCCESS, Result
 from lvmdo.study.dispersion_design import dispersion_of, rebuild_cases
 from lvmdo.study.doe_design import usable
@@ -51,14 +49,6 @@ from lvmdo.trajectory.warm import initializer, snapshot
 
 #: dispersed quantities whose KKT sensitivity lvmdo sens computes (the linear check)
 SENS_KINDS = ("structural_mass", "cd_scale")  # (sens's isp keeps the thrust: not the dispersion's isp)
-
-
-class _Options:
-    """What the DOE machinery reads of a sweep's settings."""
-
-    def __init__(self, case_reports: bool):
-        self.case_reports = case_reports
-        self.warm_start = False  # every sample starts from the nominal (solve_sample), not a neighbour
 
 
 def linear_names(design, spec) -> list[str]:
@@ -146,7 +136,7 @@ def _linear_check(design, nominal: dict, mc_std: float | None, deviations=None) 
     return out
 
 
-def _open_loop_stats(records: list[dict], launch) -> dict:
+def _open_loop_stats(records: list[dict]) -> dict:
     flown = [r["summary"]["open_loop"] for r in records if (r.get("summary") or {}).get("open_loop", {}).get("success")]
     if not flown:
         return {}
@@ -201,7 +191,7 @@ def _conclude_with(nominal: dict):
             summary["worst"] = [{"sample": idx[k], "objective": float(j[k]),
                                  "set": by_case[idx[k]].overrides} for k in order]
         if spec.open_loop:
-            summary["open_loop"] = _open_loop_stats(ok, study)
+            summary["open_loop"] = _open_loop_stats(ok)
         summary["samples"] = [{"sample": r["case"], "status": r["status"], "objective": (r.get("summary") or {})
                                .get("objective")} for r in sorted(records.values(), key=lambda r: r["case"])]
         if report_errors:
@@ -240,7 +230,7 @@ def run_dispersion(study, reports_root=None, run_dir=None, resume=False, progres
     if error is not None:
         raise error
     outcome = run_doe(study, reports_root=reports_root, run_dir=run_dir, resume=resume, progress=progress,
-                      design=design, options=_Options(spec.case_reports), conclude=_conclude_with(nominal),
+                      design=design, options=SweepOptions(spec.case_reports), conclude=_conclude_with(nominal),
                       solve_hook=sample_solver(nominal, spec.open_loop), on_case=on_case)
     if vehicle is not None and rank == 0:
         outcome.result.summary["design"] = _design_margin(design, vehicle, outcome.result.summary)
@@ -276,18 +266,6 @@ def _design_margin(design, vehicle: dict, summary: dict) -> dict:
     return out
 
 
-def write_outcome_report(outcome: DoeOutcome, study) -> None:
-    """The dispersion report of a run made outside the pipeline (``lvmdo doe MC.toml``, rank 0)."""
-    comm = mpi_comm()
-    if comm is not None and comm.rank != 0:
-        return
-    write_study_file(study, outcome.run_dir)
-    write_report(outcome.result, study, outcome.run_dir)
-
-
 def solve(study, run_dir, progress=None) -> Result:
     """Pipeline entry (``lvmdo run MC.toml``): the samples inside the pipeline's directory."""
-    result = run_dispersion(study, run_dir=run_dir).result
-    if result.summary.get("case_table"):
-        result.summary["case_table"] = Path(result.summary["case_table"]).name
-    return result
+    return tables_relative(run_dispersion(study, run_dir=run_dir).result)

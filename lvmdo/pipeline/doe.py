@@ -37,6 +37,15 @@ MANIFEST = "doe.json"
 _RUNS = iter(range(1, 1 << 30))  # OpenMDAO problem names must be unique within a process
 
 
+@dataclass(frozen=True)
+class SweepOptions:
+    """What :func:`run_doe` reads of a sweep's settings, for a sweep that is not a ``[doe]`` (an
+    architecture or dispersion study): its case reports, and no warm start from a neighbour."""
+
+    case_reports: bool
+    warm_start: bool = False
+
+
 @dataclass
 class DoeOutcome:
     result: Result
@@ -265,14 +274,18 @@ def _write_outcome(study, design, records: dict, complete: bool, path: Path, wal
     return DoeOutcome(result, path)
 
 
-def solve(study, run_dir, progress=None) -> Result:
-    """Pipeline entry (``lvmdo run DOE.toml``): the whole sweep inside the pipeline's directory."""
-    result = run_doe(study, run_dir=run_dir, progress=False).result
-    # the pipeline renames run_dir afterwards: name the tables relative to it
+def tables_relative(result: Result) -> Result:
+    """``result`` with its case tables named relative to the run directory: the pipeline
+    (``lvmdo run`` of a sweep) renames the directory afterwards."""
     for key in ("case_table", "case_table_xlsx"):
         if result.summary.get(key):
             result.summary[key] = Path(result.summary[key]).name
     return result
+
+
+def solve(study, run_dir, progress=None) -> Result:
+    """Pipeline entry (``lvmdo run DOE.toml``): the whole sweep inside the pipeline's directory."""
+    return tables_relative(run_doe(study, run_dir=run_dir, progress=False).result)
 
 
 class _progress_bar:

@@ -546,7 +546,7 @@ def probe_disp_run(study, tmp):
     """What the run makes of the settings: the case-report choice, the nominal's sensitivity names,
     and the statistics and report of made-up samples (objective 1000 - sample)."""
     from lvmdo.pipeline import dispersion as mod
-    from lvmdo.pipeline.doe import _default_case_reports
+    from lvmdo.pipeline.doe import SweepOptions, _default_case_reports
     from lvmdo.reports.dispersion_report import _lines
     from lvmdo.study.dispersion_design import dispersion_of
 
@@ -561,7 +561,7 @@ def probe_disp_run(study, tmp):
     s = out.result.summary
     return {"summary": stable({k: s.get(k) for k in ("reserve", "worst", "open_loop", "convergence")}),
             "report": "\n".join(_lines(out.result, study)), "linear": mod.linear_names(design, spec),
-            "case_reports": _default_case_reports(design, mod._Options(spec.case_reports))}
+            "case_reports": _default_case_reports(design, SweepOptions(spec.case_reports))}
 
 
 def probe_arch_report(study, tmp):
