@@ -8,7 +8,7 @@ import openmdao.api as om
 
 from lvmdo.constants import OMEGA_EARTH, R_EQUATOR
 from lvmdo.earth.geodesy import geodetic_height
-from lvmdo.numerics import vec_diag, vec_to_scalar
+from lvmdo.numerics import skew, vec_diag, vec_to_scalar
 
 
 def spherical_altitude(r, earth_radius=R_EQUATOR, jac=True):
@@ -24,13 +24,6 @@ def altitude(r, model="spherical", earth_radius=R_EQUATOR, jac=True):
     if model == "geodetic":
         return geodetic_height(r, jac)
     return spherical_altitude(r, earth_radius, jac)
-
-
-def _cross_matrix(a):
-    """[a]x of (n, 3) vectors: [a]x b = a x b, shape (n, 3, 3)."""
-    z = np.zeros(a.shape[0])
-    return np.stack([np.stack([z, -a[:, 2], a[:, 1]], -1), np.stack([a[:, 2], z, -a[:, 0]], -1),
-                     np.stack([-a[:, 1], a[:, 0], z], -1)], 1)
 
 
 def wind_velocity(r, speed: float, toward: float, jac=True):
@@ -55,7 +48,7 @@ def wind_velocity(r, speed: float, toward: float, jac=True):
     P = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])[None]
     d_east = (eye - east[:, :, None] * east[:, None, :]) @ P / rho[:, None, None]
     d_rhat = (eye - rhat[:, :, None] * rhat[:, None, :]) / rn[:, None, None]
-    d_north = _cross_matrix(rhat) @ d_east - _cross_matrix(east) @ d_rhat
+    d_north = skew(rhat) @ d_east - skew(east) @ d_rhat
     return w, speed * (ca * d_north + sa * d_east)
 
 

@@ -71,9 +71,7 @@ def open_loop(study, tp, nominal_solution, nominal_payload: float, nominal_orbit
     if nominal_orbit:
         out["errors_vs_nominal"] = {k: orbit[k] - nominal_orbit[k] for k in ("a", "e", "inc") if k in nominal_orbit}
     if any(ph.jettison for ph in study.phases):
-        phases = []
-        for (name, tt, yy, _, _), ph in zip(flown["histories"], nominal_solution.phases):
-            phases.append({"time": tt, "r": yy[:, :3], "v": yy[:, 3:6], "m": yy[:, 6]})
+        phases = [{"time": tt, "r": yy[:, :3], "v": yy[:, 3:6], "m": yy[:, 6]} for _, tt, yy, _, _ in flown["histories"]]
         impacts = stage_impacts(study, tp, SimpleNamespace(phases=phases))
         out["impact_points"] = [{k: v for k, v in ip.items() if k != "track"} for ip in impacts]
     return out

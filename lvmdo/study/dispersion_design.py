@@ -1,8 +1,8 @@
 """The samples of a dispersion study, expanded: one validated trajectory study per sample (the
 base study with the dispersed quantities moved), as the cases of a DOE
 (:class:`lvmdo.study.doe_design.Design`), so that they run through the DOE machinery: records,
-``--resume``, failures as data, MPI ranks sharing the samples. Case 0 is not a sample: the nominal
-is solved first, apart (lvmdo.pipeline.dispersion), and every sample starts from it.
+``--resume``, failures as data, MPI ranks sharing the samples. The nominal is not a case: it is
+solved first, apart (lvmdo.pipeline.dispersion), and every sample starts from it.
 
 Sampling: ``[dispersion] samples`` points of a scrambled Sobol' sequence, a Latin hypercube or
 plain random numbers in [0, 1)^d (scipy.stats.qmc, seeded), one dimension per quantity, mapped
@@ -41,8 +41,6 @@ class DispersionDesign(Design):
     names: list = field(default_factory=list)
     #: the validated base study (the nominal)
     nominal: object = None
-    #: name -> nominal value (SI) of each dispersed quantity (1 for a relative scale, 0 for the wind)
-    nominal_values: dict = field(default_factory=dict)
     #: name -> 1 σ of its deviation (the linear check's σ_i; a uniform's (high - low) / √12)
     sigmas: dict = field(default_factory=dict)
     #: a design base: the validated design study (the samples disperse its optimal vehicle, flown
@@ -216,9 +214,8 @@ def build_dispersion(study, path: Path) -> DispersionDesign:
     fingerprint = hashlib.sha256(json.dumps({"base": base_dict, "cases": [c.overrides for c in cases],
                                              "spec": spec.model_dump(mode="json")},
                                             sort_keys=True, default=str).encode()).hexdigest()[:24]
-    nominal_values = {n: 0.0 if VOCABULARY[n.partition(":")[0]][1] == "m/s" else 1.0 for n in names}
     return DispersionDesign(study.study.name, base_path, "trajectory", cases, ["sample", *names], fingerprint,
-                            deviations=dev, names=names, nominal=nominal, nominal_values=nominal_values,
+                            deviations=dev, names=names, nominal=nominal,
                             sigmas={q.name: sigma_of(q) for q in spec.quantities}, design_base=design_base)
 
 

@@ -214,7 +214,8 @@ def reference_sizing(requirement: dict, stages: list[StageChoice], delta_v: floa
     # the nozzle exit of the reference motor (its thrust at sea level is T_vac - p0 A_e), a catalog motor's own
     exits = [load_motor(c.motor).exit_area if c.known else math.pi * st.exit_diameter ** 2 / 4.0
              for (c, _), st in zip(solids, sized)]
-    return {"exit_areas": [float(a) for a in exits], "solids": solids, "liquid": liquid, "m_p": m_p, "m_s": [float(x) for x in dry], "eps": eps,
+    return {"exit_areas": [float(a) for a in exits], "solids": solids, "liquid": liquid, "m_p": m_p,
+            "m_s": [float(x) for x in dry], "eps": eps,
             "diameters": dias, "top_diameter": top_d or dias[-1], "fairing": fair, "glom_ideal": ideal,
             "delta_v": delta_v, "delta_v_solids": dv_solid}
 
