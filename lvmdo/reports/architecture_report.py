@@ -85,12 +85,7 @@ def _write_markdown(result, study, run_dir: Path, plot_error=None) -> Path:
     lines += ["## Pareto front", "", "GLOM against the dry mass (every stage's structure and the fixed items but "
               "payload and fairing), a proxy of the production cost: " + (", ".join(f"`{n}`" for n in s["pareto"])
                                                                           or "none"), ""]
-    lines += ["## Plots", ""]
-    if plot_error:
-        lines += [f"**Plots failed**: `{plot_error}`", ""]
-    for stem, caption in PLOT_NAMES.items():
-        if (run_dir / "plots" / f"{stem}.png").is_file():
-            lines += [f"![{caption}](plots/{stem}.png)", ""]
+    lines += render.plots_markdown(run_dir, PLOT_NAMES, plot_error)
     path = run_dir / "report.md"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path

@@ -108,12 +108,7 @@ def write_report(result, study, run_dir: Path) -> list[Path]:
                           label="dispersion plots")]
     plots, plot_error = render.gather_recorded(jobs, s, run_dir / "summary.json")
     files += plots
-    lines = _lines(result, study) + ["## Plots", ""]
-    if plot_error:
-        lines += [f"**Plots failed**: `{plot_error}`", ""]
-    for stem, caption in PLOT_NAMES.items():
-        if (run_dir / "plots" / f"{stem}.png").is_file():
-            lines += [f"![{caption}](plots/{stem}.png)", ""]
+    lines = _lines(result, study) + render.plots_markdown(run_dir, PLOT_NAMES, plot_error)
     md = run_dir / "report.md"
     md.write_text("\n".join(lines) + "\n", encoding="utf-8")
     files += [md, write_html_report(run_dir, s)]

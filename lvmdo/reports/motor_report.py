@@ -150,12 +150,7 @@ def _write_markdown(result, study, run_dir: Path, plot_error=None) -> Path:
         lines += ["## Comparison with published values", "",
                   md_table(["quantity", "lvmdo", "reference", "unit", "difference", "relative", "source"], refs,
                            fmt=".8g"), ""]
-    lines += ["## Plots", ""]
-    if plot_error:
-        lines += [f"**Plots failed**: `{plot_error}`", ""]
-    for stem in PLOT_NAMES:
-        if (run_dir / "plots" / f"{stem}.png").is_file():
-            lines += [f"![{PLOT_NAMES[stem]}](plots/{stem}.png)", ""]
+    lines += render.plots_markdown(run_dir, PLOT_NAMES, plot_error)
     lines += ["## Files", "", "- `summary.json`: the figures (SI)", "- `burnback.csv`: the history on the web "
               "nodes (units in the headers)", ""]
     path = run_dir / "report.md"

@@ -39,7 +39,8 @@ from pathlib import Path
 
 from lvmdo.writers import write_json
 
-__all__ = ["PlotError", "plot_pool", "submit", "gather", "gather_recorded", "workers", "active", "Job"]
+__all__ = ["PlotError", "plot_pool", "submit", "gather", "gather_recorded", "plots_markdown", "workers", "active",
+           "Job"]
 
 _active: ProcessPoolExecutor | None = None
 _active_n = 0
@@ -276,6 +277,18 @@ def gather(jobs) -> list[Path]:
     if failures:
         raise PlotError(failures, paths)
     return paths
+
+
+def plots_markdown(run_dir: Path, captions: dict, plot_error=None) -> list[str]:
+    """The report.md lines of a "Plots" section: the failure, if any, then every drawn plot of
+    ``captions`` (file stem -> caption) under ``run_dir/plots``, in that order."""
+    lines = ["## Plots", ""]
+    if plot_error:
+        lines += [f"**Plots failed**: `{plot_error}`", ""]
+    for stem, caption in captions.items():
+        if (Path(run_dir) / "plots" / f"{stem}.png").is_file():
+            lines += [f"![{caption}](plots/{stem}.png)", ""]
+    return lines
 
 
 def gather_recorded(jobs, summary: dict, summary_path: Path) -> tuple[list[Path], PlotError | None]:
