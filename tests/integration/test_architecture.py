@@ -1,8 +1,9 @@
 """Architecture studies (issue 23): Vega's requirement with Vega's architecture built from a template
 (studies/arch_vega_class.toml) against the stand-alone coupled designs, each design bounded by its
 ideal staging (Ch. 3) and checked by the ideal cross-check (Tables 5.9-5.11), the DOE machinery's
-resume, and bad input (exit 2, one line, nothing written). The small-launcher search
-(studies/arch_small_launcher.toml, 12 architectures) runs behind the validation marker."""
+resume, and bad input (exit 2, one line, nothing written). The Vega designs, their resume and the
+small-launcher search (studies/arch_small_launcher.toml, 12 architectures) run behind the
+validation marker; the default suite keeps the bad input and the wiring."""
 from __future__ import annotations
 
 import json
@@ -17,7 +18,7 @@ SMALL = "studies/arch_small_launcher.toml"
 SHAPED_GLOM = 126055.3
 
 
-#: Vega's own stages only: the default suite's run (one design, ~25 s); the validation test runs both candidates
+#: Vega's own stages only (one shaped design, ~60 s); the validation test of both candidates runs them all
 VEGA_MOTORS_ONLY = ('architecture.candidates=[{name = "vega_motors", stages = [{kind = "solid", motor = "P80FW"}, '
                     '{kind = "solid", motor = "Zefiro23"}, {kind = "solid", motor = "Zefiro9"}, '
                     '{kind = "liquid", motor = "AVUM"}]}]')
@@ -39,6 +40,8 @@ def vega_both(tmp_path_factory):
     return _run(tmp_path_factory.mktemp("arch_both"))
 
 
+# behind validation with its resume (about 80 s): the default suite measured 17.4-19.1 min of its 20
+@pytest.mark.validation
 def test_vega_architecture_against_the_coupled_designs(vega):
     _check_vega(vega, 1)
 
@@ -76,6 +79,7 @@ def _check_vega(s, n):
     assert set(s["pareto"]) <= set(rows)
 
 
+@pytest.mark.validation
 def test_resume_runs_nothing_again(vega):
     p = run_lvmdo("doe", VEGA, "--set", VEGA_MOTORS_ONLY, "--resume", vega["run_dir"], "--json", "--quiet")
     assert p.returncode == 0, p.stderr
